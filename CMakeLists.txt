@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(sensornet VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Fixed laser sensors and a mobile robot mapping a building over DDS")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(SENSORNET_WERROR "Treat warnings as errors (on in CI)" OFF)
+option(SENSORNET_BUILD_TESTS "Build the tests" ON)
+option(SENSORNET_BUILD_BENCH "Build the benchmarks" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(SensornetWarnings)
+
+find_package(Threads REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_package(CycloneDDS REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sensornet/version.hpp @ONLY)
+
+add_subdirectory(idl)
+add_subdirectory(common)
+add_subdirectory(sensor_node)
+add_subdirectory(robot_node)
+add_subdirectory(fusion_server)
+add_subdirectory(tools)
+
+if(SENSORNET_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SENSORNET_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,30 @@
+# sensornet_messages: the application-side topic types (no DDS).
+add_library(sensornet_messages STATIC src/messages/messages.cpp)
+target_include_directories(sensornet_messages PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/generated)
+target_compile_features(sensornet_messages PUBLIC cxx_std_20)
+sensornet_warnings(sensornet_messages)
+
+# One library per vendor backend: the two generators' headers share file names,
+# so each backend sees only its own generated folder.
+add_library(sensornet_dds_fastdds STATIC
+  src/dds/fastdds/convert.cpp src/dds/fastdds/participant.cpp)
+target_link_libraries(sensornet_dds_fastdds PUBLIC sensornet_messages PRIVATE sensornet_idl_fastdds)
+sensornet_warnings(sensornet_dds_fastdds)
+
+add_library(sensornet_dds_cyclone STATIC
+  src/dds/cyclone/convert.cpp src/dds/cyclone/participant.cpp)
+target_link_libraries(sensornet_dds_cyclone PUBLIC sensornet_messages PRIVATE sensornet_idl_cyclone)
+sensornet_warnings(sensornet_dds_cyclone)
+
+# sensornet_dds: the vendor-neutral DDS API with both backends built in.
+add_library(sensornet_dds STATIC
+  src/dds/vendor.cpp
+  src/dds/qos.cpp
+  src/dds/type_id.cpp
+  src/dds/dispatcher.cpp
+  src/dds/participant.cpp)
+target_link_libraries(sensornet_dds
+  PUBLIC sensornet_messages Threads::Threads
+  PRIVATE sensornet_dds_fastdds sensornet_dds_cyclone)
+sensornet_warnings(sensornet_dds)

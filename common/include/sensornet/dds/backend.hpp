@@ -1,0 +1,98 @@
+#pragma once
+// The interface each vendor implements. Application code never includes this:
+// it uses Participant, Writer<T> and Reader<T> (participant.hpp).
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sensornet/dds/qos.hpp"
+#include "sensornet/dds/type_id.hpp"
+#include "sensornet/dds/vendor.hpp"
+
+namespace sensornet::dds {
+
+struct SampleInfo {
+  int64_t source_timestamp_ns = 0;     // writer's clock at write()
+  int64_t reception_timestamp_ns = 0;  // reader's clock when taken
+};
+
+// How a participant reaches its peers. The default is the vendor's own (multicast
+// discovery on every interface).
+struct TransportOptions {
+  std::vector<std::string> interfaces;     // IPv4 addresses to use; empty: all
+  std::vector<std::string> peers;          // unicast discovery peers (IPv4 addresses)
+  bool multicast = true;                   // multicast discovery and data
+  bool shared_memory = true;               // Fast DDS shared memory between local participants
+  int32_t max_participants_per_host = 32;  // unicast discovery probes this many ports
+
+  // Loopback only, unicast discovery: what tests and the one-machine demo use.
+  static TransportOptions loopback();
+};
+
+struct ParticipantOptions {
+  Vendor vendor = Vendor::kFastDds;
+  uint32_t domain_id = 0;
+  std::string name = "sensornet";
+  TransportOptions transport;
+};
+
+namespace detail {
+
+using Clock = std::chrono::steady_clock;
+
+// Receives one converted application sample (a T* for the reader's T); it may move
+// from it. Called on a vendor thread.
+using SampleSink = std::function<void(void* sample, const SampleInfo& info)>;
+
+class BackendWriter {
+ public:
+  virtual ~BackendWriter() = default;
+  virtual void write(const void* sample) = 0;  // a const T*
+  virtual int32_t matched_readers() const = 0;
+  virtual bool wait_for_matched(int32_t count, Clock::duration timeout) = 0;
+  virtual bool wait_for_acks(Clock::duration timeout) = 0;
+};
+
+class BackendReader {
+ public:
+  virtual ~BackendReader() = default;
+  virtual int32_t matched_writers() const = 0;
+  virtual bool wait_for_matched(int32_t count, Clock::duration timeout) = 0;
+  virtual int32_t alive_writers() const = 0;  // writers whose liveliness holds
+};
+
+class BackendParticipant {
+ public:
+  virtual ~BackendParticipant() = default;
+  virtual std::unique_ptr<BackendWriter> create_writer(TypeId type, std::string_view topic,
+                                                       const QosSettings& qos) = 0;
+  virtual std::unique_ptr<BackendReader> create_reader(TypeId type, std::string_view topic,
+                                                       const QosSettings& qos, SampleSink sink) = 0;
+};
+
+std::shared_ptr<BackendParticipant> make_fastdds_participant(const ParticipantOptions& options);
+std::shared_ptr<BackendParticipant> make_cyclone_participant(const ParticipantOptions& options);
+
+// A match count set from a vendor's listener thread and awaited by the application;
+// shared by both backends.
+class MatchCounter {
+ public:
+  void set(int32_t value);
+  int32_t get() const;
+  bool wait_for(int32_t count, Clock::duration timeout) const;
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::condition_variable cv_;
+  int32_t value_ = 0;
+};
+
+}  // namespace detail
+}  // namespace sensornet::dds

@@ -1,0 +1,146 @@
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <utility>
+#include <vector>
+
+#include "sensornet/dds/backend.hpp"
+#include "sensornet/dds/dispatcher.hpp"
+
+namespace sensornet::dds {
+
+template <class T>
+struct Sample {
+  T data;
+  SampleInfo info;
+};
+
+namespace detail {
+
+// Samples delivered by the vendor, waiting for the application. Bounded: when the
+// application falls behind, the oldest samples go first and are counted.
+template <class T>
+class SampleQueue final : public QueueBase {
+ public:
+  using Callback = std::function<void(const Sample<T>&)>;
+
+  SampleQueue(std::size_t capacity, std::weak_ptr<Dispatcher> dispatcher)
+      : capacity_(capacity), dispatcher_(std::move(dispatcher)) {}
+
+  void push(T&& value, const SampleInfo& info) {
+    bool has_callback = false;
+    {
+      std::lock_guard lock(mutex_);
+      if (samples_.size() >= capacity_) {
+        samples_.pop_front();
+        ++dropped_;
+      }
+      samples_.push_back(Sample<T>{std::move(value), info});
+      ++received_;
+      has_callback = static_cast<bool>(callback_);
+    }
+    cv_.notify_all();
+    if (has_callback) {
+      if (auto d = dispatcher_.lock()) d->notify();
+    }
+  }
+
+  std::vector<Sample<T>> take() {
+    std::lock_guard lock(mutex_);
+    std::vector<Sample<T>> out(std::make_move_iterator(samples_.begin()),
+                               std::make_move_iterator(samples_.end()));
+    samples_.clear();
+    return out;
+  }
+
+  bool wait(Clock::duration timeout) {
+    std::unique_lock lock(mutex_);
+    return cv_.wait_for(lock, timeout, [&] { return !samples_.empty(); });
+  }
+
+  void set_callback(Callback callback) {
+    std::lock_guard lock(mutex_);
+    callback_ = std::move(callback);
+  }
+
+  std::size_t dispatch() override {
+    std::vector<Sample<T>> batch;
+    Callback callback;
+    {
+      std::lock_guard lock(mutex_);
+      if (!callback_) return 0;
+      callback = callback_;
+      batch.assign(std::make_move_iterator(samples_.begin()),
+                   std::make_move_iterator(samples_.end()));
+      samples_.clear();
+    }
+    for (const auto& s : batch) callback(s);
+    return batch.size();
+  }
+
+  uint64_t received() const {
+    std::lock_guard lock(mutex_);
+    return received_;
+  }
+  uint64_t dropped() const {
+    std::lock_guard lock(mutex_);
+    return dropped_;
+  }
+
+ private:
+  const std::size_t capacity_;
+  std::weak_ptr<Dispatcher> dispatcher_;
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<Sample<T>> samples_;
+  Callback callback_;
+  uint64_t received_ = 0;
+  uint64_t dropped_ = 0;
+};
+
+}  // namespace detail
+
+struct ReaderOptions {
+  std::size_t queue_capacity = 256;  // samples held for the application
+};
+
+// Receives samples of one topic. Samples wait in a queue until the application
+// takes them (take(), wait()) or a callback set with on_sample() runs them inside
+// Participant::spin_once() on the application's thread.
+template <class T>
+class Reader {
+ public:
+  Reader(std::shared_ptr<detail::SampleQueue<T>> queue,
+         std::unique_ptr<detail::BackendReader> backend)
+      : queue_(std::move(queue)), backend_(std::move(backend)) {}
+  Reader(Reader&&) noexcept = default;
+  Reader& operator=(Reader&&) noexcept = default;
+  ~Reader() { backend_.reset(); }  // stop deliveries before the queue goes
+
+  std::vector<Sample<T>> take() { return queue_->take(); }
+  // Waits until a sample is queued; false on timeout.
+  bool wait(std::chrono::steady_clock::duration timeout) { return queue_->wait(timeout); }
+  void on_sample(std::function<void(const Sample<T>&)> callback) {
+    queue_->set_callback(std::move(callback));
+  }
+
+  int32_t matched_writers() const { return backend_->matched_writers(); }
+  bool wait_for_matched(int32_t count, std::chrono::steady_clock::duration timeout) {
+    return backend_->wait_for_matched(count, timeout);
+  }
+  int32_t alive_writers() const { return backend_->alive_writers(); }
+  uint64_t received() const { return queue_->received(); }
+  uint64_t dropped() const { return queue_->dropped(); }
+
+ private:
+  std::shared_ptr<detail::SampleQueue<T>> queue_;
+  std::unique_ptr<detail::BackendReader> backend_;
+};
+
+}  // namespace sensornet::dds

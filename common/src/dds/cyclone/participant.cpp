@@ -1,0 +1,299 @@
+// Cyclone DDS 0.10 backend (C API). A domain is created with our transport config
+// the first time a participant of this process joins it, and shared by reference
+// count: deleting a Cyclone domain deletes every participant in it.
+
+#include <dds/dds.h>
+
+#include <array>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <string>
+
+#include "convert.hpp"
+#include "sensornet/dds/backend.hpp"
+#include "sensornet/dds/error.hpp"
+
+namespace sensornet::dds::detail {
+namespace {
+
+[[noreturn]] void fail(const std::string& what, dds_return_t rc) {
+  throw DdsError("cyclonedds: " + what + ": " + dds_strretcode(rc));
+}
+
+int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+dds_duration_t to_dds(Clock::duration d) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(d).count();
+}
+
+std::string domain_config(const TransportOptions& t) {
+  std::ostringstream xml;
+  xml << "<CycloneDDS><Domain id=\"any\"><General>";
+  if (!t.interfaces.empty()) {
+    xml << "<Interfaces>";
+    for (const auto& a : t.interfaces) xml << "<NetworkInterface address=\"" << a << "\"/>";
+    xml << "</Interfaces>";
+  }
+  xml << "<AllowMulticast>" << (t.multicast ? "default" : "false") << "</AllowMulticast>";
+  xml << "</General><Discovery>";
+  // Several participants per host (one per node) need distinct unicast ports.
+  xml << "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>"
+      << t.max_participants_per_host << "</MaxAutoParticipantIndex>";
+  if (!t.peers.empty()) {
+    xml << "<Peers>";
+    for (const auto& p : t.peers) xml << "<Peer address=\"" << p << "\"/>";
+    xml << "</Peers>";
+  }
+  xml << "</Discovery></Domain></CycloneDDS>";
+  return xml.str();
+}
+
+// Reference-counted Cyclone domains of this process.
+class DomainRegistry {
+ public:
+  static DomainRegistry& instance() {
+    static DomainRegistry registry;
+    return registry;
+  }
+  void acquire(dds_domainid_t id, const TransportOptions& transport) {
+    std::lock_guard lock(mutex_);
+    auto& use = domains_[id];
+    if (use.users++ > 0) return;
+    const bool custom =
+        !transport.interfaces.empty() || !transport.peers.empty() || !transport.multicast;
+    // Without custom transport settings, CYCLONEDDS_URI (or Cyclone's defaults) apply.
+    const std::string config = custom ? domain_config(transport) : std::string();
+    use.entity = dds_create_domain(id, custom ? config.c_str() : nullptr);
+    if (use.entity < 0) {
+      const auto rc = use.entity;
+      domains_.erase(id);
+      fail("cannot create domain " + std::to_string(id), rc);
+    }
+  }
+  void release(dds_domainid_t id) {
+    std::lock_guard lock(mutex_);
+    auto it = domains_.find(id);
+    if (it == domains_.end() || --it->second.users > 0) return;
+    dds_delete(it->second.entity);
+    domains_.erase(it);
+  }
+
+ private:
+  struct Use {
+    dds_entity_t entity = 0;
+    int users = 0;
+  };
+  std::mutex mutex_;
+  std::map<dds_domainid_t, Use> domains_;
+};
+
+struct Qos {
+  explicit Qos(const QosSettings& s) : qos(dds_create_qos()) {
+    dds_qset_reliability(qos, s.reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+                         DDS_SECS(1));
+    dds_qset_durability(
+        qos, s.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+    dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, s.depth);
+    if (s.liveliness_lease_s > 0) {
+      dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC,
+                          static_cast<dds_duration_t>(s.liveliness_lease_s * 1e9));
+    }
+  }
+  ~Qos() { dds_delete_qos(qos); }
+  Qos(const Qos&) = delete;
+  Qos& operator=(const Qos&) = delete;
+  dds_qos_t* qos;
+};
+
+struct Listener {
+  explicit Listener(void* arg) : listener(dds_create_listener(arg)) {}
+  ~Listener() { dds_delete_listener(listener); }
+  Listener(const Listener&) = delete;
+  Listener& operator=(const Listener&) = delete;
+  dds_listener_t* listener;
+};
+
+class CycloneParticipant final : public BackendParticipant,
+                                 public std::enable_shared_from_this<CycloneParticipant> {
+ public:
+  explicit CycloneParticipant(const ParticipantOptions& options) : domain_(options.domain_id) {
+    DomainRegistry::instance().acquire(domain_, options.transport);
+    dds_qos_t* qos = dds_create_qos();
+    dds_qset_entity_name(qos, options.name.c_str());
+    participant_ = dds_create_participant(domain_, qos, nullptr);
+    dds_delete_qos(qos);
+    if (participant_ < 0) {
+      const auto rc = participant_;
+      DomainRegistry::instance().release(domain_);
+      fail("cannot create participant on domain " + std::to_string(domain_), rc);
+    }
+  }
+  ~CycloneParticipant() override {
+    dds_delete(participant_);
+    DomainRegistry::instance().release(domain_);
+  }
+
+  std::unique_ptr<BackendWriter> create_writer(TypeId type, std::string_view topic,
+                                               const QosSettings& qos) override;
+  std::unique_ptr<BackendReader> create_reader(TypeId type, std::string_view topic,
+                                               const QosSettings& qos, SampleSink sink) override;
+
+  dds_entity_t create_topic(const dds_topic_descriptor_t* desc, std::string_view name) {
+    const dds_entity_t topic =
+        dds_create_topic(participant_, desc, std::string(name).c_str(), nullptr, nullptr);
+    if (topic < 0) fail("cannot create topic " + std::string(name), topic);
+    return topic;
+  }
+  dds_entity_t entity() const { return participant_; }
+
+ private:
+  dds_domainid_t domain_;
+  dds_entity_t participant_ = 0;
+};
+
+template <class App>
+class CycloneWriter final : public BackendWriter {
+  using W = cyclone::Wire<App>;
+
+ public:
+  CycloneWriter(std::shared_ptr<CycloneParticipant> owner, std::string_view topic_name,
+                const QosSettings& settings)
+      : owner_(std::move(owner)), name_(topic_name) {
+    topic_ = owner_->create_topic(W::descriptor(), topic_name);
+    Qos qos(settings);
+    Listener listener(this);
+    dds_lset_publication_matched(listener.listener, &CycloneWriter::on_matched);
+    writer_ = dds_create_writer(owner_->entity(), topic_, qos.qos, listener.listener);
+    if (writer_ < 0) {
+      dds_delete(topic_);
+      fail("cannot create writer on " + name_, writer_);
+    }
+  }
+  ~CycloneWriter() override {
+    dds_delete(writer_);  // waits for a listener callback in progress
+    dds_delete(topic_);
+  }
+
+  void write(const void* sample) override {
+    const dds_return_t rc = W::write(writer_, *static_cast<const App*>(sample));
+    if (rc < 0) fail("write failed on " + name_, rc);
+  }
+  int32_t matched_readers() const override { return matched_.get(); }
+  bool wait_for_matched(int32_t count, Clock::duration timeout) override {
+    return matched_.wait_for(count, timeout);
+  }
+  bool wait_for_acks(Clock::duration timeout) override {
+    return dds_wait_for_acks(writer_, to_dds(timeout)) == DDS_RETCODE_OK;
+  }
+
+ private:
+  static void on_matched(dds_entity_t, const dds_publication_matched_status_t status, void* arg) {
+    static_cast<CycloneWriter*>(arg)->matched_.set(static_cast<int32_t>(status.current_count));
+  }
+
+  std::shared_ptr<CycloneParticipant> owner_;
+  std::string name_;
+  MatchCounter matched_;
+  dds_entity_t topic_ = 0;
+  dds_entity_t writer_ = 0;
+};
+
+template <class App>
+class CycloneReader final : public BackendReader {
+  using W = cyclone::Wire<App>;
+
+ public:
+  CycloneReader(std::shared_ptr<CycloneParticipant> owner, std::string_view topic_name,
+                const QosSettings& settings, SampleSink sink)
+      : owner_(std::move(owner)), sink_(std::move(sink)) {
+    topic_ = owner_->create_topic(W::descriptor(), topic_name);
+    Qos qos(settings);
+    Listener listener(this);
+    dds_lset_data_available(listener.listener, &CycloneReader::on_data);
+    dds_lset_subscription_matched(listener.listener, &CycloneReader::on_matched);
+    dds_lset_liveliness_changed(listener.listener, &CycloneReader::on_liveliness);
+    reader_ = dds_create_reader(owner_->entity(), topic_, qos.qos, listener.listener);
+    if (reader_ < 0) {
+      dds_delete(topic_);
+      fail("cannot create reader on " + std::string(topic_name), reader_);
+    }
+  }
+  ~CycloneReader() override {
+    dds_delete(reader_);
+    dds_delete(topic_);
+  }
+
+  int32_t matched_writers() const override { return matched_.get(); }
+  bool wait_for_matched(int32_t count, Clock::duration timeout) override {
+    return matched_.wait_for(count, timeout);
+  }
+  int32_t alive_writers() const override { return alive_.get(); }
+
+ private:
+  static void on_data(dds_entity_t reader, void* arg) {
+    static_cast<CycloneReader*>(arg)->drain(reader);
+  }
+  static void on_matched(dds_entity_t, const dds_subscription_matched_status_t status, void* arg) {
+    static_cast<CycloneReader*>(arg)->matched_.set(static_cast<int32_t>(status.current_count));
+  }
+  static void on_liveliness(dds_entity_t, const dds_liveliness_changed_status_t status, void* arg) {
+    static_cast<CycloneReader*>(arg)->alive_.set(static_cast<int32_t>(status.alive_count));
+  }
+
+  void drain(dds_entity_t reader) {
+    constexpr std::size_t kBatch = 16;
+    for (;;) {
+      std::array<void*, kBatch> samples{};  // null pointers: Cyclone loans its buffers
+      std::array<dds_sample_info_t, kBatch> infos{};
+      const int32_t n = dds_take(reader, samples.data(), infos.data(), kBatch, kBatch);
+      if (n <= 0) return;
+      for (int32_t i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        if (!infos[k].valid_data) continue;
+        App app;
+        W::read(*static_cast<const typename W::Type*>(samples[k]), app);
+        sink_(&app, SampleInfo{infos[k].source_timestamp, now_ns()});
+      }
+      dds_return_loan(reader, samples.data(), n);
+    }
+  }
+
+  std::shared_ptr<CycloneParticipant> owner_;
+  SampleSink sink_;
+  MatchCounter matched_;
+  MatchCounter alive_;
+  dds_entity_t topic_ = 0;
+  dds_entity_t reader_ = 0;
+};
+
+std::unique_ptr<BackendWriter> CycloneParticipant::create_writer(TypeId type,
+                                                                 std::string_view topic,
+                                                                 const QosSettings& qos) {
+  return visit_type(type, [&]<class T>() -> std::unique_ptr<BackendWriter> {
+    return std::make_unique<CycloneWriter<T>>(shared_from_this(), topic, qos);
+  });
+}
+
+std::unique_ptr<BackendReader> CycloneParticipant::create_reader(TypeId type,
+                                                                 std::string_view topic,
+                                                                 const QosSettings& qos,
+                                                                 SampleSink sink) {
+  return visit_type(type, [&]<class T>() -> std::unique_ptr<BackendReader> {
+    return std::make_unique<CycloneReader<T>>(shared_from_this(), topic, qos, std::move(sink));
+  });
+}
+
+}  // namespace
+
+std::shared_ptr<BackendParticipant> make_cyclone_participant(const ParticipantOptions& options) {
+  return std::make_shared<CycloneParticipant>(options);
+}
+
+}  // namespace sensornet::dds::detail

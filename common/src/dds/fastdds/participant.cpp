@@ -1,0 +1,334 @@
+// Fast DDS 2.9 backend: one DomainParticipant with one Publisher and one
+// Subscriber; writers and readers per topic; listeners feed the shared counters.
+
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "convert.hpp"
+#include "sensornet/dds/backend.hpp"
+#include "sensornet/dds/error.hpp"
+
+namespace sensornet::dds::detail {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace frtps = eprosima::fastrtps;
+
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+using Duration = eprosima::fastrtps::Duration_t;
+const ReturnCode kRetOk = ReturnCode::RETCODE_OK;
+
+Duration to_duration(Clock::duration d) {
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(d).count();
+  return Duration(static_cast<int32_t>(ns / 1'000'000'000),
+                  static_cast<uint32_t>(ns % 1'000'000'000));
+}
+
+int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
+  return int64_t{t.seconds()} * 1'000'000'000 + t.nanosec();
+}
+
+int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+[[noreturn]] void fail(const std::string& what) { throw DdsError("fastdds: " + what); }
+
+class FastParticipant;
+
+// Topics are shared by the writers and readers of one participant.
+struct TopicUse {
+  fdds::Topic* topic = nullptr;
+  int users = 0;
+};
+
+class FastParticipant final : public BackendParticipant,
+                              public std::enable_shared_from_this<FastParticipant> {
+ public:
+  explicit FastParticipant(const ParticipantOptions& options);
+  ~FastParticipant() override;
+
+  std::unique_ptr<BackendWriter> create_writer(TypeId type, std::string_view topic,
+                                               const QosSettings& qos) override;
+  std::unique_ptr<BackendReader> create_reader(TypeId type, std::string_view topic,
+                                               const QosSettings& qos, SampleSink sink) override;
+
+  fdds::Topic* acquire_topic(const fdds::TypeSupport& type, std::string_view name);
+  void release_topic(fdds::Topic* topic);
+  fdds::Publisher* publisher() const { return publisher_; }
+  fdds::Subscriber* subscriber() const { return subscriber_; }
+
+ private:
+  template <class App>
+  std::unique_ptr<BackendWriter> make_writer(std::string_view topic, const QosSettings& qos);
+  template <class App>
+  std::unique_ptr<BackendReader> make_reader(std::string_view topic, const QosSettings& qos,
+                                             SampleSink sink);
+
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::mutex topics_mutex_;
+  std::map<std::string, TopicUse, std::less<>> topics_;
+};
+
+fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
+  fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
+  qos.name(options.name);
+  const auto& t = options.transport;
+  const bool custom = !t.interfaces.empty() || !t.peers.empty() || !t.multicast || !t.shared_memory;
+  if (!custom) return qos;
+
+  qos.transport().use_builtin_transports = false;
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList = t.interfaces;
+  udp->maxInitialPeersRange = static_cast<uint32_t>(t.max_participants_per_host);
+  qos.transport().user_transports.push_back(udp);
+  if (t.shared_memory) {
+    qos.transport().user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+  }
+  for (const auto& peer : t.peers) {
+    eprosima::fastrtps::rtps::Locator_t locator;
+    frtps::rtps::IPLocator::setIPv4(locator, peer);
+    if (!frtps::rtps::IPLocator::isIPv4(peer)) fail("peer '" + peer + "' is not an IPv4 address");
+    qos.wire_protocol().builtin.initialPeersList.push_back(locator);
+  }
+  if (!t.multicast) {
+    // Discovery then reaches peers by unicast only: the initial peers above.
+    qos.wire_protocol().builtin.avoid_builtin_multicast = true;
+    qos.wire_protocol().builtin.metatrafficMulticastLocatorList.clear();
+  }
+  return qos;
+}
+
+FastParticipant::FastParticipant(const ParticipantOptions& options) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  participant_ = factory->create_participant(options.domain_id, participant_qos(options));
+  if (participant_ == nullptr) {
+    fail("cannot create participant on domain " + std::to_string(options.domain_id));
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    factory->delete_participant(participant_);
+    fail("cannot create publisher/subscriber");
+  }
+}
+
+FastParticipant::~FastParticipant() {
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* FastParticipant::acquire_topic(const fdds::TypeSupport& type, std::string_view name) {
+  std::lock_guard lock(topics_mutex_);
+  auto it = topics_.find(name);
+  if (it == topics_.end()) {
+    if (type.register_type(participant_) != kRetOk) {
+      fail("cannot register type " + type.get_type_name());
+    }
+    fdds::Topic* topic = participant_->create_topic(std::string(name), type.get_type_name(),
+                                                    fdds::TOPIC_QOS_DEFAULT);
+    if (topic == nullptr) fail("cannot create topic " + std::string(name));
+    it = topics_.emplace(std::string(name), TopicUse{topic, 0}).first;
+  }
+  ++it->second.users;
+  return it->second.topic;
+}
+
+void FastParticipant::release_topic(fdds::Topic* topic) {
+  std::lock_guard lock(topics_mutex_);
+  for (auto it = topics_.begin(); it != topics_.end(); ++it) {
+    if (it->second.topic == topic && --it->second.users == 0) {
+      participant_->delete_topic(topic);
+      topics_.erase(it);
+      return;
+    }
+  }
+}
+
+template <class Q>
+void apply(const QosSettings& s, Q& qos) {
+  qos.reliability().kind =
+      s.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind =
+      s.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = s.depth;
+  if (s.liveliness_lease_s > 0) {
+    qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    qos.liveliness().lease_duration = Duration(s.liveliness_lease_s);
+    qos.liveliness().announcement_period = Duration(s.liveliness_lease_s / 3.0);
+  }
+}
+
+class WriterListener final : public fdds::DataWriterListener {
+ public:
+  void on_publication_matched(fdds::DataWriter*,
+                              const fdds::PublicationMatchedStatus& status) override {
+    matched.set(status.current_count);
+  }
+  MatchCounter matched;
+};
+
+template <class App>
+class FastWriter final : public BackendWriter {
+  using Wire = typename fastdds::WireOf<App>::Type;
+
+ public:
+  FastWriter(std::shared_ptr<FastParticipant> owner, std::string_view topic_name,
+             const QosSettings& settings)
+      : owner_(std::move(owner)),
+        type_(new typename fastdds::WireOf<App>::PubSub()),
+        topic_(owner_->acquire_topic(type_, topic_name)) {
+    fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
+    apply(settings, qos);
+    writer_ = owner_->publisher()->create_datawriter(topic_, qos, &listener_,
+                                                     fdds::StatusMask::publication_matched());
+    if (writer_ == nullptr) {
+      owner_->release_topic(topic_);
+      fail("cannot create writer on " + std::string(topic_name));
+    }
+  }
+  ~FastWriter() override {
+    writer_->set_listener(nullptr);
+    owner_->publisher()->delete_datawriter(writer_);
+    owner_->release_topic(topic_);
+  }
+
+  void write(const void* sample) override {
+    Wire wire;
+    fastdds::to_wire(*static_cast<const App*>(sample), wire);
+    if (!writer_->write(&wire)) fail("write failed on " + topic_->get_name());
+  }
+  int32_t matched_readers() const override { return listener_.matched.get(); }
+  bool wait_for_matched(int32_t count, Clock::duration timeout) override {
+    return listener_.matched.wait_for(count, timeout);
+  }
+  bool wait_for_acks(Clock::duration timeout) override {
+    return writer_->wait_for_acknowledgments(to_duration(timeout)) == kRetOk;
+  }
+
+ private:
+  std::shared_ptr<FastParticipant> owner_;
+  fdds::TypeSupport type_;
+  fdds::Topic* topic_;
+  WriterListener listener_;
+  fdds::DataWriter* writer_ = nullptr;
+};
+
+template <class App>
+class FastReader final : public BackendReader, private fdds::DataReaderListener {
+  using Wire = typename fastdds::WireOf<App>::Type;
+
+ public:
+  FastReader(std::shared_ptr<FastParticipant> owner, std::string_view topic_name,
+             const QosSettings& settings, SampleSink sink)
+      : owner_(std::move(owner)),
+        type_(new typename fastdds::WireOf<App>::PubSub()),
+        topic_(owner_->acquire_topic(type_, topic_name)),
+        sink_(std::move(sink)) {
+    fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+    apply(settings, qos);
+    const auto mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched()
+                                                         << fdds::StatusMask::liveliness_changed();
+    reader_ = owner_->subscriber()->create_datareader(topic_, qos, this, mask);
+    if (reader_ == nullptr) {
+      owner_->release_topic(topic_);
+      fail("cannot create reader on " + std::string(topic_name));
+    }
+  }
+  ~FastReader() override {
+    reader_->set_listener(nullptr);
+    owner_->subscriber()->delete_datareader(reader_);
+    owner_->release_topic(topic_);
+  }
+
+  int32_t matched_writers() const override { return matched_.get(); }
+  bool wait_for_matched(int32_t count, Clock::duration timeout) override {
+    return matched_.wait_for(count, timeout);
+  }
+  int32_t alive_writers() const override { return alive_.get(); }
+
+ private:
+  void on_data_available(fdds::DataReader* reader) override {
+    Wire wire;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&wire, &info) == kRetOk) {
+      if (!info.valid_data) continue;
+      App app;
+      fastdds::from_wire(wire, app);
+      SampleInfo si{to_ns(info.source_timestamp), now_ns()};
+      sink_(&app, si);
+    }
+  }
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus& status) override {
+    matched_.set(status.current_count);
+  }
+  void on_liveliness_changed(fdds::DataReader*,
+                             const fdds::LivelinessChangedStatus& status) override {
+    alive_.set(status.alive_count);
+  }
+
+  std::shared_ptr<FastParticipant> owner_;
+  fdds::TypeSupport type_;
+  fdds::Topic* topic_;
+  SampleSink sink_;
+  MatchCounter matched_;
+  MatchCounter alive_;
+  fdds::DataReader* reader_ = nullptr;
+};
+
+template <class App>
+std::unique_ptr<BackendWriter> FastParticipant::make_writer(std::string_view topic,
+                                                            const QosSettings& qos) {
+  return std::make_unique<FastWriter<App>>(shared_from_this(), topic, qos);
+}
+
+template <class App>
+std::unique_ptr<BackendReader> FastParticipant::make_reader(std::string_view topic,
+                                                            const QosSettings& qos,
+                                                            SampleSink sink) {
+  return std::make_unique<FastReader<App>>(shared_from_this(), topic, qos, std::move(sink));
+}
+
+std::unique_ptr<BackendWriter> FastParticipant::create_writer(TypeId type, std::string_view topic,
+                                                              const QosSettings& qos) {
+  return visit_type(type, [&]<class T>() { return make_writer<T>(topic, qos); });
+}
+
+std::unique_ptr<BackendReader> FastParticipant::create_reader(TypeId type, std::string_view topic,
+                                                              const QosSettings& qos,
+                                                              SampleSink sink) {
+  return visit_type(type, [&]<class T>() { return make_reader<T>(topic, qos, std::move(sink)); });
+}
+
+}  // namespace
+
+std::shared_ptr<BackendParticipant> make_fastdds_participant(const ParticipantOptions& options) {
+  return std::make_shared<FastParticipant>(options);
+}
+
+}  // namespace sensornet::dds::detail

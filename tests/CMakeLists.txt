@@ -1,0 +1,29 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(sensornet_test_support STATIC
+  support/test_domain.cpp
+  support/child_process.cpp
+  support/fixtures.cpp
+  support/exchange.cpp)
+target_include_directories(sensornet_test_support PUBLIC support)
+target_link_libraries(sensornet_test_support PUBLIC sensornet_dds)
+sensornet_warnings(sensornet_test_support)
+
+add_executable(dds_peer dds/dds_peer.cpp)
+target_link_libraries(dds_peer PRIVATE sensornet_test_support)
+sensornet_warnings(dds_peer)
+
+# sensornet_test(name sources...): a GoogleTest binary, each test case its own ctest.
+function(sensornet_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE sensornet_test_support GTest::gtest_main)
+  sensornet_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 180)
+endfunction()
+
+sensornet_test(dds_api_test dds/dds_api_test.cpp)
+sensornet_test(dds_roundtrip_test dds/dds_roundtrip_test.cpp)
+sensornet_test(dds_interop_test dds/dds_interop_test.cpp)
+target_compile_definitions(dds_interop_test PRIVATE SENSORNET_DDS_PEER="$<TARGET_FILE:dds_peer>")
+add_dependencies(dds_interop_test dds_peer)

@@ -1,0 +1,126 @@
+// The vendor-neutral parts of the DDS layer: vendor selection, QoS presets, the
+// topic table, and the dispatcher's threading contract.
+
+#include <gtest/gtest.h>
+#include <stdlib.h>
+
+#include <thread>
+
+#include "sensornet/dds/participant.hpp"
+#include "test_domain.hpp"
+#include "vendor_param.hpp"
+
+namespace sensornet {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(Vendor, ParsesBothNamesAndRejectsOthers) {
+  EXPECT_EQ(dds::parse_vendor("fastdds"), dds::Vendor::kFastDds);
+  EXPECT_EQ(dds::parse_vendor("cyclonedds"), dds::Vendor::kCycloneDds);
+  EXPECT_EQ(dds::parse_vendor(dds::to_string(dds::Vendor::kCycloneDds)), dds::Vendor::kCycloneDds);
+  try {
+    dds::parse_vendor("opendds");
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("opendds"), std::string::npos);
+  }
+}
+
+TEST(Vendor, EnvironmentSelectsAndNamesTheVariableOnError) {
+  ::setenv("SENSORNET_DDS", "cyclonedds", 1);
+  EXPECT_EQ(dds::vendor_from_environment(), dds::Vendor::kCycloneDds);
+  ::setenv("SENSORNET_DDS", "", 1);
+  EXPECT_EQ(dds::vendor_from_environment(dds::Vendor::kCycloneDds), dds::Vendor::kCycloneDds);
+  ::setenv("SENSORNET_DDS", "zenoh", 1);
+  try {
+    dds::vendor_from_environment();
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("SENSORNET_DDS"), std::string::npos);
+  }
+  ::unsetenv("SENSORNET_DDS");
+}
+
+TEST(Qos, PresetsMatchTheReadmeTable) {
+  using dds::QosProfile;
+  EXPECT_EQ(dds::qos_settings(QosProfile::kSensorData),
+            (dds::QosSettings{.reliable = false, .transient_local = false, .depth = 5}));
+  EXPECT_EQ(dds::qos_settings(QosProfile::kLatchedState),
+            (dds::QosSettings{.reliable = true, .transient_local = true, .depth = 1}));
+  EXPECT_EQ(dds::qos_settings(QosProfile::kReliableStream),
+            (dds::QosSettings{.reliable = true, .transient_local = false, .depth = 100}));
+  EXPECT_EQ(dds::qos_settings(QosProfile::kStatus),
+            (dds::QosSettings{
+                .reliable = true, .transient_local = true, .depth = 1, .liveliness_lease_s = 3.0}));
+}
+
+TEST(Topics, ScansAreBestEffortAndMapsLatched) {
+  EXPECT_FALSE(dds::qos_settings(topics::kSensorScan.qos).reliable);
+  EXPECT_TRUE(dds::qos_settings(topics::kSensorMap.qos).transient_local);
+  EXPECT_TRUE(dds::qos_settings(topics::kGlobalMap.qos).transient_local);
+  EXPECT_TRUE(dds::qos_settings(topics::kSensorPose.qos).transient_local);
+  EXPECT_GT(dds::qos_settings(topics::kStatus.qos).liveliness_lease_s, 0.0);
+  EXPECT_EQ(dds::type_name(dds::TypeId::kOccupancyGrid), "sensornet::msg::OccupancyGrid");
+}
+
+TEST(Time, NanosecondsRoundTripIncludingBeforeTheEpoch) {
+  for (int64_t ns :
+       {int64_t{0}, int64_t{1'700'000'000'123'456'789}, int64_t{-1}, int64_t{-1'500'000'000}}) {
+    const Time t = Time::from_nanoseconds(ns);
+    EXPECT_LT(t.nanosec, 1'000'000'000U);
+    EXPECT_EQ(t.nanoseconds(), ns);
+  }
+}
+
+class Dispatch : public ::testing::TestWithParam<dds::Vendor> {};
+
+// Callbacks run on the thread that calls spin_once(), never on a vendor thread.
+TEST_P(Dispatch, CallbacksRunOnTheSpinningThread) {
+  testing::DomainLease domain;
+  dds::ParticipantOptions o;
+  o.vendor = GetParam();
+  o.domain_id = domain.id();
+  o.transport = dds::TransportOptions::loopback();
+  dds::Participant participant(o);
+  auto writer = participant.create_writer(topics::kSensorPose);
+  auto reader = participant.create_reader(topics::kSensorPose);
+  ASSERT_TRUE(writer.wait_for_matched(1, 30s));
+  std::vector<std::thread::id> threads;
+  reader.on_sample([&](const dds::Sample<SensorPoseEstimate>& s) {
+    threads.push_back(std::this_thread::get_id());
+    EXPECT_EQ(s.data.sensor_id, "s7");
+    EXPECT_GT(s.info.source_timestamp_ns, 0);
+  });
+  SensorPoseEstimate e;
+  e.sensor_id = "s7";
+  writer.write(e);
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (threads.empty() && std::chrono::steady_clock::now() < deadline) {
+    participant.spin_once(100ms);
+  }
+  ASSERT_EQ(threads.size(), 1U);
+  EXPECT_EQ(threads[0], std::this_thread::get_id());
+}
+
+// Entities may be destroyed in any order relative to their participant.
+TEST_P(Dispatch, WritersAndReadersOutliveTheirParticipantSafely) {
+  testing::DomainLease domain;
+  dds::ParticipantOptions o;
+  o.vendor = GetParam();
+  o.domain_id = domain.id();
+  o.transport = dds::TransportOptions::loopback();
+  auto participant = std::make_unique<dds::Participant>(o);
+  auto writer = participant->create_writer(topics::kStatus);
+  auto reader = participant->create_reader(topics::kStatus);
+  participant.reset();
+  NodeStatus s;
+  s.node_id = "n";
+  writer.write(s);  // still valid: the vendor participant lives until its last entity
+  SUCCEED();
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, Dispatch, testing::all_vendors(), testing::vendor_name);
+
+}  // namespace
+}  // namespace sensornet

@@ -1,0 +1,96 @@
+// Every topic type through each vendor in one process: two participants, every
+// field compared exactly, two keys per topic, a 2000x2000 OccupancyGrid among them.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <future>
+#include <thread>
+
+#include "exchange.hpp"
+#include "test_domain.hpp"
+#include "vendor_param.hpp"
+
+namespace sensornet {
+namespace {
+
+using namespace std::chrono_literals;
+
+dds::ParticipantOptions options_for(dds::Vendor vendor, uint32_t domain, const char* name) {
+  dds::ParticipantOptions o;
+  o.vendor = vendor;
+  o.domain_id = domain;
+  o.name = name;
+  o.transport = dds::TransportOptions::loopback();
+  return o;
+}
+
+struct Pipe {
+  Pipe() { EXPECT_EQ(::pipe(fds), 0); }
+  ~Pipe() {
+    ::close(fds[0]);
+    ::close(fds[1]);
+  }
+  int fds[2] = {-1, -1};
+};
+
+// Runs writer on `writer_vendor` and reader on `reader_vendor`, both in this process.
+std::string exchange(dds::Vendor writer_vendor, dds::Vendor reader_vendor) {
+  testing::DomainLease domain;
+  dds::Participant writer_p(options_for(writer_vendor, domain.id(), "writer"));
+  dds::Participant reader_p(options_for(reader_vendor, domain.id(), "reader"));
+  testing::ExchangeOptions options;
+  Pipe done;
+  auto writer = std::async(std::launch::async,
+                           [&] { return testing::run_writer(writer_p, options, done.fds[0]); });
+  const std::string result = testing::run_reader(reader_p, options, done.fds[1]);
+  EXPECT_EQ(writer.get(), "");
+  return result;
+}
+
+class RoundTrip : public ::testing::TestWithParam<dds::Vendor> {};
+
+TEST_P(RoundTrip, EveryTypeArrivesWithEveryFieldEqual) {
+  EXPECT_EQ(exchange(GetParam(), GetParam()), "ok");
+}
+
+TEST_P(RoundTrip, LateJoiningReaderGetsTheLastMapOfEachKey) {
+  testing::DomainLease domain;
+  dds::Participant writer_p(options_for(GetParam(), domain.id(), "map_writer"));
+  auto writer = writer_p.create_writer(topics::kSensorMap);
+  testing::FixtureOptions small{.grid_width = 120, .grid_height = 80};
+  // Two maps per key: transient-local keep-last 1 must hand over only the second.
+  for (const char* key : {"alpha", "beta"}) {
+    auto first = testing::make_fixture<OccupancyGrid>(key, small);
+    first.header.stamp.sec = 1;
+    writer.write(first);
+    writer.write(testing::make_fixture<OccupancyGrid>(key, small));
+  }
+  ASSERT_EQ(writer.matched_readers(), 0);
+
+  for (dds::Vendor reader_vendor : {GetParam(), dds::other(GetParam())}) {
+    SCOPED_TRACE(std::string("late reader on ") + std::string(dds::to_string(reader_vendor)));
+    dds::Participant reader_p(options_for(reader_vendor, domain.id(), "late_reader"));
+    auto reader = reader_p.create_reader(topics::kSensorMap);
+    std::map<std::string, OccupancyGrid> got;
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    while (got.size() < 2 && std::chrono::steady_clock::now() < deadline) {
+      reader.wait(100ms);
+      for (auto& s : reader.take()) got[s.data.map_id] = std::move(s.data);
+    }
+    ASSERT_EQ(got.size(), 2U);
+    for (const char* key : {"alpha", "beta"}) {
+      EXPECT_EQ(got[key], testing::make_fixture<OccupancyGrid>(key, small)) << key;
+    }
+    EXPECT_EQ(reader.received(), 2U) << "an overwritten map was delivered";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, RoundTrip, testing::all_vendors(), testing::vendor_name);
+
+TEST(CrossVendorInProcess, BothVendorsLinkIntoOneProcessAndInteroperate) {
+  EXPECT_EQ(exchange(dds::Vendor::kFastDds, dds::Vendor::kCycloneDds), "ok");
+}
+
+}  // namespace
+}  // namespace sensornet
