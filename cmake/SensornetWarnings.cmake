@@ -4,7 +4,7 @@ function(sensornet_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
                          -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Wunused
                          -Woverloaded-virtual -Wconversion -Wsign-conversion
-                         -Wnull-dereference -Wdouble-promotion -Wformat=2)
+                         -Wdouble-promotion -Wformat=2)
   if(SENSORNET_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -28,3 +28,10 @@ target_link_libraries(sensornet_dds
   PUBLIC sensornet_messages Threads::Threads
   PRIVATE sensornet_dds_fastdds sensornet_dds_cyclone)
 sensornet_warnings(sensornet_dds)
+
+# sensornet_app: what every binary shares (signals, logging). No DDS, no heavy deps.
+add_library(sensornet_app STATIC src/app/shutdown.cpp src/app/logging.cpp)
+target_include_directories(sensornet_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sensornet_app PUBLIC spdlog::spdlog Threads::Threads)
+sensornet_warnings(sensornet_app)
+target_link_libraries(sensornet_app PUBLIC sensornet_dds CLI11::CLI11)

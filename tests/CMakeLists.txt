@@ -27,3 +27,17 @@ sensornet_test(dds_roundtrip_test dds/dds_roundtrip_test.cpp)
 sensornet_test(dds_interop_test dds/dds_interop_test.cpp)
 target_compile_definitions(dds_interop_test PRIVATE SENSORNET_DDS_PEER="$<TARGET_FILE:dds_peer>")
 add_dependencies(dds_interop_test dds_peer)
+
+sensornet_test(demo_smoke_test tools/demo_smoke_test.cpp)
+target_compile_definitions(demo_smoke_test PRIVATE
+  SENSORNET_DEMO_PUBLISHER="$<TARGET_FILE:sensornet-demo-publisher>"
+  SENSORNET_DEMO_SUBSCRIBER="$<TARGET_FILE:sensornet-demo-subscriber>")
+add_dependencies(demo_smoke_test sensornet-demo-publisher sensornet-demo-subscriber)
+
+# Every binary answers --version and --help.
+foreach(binary sensornet-demo-publisher sensornet-demo-subscriber)
+  add_test(NAME ${binary}.version COMMAND ${binary} --version)
+  set_tests_properties(${binary}.version PROPERTIES PASS_REGULAR_EXPRESSION "^sensornet ${PROJECT_VERSION}")
+  add_test(NAME ${binary}.help COMMAND ${binary} --help)
+  set_tests_properties(${binary}.help PROPERTIES PASS_REGULAR_EXPRESSION "Usage:")
+endforeach()

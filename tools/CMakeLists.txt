@@ -1,1 +1,7 @@
-# Filled by later issues.
+# Smoke demo (issue 2): a publisher and a subscriber, one on each vendor.
+foreach(name demo_publisher demo_subscriber)
+  string(REPLACE "_" "-" binary "sensornet-${name}")
+  add_executable(${binary} demo/${name}.cpp)
+  target_link_libraries(${binary} PRIVATE sensornet_dds sensornet_app CLI11::CLI11)
+  sensornet_warnings(${binary})
+endforeach()

@@ -1,0 +1,39 @@
+#pragma once
+// The DDS flags every node takes: --dds, --domain, --loopback, --peer.
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "sensornet/dds/backend.hpp"
+#include "sensornet/dds/vendor.hpp"
+
+namespace sensornet::app {
+
+struct DdsFlags {
+  std::string vendor;  // empty: SENSORNET_DDS, else fastdds
+  uint32_t domain = 0;
+  bool loopback = false;
+  std::vector<std::string> peers;
+
+  void add_to(CLI::App& cli) {
+    cli.add_option("--dds", vendor, "DDS vendor: fastdds or cyclonedds (default: $SENSORNET_DDS, else fastdds)")
+        ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
+    cli.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+    cli.add_flag("--loopback", loopback, "stay on 127.0.0.1 with unicast discovery (one machine)");
+    cli.add_option("--peer", peers, "unicast discovery peer address (repeatable)");
+  }
+
+  dds::ParticipantOptions participant_options(const std::string& name) const {
+    dds::ParticipantOptions o;
+    o.vendor = vendor.empty() ? dds::vendor_from_environment() : dds::parse_vendor(vendor);
+    o.domain_id = domain;
+    o.name = name;
+    if (loopback) o.transport = dds::TransportOptions::loopback();
+    for (const auto& p : peers) o.transport.peers.push_back(p);
+    return o;
+  }
+};
+
+}  // namespace sensornet::app

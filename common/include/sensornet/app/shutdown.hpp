@@ -1,0 +1,35 @@
+#pragma once
+// SIGINT/SIGTERM handling for nodes. Construct it first thing in main(), before any
+// thread starts: it blocks the two signals in every thread and waits for them on a
+// thread of its own, so that the callbacks it runs may lock, notify and log (a
+// signal handler could do none of that safely).
+
+#include <atomic>
+#include <functional>
+#include <thread>
+#include <vector>
+
+namespace sensornet::app {
+
+class Shutdown {
+ public:
+  Shutdown();
+  ~Shutdown();
+  Shutdown(const Shutdown&) = delete;
+  Shutdown& operator=(const Shutdown&) = delete;
+
+  bool requested() const { return requested_.load(); }
+  // Runs on the signal thread when a signal arrives (or on request()).
+  void on_request(std::function<void()> callback);
+  // Asks for shutdown from inside the program, as a signal would.
+  void request();
+
+ private:
+  void notify();
+
+  std::atomic<bool> requested_{false};
+  std::vector<std::function<void()>> callbacks_;
+  std::thread thread_;
+};
+
+}  // namespace sensornet::app
