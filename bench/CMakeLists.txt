@@ -1,1 +1,15 @@
-# Filled by later issues.
+# Benchmarks: opt-in (not ctest tests, except a --quick run that keeps them building
+# and running). Each prints its figures as ratios against a baseline measured in
+# the same run; docs/benchmarks.md records them with the command.
+
+if(NOT TARGET sensornet_test_support)
+  message(FATAL_ERROR "the benchmarks use the test support library: keep SENSORNET_BUILD_TESTS on")
+endif()
+add_executable(sensornet-dds-bench dds/dds_bench.cpp)
+target_link_libraries(sensornet-dds-bench PRIVATE sensornet_test_support CLI11::CLI11)
+sensornet_warnings(sensornet-dds-bench)
+if(SENSORNET_BUILD_TESTS)
+  add_test(NAME bench.dds_quick COMMAND sensornet-dds-bench --quick)
+  set_tests_properties(bench.dds_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endif()
+

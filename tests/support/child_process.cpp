@@ -56,6 +56,15 @@ std::string ChildProcess::read_line() {
   return line;
 }
 
+std::string ChildProcess::read_all() {
+  std::string out;
+  char buf[4096];
+  for (ssize_t n; (n = ::read(stdout_fd_, buf, sizeof buf)) > 0;) {
+    out.append(buf, static_cast<std::size_t>(n));
+  }
+  return out;
+}
+
 int ChildProcess::wait() {
   int status = 0;
   if (pid_ <= 0 || ::waitpid(pid_, &status, 0) != pid_) return -1;

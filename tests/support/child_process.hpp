@@ -20,6 +20,8 @@ class ChildProcess {
   int stdout_fd() const { return stdout_fd_; }  // read end of the child's stdout
   // Reads one line of the child's stdout (without the newline); "" at end of file.
   std::string read_line();
+  // Reads the child's stdout until it closes.
+  std::string read_all();
   // Waits for the child to end; its exit code, or 128 + signal.
   int wait();
 

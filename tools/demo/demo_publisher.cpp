@@ -100,10 +100,16 @@ int main(int argc, char** argv) {
     for (int i = 0; i < scans && !shutdown.requested(); ++i) {
       scan_writer.write(make_scan(id, i));
       if (i % 10 == 0) {
-        NodeStatus st{{now(), ""}, id, "sensor", kVersion,
-                      std::string(dds::to_string(participant.vendor())),
-                      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-                      HealthLevel::kOk, {{"scans", static_cast<uint64_t>(i)}}, ""};
+        NodeStatus st{
+            {now(), ""},
+            id,
+            "sensor",
+            kVersion,
+            std::string(dds::to_string(participant.vendor())),
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+            HealthLevel::kOk,
+            {{"scans", static_cast<uint64_t>(i)}},
+            ""};
         status_writer.write(st);
       }
       std::this_thread::sleep_until(start + (i + 1) * 100ms);  // the device's 10 Hz

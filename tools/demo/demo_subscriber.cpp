@@ -23,8 +23,10 @@ int main(int argc, char** argv) {
   int want_scans = 20;
   double timeout_s = 60;
   std::string log_level = "info";
-  cli.add_option("--scans", want_scans, "scans to receive before exiting")->check(CLI::PositiveNumber);
-  cli.add_option("--timeout", timeout_s, "give up after this many seconds")->check(CLI::PositiveNumber);
+  cli.add_option("--scans", want_scans, "scans to receive before exiting")
+      ->check(CLI::PositiveNumber);
+  cli.add_option("--timeout", timeout_s, "give up after this many seconds")
+      ->check(CLI::PositiveNumber);
   cli.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   CLI11_PARSE(cli, argc, argv);
 
@@ -41,9 +43,10 @@ int main(int argc, char** argv) {
       ++scan_count;
       const auto [lo, hi] = std::minmax_element(s.data.ranges.begin(), s.data.ranges.end());
       if (scan_count % 5 == 1) {
-        spdlog::info("scan #{} from {}: {} beams, ranges {:.3f}..{:.3f} m, latency {:.2f} ms",
-                     scan_count, s.data.sensor_id, s.data.ranges.size(), *lo, *hi,
-                     static_cast<double>(s.info.reception_timestamp_ns - s.info.source_timestamp_ns) * 1e-6);
+        spdlog::info(
+            "scan #{} from {}: {} beams, ranges {:.3f}..{:.3f} m, latency {:.2f} ms", scan_count,
+            s.data.sensor_id, s.data.ranges.size(), *lo, *hi,
+            static_cast<double>(s.info.reception_timestamp_ns - s.info.source_timestamp_ns) * 1e-6);
       }
     });
     maps.on_sample([&](const dds::Sample<OccupancyGrid>& m) {

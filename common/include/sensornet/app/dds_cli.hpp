@@ -18,7 +18,8 @@ struct DdsFlags {
   std::vector<std::string> peers;
 
   void add_to(CLI::App& cli) {
-    cli.add_option("--dds", vendor, "DDS vendor: fastdds or cyclonedds (default: $SENSORNET_DDS, else fastdds)")
+    cli.add_option("--dds", vendor,
+                   "DDS vendor: fastdds or cyclonedds (default: $SENSORNET_DDS, else fastdds)")
         ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
     cli.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
     cli.add_flag("--loopback", loopback, "stay on 127.0.0.1 with unicast discovery (one machine)");

@@ -31,6 +31,9 @@ struct TransportOptions {
   bool multicast = true;                   // multicast discovery and data
   bool shared_memory = true;               // Fast DDS shared memory between local participants
   int32_t max_participants_per_host = 32;  // unicast discovery probes this many ports
+  // Socket buffers asked for (the kernel caps them at net.core.rmem_max/wmem_max).
+  // The vendors' defaults (~200 kB) overflow on a burst of map fragments.
+  uint32_t socket_buffer_bytes = 4U << 20;
 
   // Loopback only, unicast discovery: what tests and the one-machine demo use.
   static TransportOptions loopback();

@@ -51,7 +51,10 @@ std::string domain_config(const TransportOptions& t) {
     for (const auto& p : t.peers) xml << "<Peer address=\"" << p << "\"/>";
     xml << "</Peers>";
   }
-  xml << "</Discovery></Domain></CycloneDDS>";
+  xml << "</Discovery><Internal>";
+  // min="default": a kernel that caps the size must not fail participant creation.
+  xml << "<SocketReceiveBufferSize min=\"default\" max=\"" << t.socket_buffer_bytes << "B\"/>";
+  xml << "</Internal></Domain></CycloneDDS>";
   return xml.str();
 }
 

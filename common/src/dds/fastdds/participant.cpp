@@ -103,10 +103,15 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList = t.interfaces;
   udp->maxInitialPeersRange = static_cast<uint32_t>(t.max_participants_per_host);
+  udp->receiveBufferSize = t.socket_buffer_bytes;
+  udp->sendBufferSize = t.socket_buffer_bytes;
   qos.transport().user_transports.push_back(udp);
   if (t.shared_memory) {
-    qos.transport().user_transports.push_back(
-        std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    // The default 512 kB segment makes a 1 MB map wait for the reader to free
+    // space fragment by fragment; a segment holding a few maps does not.
+    shm->segment_size(t.socket_buffer_bytes);
+    qos.transport().user_transports.push_back(shm);
   }
   for (const auto& peer : t.peers) {
     eprosima::fastrtps::rtps::Locator_t locator;

@@ -1,0 +1,365 @@
+// DDS layer latency and throughput between two processes, for every writer/reader
+// vendor pair, next to Cyclone's own ddsperf measured in the same run.
+//
+//   sensornet-dds-bench [--quick]          the whole table (driver)
+//   sensornet-dds-bench --role pong|sink   the other process (started by the driver)
+//
+// Latency is the round trip (ping -> pong -> ping) as ddsperf reports it, through
+// the full application API (conversion, queue, callback on the spinning thread).
+// Throughput is what the reader receives while the writer publishes as fast as it
+// can with the system's reliable-stream QoS.
+
+#include <poll.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "child_process.hpp"
+#include "fixtures.hpp"
+#include "sensornet/dds/participant.hpp"
+#include "test_domain.hpp"
+
+namespace sensornet::bench {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+template <class T>
+struct BenchTopics {
+  Topic<T> ping;
+  Topic<T> pong;
+  Topic<T> flood;
+};
+const BenchTopics<LaserScan> kScanTopics{
+    {"sensornet/bench/scan_ping", dds::QosProfile::kReliableStream},
+    {"sensornet/bench/scan_pong", dds::QosProfile::kReliableStream},
+    {"sensornet/bench/scan_flood", dds::QosProfile::kReliableStream}};
+const BenchTopics<OccupancyGrid> kMapTopics{
+    {"sensornet/bench/map_ping", dds::QosProfile::kReliableStream},
+    {"sensornet/bench/map_pong", dds::QosProfile::kReliableStream},
+    {"sensornet/bench/map_flood", dds::QosProfile::kReliableStream}};
+
+bool stdin_closed_or_line(std::chrono::milliseconds timeout) {
+  pollfd p{STDIN_FILENO, POLLIN, 0};
+  return ::poll(&p, 1, static_cast<int>(timeout.count())) > 0;
+}
+
+dds::ParticipantOptions options(dds::Vendor vendor, uint32_t domain, const char* name) {
+  dds::ParticipantOptions o;
+  o.vendor = vendor;
+  o.domain_id = domain;
+  o.name = name;
+  o.transport = dds::TransportOptions::loopback();
+  return o;
+}
+
+LaserScan scan_payload() { return testing::make_fixture<LaserScan>("bench"); }
+OccupancyGrid map_payload() {
+  return testing::make_fixture<OccupancyGrid>("bench", {.grid_width = 1000, .grid_height = 1000});
+}
+
+// --- the other process -------------------------------------------------------------
+
+template <class T>
+int run_pong(dds::Participant& p, const BenchTopics<T>& t) {
+  auto reader = p.create_reader(t.ping);
+  auto writer = p.create_writer(t.pong);
+  reader.on_sample([&](const dds::Sample<T>& s) { writer.write(s.data); });
+  std::printf("ready\n");
+  std::fflush(stdout);
+  while (!stdin_closed_or_line(0ms)) p.spin_once(50ms);
+  return 0;
+}
+
+template <class T>
+int run_sink(dds::Participant& p, const BenchTopics<T>& t) {
+  auto reader = p.create_reader(t.flood, {.queue_capacity = 100});
+  uint64_t count = 0;
+  int64_t first = 0;
+  int64_t last = 0;
+  reader.on_sample([&](const dds::Sample<T>& s) {
+    if (count++ == 0) first = s.info.reception_timestamp_ns;
+    last = s.info.reception_timestamp_ns;
+  });
+  std::printf("ready\n");
+  std::fflush(stdout);
+  while (!stdin_closed_or_line(0ms)) p.spin_once(50ms);
+  std::printf("%llu %lld %lld\n", static_cast<unsigned long long>(count),
+              static_cast<long long>(first), static_cast<long long>(last));
+  std::fflush(stdout);
+  return 0;
+}
+
+// --- the driver ----------------------------------------------------------------------
+
+struct Latency {
+  double median_us = 0;
+  double p99_us = 0;
+};
+
+double percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+  return v[i];
+}
+
+template <class T>
+Latency ping(dds::Participant& p, const BenchTopics<T>& t, T payload, int rounds) {
+  auto writer = p.create_writer(t.ping);
+  auto reader = p.create_reader(t.pong);
+  if (!writer.wait_for_matched(1, 30s) || !reader.wait_for_matched(1, 30s)) {
+    throw std::runtime_error("ping: pong process did not match");
+  }
+  // Until the pong process has discovered us too, pings may be dropped (volatile
+  // data before mutual discovery): repeat the first one until it comes back.
+  payload.header.stamp.sec = -1;
+  for (bool answered = false; !answered;) {
+    writer.write(payload);
+    if (reader.wait(200ms)) {
+      for (const auto& s : reader.take()) answered = answered || s.data.header.stamp.sec == -1;
+    }
+  }
+  std::vector<double> rtts;
+  const int warmup = std::max(5, rounds / 10);
+  for (int i = 0; i < warmup + rounds; ++i) {
+    payload.header.stamp.sec = i;
+    const auto t0 = Clock::now();
+    writer.write(payload);
+    for (bool got = false; !got;) {
+      if (!reader.wait(5s)) throw std::runtime_error("ping: no pong within 5 s");
+      for (const auto& s : reader.take()) got = got || s.data.header.stamp.sec == i;
+    }
+    const auto dt = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+    if (i >= warmup) rtts.push_back(dt);
+  }
+  return {percentile(rtts, 0.5), percentile(rtts, 0.99)};
+}
+
+struct Throughput {
+  double samples_per_s = 0;
+  double mbit_per_s = 0;
+};
+
+template <class T>
+Throughput flood(dds::Participant& p, const BenchTopics<T>& t, const T& payload,
+                 std::size_t payload_bytes, testing::ChildProcess& sink, double seconds) {
+  auto writer = p.create_writer(t.flood);
+  if (!writer.wait_for_matched(1, 30s)) throw std::runtime_error("flood: sink did not match");
+  const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(seconds));
+  while (Clock::now() < end) writer.write(payload);
+  writer.wait_for_acks(10s);
+  (void)::write(sink.stdin_fd(), "stop\n", 5);
+  unsigned long long count = 0;
+  long long first = 0;
+  long long last = 0;
+  std::istringstream line(sink.read_line());
+  line >> count >> first >> last;
+  if (count < 2 || last <= first) return {};
+  const double span = static_cast<double>(last - first) * 1e-9;
+  const double rate = static_cast<double>(count - 1) / span;
+  return {rate, rate * static_cast<double>(payload_bytes) * 8e-6};
+}
+
+// ddsperf, the baseline: the same payload size, loopback, same machine, same run.
+std::string cyclone_loopback_uri() {
+  return "<General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
+         "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto"
+         "</ParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>";
+}
+
+std::string run_capture(const std::vector<std::string>& argv) {
+  testing::ChildProcess child(argv);
+  std::string out = child.read_all();
+  child.wait();
+  return out;
+}
+
+Latency ddsperf_latency(uint32_t domain, std::size_t size, int seconds) {
+  const std::string d = std::to_string(domain);
+  const std::string dur = std::to_string(seconds);
+  testing::ChildProcess pong(
+      {"/usr/bin/ddsperf", "-i", d, "-D", std::to_string(seconds + 2), "pong"});
+  const std::string out =
+      run_capture({"/usr/bin/ddsperf", "-i", d, "-D", dur, "ping", "size", std::to_string(size)});
+  // e.g. "size 2800 mean 17.8us min 10.7us 50% 17.6us 90% 18.5us 99% 30.0us max ..."
+  const std::regex re(R"(50% ([0-9.]+)us 90% [0-9.]+us 99% ([0-9.]+)us)");
+  Latency best{};
+  for (auto it = std::sregex_iterator(out.begin(), out.end(), re); it != std::sregex_iterator();
+       ++it) {
+    best = {std::stod((*it)[1]), std::stod((*it)[2])};  // the last full second
+  }
+  return best;
+}
+
+Throughput ddsperf_throughput(uint32_t domain, std::size_t size, int seconds) {
+  const std::string d = std::to_string(domain);
+  testing::ChildProcess pub({"/usr/bin/ddsperf", "-i", d, "-D", std::to_string(seconds + 1), "pub",
+                             "size", std::to_string(size)});
+  const std::string out =
+      run_capture({"/usr/bin/ddsperf", "-i", d, "-D", std::to_string(seconds), "sub"});
+  // e.g. "size 1048576 total 1198 lost 0 delta 427 lost 0 rate 0.43 kS/s 3582.94 Mb/s"
+  const std::regex re(R"(rate ([0-9.]+) kS/s ([0-9.]+) Mb/s)");
+  Throughput best{};
+  for (auto it = std::sregex_iterator(out.begin(), out.end(), re); it != std::sregex_iterator();
+       ++it) {
+    best = {std::stod((*it)[1]) * 1e3, std::stod((*it)[2])};
+  }
+  return best;
+}
+
+std::size_t scan_bytes(const LaserScan& s) {  // XCDR1 size, within a few bytes
+  return 4 + 8 + 4 + s.header.frame_id.size() + 1 + 4 + s.sensor_id.size() + 1 + 24 + 4 +
+         4 * s.ranges.size() + 4 + 4 * s.intensities.size();
+}
+std::size_t map_bytes(const OccupancyGrid& m) {
+  return 4 + 8 + 4 + m.header.frame_id.size() + 1 + 4 + m.map_id.size() + 1 + 8 + 8 + 24 + 4 +
+         m.data.size();
+}
+
+struct Row {
+  std::string payload;
+  std::string pair;
+  Latency lat;
+  Throughput thr;
+};
+
+template <class T>
+Row measure(const std::string& self, const std::string& payload_name, const BenchTopics<T>& topics,
+            const T& payload, std::size_t bytes, dds::Vendor writer_v, dds::Vendor reader_v,
+            int rounds, double seconds) {
+  Row row{payload_name,
+          std::string(dds::to_string(writer_v)) + " -> " + std::string(dds::to_string(reader_v)),
+          {},
+          {}};
+  {
+    testing::DomainLease domain;
+    testing::ChildProcess pong({self, "--role", "pong", "--vendor",
+                                std::string(dds::to_string(reader_v)), "--domain",
+                                std::to_string(domain.id()), "--payload", payload_name});
+    if (pong.read_line() != "ready") throw std::runtime_error("pong process failed to start");
+    dds::Participant p(options(writer_v, domain.id(), "bench_ping"));
+    row.lat = ping(p, topics, payload, rounds);
+  }
+  {
+    testing::DomainLease domain;
+    testing::ChildProcess sink({self, "--role", "sink", "--vendor",
+                                std::string(dds::to_string(reader_v)), "--domain",
+                                std::to_string(domain.id()), "--payload", payload_name});
+    if (sink.read_line() != "ready") throw std::runtime_error("sink process failed to start");
+    dds::Participant p(options(writer_v, domain.id(), "bench_flood"));
+    row.thr = flood(p, topics, payload, bytes, sink, seconds);
+  }
+  return row;
+}
+
+int run_driver(const std::string& self, bool quick) {
+  const int scan_rounds = quick ? 50 : 2000;
+  const int map_rounds = quick ? 5 : 100;
+  const double seconds = quick ? 0.5 : 3.0;
+  const int perf_seconds = quick ? 2 : 5;
+  ::setenv("CYCLONEDDS_URI", cyclone_loopback_uri().c_str(), 1);
+
+  const LaserScan scan = scan_payload();
+  const OccupancyGrid map = map_payload();
+  const std::size_t sb = scan_bytes(scan);
+  const std::size_t mb = map_bytes(map);
+  std::vector<Row> rows;
+  const std::array<std::pair<dds::Vendor, dds::Vendor>, 4> pairs{
+      {{dds::Vendor::kFastDds, dds::Vendor::kFastDds},
+       {dds::Vendor::kFastDds, dds::Vendor::kCycloneDds},
+       {dds::Vendor::kCycloneDds, dds::Vendor::kFastDds},
+       {dds::Vendor::kCycloneDds, dds::Vendor::kCycloneDds}}};
+  for (const auto& [w, r] : pairs) {
+    std::fprintf(stderr, "measuring %s -> %s ...\n", std::string(dds::to_string(w)).c_str(),
+                 std::string(dds::to_string(r)).c_str());
+    rows.push_back(measure(self, "scan", kScanTopics, scan, sb, w, r, scan_rounds, seconds));
+    rows.push_back(measure(self, "map", kMapTopics, map, mb, w, r, map_rounds, seconds));
+  }
+  std::fprintf(stderr, "measuring ddsperf baseline ...\n");
+  Row base_scan{"scan", "ddsperf (cyclone)", {}, {}};
+  Row base_map{"map", "ddsperf (cyclone)", {}, {}};
+  {
+    testing::DomainLease d;
+    base_scan.lat = ddsperf_latency(d.id(), sb, perf_seconds);
+  }
+  {
+    testing::DomainLease d;
+    base_scan.thr = ddsperf_throughput(d.id(), sb, perf_seconds);
+  }
+  {
+    testing::DomainLease d;
+    base_map.lat = ddsperf_latency(d.id(), mb, perf_seconds);
+  }
+  {
+    testing::DomainLease d;
+    base_map.thr = ddsperf_throughput(d.id(), mb, perf_seconds);
+  }
+
+  std::printf("payload sizes: scan %zu B (683 beams), map %zu B (1000 x 1000 cells)\n", sb, mb);
+  std::printf("%-6s %-24s %11s %11s %9s %12s %10s %9s\n", "data", "writer -> reader", "RTT p50 us",
+              "RTT p99 us", "p50/base", "samples/s", "Mbit/s", "thr/base");
+  auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
+  for (const auto& row : rows) {
+    const Row& base = row.payload == "scan" ? base_scan : base_map;
+    std::printf("%-6s %-24s %11.1f %11.1f %8.2fx %12.0f %10.1f %8.2fx\n", row.payload.c_str(),
+                row.pair.c_str(), row.lat.median_us, row.lat.p99_us,
+                ratio(row.lat.median_us, base.lat.median_us), row.thr.samples_per_s,
+                row.thr.mbit_per_s, ratio(row.thr.samples_per_s, base.thr.samples_per_s));
+  }
+  for (const Row* b : {&base_scan, &base_map}) {
+    std::printf("%-6s %-24s %11.1f %11.1f %8.2fx %12.0f %10.1f %8.2fx\n", b->payload.c_str(),
+                b->pair.c_str(), b->lat.median_us, b->lat.p99_us, 1.0, b->thr.samples_per_s,
+                b->thr.mbit_per_s, 1.0);
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace sensornet::bench
+
+int main(int argc, char** argv) {
+  using namespace sensornet;
+  CLI::App cli{"sensornet DDS benchmark: latency and throughput per vendor pair, vs ddsperf"};
+  cli.set_version_flag("--version", "sensornet-dds-bench 0.1.0");
+  std::string role = "driver";
+  std::string vendor = "fastdds";
+  std::string payload = "scan";
+  uint32_t domain = 0;
+  bool quick = false;
+  cli.add_option("--role", role, "driver (default), or pong/sink (the other process)")
+      ->check(CLI::IsMember({"driver", "pong", "sink"}));
+  cli.add_option("--vendor", vendor, "vendor of the pong/sink process");
+  cli.add_option("--domain", domain, "domain of the pong/sink process");
+  cli.add_option("--payload", payload, "scan or map")->check(CLI::IsMember({"scan", "map"}));
+  cli.add_flag("--quick", quick, "few rounds: checks that the benchmark runs");
+  CLI11_PARSE(cli, argc, argv);
+  try {
+    if (role == "driver") {
+      char self[4096] = {};
+      const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+      return bench::run_driver(n > 0 ? std::string(self, static_cast<std::size_t>(n)) : argv[0],
+                               quick);
+    }
+    dds::Participant p(bench::options(dds::parse_vendor(vendor), domain, "bench_peer"));
+    if (role == "pong") {
+      return payload == "scan" ? bench::run_pong(p, bench::kScanTopics)
+                               : bench::run_pong(p, bench::kMapTopics);
+    }
+    return payload == "scan" ? bench::run_sink(p, bench::kScanTopics)
+                             : bench::run_sink(p, bench::kMapTopics);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sensornet-dds-bench: %s\n", e.what());
+    return 1;
+  }
+}
