@@ -35,3 +35,5 @@ target_include_directories(sensornet_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
 target_link_libraries(sensornet_app PUBLIC spdlog::spdlog Threads::Threads)
 sensornet_warnings(sensornet_app)
 target_link_libraries(sensornet_app PUBLIC sensornet_dds CLI11::CLI11)
+
+add_subdirectory(config)

@@ -41,3 +41,6 @@ foreach(binary sensornet-demo-publisher sensornet-demo-subscriber)
   add_test(NAME ${binary}.help COMMAND ${binary} --help)
   set_tests_properties(${binary}.help PROPERTIES PASS_REGULAR_EXPRESSION "Usage:")
 endforeach()
+
+sensornet_test(config_node_test config/config_node_test.cpp)
+target_link_libraries(config_node_test PRIVATE sensornet_config)
