@@ -13,3 +13,5 @@ if(SENSORNET_BUILD_TESTS)
   set_tests_properties(bench.dds_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
 
+
+add_subdirectory(mapping)

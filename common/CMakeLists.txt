@@ -37,6 +37,8 @@ sensornet_warnings(sensornet_app)
 target_link_libraries(sensornet_app PUBLIC sensornet_dds CLI11::CLI11)
 
 add_subdirectory(config)
+add_subdirectory(mapping)
 add_subdirectory(lidar)
 add_subdirectory(logs)
 add_subdirectory(sim)
+add_subdirectory(worlds)

@@ -44,6 +44,8 @@ endforeach()
 
 sensornet_test(config_node_test config/config_node_test.cpp)
 target_link_libraries(config_node_test PRIVATE sensornet_config)
+add_subdirectory(mapping)
 add_subdirectory(lidar)
 add_subdirectory(logs)
 add_subdirectory(sim)
+add_subdirectory(sensor_node)

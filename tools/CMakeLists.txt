@@ -5,3 +5,7 @@ foreach(name demo_publisher demo_subscriber)
   target_link_libraries(${binary} PRIVATE sensornet_dds sensornet_app CLI11::CLI11)
   sensornet_warnings(${binary})
 endforeach()
+
+add_executable(sensornet-world world/world_main.cpp)
+target_link_libraries(sensornet-world PRIVATE sensornet_worlds sensornet_mapio sensornet_app CLI11::CLI11)
+sensornet_warnings(sensornet-world)

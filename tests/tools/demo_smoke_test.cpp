@@ -1,6 +1,6 @@
 // The smoke demo's two nodes, as `make demo` runs them: publisher on one vendor,
 // subscriber on the other, both must exit 0 (the subscriber only does once it has
-// the map and 25 scans).
+// the map and 20 of the 30 best-effort scans).
 
 #include <gtest/gtest.h>
 
@@ -18,7 +18,7 @@ TEST_P(DemoSmoke, SubscriberOnTheOtherVendorReceivesScansAndTheMap) {
   const std::string d = std::to_string(domain.id());
   testing::ChildProcess sub({SENSORNET_DEMO_SUBSCRIBER, "--dds",
                              std::string(dds::to_string(dds::other(GetParam()))), "--domain", d,
-                             "--loopback", "--scans", "25", "--log-level", "warn"});
+                             "--loopback", "--scans", "20", "--log-level", "warn"});
   testing::ChildProcess pub({SENSORNET_DEMO_PUBLISHER, "--dds",
                              std::string(dds::to_string(GetParam())), "--domain", d, "--loopback",
                              "--scans", "30", "--log-level", "warn"});

@@ -96,6 +96,9 @@ int main(int argc, char** argv) {
     }
     map_writer.write(make_map(id));
     spdlog::info("published map {} (140 x 140 cells)", id);
+    // The subscriber's acknowledgement of the map also means it has discovered us:
+    // scans (volatile, best effort) sent before that could be dropped unseen.
+    if (!map_writer.wait_for_acks(wait)) spdlog::warn("map not acknowledged yet; sending scans");
     const auto start = std::chrono::steady_clock::now();
     for (int i = 0; i < scans && !shutdown.requested(); ++i) {
       scan_writer.write(make_scan(id, i));

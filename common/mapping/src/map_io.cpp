@@ -1,0 +1,360 @@
+#include "sensornet/mapping/map_io.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+// Compiled twice: with OpenCV into sensornet_mapio (PGM and PNG), without it into
+// sensornet_mapfiles (PGM only), which the sensor node links: a Pi needs no OpenCV.
+#ifdef SENSORNET_MAPIO_OPENCV
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#endif
+
+namespace sensornet::mapping {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kEncodingKey = "sensornet_encoding";
+constexpr const char* kEncodingValue = "exact_occupancy_v1";
+constexpr uint8_t kUnknownPixel = 205;
+
+[[noreturn]] void fail(const fs::path& file, const std::string& what) {
+  throw MapFileError(file.string() + ": " + what);
+}
+
+// Shortest text that parses back to the same double (std::to_chars round-trip guarantee).
+std::string exact(double v) {
+  std::array<char, 64> buf{};
+  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return {buf.data(), res.ptr};
+}
+
+void check_grid(const OccupancyGrid& grid, const fs::path& file) {
+  if (!(std::isfinite(grid.resolution) && grid.resolution > 0.0)) {
+    fail(file, "cannot save a grid with resolution " + exact(grid.resolution));
+  }
+  if (grid.width == 0 || grid.height == 0) fail(file, "cannot save an empty grid");
+  if (grid.data.size() != std::size_t{grid.width} * grid.height) {
+    fail(file, "grid data has " + std::to_string(grid.data.size()) + " cells, width*height = " +
+                   std::to_string(std::size_t{grid.width} * grid.height));
+  }
+  if (!(std::isfinite(grid.origin.x) && std::isfinite(grid.origin.y) &&
+        std::isfinite(grid.origin.theta))) {
+    fail(file, "cannot save a grid with a non-finite origin");
+  }
+  for (std::size_t i = 0; i < grid.data.size(); ++i) {
+    if (grid.data[i] < -1 || grid.data[i] > 100) {
+      fail(file, "cell (" + std::to_string(i % grid.width) + ", " + std::to_string(i / grid.width) +
+                     ") has value " + std::to_string(int{grid.data[i]}) + ", expected -1..100");
+    }
+  }
+}
+
+// Image as 8-bit rows top-down, grey (mean of colour channels) plus alpha (255 if none).
+struct GreyImage {
+  int width = 0;
+  int height = 0;
+  std::vector<uint8_t> grey;
+  std::vector<uint8_t> alpha;
+};
+
+// Binary PGM read by hand rather than through OpenCV so that a truncated or otherwise
+// inconsistent file is reported as exactly that, with the sizes (OpenCV 4.6's imread just
+// returns an empty image and prints the reason to stderr).
+GreyImage read_binary_pgm(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail(file, "cannot open image");
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  std::size_t pos = 2;  // after "P5"
+  auto next_number = [&](const char* what) -> long {
+    for (;;) {  // whitespace and '#' comments
+      while (pos < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[pos]))) ++pos;
+      if (pos < bytes.size() && bytes[pos] == '#') {
+        while (pos < bytes.size() && bytes[pos] != '\n') ++pos;
+        continue;
+      }
+      break;
+    }
+    long value = 0;
+    const auto res = std::from_chars(bytes.data() + pos, bytes.data() + bytes.size(), value);
+    if (res.ec != std::errc{} || value <= 0) fail(file, std::string("bad PGM header: ") + what);
+    pos = static_cast<std::size_t>(res.ptr - bytes.data());
+    return value;
+  };
+  const long width = next_number("width");
+  const long height = next_number("height");
+  const long maxval = next_number("maxval");
+  if (maxval != 255) fail(file, "PGM maxval " + std::to_string(maxval) + " (only 8-bit, 255)");
+  if (width > (1L << 20) || height > (1L << 20)) fail(file, "PGM too large");
+  if (pos >= bytes.size() || !std::isspace(static_cast<unsigned char>(bytes[pos]))) {
+    fail(file, "bad PGM header: no whitespace after maxval");
+  }
+  ++pos;
+  const auto expected = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  const std::size_t available = bytes.size() - pos;
+  if (available < expected) {
+    fail(file, "truncated PGM: " + std::to_string(width) + "x" + std::to_string(height) +
+                   " needs " + std::to_string(expected) + " bytes of pixels, found " +
+                   std::to_string(available));
+  }
+  GreyImage img;
+  img.width = static_cast<int>(width);
+  img.height = static_cast<int>(height);
+  const auto* first = reinterpret_cast<const uint8_t*>(bytes.data() + pos);
+  img.grey.assign(first, first + expected);
+  img.alpha.assign(expected, 255);
+  return img;
+}
+
+GreyImage read_image(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) fail(file, "image file missing");
+  {
+    std::ifstream in(file, std::ios::binary);
+    std::array<char, 2> magic{};
+    in.read(magic.data(), 2);
+    if (in && magic[0] == 'P' && magic[1] == '5') return read_binary_pgm(file);
+  }
+#ifdef SENSORNET_MAPIO_OPENCV
+  const cv::Mat mat = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  if (mat.empty()) fail(file, "cannot decode image");
+  if (mat.depth() != CV_8U) fail(file, "image is not 8 bits per channel");
+  const int channels = mat.channels();
+  if (channels != 1 && channels != 3 && channels != 4) {
+    fail(file, "image has " + std::to_string(channels) + " channels (expected 1, 3 or 4)");
+  }
+  GreyImage img;
+  img.width = mat.cols;
+  img.height = mat.rows;
+  const auto n = static_cast<std::size_t>(mat.cols) * static_cast<std::size_t>(mat.rows);
+  img.grey.resize(n);
+  img.alpha.assign(n, 255);
+  std::size_t k = 0;
+  for (int r = 0; r < mat.rows; ++r) {
+    const uint8_t* row = mat.ptr<uint8_t>(r);
+    for (int c = 0; c < mat.cols; ++c, ++k) {
+      const uint8_t* px = row + static_cast<std::ptrdiff_t>(c) * channels;
+      if (channels == 1) {
+        img.grey[k] = px[0];
+      } else {
+        const int sum = px[0] + px[1] + px[2];
+        img.grey[k] = static_cast<uint8_t>((sum + 1) / 3);  // rounded mean
+        if (channels == 4) img.alpha[k] = px[3];
+      }
+    }
+  }
+  return img;
+#else
+  fail(file, "not a binary PGM (P5), and this build reads no other image format (no OpenCV)");
+#endif
+}
+
+void write_binary_pgm(const fs::path& file, int width, int height,
+                      const std::vector<uint8_t>& pixels) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out) fail(file, "cannot open for writing");
+  out << "P5\n" << width << ' ' << height << "\n255\n";
+  out.write(reinterpret_cast<const char*>(pixels.data()),
+            static_cast<std::streamsize>(pixels.size()));
+  if (!out) fail(file, "write failed");
+}
+
+double scalar(const YAML::Node& node, const fs::path& file, const char* key) {
+  try {
+    return node.as<double>();
+  } catch (const YAML::Exception&) {
+    fail(file, std::string("key '") + key + "' is not a number");
+  }
+}
+
+std::string text(const YAML::Node& node, const fs::path& file, const std::string& key) {
+  try {
+    return node.as<std::string>();
+  } catch (const YAML::Exception&) {
+    fail(file, "key '" + key + "' is not a string");
+  }
+}
+
+}  // namespace
+
+uint8_t occupancy_to_pixel(int8_t value) {
+  if (value < 0 || value > 100) return kUnknownPixel;
+  return static_cast<uint8_t>((254 * (100 - value) + 50) / 100);
+}
+
+int8_t pixel_to_occupancy(uint8_t pixel) {
+  if (pixel == kUnknownPixel) return OccupancyGrid::kUnknown;
+  if (pixel >= 254) return 0;
+  // v = 100 - round(pixel / 2.54) = 100 - round(100 * pixel / 254)
+  return static_cast<int8_t>(100 - (100 * pixel + 127) / 254);
+}
+
+void save_map(const OccupancyGrid& grid, const fs::path& yaml_path, const MapSaveOptions& options) {
+  check_grid(grid, yaml_path);
+  const bool png = options.format == MapImageFormat::kPng;
+  fs::path image_path = yaml_path;
+  image_path.replace_extension(png ? ".png" : ".pgm");
+  if (image_path == yaml_path) fail(yaml_path, "YAML path must not end in the image extension");
+
+  const auto w = static_cast<int>(grid.width);
+  const auto h = static_cast<int>(grid.height);
+  std::vector<uint8_t> pixels(grid.data.size());
+  for (int r = 0; r < h; ++r) {  // image row r = grid row h-1-r
+    const auto src = static_cast<std::size_t>(h - 1 - r) * grid.width;
+    const auto dst = static_cast<std::size_t>(r) * grid.width;
+    for (std::size_t x = 0; x < grid.width; ++x) {
+      pixels[dst + x] = occupancy_to_pixel(grid.data[src + x]);
+    }
+  }
+  if (png) {
+#ifdef SENSORNET_MAPIO_OPENCV
+    const cv::Mat mat(h, w, CV_8UC1, pixels.data());
+    bool ok = false;
+    try {
+      ok = cv::imwrite(image_path.string(), mat);
+    } catch (const cv::Exception& e) {
+      fail(image_path, std::string("cannot write PNG: ") + e.what());
+    }
+    if (!ok) fail(image_path, "cannot write PNG");
+#else
+    fail(image_path, "this build writes PGM only (no OpenCV)");
+#endif
+  } else {
+    write_binary_pgm(image_path, w, h, pixels);
+  }
+
+  std::ofstream out(yaml_path, std::ios::trunc);
+  if (!out) fail(yaml_path, "cannot open for writing");
+  out << "image: " << image_path.filename().string() << "\n"
+      << "mode: trinary\n"
+      << "resolution: " << exact(grid.resolution) << "\n"
+      << "origin: [" << exact(grid.origin.x) << ", " << exact(grid.origin.y) << ", "
+      << exact(grid.origin.theta) << "]\n"
+      << "negate: 0\n"
+      << "occupied_thresh: 0.65\n"
+      << "free_thresh: 0.196\n"
+      << kEncodingKey << ": " << kEncodingValue << "\n";
+  if (!out) fail(yaml_path, "write failed");
+}
+
+OccupancyGrid load_map(const fs::path& yaml_path) {
+  YAML::Node loaded;
+  try {
+    loaded = YAML::LoadFile(yaml_path.string());
+  } catch (const YAML::BadFile&) {
+    fail(yaml_path, "cannot open map YAML");
+  } catch (const YAML::Exception& e) {
+    fail(yaml_path, std::string("YAML syntax error: ") + e.what());
+  }
+  const YAML::Node& root = loaded;  // const: operator[] must not insert keys
+  if (!root.IsMap()) fail(yaml_path, "top level is not a mapping");
+
+  static const std::set<std::string> kKnown = {"image",       "mode",      "resolution",
+                                               "origin",      "negate",    "occupied_thresh",
+                                               "free_thresh", kEncodingKey};
+  for (const auto& kv : root) {
+    const std::string key = text(kv.first, yaml_path, "(key)");
+    if (kKnown.count(key) == 0) fail(yaml_path, "unknown key '" + key + "'");
+  }
+  for (const char* key :
+       {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh"}) {
+    if (!root[key]) fail(yaml_path, std::string("missing key '") + key + "'");
+  }
+
+  OccupancyGrid grid;
+  grid.resolution = scalar(root["resolution"], yaml_path, "resolution");
+  if (!(std::isfinite(grid.resolution) && grid.resolution > 0.0)) {
+    fail(yaml_path, "key 'resolution' must be > 0, got " + exact(grid.resolution));
+  }
+  const YAML::Node origin = root["origin"];
+  if (!origin.IsSequence() || origin.size() != 3) {
+    fail(yaml_path, "key 'origin' must be a list [x, y, yaw]");
+  }
+  grid.origin.x = scalar(origin[0], yaml_path, "origin");
+  grid.origin.y = scalar(origin[1], yaml_path, "origin");
+  grid.origin.theta = scalar(origin[2], yaml_path, "origin");
+  if (!(std::isfinite(grid.origin.x) && std::isfinite(grid.origin.y) &&
+        std::isfinite(grid.origin.theta))) {
+    fail(yaml_path, "key 'origin' must be finite");
+  }
+  const double negate_value = scalar(root["negate"], yaml_path, "negate");
+  if (negate_value != 0.0 && negate_value != 1.0) {
+    fail(yaml_path, "key 'negate' must be 0 or 1, got " + exact(negate_value));
+  }
+  const bool negate = negate_value == 1.0;
+  const double occ = scalar(root["occupied_thresh"], yaml_path, "occupied_thresh");
+  const double free = scalar(root["free_thresh"], yaml_path, "free_thresh");
+  if (!(occ >= 0.0 && occ <= 1.0)) {
+    fail(yaml_path, "key 'occupied_thresh' must be in [0, 1], got " + exact(occ));
+  }
+  if (!(free >= 0.0 && free <= 1.0 && free < occ)) {
+    fail(yaml_path, "key 'free_thresh' must be in [0, occupied_thresh), got " + exact(free));
+  }
+  std::string mode = "trinary";
+  if (root["mode"]) {
+    mode = text(root["mode"], yaml_path, "mode");
+    if (mode != "trinary" && mode != "scale" && mode != "raw") {
+      fail(yaml_path, "key 'mode' must be trinary, scale or raw, got '" + mode + "'");
+    }
+  }
+  bool exact_encoding = false;
+  if (root[kEncodingKey]) {
+    const std::string value = text(root[kEncodingKey], yaml_path, kEncodingKey);
+    if (value != kEncodingValue) {
+      fail(yaml_path, std::string("key '") + kEncodingKey + "' must be " + kEncodingValue +
+                          ", got '" + value + "'");
+    }
+    exact_encoding = true;
+  }
+  const YAML::Node image_node = root["image"];
+  const std::string image_name = image_node.IsScalar() ? text(image_node, yaml_path, "image") : "";
+  if (image_name.empty()) fail(yaml_path, "key 'image' must be a file name");
+  fs::path image_path = image_name;
+  if (image_path.is_relative()) image_path = yaml_path.parent_path() / image_path;
+
+  const GreyImage img = read_image(image_path);
+  grid.width = static_cast<uint32_t>(img.width);
+  grid.height = static_cast<uint32_t>(img.height);
+  grid.data.resize(img.grey.size());
+  for (int r = 0; r < img.height; ++r) {
+    const auto src_row = static_cast<std::size_t>(r) * grid.width;
+    const auto dst_row = static_cast<std::size_t>(img.height - 1 - r) * grid.width;
+    for (std::size_t x = 0; x < grid.width; ++x) {
+      const uint8_t raw = img.grey[src_row + x];
+      const uint8_t px = negate ? static_cast<uint8_t>(255 - raw) : raw;
+      int8_t value = OccupancyGrid::kUnknown;
+      if (exact_encoding) {
+        value = pixel_to_occupancy(px);
+      } else if (mode == "raw") {
+        value = raw <= 100 ? static_cast<int8_t>(raw) : OccupancyGrid::kUnknown;
+      } else {
+        const double p = (255.0 - px) / 255.0;
+        if (mode == "scale" && img.alpha[src_row + x] < 255) {
+          value = OccupancyGrid::kUnknown;
+        } else if (p > occ) {
+          value = OccupancyGrid::kOccupied;
+        } else if (p < free) {
+          value = OccupancyGrid::kFree;
+        } else if (mode == "scale") {
+          value = static_cast<int8_t>(std::lround(100.0 * (p - free) / (occ - free)));
+        }
+      }
+      grid.data[dst_row + x] = value;
+    }
+  }
+  return grid;
+}
+
+}  // namespace sensornet::mapping

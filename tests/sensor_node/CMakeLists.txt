@@ -1,0 +1,26 @@
+set(SENSORNET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
+
+sensornet_test(sensor_local_mapper_test local_mapper_test.cpp)
+target_link_libraries(sensor_local_mapper_test PRIVATE sensornet_sensor_core sensornet_sim sensornet_worlds)
+target_compile_definitions(sensor_local_mapper_test PRIVATE SENSORNET_SHARED_DATA="${SENSORNET_SHARED_DATA}")
+
+sensornet_test(sensor_node_options_test options_test.cpp)
+target_link_libraries(sensor_node_options_test PRIVATE sensornet_sensor_core)
+target_compile_definitions(sensor_node_options_test PRIVATE SENSORNET_CONFIG_DIR="${PROJECT_SOURCE_DIR}/deploy/config")
+
+sensornet_test(sensor_node_dds_test sensor_node_dds_test.cpp)
+target_link_libraries(sensor_node_dds_test PRIVATE sensornet_worlds)
+target_compile_definitions(sensor_node_dds_test PRIVATE SENSORNET_SHARED_DATA="${SENSORNET_SHARED_DATA}"
+  SENSORNET_SENSOR_NODE="$<TARGET_FILE:sensor_node>")
+add_dependencies(sensor_node_dds_test sensor_node)
+
+foreach(binary sensor_node)
+  add_test(NAME ${binary}.version COMMAND ${binary} --version)
+  set_tests_properties(${binary}.version PROPERTIES PASS_REGULAR_EXPRESSION "^sensornet ${PROJECT_VERSION}")
+  add_test(NAME ${binary}.help COMMAND ${binary} --help)
+  set_tests_properties(${binary}.help PROPERTIES PASS_REGULAR_EXPRESSION "Usage:")
+endforeach()
+
+# It must run on a Pi: no OpenCV or PCL among the libraries it loads.
+add_test(NAME sensor_node.links_no_opencv_or_pcl
+  COMMAND sh -c "ldd '$<TARGET_FILE:sensor_node>' | grep -Ei 'opencv|libpcl' && exit 1 || exit 0")

@@ -1,0 +1,77 @@
+// sensor_node configuration: the shipped files load, and every kind of bad input
+// is an error naming the file and the key.
+
+#include <gtest/gtest.h>
+
+#include "sensor_node_options.hpp"
+#include "sensornet/config/config_node.hpp"
+
+namespace sensornet::sensor_node {
+namespace {
+
+std::string error_of(const std::string& yaml) {
+  try {
+    (void)parse_sensor_node_options(yaml, "test.yaml", "/base");
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SensorNodeOptions, ShippedConfigsLoad) {
+  for (const char* name : {"sensor-sim.yaml", "sensor-hokuyo.yaml", "sensor-log.yaml"}) {
+    SCOPED_TRACE(name);
+    const auto o = load_sensor_node_options(std::string(SENSORNET_CONFIG_DIR) + "/" + name);
+    EXPECT_FALSE(o.node_id.empty());
+    EXPECT_DOUBLE_EQ(o.map.range_cutoff, 5.0);
+    EXPECT_DOUBLE_EQ(o.publish.map_rate_hz, 1.0);
+  }
+  const auto sim = load_sensor_node_options(std::string(SENSORNET_CONFIG_DIR) + "/sensor-sim.yaml");
+  EXPECT_EQ(sim.source.kind, SourceOptions::Kind::kSim);
+  EXPECT_TRUE(std::filesystem::exists(sim.source.sim.world_carmen)) << sim.source.sim.world_carmen;
+}
+
+TEST(SensorNodeOptions, DefaultsApplyToAMinimalFile) {
+  const auto o = parse_sensor_node_options("node_id: s9\nsource: {type: hokuyo}\n", "t.yaml", "/");
+  EXPECT_EQ(o.node_id, "s9");
+  EXPECT_EQ(o.source.kind, SourceOptions::Kind::kHokuyo);
+  EXPECT_EQ(o.source.hokuyo.device, "/dev/ttyACM0");
+  EXPECT_DOUBLE_EQ(o.map.resolution, 0.05);
+  EXPECT_DOUBLE_EQ(o.map.range_cutoff, 5.0);
+  EXPECT_FALSE(o.initial_guess.has_value());
+}
+
+TEST(SensorNodeOptions, RelativePathsAreTakenFromTheConfigFilesFolder) {
+  const auto o = parse_sensor_node_options(
+      "node_id: s1\nsource: {type: carmen, carmen: {file: logs/a.log}}\n", "t.yaml", "/etc/sn");
+  EXPECT_EQ(o.source.carmen.file, "/etc/sn/logs/a.log");
+}
+
+TEST(SensorNodeOptions, BadInputNamesTheKey) {
+  EXPECT_NE(error_of("source: {type: hokuyo}\n").find("node_id: is required"), std::string::npos);
+  EXPECT_NE(error_of("node_id: s\nsource: {type: hokuyo}\nmap: {resolutoin: 0.1}\n")
+                .find("map.resolutoin"),
+            std::string::npos);
+  EXPECT_NE(error_of("node_id: s\nsource: {type: hokuyo}\nmap: {resolution: -0.1}\n")
+                .find("map.resolution: must be in"),
+            std::string::npos);
+  EXPECT_NE(error_of("node_id: s\nsource: {type: laser}\n").find("source.type: must be one of"),
+            std::string::npos);
+  EXPECT_NE(error_of("node_id: s\nsource: {type: hokuyo}\nmounting: [1, 2]\n")
+                .find("mounting: expected [x, y, theta]"),
+            std::string::npos);
+  EXPECT_NE(error_of("node_id: s\nsource: {type: sim, sim: {pose: [0, 0, 0]}}\n")
+                .find("source.sim.world"),
+            std::string::npos);
+  EXPECT_NE(error_of("node_id: s\nsource: {type: hokuyo}\ndds: {domain: 300}\n").find("dds.domain"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of("node_id: s\nsource: {type: hokuyo, sim: {modle: x}}\n").find("source.sim.modle"),
+      std::string::npos)
+      << "a typo in a section not in use is still caught";
+  EXPECT_NE(error_of("node_id: s\nsource: {type: carmen}\n").find("source.carmen.file"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace sensornet::sensor_node
