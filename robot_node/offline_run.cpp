@@ -1,0 +1,97 @@
+#include "offline_run.hpp"
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+
+#include "sensornet/logs/carmen_reader.hpp"
+#include "sensornet/mapping/map_io.hpp"
+#include "sensornet/mapping/map_render.hpp"
+#include "sensornet/version.hpp"
+
+namespace sensornet::robot_node {
+namespace {
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // kB on Linux
+}
+
+}  // namespace
+
+OfflineResult run_offline(const std::filesystem::path& log, const std::filesystem::path& out_dir,
+                          const slam::FastSlamOptions& options,
+                          const std::function<void(double, const slam::FastSlamStats&)>& progress) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = cpu_seconds();
+  logs::ReaderOptions ro;
+  ro.sensor_id = "robot";
+  ro.read_odometry = false;  // FLASER lines carry the odometry pose of each scan
+  logs::CarmenReader reader(log, ro);
+  slam::FastSlam slam(options);
+  while (auto rec = reader.next_scan()) {
+    slam.add_scan(rec->scan, rec->odom_pose);
+    if (progress && slam.stats().scans % 25 == 0) progress(reader.progress().fraction(), slam.stats());
+  }
+  if (slam.stats().scans == 0) throw std::runtime_error(log.string() + ": no laser scans in the log");
+  if (!reader.stats().stream_error.empty()) {
+    std::fprintf(stderr, "warning: %s (kept the %llu scans before it)\n", reader.stats().stream_error.c_str(),
+                 static_cast<unsigned long long>(slam.stats().scans));
+  }
+  if (progress) progress(1.0, slam.stats());
+
+  std::filesystem::create_directories(out_dir);
+  {
+    std::ofstream traj(out_dir / "trajectory.txt");
+    traj << std::setprecision(9);
+    for (const auto& p : slam.trajectory()) {
+      traj << p.stamp.seconds() << ' ' << p.pose.x << ' ' << p.pose.y << ' ' << p.pose.theta << '\n';
+    }
+  }
+  OccupancyGrid map = slam.map();
+  map.map_id = "robot";
+  map.header.frame_id = "map";
+  mapping::save_map(map, out_dir / "map.yaml");
+  mapping::render_map_png(map, out_dir / "map.png");
+
+  OfflineResult r;
+  r.stats = slam.stats();
+  r.distinct_tiles = slam.distinct_tiles();
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.cpu_time_s = cpu_seconds() - cpu0;
+  r.peak_rss_mb = peak_rss_mb();
+  r.timestamps_unique = reader.timestamps_increasing();
+  nlohmann::json j;
+  j["version"] = kVersion;
+  j["log"] = log.string();
+  j["particles"] = options.particles;
+  j["seed"] = options.seed;
+  j["scans"] = r.stats.scans;
+  j["steps"] = r.stats.steps;
+  j["resamplings"] = r.stats.resamplings;
+  j["match_failures"] = r.stats.match_failures;
+  j["match_evaluations"] = r.stats.match_evaluations;
+  j["last_neff"] = r.stats.last_neff;
+  j["distinct_tiles"] = r.distinct_tiles;
+  j["wall_time_s"] = r.wall_time_s;
+  j["cpu_time_s"] = r.cpu_time_s;
+  j["peak_rss_mb"] = r.peak_rss_mb;
+  j["threads"] = options.threads;
+  j["timestamps_increasing"] = r.timestamps_unique;
+  std::ofstream(out_dir / "stats.json") << j.dump(2) << '\n';
+  return r;
+}
+
+}  // namespace sensornet::robot_node
