@@ -1,0 +1,17 @@
+# Trajectory evaluation (ATE after rigid 2D alignment, RPE of Kümmerle et al. 2009).
+# The library has no DDS; the binary is a thin CLI over it.
+find_package(nlohmann_json REQUIRED)
+
+add_library(sensornet_eval STATIC
+  src/trajectory.cpp
+  src/association.cpp
+  src/metrics.cpp
+  src/evaluate.cpp)
+target_include_directories(sensornet_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(sensornet_eval PUBLIC cxx_std_20)
+target_link_libraries(sensornet_eval PUBLIC nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+sensornet_warnings(sensornet_eval)
+
+add_executable(sensornet-eval eval_main.cpp)
+target_link_libraries(sensornet-eval PRIVATE sensornet_eval sensornet_app CLI11::CLI11)
+sensornet_warnings(sensornet-eval)

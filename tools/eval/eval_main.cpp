@@ -1,0 +1,103 @@
+// sensornet-eval: scores trajectories.
+//   sensornet-eval traj EST REF [--json FILE] [--k 1,10,50] [--by-order] [--tolerance S]
+// prints the pairing, ATE after the best rigid 2D alignment (RMSE/mean/median/max,
+// heading RMSE) and RPE per k; optionally writes the same as JSON ("-" for stdout).
+// Exit 0 on success, 2 on bad input (the message names the file and line), 1 otherwise.
+
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sensornet/app/logging.hpp"
+#include "sensornet/eval/evaluate.hpp"
+#include "sensornet/eval/trajectory.hpp"
+#include "sensornet/version.hpp"
+
+namespace {
+
+constexpr int kBadInput = 2;
+
+int run_traj(const std::string& est_file, const std::string& ref_file, const std::string& json,
+             const sensornet::eval::EvalOptions& options) {
+  using namespace sensornet::eval;
+  const Trajectory est = read_trajectory(est_file);
+  const Trajectory ref = read_trajectory(ref_file);
+  const TrajEvaluation evaluation = evaluate(est, ref, options);
+  if (!evaluation.association.notice.empty()) spdlog::warn("{}", evaluation.association.notice);
+  std::fputs(format_report(evaluation).c_str(), stdout);
+  if (!json.empty()) {
+    const std::string text = to_json(evaluation).dump(2) + "\n";
+    if (json == "-") {
+      std::fputs(text.c_str(), stdout);
+    } else {
+      std::ofstream out(json);
+      out << text;
+      out.close();
+      if (!out) throw std::runtime_error("cannot write " + json);
+      spdlog::info("wrote {}", json);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace sensornet;
+  CLI::App cli{"Score trajectories against a reference (ATE after rigid 2D alignment, RPE)"};
+  cli.set_version_flag("--version", std::string("sensornet ") + kVersion);
+  cli.require_subcommand(1);
+  std::string log_level = "info";
+  cli.add_option("--log-level", log_level, "trace, debug, info, warn, error");
+
+  CLI::App* traj = cli.add_subcommand(
+      "traj", "EST against REF; files of `timestamp x y theta` lines (# comments)");
+  std::string est_file;
+  std::string ref_file;
+  std::string json;
+  eval::EvalOptions options;
+  traj->add_option("EST", est_file, "estimated trajectory")->required();
+  traj->add_option("REF", ref_file, "reference trajectory")->required();
+  traj->add_option("--json", json, "also write the results as JSON to FILE (- for stdout)");
+  traj->add_option("--k", options.rpe_k, "RPE steps, comma-separated")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  traj->add_flag("--by-order", options.association.by_order,
+                 "pair poses by scan order, not by timestamp");
+  traj->add_option("--tolerance", options.association.tolerance, "s: timestamp association window")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = cli.exit(e);
+    return rc == 0 ? 0 : kBadInput;
+  }
+  try {
+    app::setup_logging("sensornet-eval", log_level);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kBadInput;
+  }
+  try {
+    if (*traj) return run_traj(est_file, ref_file, json, options);
+    return kBadInput;
+  } catch (const eval::TrajectoryFileError& e) {
+    spdlog::error("{}", e.what());
+    return kBadInput;
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("{}", e.what());
+    return kBadInput;
+  } catch (const std::exception& e) {
+    spdlog::critical("{}", e.what());
+    return 1;
+  }
+}
