@@ -1,0 +1,29 @@
+# Trajectory evaluation tests. Suites are named Eval* (`ctest -R ^Eval`); the real-data
+# tests read SENSORNET_SHARED_DATA/carmen and skip when it is absent.
+if(NOT SENSORNET_SHARED_DATA)
+  if(EXISTS "${PROJECT_SOURCE_DIR}/../shared/data")
+    set(SENSORNET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
+  else()
+    set(SENSORNET_SHARED_DATA "/work/shared/data")
+  endif()
+endif()
+
+sensornet_test(eval_test
+  trajectory_io_test.cpp
+  association_test.cpp
+  metrics_test.cpp
+  real_data_test.cpp)
+target_link_libraries(eval_test PRIVATE sensornet_eval)
+target_compile_definitions(eval_test PRIVATE SENSORNET_SHARED_DATA="${SENSORNET_SHARED_DATA}")
+
+sensornet_test(eval_cli_test cli_test.cpp)
+target_link_libraries(eval_cli_test PRIVATE sensornet_eval)  # headers, nlohmann_json
+target_compile_definitions(eval_cli_test PRIVATE SENSORNET_EVAL_BINARY="$<TARGET_FILE:sensornet-eval>")
+add_dependencies(eval_cli_test sensornet-eval)
+
+add_test(NAME sensornet-eval.version COMMAND sensornet-eval --version)
+set_tests_properties(sensornet-eval.version PROPERTIES PASS_REGULAR_EXPRESSION "^sensornet ${PROJECT_VERSION}")
+add_test(NAME sensornet-eval.help COMMAND sensornet-eval --help)
+set_tests_properties(sensornet-eval.help PROPERTIES PASS_REGULAR_EXPRESSION "Usage:")
+add_test(NAME sensornet-eval.traj.help COMMAND sensornet-eval traj --help)
+set_tests_properties(sensornet-eval.traj.help PROPERTIES PASS_REGULAR_EXPRESSION "EST.*REF")
