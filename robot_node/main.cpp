@@ -5,36 +5,67 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <cstdio>
+#include <optional>
 
+#include "live_node.hpp"
 #include "offline_run.hpp"
+#include "sensornet/app/shutdown.hpp"
+#include "robot_node_options.hpp"
+#include "sensornet/config/config_node.hpp"
 #include "sensornet/app/logging.hpp"
 #include "sensornet/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace sensornet;
+  app::Shutdown shutdown;
   CLI::App cli{"sensornet robot_node: grid FastSLAM (Rao-Blackwellized particle filter)"};
   cli.set_version_flag("--version", std::string("sensornet ") + kVersion);
   std::filesystem::path carmen;
   std::filesystem::path out = "robot_node_out";
-  slam::FastSlamOptions options;
-  std::string log_level = "info";
+  std::filesystem::path config_file;
+  std::optional<int> particles;
+  std::optional<uint64_t> seed;
+  std::optional<unsigned> threads;
+  std::string log_level;
   bool quiet = false;
   cli.add_option("--carmen", carmen, "run offline over this CARMEN log (.log or .log.gz)")
       ->check(CLI::ExistingFile);
   cli.add_option("--out", out, "offline output directory");
-  cli.add_option("--particles", options.particles, "number of particles")->check(CLI::Range(1, 10000));
-  cli.add_option("--seed", options.seed, "random seed (same seed, same result)");
-  cli.add_option("--threads", options.threads, "worker threads (0: one per core)");
+  cli.add_option("--config", config_file, "YAML configuration (see deploy/config/robot.yaml)")
+      ->check(CLI::ExistingFile);
+  cli.add_option("--particles", particles, "number of particles (overrides slam.particles)")
+      ->check(CLI::Range(1, 10000));
+  cli.add_option("--seed", seed, "random seed: same seed, same result (overrides slam.seed)");
+  cli.add_option("--threads", threads, "worker threads, 0: one per core (overrides slam.threads)");
   cli.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   cli.add_flag("--quiet", quiet, "no progress bar");
   CLI11_PARSE(cli, argc, argv);
 
+  robot_node::RobotNodeOptions node_options;
   try {
-    app::setup_logging("robot_node", log_level);
+    if (!config_file.empty()) node_options = robot_node::load_robot_node_options(config_file);
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "robot_node: %s\n", e.what());
+    return 2;
+  }
+  slam::FastSlamOptions& options = node_options.slam;
+  if (particles) options.particles = *particles;
+  if (seed) options.seed = *seed;
+  if (threads) options.threads = *threads;
+  try {
+    app::setup_logging("robot_node", log_level.empty() ? node_options.log_level : log_level);
     if (carmen.empty()) {
-      std::fprintf(stderr, "robot_node: give --carmen FILE (live mode needs --config)\n");
-      return 2;
+      if (config_file.empty()) {
+        std::fprintf(stderr, "robot_node: give --carmen FILE (offline) or --config FILE (live)\n");
+        return 2;
+      }
+      std::atomic<bool> stop{false};
+      shutdown.on_request([&] { stop = true; });
+      robot_node::LiveNode node(node_options);
+      node.run(stop);
+      return 0;
     }
     auto progress = [&](double f, const slam::FastSlamStats& s) {
       if (quiet) return;

@@ -84,6 +84,7 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
   j["match_failures"] = r.stats.match_failures;
   j["match_evaluations"] = r.stats.match_evaluations;
   j["last_neff"] = r.stats.last_neff;
+  j["mean_match_score"] = r.stats.mean_match_score;
   j["distinct_tiles"] = r.distinct_tiles;
   j["wall_time_s"] = r.wall_time_s;
   j["cpu_time_s"] = r.cpu_time_s;

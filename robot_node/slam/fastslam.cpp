@@ -55,7 +55,9 @@ FastSlam::FastSlam(const FastSlamOptions& options)
       matcher_(options.matcher),
       motion_(options.motion),
       workers_(options.threads),
-      failed_(static_cast<std::size_t>(options.particles), 0) {
+      failed_(static_cast<std::size_t>(options.particles), 0),
+      scores_(static_cast<std::size_t>(options.particles), 0.0),
+      evaluations_(static_cast<std::size_t>(options.particles), 0) {
   particles_.reserve(static_cast<std::size_t>(options.particles));
   for (int i = 0; i < options.particles; ++i) particles_.push_back(Particle{{}, 0.0, ParticleMap(options.map), nullptr});
 }
@@ -127,7 +129,13 @@ void FastSlam::step(const ProcessedScan& scan, const Pose2D& odometry) {
   const OdometryDelta d = decompose(*last_step_odometry_, odometry);
   std::fill(failed_.begin(), failed_.end(), 0);
   workers_.run(particles_.size(), [&](std::size_t i) { update_particle(i, scan, d); });
-  for (auto f : failed_) stats_.match_failures += f;
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    stats_.match_failures += failed_[i];
+    stats_.match_evaluations += static_cast<uint64_t>(evaluations_[i]);
+    score_sum_ += scores_[i];
+    ++score_count_;
+  }
+  stats_.mean_match_score = score_sum_ / static_cast<double>(score_count_);
   maybe_resample();
 }
 
@@ -147,7 +155,13 @@ void FastSlam::update_particle(std::size_t i, const ProcessedScan& scan, const O
   Particle& p = particles_[i];
   std::mt19937_64 rng = particle_rng(options_.seed, stats_.steps, i);
   const Pose2D predicted = MotionModel::predict(p.pose, d);
-  const MatchResult m = matcher_.match(p.map, scan.match_points, predicted);
+  // The climb starts from a motion-model sample, not the noiseless prediction: particles
+  // with the same history then settle in different local optima, which keeps the
+  // hypotheses a loop closure needs (as GMapping does).
+  const Pose2D start = options_.match_from_sample ? motion_.sample(p.pose, d, rng) : predicted;
+  const MatchResult m = matcher_.match(p.map, scan.match_points, start);
+  scores_[i] = m.score;
+  evaluations_[i] = m.evaluations;
   if (m.score < options_.min_match_score) {
     // Nothing to match against (new ground, or lost): odometry alone.
     failed_[i] = 1;

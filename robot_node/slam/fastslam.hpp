@@ -35,6 +35,7 @@ struct FastSlamOptions {
   double min_match_score = 0.15;  // mean field value below which matching failed
   double proposal_linear = 0.02;  // m: spacing of the likelihood samples around a match
   double proposal_angular = 0.01; // rad
+  bool match_from_sample = false;  // start matches from a motion sample (GMapping) instead of the prediction
   unsigned threads = 0;           // 0: one per hardware thread
   MapModel map;
   MatcherOptions matcher;
@@ -49,6 +50,7 @@ struct FastSlamStats {
   uint64_t resamplings = 0;
   uint64_t match_failures = 0;  // particle updates that fell back to odometry sampling
   uint64_t match_evaluations = 0;
+  double mean_match_score = 0.0;  // over all particle updates of the run
   double last_neff = 0.0;
 };
 
@@ -88,6 +90,10 @@ class FastSlam {
   std::optional<Pose2D> last_step_odometry_;
   FastSlamStats stats_;
   std::vector<uint8_t> failed_;  // per particle, this step
+  std::vector<double> scores_;   // per particle, this step
+  std::vector<int> evaluations_; // per particle, this step
+  double score_sum_ = 0.0;
+  uint64_t score_count_ = 0;
   std::size_t best_ = 0;         // reported particle when weights tie (after resampling)
 };
 

@@ -71,6 +71,11 @@ void ParticleMap::recompute_field(int cx, int cy) {
   const int w = 2 * radius_ + 1;
   for (int qy = cy - radius_; qy <= cy + radius_; ++qy) {
     for (int qx = cx - radius_; qx <= cx + radius_; ++qx) {
+      // A cell whose value is above what the removed obstacle gave it owes it nothing.
+      const uint8_t from_removed =
+          kernel_[static_cast<std::size_t>((qy - cy + radius_) * w + qx - cx + radius_)];
+      const uint8_t now = field_.get(qx, qy);
+      if (now > from_removed) continue;
       uint8_t best = 0;
       for (int dy = -radius_; dy <= radius_; ++dy) {
         for (int dx = -radius_; dx <= radius_; ++dx) {
@@ -79,7 +84,7 @@ void ParticleMap::recompute_field(int cx, int cy) {
           }
         }
       }
-      if (field_.get(qx, qy) != best) field_.at(qx, qy) = best;
+      if (now != best) field_.at(qx, qy) = best;
     }
   }
 }

@@ -16,7 +16,7 @@ struct MatcherOptions {
   int refinements = 6;         // step halvings before giving up on improving
   int max_evaluations = 400;   // bound on score evaluations per match
   double z_random = 0.05;      // likelihood floor per beam (unexplained returns)
-  double temperature = 3.0;    // likelihoods are divided by this: beams are not independent
+  double temperature = 15.0;   // likelihoods are divided by this: beams are not independent
   void validate() const;
 };
 
@@ -41,6 +41,7 @@ class ScanMatcher {
 
  private:
   MatcherOptions options_;
+  std::vector<double> log_table_;  // log(z_random + (1 - z_random) f) on a grid of f
 };
 
 }  // namespace sensornet::slam

@@ -1,0 +1,5 @@
+set(SENSORNET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
+
+sensornet_test(slam_test scan_matcher_test.cpp cow_and_resampling_test.cpp)
+target_link_libraries(slam_test PRIVATE sensornet_slam sensornet_sim sensornet_worlds)
+target_compile_definitions(slam_test PRIVATE SENSORNET_SHARED_DATA="${SENSORNET_SHARED_DATA}")
