@@ -1,1 +1,2 @@
 # Filled by later issues.
+add_subdirectory(sim)
