@@ -1,0 +1,14 @@
+# The simulated robot: odometry noise statistics, paths, scans and distortion, the
+# CARMEN reference trajectory, the node's YAML, and the node over DDS.
+if(EXISTS "${PROJECT_SOURCE_DIR}/../shared/data")
+  set(SENSORNET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
+else()
+  set(SENSORNET_SHARED_DATA "/work/shared/data")
+endif()
+
+sensornet_test(sim_robot_test simulated_robot_test.cpp)
+target_link_libraries(sim_robot_test PRIVATE sensornet_sim_robot)
+
+sensornet_test(sim_robot_carmen_test carmen_trajectory_test.cpp)
+target_link_libraries(sim_robot_carmen_test PRIVATE sensornet_sim_robot sensornet_logs sensornet_worlds)
+target_compile_definitions(sim_robot_carmen_test PRIVATE SENSORNET_SHARED_DATA="${SENSORNET_SHARED_DATA}")
