@@ -6,3 +6,4 @@ target_link_libraries(robot_node PRIVATE sensornet_slam sensornet_config sensorn
   nlohmann_json::nlohmann_json CLI11::CLI11)
 sensornet_warnings(robot_node)
 install(TARGETS robot_node RUNTIME DESTINATION bin)
+add_subdirectory(sim)
