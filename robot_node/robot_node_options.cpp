@@ -42,6 +42,8 @@ void read_slam(const ConfigNode& n, slam::FastSlamOptions& o) {
   o.map.field_sigma = map.get("field_sigma", o.map.field_sigma, positive);
   o.map.field_radius = map.get("field_radius", o.map.field_radius, int_range(1, 10));
   const ConfigNode m = n["matcher"];
+  o.matcher.angular_search = m.get("angular_search", o.matcher.angular_search, non_negative);
+  o.matcher.angular_search_step = m.get("angular_search_step", o.matcher.angular_search_step, positive);
   o.matcher.linear_step = m.get("linear_step", o.matcher.linear_step, positive);
   o.matcher.angular_step = m.get("angular_step", o.matcher.angular_step, positive);
   o.matcher.refinements = m.get("refinements", o.matcher.refinements, int_range(0, 20));

@@ -16,6 +16,8 @@ void MatcherOptions::validate() const {
       throw std::invalid_argument(std::string("slam.matcher.") + field + " out of range: " + std::to_string(v));
     }
   };
+  check(angular_search >= 0.0 && angular_search < 1.0, "angular_search", angular_search);
+  check(angular_search_step > 0.0, "angular_search_step", angular_search_step);
   check(linear_step > 0.0, "linear_step", linear_step);
   check(angular_step > 0.0, "angular_step", angular_step);
   check(refinements >= 0 && refinements <= 20, "refinements", refinements);
@@ -66,6 +68,18 @@ double ScanMatcher::log_likelihood(const ParticleMap& map, const std::vector<Poi
 MatchResult ScanMatcher::match(const ParticleMap& map, const std::vector<Point2D>& points,
                                const Pose2D& start) const {
   MatchResult best{start, score(map, points, start), 1};
+  // Heading errors are what odometry gets most wrong and what moves far points most:
+  // scan a window of headings first, then climb from the best one.
+  if (options_.angular_search > 0.0) {
+    const int n = static_cast<int>(std::lround(options_.angular_search / options_.angular_search_step));
+    for (int k = -n; k <= n; ++k) {
+      if (k == 0) continue;
+      const Pose2D p{start.x, start.y, geometry::wrap_angle(start.theta + k * options_.angular_search_step)};
+      const double sc = score(map, points, p);
+      ++best.evaluations;
+      if (sc > best.score) best = {p, sc, best.evaluations};
+    }
+  }
   double lin = options_.linear_step;
   double ang = options_.angular_step;
   int halvings = 0;
