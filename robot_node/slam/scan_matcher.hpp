@@ -11,7 +11,7 @@
 namespace sensornet::slam {
 
 struct MatcherOptions {
-  double angular_search = 0.1;        // rad: heading window scanned before the climb
+  double angular_search = 0.0;        // rad: heading window scanned before the climb (0: none)
   double angular_search_step = 0.01;  // rad
   double linear_step = 0.1;    // m: first step of the climb
   double angular_step = 0.05;  // rad
