@@ -12,7 +12,8 @@ using namespace std::chrono_literals;
 
 dds::ParticipantOptions participant_options(const LiveOptions& o) {
   dds::ParticipantOptions p;
-  p.vendor = o.dds_vendor.empty() ? dds::vendor_from_environment() : dds::parse_vendor(o.dds_vendor);
+  p.vendor =
+      o.dds_vendor.empty() ? dds::vendor_from_environment() : dds::parse_vendor(o.dds_vendor);
   p.domain_id = o.domain;
   p.name = "robot_node/" + o.robot_id;
   if (o.loopback) p.transport = dds::TransportOptions::loopback();
@@ -102,7 +103,8 @@ void LiveNode::publish(bool force) {
     p.pose.pose = slam_.pose();
     pose_writer_.write(p);
   }
-  if (slam_.stats().steps > last_steps_published_ && (force || now >= next_trajectory_)) {
+  const bool changed = slam_.stats().steps > last_steps_published_;
+  if (slam_.stats().steps > 0 && (force || (changed && now >= next_trajectory_))) {
     next_trajectory_ = now + period(options_.live.trajectory_rate_hz);
     Trajectory t;
     t.header = {stamp, "map"};
@@ -110,7 +112,7 @@ void LiveNode::publish(bool force) {
     t.poses = slam_.trajectory();
     trajectory_writer_.write(t);
   }
-  if (slam_.stats().steps > last_steps_published_ && (force || now >= next_map_)) {
+  if (slam_.stats().steps > 0 && (force || (changed && now >= next_map_))) {
     next_map_ = now + period(options_.live.map_rate_hz);
     OccupancyGrid m = slam_.map();
     m.header = {stamp, "map"};
@@ -143,14 +145,17 @@ void LiveNode::publish(bool force) {
 
 void LiveNode::run(const std::atomic<bool>& stop) {
   spdlog::info("robot {}: FastSLAM with {} particles, on {} domain {}", options_.live.robot_id,
-               options_.slam.particles, dds::to_string(participant_.vendor()), options_.live.domain);
+               options_.slam.particles, dds::to_string(participant_.vendor()),
+               options_.live.domain);
   while (!stop.load()) {
     participant_.spin_once(50ms);
     process_ready_scans();
     publish(false);
   }
   publish(true);
+  // Latched topics: late readers get them from this writer only while it lives.
   map_writer_.wait_for_acks(2s);
+  trajectory_writer_.wait_for_acks(2s);
   spdlog::info("robot {}: stopped after {} scans, {} filter steps", options_.live.robot_id,
                slam_.stats().scans, slam_.stats().steps);
 }

@@ -11,10 +11,10 @@
 
 #include "live_node.hpp"
 #include "offline_run.hpp"
-#include "sensornet/app/shutdown.hpp"
 #include "robot_node_options.hpp"
-#include "sensornet/config/config_node.hpp"
 #include "sensornet/app/logging.hpp"
+#include "sensornet/app/shutdown.hpp"
+#include "sensornet/config/config_node.hpp"
 #include "sensornet/version.hpp"
 
 int main(int argc, char** argv) {
@@ -69,15 +69,18 @@ int main(int argc, char** argv) {
     }
     auto progress = [&](double f, const slam::FastSlamStats& s) {
       if (quiet) return;
-      std::fprintf(stderr, "\r%5.1f %%  scans %llu  steps %llu  resamplings %llu  Neff %.1f   ", 100.0 * f,
-                   static_cast<unsigned long long>(s.scans), static_cast<unsigned long long>(s.steps),
+      std::fprintf(stderr, "\r%5.1f %%  scans %llu  steps %llu  resamplings %llu  Neff %.1f   ",
+                   100.0 * f, static_cast<unsigned long long>(s.scans),
+                   static_cast<unsigned long long>(s.steps),
                    static_cast<unsigned long long>(s.resamplings), s.last_neff);
     };
     const auto r = robot_node::run_offline(carmen, out, options, progress);
     if (!quiet) std::fprintf(stderr, "\n");
-    spdlog::info("{} scans, {} steps, {} resamplings, {} match failures; {:.2f} s wall, {:.2f} s CPU, {:.0f} MB peak; wrote {}",
-                 r.stats.scans, r.stats.steps, r.stats.resamplings, r.stats.match_failures, r.wall_time_s,
-                 r.cpu_time_s, r.peak_rss_mb, out.string());
+    spdlog::info(
+        "{} scans, {} steps, {} resamplings, {} match failures; {:.2f} s wall, {:.2f} s CPU, "
+        "{:.0f} MB peak; wrote {}",
+        r.stats.scans, r.stats.steps, r.stats.resamplings, r.stats.match_failures, r.wall_time_s,
+        r.cpu_time_s, r.peak_rss_mb, out.string());
     return 0;
   } catch (const std::exception& e) {
     spdlog::critical("{}", e.what());

@@ -43,11 +43,14 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
   slam::FastSlam slam(options);
   while (auto rec = reader.next_scan()) {
     slam.add_scan(rec->scan, rec->odom_pose);
-    if (progress && slam.stats().scans % 25 == 0) progress(reader.progress().fraction(), slam.stats());
+    if (progress && slam.stats().scans % 25 == 0)
+      progress(reader.progress().fraction(), slam.stats());
   }
-  if (slam.stats().scans == 0) throw std::runtime_error(log.string() + ": no laser scans in the log");
+  if (slam.stats().scans == 0)
+    throw std::runtime_error(log.string() + ": no laser scans in the log");
   if (!reader.stats().stream_error.empty()) {
-    std::fprintf(stderr, "warning: %s (kept the %llu scans before it)\n", reader.stats().stream_error.c_str(),
+    std::fprintf(stderr, "warning: %s (kept the %llu scans before it)\n",
+                 reader.stats().stream_error.c_str(),
                  static_cast<unsigned long long>(slam.stats().scans));
   }
   if (progress) progress(1.0, slam.stats());
@@ -57,7 +60,8 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
     std::ofstream traj(out_dir / "trajectory.txt");
     traj << std::setprecision(9);
     for (const auto& p : slam.trajectory()) {
-      traj << p.stamp.seconds() << ' ' << p.pose.x << ' ' << p.pose.y << ' ' << p.pose.theta << '\n';
+      traj << p.stamp.seconds() << ' ' << p.pose.x << ' ' << p.pose.y << ' ' << p.pose.theta
+           << '\n';
     }
   }
   OccupancyGrid map = slam.map();

@@ -20,8 +20,9 @@ struct OfflineResult {
 
 // Writes out_dir/trajectory.txt, map.pgm + map.yaml, map.png and stats.json.
 // `progress(fraction)` is called now and then.
-OfflineResult run_offline(const std::filesystem::path& log, const std::filesystem::path& out_dir,
-                          const slam::FastSlamOptions& options,
-                          const std::function<void(double, const slam::FastSlamStats&)>& progress = {});
+OfflineResult run_offline(
+    const std::filesystem::path& log, const std::filesystem::path& out_dir,
+    const slam::FastSlamOptions& options,
+    const std::function<void(double, const slam::FastSlamStats&)>& progress = {});
 
 }  // namespace sensornet::robot_node

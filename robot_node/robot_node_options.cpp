@@ -16,8 +16,9 @@ Check<double> non_negative = config::non_negative;
 
 Check<int> int_range(int lo, int hi) {
   return [lo, hi](const int& v) {
-    return v >= lo && v <= hi ? std::string()
-                              : "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    return v >= lo && v <= hi
+               ? std::string()
+               : "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   };
 }
 
@@ -43,11 +44,13 @@ void read_slam(const ConfigNode& n, slam::FastSlamOptions& o) {
   o.map.field_radius = map.get("field_radius", o.map.field_radius, int_range(1, 10));
   const ConfigNode m = n["matcher"];
   o.matcher.angular_search = m.get("angular_search", o.matcher.angular_search, non_negative);
-  o.matcher.angular_search_step = m.get("angular_search_step", o.matcher.angular_search_step, positive);
+  o.matcher.angular_search_step =
+      m.get("angular_search_step", o.matcher.angular_search_step, positive);
   o.matcher.linear_step = m.get("linear_step", o.matcher.linear_step, positive);
   o.matcher.angular_step = m.get("angular_step", o.matcher.angular_step, positive);
   o.matcher.refinements = m.get("refinements", o.matcher.refinements, int_range(0, 20));
-  o.matcher.max_evaluations = m.get("max_evaluations", o.matcher.max_evaluations, int_range(1, 100000));
+  o.matcher.max_evaluations =
+      m.get("max_evaluations", o.matcher.max_evaluations, int_range(1, 100000));
   o.matcher.z_random = m.get("z_random", o.matcher.z_random, config::in_range(0.001, 0.999));
   o.matcher.temperature = m.get("temperature", o.matcher.temperature, positive);
   const ConfigNode mo = n["motion"];
@@ -79,11 +82,12 @@ RobotNodeOptions parse_robot_node_options(const std::string& yaml, const std::st
   const ConfigNode live = root["live"];
   o.live.robot_id = live.get("robot_id", o.live.robot_id);
   const ConfigNode dds = root["dds"];
-  o.live.dds_vendor = dds.get("vendor", o.live.dds_vendor, Check<std::string>([](const std::string& v) {
-                                return v.empty() || v == "fastdds" || v == "cyclonedds"
-                                           ? std::string()
-                                           : "must be fastdds or cyclonedds (is '" + v + "')";
-                              }));
+  o.live.dds_vendor =
+      dds.get("vendor", o.live.dds_vendor, Check<std::string>([](const std::string& v) {
+                return v.empty() || v == "fastdds" || v == "cyclonedds"
+                           ? std::string()
+                           : "must be fastdds or cyclonedds (is '" + v + "')";
+              }));
   o.live.domain = dds.get<uint32_t>("domain", o.live.domain, [](const uint32_t& d) {
     return d <= 232 ? std::string() : std::string("must be in [0, 232]");
   });

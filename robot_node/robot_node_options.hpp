@@ -16,7 +16,7 @@ struct LiveOptions {
   uint32_t domain = 0;
   bool loopback = true;
   std::vector<std::string> peers;
-  double map_rate_hz = 1.0;      // at most
+  double map_rate_hz = 1.0;  // at most
   double pose_rate_hz = 10.0;
   double trajectory_rate_hz = 1.0;
   double status_rate_hz = 1.0;

@@ -78,8 +78,9 @@ class CowTiles {
   }
   // Tiles no other copy shares.
   std::size_t private_tiles() const {
-    return static_cast<std::size_t>(std::count_if(
-        tiles_.begin(), tiles_.end(), [](const auto& t) { return t != nullptr && t.use_count() == 1; }));
+    return static_cast<std::size_t>(std::count_if(tiles_.begin(), tiles_.end(), [](const auto& t) {
+      return t != nullptr && t.use_count() == 1;
+    }));
   }
   // Distinct tiles over several maps (for memory accounting).
   static std::size_t distinct_tiles(const std::vector<const CowTiles*>& maps) {

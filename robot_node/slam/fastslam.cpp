@@ -35,12 +35,14 @@ struct FastSlam::Particle {
 
 void FastSlamOptions::validate() const {
   auto fail = [](const char* field, double v) {
-    throw std::invalid_argument(std::string("slam.") + field + " out of range: " + std::to_string(v));
+    throw std::invalid_argument(std::string("slam.") + field +
+                                " out of range: " + std::to_string(v));
   };
   if (particles < 1 || particles > 10000) fail("particles", particles);
   if (!(linear_update > 0.0)) fail("linear_update", linear_update);
   if (!(angular_update > 0.0)) fail("angular_update", angular_update);
-  if (!(resample_threshold >= 0.0 && resample_threshold <= 1.0)) fail("resample_threshold", resample_threshold);
+  if (!(resample_threshold >= 0.0 && resample_threshold <= 1.0))
+    fail("resample_threshold", resample_threshold);
   if (!(min_match_score >= 0.0 && min_match_score < 1.0)) fail("min_match_score", min_match_score);
   if (!(proposal_linear > 0.0)) fail("proposal_linear", proposal_linear);
   if (!(proposal_angular > 0.0)) fail("proposal_angular", proposal_angular);
@@ -59,7 +61,8 @@ FastSlam::FastSlam(const FastSlamOptions& options)
       scores_(static_cast<std::size_t>(options.particles), 0.0),
       evaluations_(static_cast<std::size_t>(options.particles), 0) {
   particles_.reserve(static_cast<std::size_t>(options.particles));
-  for (int i = 0; i < options.particles; ++i) particles_.push_back(Particle{{}, 0.0, ParticleMap(options.map), nullptr});
+  for (int i = 0; i < options.particles; ++i)
+    particles_.push_back(Particle{{}, 0.0, ParticleMap(options.map), nullptr});
 }
 
 FastSlam::~FastSlam() = default;
@@ -79,7 +82,8 @@ Pose2D FastSlam::pose() const {
 
 std::vector<TimedPose2D> FastSlam::trajectory() const {
   std::vector<TimedPose2D> out;
-  for (const PathNode* n = particles_[best_particle()].path.get(); n != nullptr; n = n->parent.get()) {
+  for (const PathNode* n = particles_[best_particle()].path.get(); n != nullptr;
+       n = n->parent.get()) {
     out.push_back(n->pose);
   }
   std::reverse(out.begin(), out.end());
@@ -109,7 +113,8 @@ void FastSlam::append_path(const Time& stamp, const Pose2D& odometry) {
   // Between steps a particle moves by odometry from its pose at the last step.
   const Pose2D since = geometry::between(*last_step_odometry_, odometry);
   for (auto& p : particles_) {
-    p.path = std::make_shared<const PathNode>(PathNode{{stamp, geometry::compose(p.pose, since)}, p.path});
+    p.path = std::make_shared<const PathNode>(
+        PathNode{{stamp, geometry::compose(p.pose, since)}, p.path});
   }
 }
 
@@ -121,7 +126,8 @@ void FastSlam::step(const ProcessedScan& scan, const Pose2D& odometry) {
     workers_.run(particles_.size(), [&](std::size_t i) {
       Particle& p = particles_[i];
       std::vector<Point2D> ends(scan.ray_ends.size());
-      for (std::size_t k = 0; k < ends.size(); ++k) ends[k] = geometry::transform(p.pose, scan.ray_ends[k]);
+      for (std::size_t k = 0; k < ends.size(); ++k)
+        ends[k] = geometry::transform(p.pose, scan.ray_ends[k]);
       p.map.insert_rays(geometry::transform(p.pose, scan.lidar_origin), ends, scan.hit);
     });
     return;
@@ -143,7 +149,8 @@ namespace {
 
 // A random stream per (seed, step, particle): the same results whatever thread runs it.
 std::mt19937_64 particle_rng(uint64_t seed, uint64_t step, std::size_t particle) {
-  uint64_t z = seed * 0x9e3779b97f4a7c15ULL + step * 0xbf58476d1ce4e5b9ULL + particle * 0x94d049bb133111ebULL;
+  uint64_t z = seed * 0x9e3779b97f4a7c15ULL + step * 0xbf58476d1ce4e5b9ULL +
+               particle * 0x94d049bb133111ebULL;
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
   return std::mt19937_64(z ^ (z >> 31));
@@ -179,7 +186,8 @@ void FastSlam::update_particle(std::size_t i, const ProcessedScan& scan, const O
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dt = -1; dt <= 1; ++dt, ++k) {
-          at[k] = {m.pose.x + dx * options_.proposal_linear, m.pose.y + dy * options_.proposal_linear,
+          at[k] = {m.pose.x + dx * options_.proposal_linear,
+                   m.pose.y + dy * options_.proposal_linear,
                    m.pose.theta + dt * options_.proposal_angular};
           const double ex = (at[k].x - predicted.x) / sxy;
           const double ey = (at[k].y - predicted.y) / sxy;
@@ -203,7 +211,8 @@ void FastSlam::update_particle(std::size_t i, const ProcessedScan& scan, const O
     double cov[3][3] = {};
     for (k = 0; k < 27; ++k) {
       const double w = std::exp(logw[k] - max) / sum;
-      const double e[3] = {at[k].x - mean[0], at[k].y - mean[1], at[k].theta - m.pose.theta - mean[2]};
+      const double e[3] = {at[k].x - mean[0], at[k].y - mean[1],
+                           at[k].theta - m.pose.theta - mean[2]};
       for (int r = 0; r < 3; ++r) {
         for (int c = 0; c < 3; ++c) cov[r][c] += w * e[r] * e[c];
       }
@@ -225,7 +234,8 @@ void FastSlam::update_particle(std::size_t i, const ProcessedScan& scan, const O
     p.log_weight += max + std::log(sum);
   }
   std::vector<Point2D> ends(scan.ray_ends.size());
-  for (std::size_t j = 0; j < ends.size(); ++j) ends[j] = geometry::transform(p.pose, scan.ray_ends[j]);
+  for (std::size_t j = 0; j < ends.size(); ++j)
+    ends[j] = geometry::transform(p.pose, scan.ray_ends[j]);
   p.map.insert_rays(geometry::transform(p.pose, scan.lidar_origin), ends, scan.hit);
 }
 
@@ -237,7 +247,8 @@ void FastSlam::maybe_resample() {
   // Keep log-weights bounded: subtract the max (relative weights are what matter).
   const double max = *std::max_element(logw.begin(), logw.end());
   for (auto& p : particles_) p.log_weight -= max;
-  if (stats_.last_neff >= options_.resample_threshold * static_cast<double>(particles_.size())) return;
+  if (stats_.last_neff >= options_.resample_threshold * static_cast<double>(particles_.size()))
+    return;
   ++stats_.resamplings;
   std::mt19937_64 rng = particle_rng(options_.seed ^ 0x5e5a, stats_.steps, 0);
   std::uniform_real_distribution<double> u(0.0, 1.0 / static_cast<double>(particles_.size()));
@@ -252,7 +263,8 @@ void FastSlam::maybe_resample() {
   // The heaviest particle before resampling stays the reported one: its first copy.
   const std::size_t heaviest =
       static_cast<std::size_t>(std::max_element(w.begin(), w.end()) - w.begin());
-  best_ = static_cast<std::size_t>(std::find(survivors.begin(), survivors.end(), heaviest) - survivors.begin());
+  best_ = static_cast<std::size_t>(std::find(survivors.begin(), survivors.end(), heaviest) -
+                                   survivors.begin());
 }
 
 std::size_t FastSlam::distinct_tiles() const {
@@ -262,7 +274,8 @@ std::size_t FastSlam::distinct_tiles() const {
     occ.push_back(&p.map.occupancy_tiles());
     field.push_back(&p.map.field_tiles());
   }
-  return CowTiles<ParticleMap::LogOdds>::distinct_tiles(occ) + CowTiles<uint8_t>::distinct_tiles(field);
+  return CowTiles<ParticleMap::LogOdds>::distinct_tiles(occ) +
+         CowTiles<uint8_t>::distinct_tiles(field);
 }
 
 }  // namespace sensornet::slam

@@ -29,14 +29,15 @@ namespace sensornet::slam {
 struct FastSlamOptions {
   int particles = 30;
   uint64_t seed = 1;
-  double linear_update = 0.5;     // m of odometry travel that triggers a filter step
-  double angular_update = 0.25;   // rad of odometry rotation that triggers a step
+  double linear_update = 0.5;       // m of odometry travel that triggers a filter step
+  double angular_update = 0.25;     // rad of odometry rotation that triggers a step
   double resample_threshold = 0.5;  // resample when Neff < this x particles
-  double min_match_score = 0.15;  // mean field value below which matching failed
-  double proposal_linear = 0.02;  // m: spacing of the likelihood samples around a match
-  double proposal_angular = 0.01; // rad
-  bool match_from_sample = false;  // start matches from a motion sample (GMapping) instead of the prediction
-  unsigned threads = 0;           // 0: one per hardware thread
+  double min_match_score = 0.15;    // mean field value below which matching failed
+  double proposal_linear = 0.02;    // m: spacing of the likelihood samples around a match
+  double proposal_angular = 0.01;   // rad
+  bool match_from_sample =
+      false;             // start matches from a motion sample (GMapping) instead of the prediction
+  unsigned threads = 0;  // 0: one per hardware thread
   MapModel map;
   MatcherOptions matcher;
   MotionNoise motion;
@@ -89,12 +90,12 @@ class FastSlam {
   std::vector<Particle> particles_;
   std::optional<Pose2D> last_step_odometry_;
   FastSlamStats stats_;
-  std::vector<uint8_t> failed_;  // per particle, this step
-  std::vector<double> scores_;   // per particle, this step
-  std::vector<int> evaluations_; // per particle, this step
+  std::vector<uint8_t> failed_;   // per particle, this step
+  std::vector<double> scores_;    // per particle, this step
+  std::vector<int> evaluations_;  // per particle, this step
   double score_sum_ = 0.0;
   uint64_t score_count_ = 0;
-  std::size_t best_ = 0;         // reported particle when weights tie (after resampling)
+  std::size_t best_ = 0;  // reported particle when weights tie (after resampling)
 };
 
 }  // namespace sensornet::slam

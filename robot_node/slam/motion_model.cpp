@@ -12,7 +12,8 @@ void MotionNoise::validate() const {
   for (const auto& [name, v] : {std::pair{"alpha1", alpha1}, std::pair{"alpha2", alpha2},
                                 std::pair{"alpha3", alpha3}, std::pair{"alpha4", alpha4}}) {
     if (!(v >= 0.0 && v < 10.0)) {
-      throw std::invalid_argument(std::string("slam.motion.") + name + " must be in [0, 10): " + std::to_string(v));
+      throw std::invalid_argument(std::string("slam.motion.") + name +
+                                  " must be in [0, 10): " + std::to_string(v));
     }
   }
 }

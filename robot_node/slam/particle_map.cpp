@@ -19,7 +19,8 @@ ParticleMap::LogOdds fixed(double p) {
 void MapModel::validate() const {
   auto check = [](bool ok, const char* field, double v) {
     if (!ok) {
-      throw std::invalid_argument(std::string("slam.map.") + field + " out of range: " + std::to_string(v));
+      throw std::invalid_argument(std::string("slam.map.") + field +
+                                  " out of range: " + std::to_string(v));
     }
   };
   check(resolution > 0.0 && resolution <= 1.0, "resolution", resolution);
@@ -80,7 +81,8 @@ void ParticleMap::recompute_field(int cx, int cy) {
       for (int dy = -radius_; dy <= radius_; ++dy) {
         for (int dx = -radius_; dx <= radius_; ++dx) {
           if (occupancy_.get(qx + dx, qy + dy) > occupied_) {
-            best = std::max(best, kernel_[static_cast<std::size_t>((dy + radius_) * w + dx + radius_)]);
+            best = std::max(best,
+                            kernel_[static_cast<std::size_t>((dy + radius_) * w + dx + radius_)]);
           }
         }
       }
@@ -146,7 +148,8 @@ OccupancyGrid ParticleMap::to_occupancy_grid() const {
   g.data.assign(std::size_t{g.width} * g.height, OccupancyGrid::kUnknown);
   for (uint32_t y = 0; y < g.height; ++y) {
     for (uint32_t x = 0; x < g.width; ++x) {
-      const LogOdds v = occupancy_.get(x0 * kS + static_cast<int>(x), y0 * kS + static_cast<int>(y));
+      const LogOdds v =
+          occupancy_.get(x0 * kS + static_cast<int>(x), y0 * kS + static_cast<int>(y));
       if (v == 0) continue;  // never observed
       g.data[std::size_t{y} * g.width + x] =
           static_cast<int8_t>(std::lround(100.0 / (1.0 + std::exp(-v / 1024.0))));

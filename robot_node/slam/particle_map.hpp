@@ -16,14 +16,14 @@
 namespace sensornet::slam {
 
 struct MapModel {
-  double resolution = 0.05;        // m per cell
-  double p_hit = 0.7;              // P(occupied | beam ended in the cell)
-  double p_miss = 0.4;             // P(occupied | beam passed through)
-  double p_min = 0.12;             // clamps: the map can always change its mind
+  double resolution = 0.05;  // m per cell
+  double p_hit = 0.7;        // P(occupied | beam ended in the cell)
+  double p_miss = 0.4;       // P(occupied | beam passed through)
+  double p_min = 0.12;       // clamps: the map can always change its mind
   double p_max = 0.97;
-  double p_occupied = 0.6;         // a cell above this counts as an obstacle
-  double field_sigma = 0.05;       // m: spread of an obstacle in the likelihood field
-  int field_radius = 3;            // cells: reach of an obstacle in the field
+  double p_occupied = 0.6;    // a cell above this counts as an obstacle
+  double field_sigma = 0.05;  // m: spread of an obstacle in the likelihood field
+  int field_radius = 3;       // cells: reach of an obstacle in the field
   void validate() const;
 };
 

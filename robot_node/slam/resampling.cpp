@@ -26,7 +26,8 @@ std::vector<std::size_t> low_variance_resample(const std::vector<double>& weight
   const std::size_t n = weights.size();
   if (n == 0) return {};
   const double step = 1.0 / static_cast<double>(n);
-  if (!(u >= 0.0 && u < step)) throw std::invalid_argument("low_variance_resample: u must be in [0, 1/N)");
+  if (!(u >= 0.0 && u < step))
+    throw std::invalid_argument("low_variance_resample: u must be in [0, 1/N)");
   std::vector<std::size_t> out;
   out.reserve(n);
   double cumulative = weights[0];

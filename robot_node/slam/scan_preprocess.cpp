@@ -28,7 +28,8 @@ ProcessedScan preprocess(const LaserScan& scan, const PreprocessOptions& options
     out.motion_corrected = true;
   }
   const double t0 = scan.header.stamp.seconds();
-  const double range_max = scan.range_max > 0.0F ? double{scan.range_max} : std::numeric_limits<double>::infinity();
+  const double range_max =
+      scan.range_max > 0.0F ? double{scan.range_max} : std::numeric_limits<double>::infinity();
   const double range_min = std::max(options.range_min, double{scan.range_min});
   uint32_t returns = 0;
   out.ray_ends.reserve(scan.ranges.size());

@@ -23,10 +23,10 @@ struct PreprocessOptions {
 };
 
 struct ProcessedScan {
-  std::vector<Point2D> ray_ends;  // robot frame, one per usable beam
-  std::vector<uint8_t> hit;       // the ray ended on an obstacle
+  std::vector<Point2D> ray_ends;      // robot frame, one per usable beam
+  std::vector<uint8_t> hit;           // the ray ended on an obstacle
   std::vector<Point2D> match_points;  // robot frame, returns only (decimated)
-  Point2D lidar_origin;           // robot frame
+  Point2D lidar_origin;               // robot frame
   uint32_t invalid_beams = 0;
   uint32_t cropped_beams = 0;
   bool motion_corrected = false;

@@ -39,7 +39,8 @@ TEST(CowTiles, AWriteNeverChangesAnotherCopy) {
     for (int y = -100; y <= 100; ++y) {
       for (int x = -100; x <= 100; ++x) {
         const auto it = models[m].find({x, y});
-        ASSERT_EQ(maps[m].get(x, y), it == models[m].end() ? 0 : it->second) << m << " " << x << "," << y;
+        ASSERT_EQ(maps[m].get(x, y), it == models[m].end() ? 0 : it->second)
+            << m << " " << x << "," << y;
       }
     }
   }

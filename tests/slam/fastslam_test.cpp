@@ -44,8 +44,8 @@ TEST(FastSlam, IntelLabAteFarBelowOdometry) {
   ASSERT_EQ(est.size(), ref.poses.size());
   const auto ate = eval::compute_ate(stamped(est), ref.poses);
   const auto odo = eval::compute_ate(stamped(odometry), ref.poses);
-  std::printf("ATE RMSE %.3f m (odometry %.3f m), %llu resamplings, %llu match failures\n", ate.rmse,
-              odo.rmse, static_cast<unsigned long long>(slam.stats().resamplings),
+  std::printf("ATE RMSE %.3f m (odometry %.3f m), %llu resamplings, %llu match failures\n",
+              ate.rmse, odo.rmse, static_cast<unsigned long long>(slam.stats().resamplings),
               static_cast<unsigned long long>(slam.stats().match_failures));
   EXPECT_LT(ate.rmse, 0.25);
   EXPECT_GT(odo.rmse, 5.0);
@@ -73,11 +73,13 @@ TEST(FastSlam, SameSeedSameResultOnOneThreadOrTwo) {
 // Simulation: a UTM-30LX robot on the first part of the Intel reference path, noisy
 // odometry; SLAM against the exact true path and the world map.
 TEST(FastSlam, SimulatedRobotTracksTheTruePathAndMapsTheWorld) {
-  const OccupancyGrid world_grid = worlds::map_carmen_log(SENSORNET_SHARED_DATA "/carmen/intel-corrected.log.gz");
+  const OccupancyGrid world_grid =
+      worlds::map_carmen_log(SENSORNET_SHARED_DATA "/carmen/intel-corrected.log.gz");
   auto world = std::make_shared<sim::World>(world_grid);
   // Waypoints along the first part of the log's path (about a quarter of the
   // building), driven like a differential drive: turn on the spot, then straight.
-  auto path = robot_sim::load_carmen_trajectory(SENSORNET_SHARED_DATA "/carmen/intel-corrected.log.gz");
+  auto path =
+      robot_sim::load_carmen_trajectory(SENSORNET_SHARED_DATA "/carmen/intel-corrected.log.gz");
   path.resize(120);
   robot_sim::SimRobotOptions ro;
   ro.world = world;
@@ -102,12 +104,13 @@ TEST(FastSlam, SimulatedRobotTracksTheTruePathAndMapsTheWorld) {
   }
   ASSERT_GT(truth.size(), 100U);
   const auto ate = eval::compute_ate(stamped(slam.trajectory()), stamped(truth));
-  std::printf("simulation: %zu scans, ATE RMSE %.3f m, max %.3f m\n", truth.size(), ate.rmse, ate.max);
+  std::printf("simulation: %zu scans, ATE RMSE %.3f m, max %.3f m\n", truth.size(), ate.rmse,
+              ate.max);
   EXPECT_LT(ate.rmse, 0.10);
   // The map, in the world frame (the filter starts at the true start pose).
   const auto agreement = testing::map_agreement(slam.map(), Pose2D{}, world_grid);
-  std::printf("map agreement %.4f over %zu cells, occupied %.4f\n", agreement.fraction(), agreement.compared,
-              agreement.occupied_fraction());
+  std::printf("map agreement %.4f over %zu cells, occupied %.4f\n", agreement.fraction(),
+              agreement.compared, agreement.occupied_fraction());
   EXPECT_GT(agreement.compared, 20000U);
   EXPECT_GE(agreement.fraction(), 0.95);
 }

@@ -65,6 +65,10 @@ std::string ChildProcess::read_all() {
   return out;
 }
 
+void ChildProcess::terminate() {
+  if (pid_ > 0) ::kill(pid_, SIGTERM);
+}
+
 int ChildProcess::wait() {
   int status = 0;
   if (pid_ <= 0 || ::waitpid(pid_, &status, 0) != pid_) return -1;

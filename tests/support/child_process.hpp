@@ -24,6 +24,8 @@ class ChildProcess {
   std::string read_all();
   // Waits for the child to end; its exit code, or 128 + signal.
   int wait();
+  // Sends SIGTERM (a clean stop request) to the child.
+  void terminate();
 
  private:
   pid_t pid_ = -1;
