@@ -22,7 +22,7 @@ using namespace std::chrono_literals;
 
 class SensorNodeDds : public ::testing::TestWithParam<dds::Vendor> {};
 
-std::filesystem::path write_config(const std::string& vendor, uint32_t domain) {
+std::filesystem::path write_config(const std::string& vendor, uint32_t domain, int max_scans = 50) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("sensornet-sensor-node-" + vendor + "-" + std::to_string(domain));
   std::filesystem::create_directories(dir);
@@ -38,7 +38,9 @@ std::filesystem::path write_config(const std::string& vendor, uint32_t domain) {
                          "/carmen/intel-corrected.log.gz}\n"
                          "    pose: [0.6, 0.0, 0.0]\n"
                          "    realtime: true\n"
-                         "    max_scans: 50\n"
+                         "    max_scans: "
+                      << max_scans
+                      << "\n"
                          "publish: {map_rate_hz: 5.0}\n";
   return path;
 }
@@ -95,6 +97,32 @@ TEST_P(SensorNodeDds, SubscriberReceivesScansTheLocalMapAndStatus) {
   std::map<std::string, uint64_t> counters;
   for (const auto& c : last_status->counters) counters[c.name] = c.value;
   EXPECT_EQ(counters["scans"], 50U);
+}
+
+TEST_P(SensorNodeDds, StopsCleanlyOnSigtermAndPublishesItsLastMap) {
+  testing::DomainLease domain;
+  const std::string vendor(dds::to_string(GetParam()));
+  dds::ParticipantOptions po;
+  po.vendor = GetParam();
+  po.domain_id = domain.id();
+  po.transport = dds::TransportOptions::loopback();
+  dds::Participant participant(po);
+  auto scans = participant.create_reader(topics::kSensorScan);
+  auto maps = participant.create_reader(topics::kSensorMap);
+  testing::ChildProcess node({SENSORNET_SENSOR_NODE, "--config",
+                              write_config(vendor, domain.id(), 0).string(), "--log-level",
+                              "warn"});
+  ASSERT_TRUE(scans.wait(60s)) << "the node never published a scan";
+  node.terminate();
+  EXPECT_EQ(node.wait(), 0);
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  std::optional<OccupancyGrid> map;
+  while (!map && std::chrono::steady_clock::now() < deadline) {
+    maps.wait(100ms);
+    for (auto& m : maps.take()) map = std::move(m.data);
+  }
+  ASSERT_TRUE(map.has_value());
+  EXPECT_EQ(map->map_id, "s7");
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, SensorNodeDds, testing::all_vendors(), testing::vendor_name);
