@@ -50,10 +50,26 @@ class ParticleMap {
     const int j = static_cast<int>(fv);
     const double a = u - fu;
     const double b = v - fv;
-    const double f00 = field_.get(i, j);
-    const double f10 = field_.get(i + 1, j);
-    const double f01 = field_.get(i, j + 1);
-    const double f11 = field_.get(i + 1, j + 1);
+    double f00;
+    double f10;
+    double f01;
+    double f11;
+    using Tiles = CowTiles<uint8_t>;
+    if ((i & Tiles::kMask) != Tiles::kMask && (j & Tiles::kMask) != Tiles::kMask) {
+      // All four cells in one tile (15 times in 16): one tile lookup, not four.
+      const Tiles::Tile* t = field_.find(i >> Tiles::kBits, j >> Tiles::kBits);
+      if (t == nullptr) return 0.0;
+      const std::size_t o = Tiles::offset(i, j);
+      f00 = t->cells[o];
+      f10 = t->cells[o + 1];
+      f01 = t->cells[o + Tiles::kSize];
+      f11 = t->cells[o + Tiles::kSize + 1];
+    } else {
+      f00 = field_.get(i, j);
+      f10 = field_.get(i + 1, j);
+      f01 = field_.get(i, j + 1);
+      f11 = field_.get(i + 1, j + 1);
+    }
     return ((1 - b) * ((1 - a) * f00 + a * f10) + b * ((1 - a) * f01 + a * f11)) * (1.0 / 255.0);
   }
   LogOdds log_odds(int cx, int cy) const { return occupancy_.get(cx, cy); }
