@@ -52,6 +52,19 @@ LiveNode::LiveNode(const RobotNodeOptions& options)
       next_status_(started_),
       next_pose_(started_) {
   odom_reader_.on_sample([this](const dds::Sample<Odometry>& s) { on_odometry(s.data); });
+  if (options_.slam.use_sensor_maps) {
+    // Fixed sensors' maps at fusion_server's locked poses weigh the particles too.
+    estimate_reader_.emplace(participant_.create_reader(topics::kSensorPose));
+    sensor_map_reader_.emplace(participant_.create_reader(topics::kSensorMap, {.queue_capacity = 64}));
+    estimate_reader_->on_sample([this](const dds::Sample<SensorPoseEstimate>& s) {
+      estimates_[s.data.sensor_id] = s.data;
+      evidence_dirty_ = true;
+    });
+    sensor_map_reader_->on_sample([this](const dds::Sample<OccupancyGrid>& s) {
+      sensor_maps_[s.data.map_id] = s.data;
+      evidence_dirty_ = true;
+    });
+  }
   scan_reader_.on_sample([this](const dds::Sample<LaserScan>& s) { on_scan(s.data); });
 }
 
@@ -90,6 +103,18 @@ void LiveNode::process_ready_scans() {
     slam_.add_scan(scan, *odom, [&buffer, odom](double t) { return buffer.at(t).value_or(*odom); });
     pending_.pop_front();
   }
+}
+
+void LiveNode::rebuild_sensor_evidence() {
+  std::vector<slam::PlacedSensorMap> placed;
+  for (const auto& [id, e] : estimates_) {
+    if (e.state != RegistrationState::kLocked) continue;
+    const auto m = sensor_maps_.find(id);
+    if (m != sensor_maps_.end()) placed.push_back({m->second, e.pose.pose});
+  }
+  slam_.set_sensor_evidence(placed.empty() ? nullptr
+                                           : std::make_shared<slam::SensorEvidence>(options_.slam.map, placed));
+  spdlog::info("robot {}: {} placed sensor maps used as evidence", options_.live.robot_id, placed.size());
 }
 
 void LiveNode::publish(bool force) {
@@ -149,6 +174,12 @@ void LiveNode::run(const std::atomic<bool>& stop) {
                options_.live.domain);
   while (!stop.load()) {
     participant_.spin_once(50ms);
+    if (evidence_dirty_ && Clock::now() >= next_evidence_) {
+      // Rebuilding costs a pass over every sensor map: at most every 5 s.
+      evidence_dirty_ = false;
+      next_evidence_ = Clock::now() + 5s;
+      rebuild_sensor_evidence();
+    }
     process_ready_scans();
     publish(false);
   }

@@ -5,6 +5,9 @@
 #include <atomic>
 #include <chrono>
 #include <deque>
+#include <map>
+#include <optional>
+#include <string>
 
 #include "fastslam.hpp"
 #include "odometry_buffer.hpp"
@@ -23,6 +26,7 @@ class LiveNode {
   void on_scan(const LaserScan& scan);
   void process_ready_scans();
   void publish(bool force);
+  void rebuild_sensor_evidence();
 
   RobotNodeOptions options_;
   slam::FastSlam slam_;
@@ -31,6 +35,12 @@ class LiveNode {
   dds::Participant participant_;
   dds::Reader<Odometry> odom_reader_;
   dds::Reader<LaserScan> scan_reader_;
+  std::optional<dds::Reader<SensorPoseEstimate>> estimate_reader_;
+  std::optional<dds::Reader<OccupancyGrid>> sensor_map_reader_;
+  std::map<std::string, SensorPoseEstimate> estimates_;
+  std::map<std::string, OccupancyGrid> sensor_maps_;
+  bool evidence_dirty_ = false;
+  std::chrono::steady_clock::time_point next_evidence_;
   dds::Writer<RobotPose> pose_writer_;
   dds::Writer<Trajectory> trajectory_writer_;
   dds::Writer<OccupancyGrid> map_writer_;

@@ -15,6 +15,8 @@ slam:                        # grid FastSLAM (robot_node/slam/fastslam.hpp)
   proposal_linear: 0.02      # m: lattice spacing of the improved proposal around a match
   proposal_angular: 0.01     # rad
   match_from_sample: false   # start matches from a motion-model sample instead of the prediction
+  use_sensor_maps: false     # live: sensors' local maps, placed at fusion_server's locked poses, also weigh particles
+  sensor_evidence_weight: 1.0  # weight of that evidence against the robot's own map
   map:
     resolution: 0.05         # m per cell
     p_hit: 0.7               # P(occupied | beam ended in the cell)

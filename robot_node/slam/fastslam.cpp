@@ -233,6 +233,11 @@ void FastSlam::update_particle(std::size_t i, const ProcessedScan& scan, const O
               geometry::wrap_angle(m.pose.theta + mean[2] + l20 * z0 + l21 * z1 + l22 * z2)};
     p.log_weight += max + std::log(sum);
   }
+  if (options_.use_sensor_maps && evidence_) {
+    p.log_weight += options_.sensor_evidence_weight *
+                    evidence_->log_likelihood(scan.match_points, p.pose, options_.matcher.z_random,
+                                              options_.matcher.temperature);
+  }
   std::vector<Point2D> ends(scan.ray_ends.size());
   for (std::size_t j = 0; j < ends.size(); ++j)
     ends[j] = geometry::transform(p.pose, scan.ray_ends[j]);

@@ -20,6 +20,7 @@
 #include "particle_map.hpp"
 #include "scan_matcher.hpp"
 #include "scan_preprocess.hpp"
+#include "sensor_evidence.hpp"
 #include "sensornet/messages/common.hpp"
 #include "sensornet/messages/laser_scan.hpp"
 #include "sensornet/messages/occupancy_grid.hpp"
@@ -35,6 +36,8 @@ struct FastSlamOptions {
   double min_match_score = 0.15;    // mean field value below which matching failed
   double proposal_linear = 0.02;    // m: spacing of the likelihood samples around a match
   double proposal_angular = 0.01;   // rad
+  bool use_sensor_maps = false;  // placed sensor maps also weigh the particles (live)
+  double sensor_evidence_weight = 1.0;
   bool match_from_sample =
       false;             // start matches from a motion sample (GMapping) instead of the prediction
   unsigned threads = 0;  // 0: one per hardware thread
@@ -64,6 +67,10 @@ class FastSlam {
   // gives odometry at any time within the scan, for motion-distortion correction.
   void add_scan(const LaserScan& scan, const Pose2D& odometry,
                 const std::function<Pose2D(double)>& odometry_at = {});
+
+  // Sensor maps placed at their estimated poses; used when options.use_sensor_maps.
+  // Replaces the previous set (nullptr: none).
+  void set_sensor_evidence(std::shared_ptr<const SensorEvidence> evidence) { evidence_ = std::move(evidence); }
 
   // The best particle's current pose and whole path (one pose per scan).
   Pose2D pose() const;
@@ -96,6 +103,7 @@ class FastSlam {
   double score_sum_ = 0.0;
   uint64_t score_count_ = 0;
   std::size_t best_ = 0;  // reported particle when weights tie (after resampling)
+  std::shared_ptr<const SensorEvidence> evidence_;
 };
 
 }  // namespace sensornet::slam
