@@ -15,3 +15,4 @@ endif()
 
 
 add_subdirectory(mapping)
+add_subdirectory(slam)
