@@ -238,6 +238,7 @@ for log in "${LOG_LIST[@]}"; do
       read -r w c rss < <(time_fields "$rd/time.txt")
       read -r ate r1 r10 < <(score "$rd/trajectory.txt" "$ref" "$rd")
       say "  wall ${w} s, CPU ${c} s, peak RSS ${rss} MB, $np poses (reference: $nref), ATE RMSE $ate m"
+      if [ "$np" != "$nref" ]; then say "  warning: $np poses for $nref reference poses"; fi
       printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$log" "$m" "$r" "$w" "$c" "$rss" "$ate" "$r1" "$r10" "$np" >> "$RESULTS"
     done
   done
@@ -260,6 +261,7 @@ for log in "${LOG_LIST[@]}"; do
       read -r w c rss < <(time_fields "$rd/time.txt")
       read -r ate r1 r10 < <(score "$rd/out/trajectory.txt" "$ref" "$rd")
       say "  wall ${w} s, CPU ${c} s, peak RSS ${rss} MB, $np poses (reference: $nref), ATE RMSE $ate m"
+      if [ "$np" != "$nref" ]; then say "  warning: $np poses for $nref reference poses"; fi
       printf '%s\tours\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$log" "$r" "$w" "$c" "$rss" "$ate" "$r1" "$r10" "$np" >> "$RESULTS"
     done
   fi
