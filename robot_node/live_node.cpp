@@ -55,7 +55,8 @@ LiveNode::LiveNode(const RobotNodeOptions& options)
   if (options_.slam.use_sensor_maps) {
     // Fixed sensors' maps at fusion_server's locked poses weigh the particles too.
     estimate_reader_.emplace(participant_.create_reader(topics::kSensorPose));
-    sensor_map_reader_.emplace(participant_.create_reader(topics::kSensorMap, {.queue_capacity = 64}));
+    sensor_map_reader_.emplace(
+        participant_.create_reader(topics::kSensorMap, {.queue_capacity = 64}));
     estimate_reader_->on_sample([this](const dds::Sample<SensorPoseEstimate>& s) {
       estimates_[s.data.sensor_id] = s.data;
       evidence_dirty_ = true;
@@ -112,9 +113,10 @@ void LiveNode::rebuild_sensor_evidence() {
     const auto m = sensor_maps_.find(id);
     if (m != sensor_maps_.end()) placed.push_back({m->second, e.pose.pose});
   }
-  slam_.set_sensor_evidence(placed.empty() ? nullptr
-                                           : std::make_shared<slam::SensorEvidence>(options_.slam.map, placed));
-  spdlog::info("robot {}: {} placed sensor maps used as evidence", options_.live.robot_id, placed.size());
+  slam_.set_sensor_evidence(
+      placed.empty() ? nullptr : std::make_shared<slam::SensorEvidence>(options_.slam.map, placed));
+  spdlog::info("robot {}: {} placed sensor maps used as evidence", options_.live.robot_id,
+               placed.size());
 }
 
 void LiveNode::publish(bool force) {

@@ -34,7 +34,8 @@ void read_slam(const ConfigNode& n, slam::FastSlamOptions& o) {
   o.proposal_angular = n.get("proposal_angular", o.proposal_angular, positive);
   o.match_from_sample = n.get("match_from_sample", o.match_from_sample);
   o.use_sensor_maps = n.get("use_sensor_maps", o.use_sensor_maps);
-  o.sensor_evidence_weight = n.get("sensor_evidence_weight", o.sensor_evidence_weight, non_negative);
+  o.sensor_evidence_weight =
+      n.get("sensor_evidence_weight", o.sensor_evidence_weight, non_negative);
   const ConfigNode map = n["map"];
   o.map.resolution = map.get("resolution", o.map.resolution, config::in_range(0.01, 1.0));
   o.map.p_hit = map.get("p_hit", o.map.p_hit, config::in_range(0.5, 1.0));

@@ -36,7 +36,7 @@ struct FastSlamOptions {
   double min_match_score = 0.15;    // mean field value below which matching failed
   double proposal_linear = 0.02;    // m: spacing of the likelihood samples around a match
   double proposal_angular = 0.01;   // rad
-  bool use_sensor_maps = false;  // placed sensor maps also weigh the particles (live)
+  bool use_sensor_maps = false;     // placed sensor maps also weigh the particles (live)
   double sensor_evidence_weight = 1.0;
   bool match_from_sample =
       false;             // start matches from a motion sample (GMapping) instead of the prediction
@@ -70,7 +70,9 @@ class FastSlam {
 
   // Sensor maps placed at their estimated poses; used when options.use_sensor_maps.
   // Replaces the previous set (nullptr: none).
-  void set_sensor_evidence(std::shared_ptr<const SensorEvidence> evidence) { evidence_ = std::move(evidence); }
+  void set_sensor_evidence(std::shared_ptr<const SensorEvidence> evidence) {
+    evidence_ = std::move(evidence);
+  }
 
   // The best particle's current pose and whole path (one pose per scan).
   Pose2D pose() const;

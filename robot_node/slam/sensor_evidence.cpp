@@ -8,7 +8,10 @@
 namespace sensornet::slam {
 
 SensorEvidence::SensorEvidence(const MapModel& model, const std::vector<PlacedSensorMap>& sensors)
-    : inv_resolution_(1.0 / model.resolution), obstacles_(model), coverage_(0), sensors_(sensors.size()) {
+    : inv_resolution_(1.0 / model.resolution),
+      obstacles_(model),
+      coverage_(0),
+      sensors_(sensors.size()) {
   std::vector<Point2D> ends;
   std::vector<uint8_t> hits;
   for (const auto& s : sensors) {
@@ -23,7 +26,8 @@ SensorEvidence::SensorEvidence(const MapModel& model, const std::vector<PlacedSe
           for (int sx = 0; sx < sub; ++sx) {
             // Cell centre in the sensor frame (origin = pose of cell (0,0)'s corner), then world.
             const Point2D local = geometry::transform(
-                m.origin, {(x + (sx + 0.5) / sub) * m.resolution, (y + (sy + 0.5) / sub) * m.resolution});
+                m.origin,
+                {(x + (sx + 0.5) / sub) * m.resolution, (y + (sy + 0.5) / sub) * m.resolution});
             const Point2D w = geometry::transform(s.pose, local);
             const int cx = static_cast<int>(std::floor(w.x * inv_resolution_));
             const int cy = static_cast<int>(std::floor(w.y * inv_resolution_));

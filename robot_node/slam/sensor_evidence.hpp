@@ -36,8 +36,8 @@ class SensorEvidence {
                          static_cast<int>(std::floor(y * inv_resolution_))) != 0;
   }
   double inv_resolution_;
-  ParticleMap obstacles_;        // world-frame obstacles of all sensor maps, with their field
-  CowTiles<uint8_t> coverage_;   // 1 where some sensor observed the cell
+  ParticleMap obstacles_;       // world-frame obstacles of all sensor maps, with their field
+  CowTiles<uint8_t> coverage_;  // 1 where some sensor observed the cell
   std::size_t sensors_ = 0;
   std::size_t covered_count_ = 0;
 };

@@ -31,12 +31,15 @@ TEST(SensorEvidence, ScoresTheTruePoseAboveAWrongOne) {
   sim::SimulatedLidar utm(world, sim::DeviceModel::utm_30lx(), 3, {});
   const ProcessedScan scan = preprocess(utm.scan_at(robot, Time::from_seconds(5)), {});
   const double at_truth = evidence.log_likelihood(scan.match_points, robot, 0.05, 1.0);
-  const double shifted = evidence.log_likelihood(scan.match_points, {robot.x + 0.3, robot.y, robot.theta}, 0.05, 1.0);
-  const double turned = evidence.log_likelihood(scan.match_points, {robot.x, robot.y, robot.theta + 0.1}, 0.05, 1.0);
+  const double shifted =
+      evidence.log_likelihood(scan.match_points, {robot.x + 0.3, robot.y, robot.theta}, 0.05, 1.0);
+  const double turned =
+      evidence.log_likelihood(scan.match_points, {robot.x, robot.y, robot.theta + 0.1}, 0.05, 1.0);
   EXPECT_GT(at_truth, shifted + 10.0);
   EXPECT_GT(at_truth, turned + 10.0);
   // Far away, where no sensor looked, nothing is said either way.
-  EXPECT_EQ(evidence.log_likelihood(scan.match_points, {robot.x + 30, robot.y + 30, 0}, 0.05, 1.0), 0.0);
+  EXPECT_EQ(evidence.log_likelihood(scan.match_points, {robot.x + 30, robot.y + 30, 0}, 0.05, 1.0),
+            0.0);
 }
 
 }  // namespace
