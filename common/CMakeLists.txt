@@ -34,7 +34,7 @@ add_library(sensornet_app STATIC src/app/shutdown.cpp src/app/logging.cpp)
 target_include_directories(sensornet_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sensornet_app PUBLIC spdlog::spdlog Threads::Threads)
 sensornet_warnings(sensornet_app)
-target_link_libraries(sensornet_app PUBLIC sensornet_dds CLI11::CLI11)
+target_link_libraries(sensornet_app PUBLIC sensornet_dds sensornet_config CLI11::CLI11)
 
 add_subdirectory(config)
 add_subdirectory(mapping)

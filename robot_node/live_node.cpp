@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "sensornet/app/dds_cli.hpp"
 #include "sensornet/version.hpp"
 
 namespace sensornet::robot_node {
@@ -9,17 +10,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
-
-dds::ParticipantOptions participant_options(const LiveOptions& o) {
-  dds::ParticipantOptions p;
-  p.vendor =
-      o.dds_vendor.empty() ? dds::vendor_from_environment() : dds::parse_vendor(o.dds_vendor);
-  p.domain_id = o.domain;
-  p.name = "robot_node/" + o.robot_id;
-  if (o.loopback) p.transport = dds::TransportOptions::loopback();
-  for (const auto& peer : o.peers) p.transport.peers.push_back(peer);
-  return p;
-}
 
 Clock::duration period(double hz) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / hz));
@@ -39,7 +29,8 @@ constexpr double kMaxScanWait = 1.0;
 LiveNode::LiveNode(const RobotNodeOptions& options)
     : options_(options),
       slam_(options.slam),
-      participant_(participant_options(options.live)),
+      participant_(
+          app::participant_options(options.live.dds, "robot_node/" + options.live.robot_id)),
       odom_reader_(participant_.create_reader(topics::kRobotOdometry, {.queue_capacity = 1000})),
       scan_reader_(participant_.create_reader(topics::kRobotScan, {.queue_capacity = 200})),
       pose_writer_(participant_.create_writer(topics::kRobotPose)),
@@ -173,7 +164,7 @@ void LiveNode::publish(bool force) {
 void LiveNode::run(const std::atomic<bool>& stop) {
   spdlog::info("robot {}: FastSLAM with {} particles, on {} domain {}", options_.live.robot_id,
                options_.slam.particles, dds::to_string(participant_.vendor()),
-               options_.live.domain);
+               options_.live.dds.domain);
   while (!stop.load()) {
     participant_.spin_once(50ms);
     if (evidence_dirty_ && Clock::now() >= next_evidence_) {

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "sensornet/config/config_node.hpp"
+#include "sensornet/config/dds_section.hpp"
 
 namespace sensornet::robot_node {
 namespace {
@@ -84,18 +85,7 @@ RobotNodeOptions parse_robot_node_options(const std::string& yaml, const std::st
   read_slam(root["slam"], o.slam);
   const ConfigNode live = root["live"];
   o.live.robot_id = live.get("robot_id", o.live.robot_id);
-  const ConfigNode dds = root["dds"];
-  o.live.dds_vendor =
-      dds.get("vendor", o.live.dds_vendor, Check<std::string>([](const std::string& v) {
-                return v.empty() || v == "fastdds" || v == "cyclonedds"
-                           ? std::string()
-                           : "must be fastdds or cyclonedds (is '" + v + "')";
-              }));
-  o.live.domain = dds.get<uint32_t>("domain", o.live.domain, [](const uint32_t& d) {
-    return d <= 232 ? std::string() : std::string("must be in [0, 232]");
-  });
-  o.live.loopback = dds.get("loopback", o.live.loopback);
-  o.live.peers = dds.get("peers", o.live.peers);
+  o.live.dds = config::read_dds_section(root, o.live.dds);
   o.live.map_rate_hz = live.get("map_rate_hz", o.live.map_rate_hz, config::in_range(0.01, 1.0));
   o.live.pose_rate_hz = live.get("pose_rate_hz", o.live.pose_rate_hz, positive);
   o.live.trajectory_rate_hz = live.get("trajectory_rate_hz", o.live.trajectory_rate_hz, positive);
@@ -110,11 +100,7 @@ RobotNodeOptions parse_robot_node_options(const std::string& yaml, const std::st
 }
 
 RobotNodeOptions load_robot_node_options(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw config::ConfigError(file.string() + ": cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_robot_node_options(text.str(), file.string());
+  return parse_robot_node_options(config::read_config_text(file), file.string());
 }
 
 }  // namespace sensornet::robot_node

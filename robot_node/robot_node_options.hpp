@@ -7,15 +7,13 @@
 #include <vector>
 
 #include "fastslam.hpp"
+#include "sensornet/config/dds_section.hpp"
 
 namespace sensornet::robot_node {
 
 struct LiveOptions {
   std::string robot_id = "robot";
-  std::string dds_vendor;  // "" = $SENSORNET_DDS, else fastdds
-  uint32_t domain = 0;
-  bool loopback = true;
-  std::vector<std::string> peers;
+  config::DdsSection dds;
   double map_rate_hz = 1.0;  // at most
   double pose_rate_hz = 10.0;
   double trajectory_rate_hz = 1.0;

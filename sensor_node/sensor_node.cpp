@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "sensornet/app/dds_cli.hpp"
 #include "sensornet/version.hpp"
 
 namespace sensornet::sensor_node {
@@ -9,17 +10,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
-
-dds::ParticipantOptions participant_options(const SensorNodeOptions& o) {
-  dds::ParticipantOptions p;
-  p.vendor =
-      o.dds.vendor.empty() ? dds::vendor_from_environment() : dds::parse_vendor(o.dds.vendor);
-  p.domain_id = o.dds.domain;
-  p.name = "sensor_node/" + o.node_id;
-  if (o.dds.loopback) p.transport = dds::TransportOptions::loopback();
-  for (const auto& peer : o.dds.peers) p.transport.peers.push_back(peer);
-  return p;
-}
 
 Time wall_now() {
   return Time::from_nanoseconds(std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -53,7 +43,7 @@ SensorNode::SensorNode(const SensorNodeOptions& options, std::unique_ptr<lidar::
     : options_(options),
       source_(std::move(source)),
       mapper_(mapper_options(options)),
-      participant_(participant_options(options)),
+      participant_(app::participant_options(options.dds, "sensor_node/" + options.node_id)),
       scan_writer_(participant_.create_writer(topics::kSensorScan)),
       map_writer_(participant_.create_writer(topics::kSensorMap)),
       motion_writer_(participant_.create_writer(topics::kSensorMotion)),

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "sensornet/config/config_node.hpp"
+#include "sensornet/config/dds_section.hpp"
 
 namespace sensornet::sensor_node {
 namespace {
@@ -84,13 +85,7 @@ SensorNodeOptions parse_sensor_node_options(const std::string& yaml, const std::
   o.log_level = root.get("log_level", o.log_level,
                          one_of({"trace", "debug", "info", "warn", "error", "critical", "off"}));
 
-  const ConfigNode dds = root["dds"];
-  o.dds.vendor = dds.get("vendor", o.dds.vendor, one_of({"", "fastdds", "cyclonedds"}));
-  o.dds.domain = dds.get<uint32_t>("domain", o.dds.domain, [](const uint32_t& d) {
-    return d <= 232 ? std::string() : std::string("must be in [0, 232]");
-  });
-  o.dds.loopback = dds.get("loopback", o.dds.loopback);
-  o.dds.peers = dds.get("peers", o.dds.peers);
+  o.dds = config::read_dds_section(root, o.dds);
 
   const ConfigNode source = root["source"];
   const auto type = source.get("type", std::string("sim"), one_of({"sim", "hokuyo", "carmen"}));
@@ -146,11 +141,8 @@ SensorNodeOptions parse_sensor_node_options(const std::string& yaml, const std::
 }
 
 SensorNodeOptions load_sensor_node_options(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw config::ConfigError(file.string() + ": cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_sensor_node_options(text.str(), file.string(), file.parent_path());
+  return parse_sensor_node_options(config::read_config_text(file), file.string(),
+                                   file.parent_path());
 }
 
 }  // namespace sensornet::sensor_node

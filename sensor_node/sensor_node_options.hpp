@@ -8,16 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "sensornet/config/dds_section.hpp"
 #include "sensornet/messages/common.hpp"
 
 namespace sensornet::sensor_node {
 
-struct DdsOptions {
-  std::string vendor;  // "" = $SENSORNET_DDS, else fastdds
-  uint32_t domain = 0;
-  bool loopback = true;
-  std::vector<std::string> peers;
-};
+using DdsOptions = config::DdsSection;
 
 struct WalkerOptions {
   double radius = 0.2;  // m

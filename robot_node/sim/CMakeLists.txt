@@ -9,7 +9,7 @@ sensornet_warnings(sensornet_sim_robot)
 # The node's options (YAML) and application (DDS), shared by the binary and its tests.
 add_library(sensornet_sim_robot_node STATIC sim_robot_options.cpp sim_robot_node.cpp)
 target_include_directories(sensornet_sim_robot_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sensornet_sim_robot_node PUBLIC sensornet_sim_robot sensornet_config
+target_link_libraries(sensornet_sim_robot_node PUBLIC sensornet_sim_robot sensornet_config sensornet_app
   sensornet_dds sensornet_worlds spdlog::spdlog)
 sensornet_warnings(sensornet_sim_robot_node)
 

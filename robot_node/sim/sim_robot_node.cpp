@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <thread>
 
+#include "sensornet/app/dds_cli.hpp"
 #include "sensornet/version.hpp"
 #include "sensornet/worlds/carmen_world.hpp"
 
@@ -13,17 +14,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
-
-dds::ParticipantOptions participant_options(const SimRobotNodeOptions& o) {
-  dds::ParticipantOptions p;
-  p.vendor =
-      o.dds.vendor.empty() ? dds::vendor_from_environment() : dds::parse_vendor(o.dds.vendor);
-  p.domain_id = o.dds.domain;
-  p.name = "sim_robot/" + o.robot_id;
-  if (o.dds.loopback) p.transport = dds::TransportOptions::loopback();
-  for (const auto& peer : o.dds.peers) p.transport.peers.push_back(peer);
-  return p;
-}
 
 Time wall_now() {
   return Time::from_nanoseconds(std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -98,7 +88,7 @@ SimRobotOptions robot_options(const SimRobotNodeOptions& o, std::shared_ptr<cons
 SimRobotNode::SimRobotNode(const SimRobotNodeOptions& options)
     : options_(options),
       world_(build_world(options)),
-      participant_(participant_options(options)),
+      participant_(app::participant_options(options.dds, "sim_robot/" + options.robot_id)),
       odom_writer_(participant_.create_writer(topics::kRobotOdometry)),
       scan_writer_(participant_.create_writer(topics::kRobotScan)),
       status_writer_(participant_.create_writer(topics::kStatus)),

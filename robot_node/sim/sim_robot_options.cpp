@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "sensornet/config/config_node.hpp"
+#include "sensornet/config/dds_section.hpp"
 
 namespace sensornet::robot_sim {
 namespace {
@@ -140,24 +141,14 @@ SimRobotNodeOptions parse_sim_robot_options(const std::string& yaml, const std::
   o.status_rate_hz = root.get("status_rate_hz", o.status_rate_hz, positive);
   o.progress_interval = root.get("progress_interval", o.progress_interval, non_negative);
 
-  const ConfigNode dds = root["dds"];
-  o.dds.vendor = dds.get("vendor", o.dds.vendor, one_of({"", "fastdds", "cyclonedds"}));
-  o.dds.domain = dds.get<uint32_t>("domain", o.dds.domain, [](const uint32_t& d) {
-    return d <= 232 ? std::string() : std::string("must be in [0, 232]");
-  });
-  o.dds.loopback = dds.get("loopback", o.dds.loopback);
-  o.dds.peers = dds.get("peers", o.dds.peers);
+  o.dds = config::read_dds_section(root, o.dds);
 
   root.reject_unknown();
   return o;
 }
 
 SimRobotNodeOptions load_sim_robot_options(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw config::ConfigError(file.string() + ": cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_sim_robot_options(text.str(), file.string(), file.parent_path());
+  return parse_sim_robot_options(config::read_config_text(file), file.string(), file.parent_path());
 }
 
 }  // namespace sensornet::robot_sim

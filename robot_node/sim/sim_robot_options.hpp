@@ -4,20 +4,17 @@
 
 #include <cstdint>
 #include <filesystem>
+
 #include <optional>
 #include <string>
 #include <vector>
+#include "sensornet/config/dds_section.hpp"
 
 #include "sensornet/robot_sim/simulated_robot.hpp"
 
 namespace sensornet::robot_sim {
 
-struct SimRobotDdsOptions {
-  std::string vendor;  // "" = $SENSORNET_DDS, else fastdds
-  uint32_t domain = 0;
-  bool loopback = true;
-  std::vector<std::string> peers;
-};
+using SimRobotDdsOptions = config::DdsSection;
 
 struct SimRobotNodeOptions {
   std::string robot_id = "robot";

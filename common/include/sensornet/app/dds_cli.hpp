@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sensornet/config/dds_section.hpp"
 #include "sensornet/dds/backend.hpp"
 #include "sensornet/dds/vendor.hpp"
 
@@ -36,5 +37,17 @@ struct DdsFlags {
     return o;
   }
 };
+
+// A node's `dds:` config section as participant options.
+inline dds::ParticipantOptions participant_options(const config::DdsSection& d,
+                                                   const std::string& name) {
+  dds::ParticipantOptions o;
+  o.vendor = d.vendor.empty() ? dds::vendor_from_environment() : dds::parse_vendor(d.vendor);
+  o.domain_id = d.domain;
+  o.name = name;
+  if (d.loopback) o.transport = dds::TransportOptions::loopback();
+  for (const auto& p : d.peers) o.transport.peers.push_back(p);
+  return o;
+}
 
 }  // namespace sensornet::app

@@ -1,0 +1,32 @@
+#pragma once
+// The `dds:` section every node's YAML has, read and checked in one place.
+//
+//   dds:
+//     vendor: ""        # fastdds or cyclonedds; "" = $SENSORNET_DDS, else fastdds
+//     domain: 0         # 0..232
+//     loopback: true    # 127.0.0.1 only, unicast discovery
+//     peers: []         # unicast discovery peers
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sensornet/config/config_node.hpp"
+
+namespace sensornet::config {
+
+struct DdsSection {
+  std::string vendor;  // "" = $SENSORNET_DDS, else fastdds
+  uint32_t domain = 0;
+  bool loopback = true;
+  std::vector<std::string> peers;
+};
+
+// Reads root["dds"]; errors name the key.
+DdsSection read_dds_section(const ConfigNode& root, const DdsSection& defaults = {});
+
+// The text of a config file; ConfigError naming the file when it cannot be read.
+std::string read_config_text(const std::filesystem::path& file);
+
+}  // namespace sensornet::config
