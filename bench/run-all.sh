@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Every benchmark, each printing its figures against a baseline measured in the same
+# run (docs/benchmarks.md records them). `make bench` calls this.
+#   bench/run-all.sh BUILD_DIR
+set -euo pipefail
+BUILD=${1:-build}
+cd "$(dirname "$0")/.."
+./deploy/install-bench-deps.sh
+cmake -S . -B "$BUILD" > /dev/null   # MRPT is found now: the SLAM comparison gets built
+cmake --build "$BUILD"
+echo "== DDS latency and throughput vs ddsperf"
+"$BUILD/bench/sensornet-dds-bench"
+echo "== local map update per scan vs the naive insert"
+"$BUILD/bench/mapping/mapping_update_bench"
+echo "== FastSLAM vs MRPT rbpf-slam on the three CARMEN logs"
+bench/slam/run_slam_comparison.sh "$BUILD" --runs 5
