@@ -16,3 +16,4 @@ endif()
 
 add_subdirectory(mapping)
 add_subdirectory(slam)
+add_subdirectory(registration)

@@ -1,1 +1,3 @@
-# Filled by later issues.
+# Registration (no DDS): global search, then ICP refinement.
+add_subdirectory(registration/icp)
+add_subdirectory(registration/global)
