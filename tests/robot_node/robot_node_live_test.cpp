@@ -1,6 +1,7 @@
 // robot_node live, fed over DDS by the simulated robot driving the Intel lab: its
 // pose, path and map arrive, on mixed vendors, and the final pose is where the robot
-// really ended.
+// really ended: within 0.5 m after ~20 m (measured 0.03-0.2 m; scans are best effort,
+// so what the filter sees depends on timing and load).
 
 #include <gtest/gtest.h>
 
