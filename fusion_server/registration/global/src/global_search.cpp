@@ -1,0 +1,505 @@
+// Multi-resolution branch-and-bound correlative matching (Olson 2009, Hess et al. 2016).
+// See global_search.hpp for the method and its conventions.
+
+#include "sensornet/registration/global_search.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "sensornet/geometry/pose2d.hpp"
+
+namespace sensornet::registration {
+namespace {
+
+[[noreturn]] void fail(const char* type, const char* field, const std::string& what, double got) {
+  std::ostringstream s;
+  s << type << "." << field << ": " << what << " (got " << got << ")";
+  throw std::invalid_argument(s.str());
+}
+
+void check(bool ok, const char* type, const char* field, const char* what, double got) {
+  if (!ok) fail(type, field, what, got);
+}
+
+constexpr uint32_t kMaxCell = 255;
+
+// One point per cell of a lattice of resolution r (the centroid of the cell's points):
+// the coarse stage gains nothing from several points per cell, and pays for each.
+std::vector<Point2D> decimate(const std::vector<Point2D>& points, double r) {
+  std::map<std::pair<int64_t, int64_t>, std::pair<Point2D, int>> cells;
+  for (const Point2D& p : points) {
+    const auto key = std::make_pair(static_cast<int64_t>(std::floor(p.x / r)),
+                                    static_cast<int64_t>(std::floor(p.y / r)));
+    auto& [sum, n] = cells[key];
+    sum.x += p.x;
+    sum.y += p.y;
+    ++n;
+  }
+  std::vector<Point2D> out;
+  out.reserve(cells.size());
+  for (const auto& [key, v] : cells) out.push_back({v.first.x / v.second, v.first.y / v.second});
+  return out;
+}
+
+// Hess 2016, eq. (7): the step at which the farthest point moves by about one cell.
+double angular_step_for(const std::vector<Point2D>& points, double r) {
+  double d = 0.0;
+  for (const Point2D& p : points) d = std::max(d, std::hypot(p.x, p.y));
+  if (d <= r) return M_PI / 4.0;
+  return std::acos(1.0 - (r * r) / (2.0 * d * d));
+}
+
+struct Node {
+  int32_t ix = 0;
+  int32_t iy = 0;
+  uint32_t heading = 0;
+  uint32_t score = 0;  // sum over points, 0..255 each
+};
+
+struct Leaf {
+  Pose2D pose;
+  uint32_t score = 0;
+};
+
+// One branch-and-bound run over a box of translations and a list of headings.
+class Stage {
+ public:
+  Stage(const PrecomputationGrids& grids, const std::vector<Point2D>& points,
+        std::vector<double> headings, int32_t ix0, int32_t ix1, int32_t iy0, int32_t iy1,
+        double min_score, bool want_second, double sep_d, double sep_a, SearchStats& stats)
+      : grids_(grids),
+        headings_(std::move(headings)),
+        ix0_(ix0),
+        ix1_(ix1),
+        iy0_(iy0),
+        iy1_(iy1),
+        want_second_(want_second),
+        sep_d_(sep_d),
+        sep_a_(sep_a),
+        stats_(stats) {
+    scans_.reserve(headings_.size());
+    for (double t : headings_) scans_.push_back(grids_.discretize(points, t));
+    n_ = points.size();
+    min_sum_ = static_cast<uint32_t>(std::ceil(min_score * static_cast<double>(kMaxCell * n_)));
+  }
+
+  void run() {
+    if (n_ == 0 || ix1_ < ix0_ || iy1_ < iy0_ || headings_.empty()) return;
+    const int top = grids_.depth() - 1;
+    const int32_t step = int32_t{1} << top;
+    std::vector<Node> roots;
+    for (uint32_t h = 0; h < headings_.size(); ++h)
+      for (int32_t iy = iy0_; iy <= iy1_; iy += step)
+        for (int32_t ix = ix0_; ix <= ix1_; ix += step)
+          roots.push_back({ix, iy, h, grids_.score(scans_[h], ix, iy, top)});
+    stats_.root_nodes += roots.size();
+    stats_.nodes_scored += roots.size();
+    if (top == 0) stats_.leaves_scored += roots.size();
+    std::sort(roots.begin(), roots.end(),
+              [](const Node& a, const Node& b) { return a.score > b.score; });
+    for (const Node& r : roots) {
+      if (r.score < min_sum_ || (has_second_ && r.score <= second_.score)) break;
+      if (!pruned(r, top)) descend(r, top);
+    }
+  }
+
+  bool has_best() const { return has_best_; }
+  bool has_second() const { return has_second_; }
+  double score(const Leaf& l) const {
+    return static_cast<double>(l.score) / static_cast<double>(kMaxCell * n_);
+  }
+  const Leaf& best() const { return best_; }
+  const Leaf& second() const { return second_; }
+
+ private:
+  Pose2D pose_of(int32_t ix, int32_t iy, uint32_t h) const {
+    const double r = grids_.resolution();
+    return {grids_.origin().x + ix * r, grids_.origin().y + iy * r, headings_[h]};
+  }
+
+  bool distinct(const Pose2D& a, const Pose2D& b) const {
+    return std::hypot(a.x - b.x, a.y - b.y) >= sep_d_ ||
+           std::abs(geometry::wrap_angle(a.theta - b.theta)) >= sep_a_;
+  }
+
+  // Every translation of the node (and its heading) is near the best: it can only
+  // matter by beating the best.
+  bool near_best(const Node& n, int level) const {
+    if (std::abs(geometry::wrap_angle(headings_[n.heading] - best_.pose.theta)) >= sep_a_)
+      return false;
+    const double r = grids_.resolution();
+    const double side = ((int32_t{1} << level) - 1) * r;
+    const Pose2D p = pose_of(n.ix, n.iy, n.heading);
+    const double dx = std::max(std::abs(p.x - best_.pose.x), std::abs(p.x + side - best_.pose.x));
+    const double dy = std::max(std::abs(p.y - best_.pose.y), std::abs(p.y + side - best_.pose.y));
+    return std::hypot(dx, dy) < sep_d_;
+  }
+
+  bool pruned(const Node& n, int level) const {
+    if (n.score < min_sum_) return true;
+    if (!has_best_) return false;
+    if (!want_second_) return n.score <= best_.score;
+    if (near_best(n, level)) return n.score <= best_.score;
+    return has_second_ && n.score <= second_.score;
+  }
+
+  void descend(const Node& n, int level) {
+    if (level == 0) {
+      offer({pose_of(n.ix, n.iy, n.heading), n.score});
+      return;
+    }
+    ++stats_.nodes_expanded;
+    const int child_level = level - 1;
+    const int32_t s = int32_t{1} << child_level;
+    Node children[4];
+    int count = 0;
+    for (int32_t dy = 0; dy < 2; ++dy) {
+      for (int32_t dx = 0; dx < 2; ++dx) {
+        const int32_t ix = n.ix + dx * s;
+        const int32_t iy = n.iy + dy * s;
+        if (ix > ix1_ || iy > iy1_) continue;
+        children[count++] = {ix, iy, n.heading, grids_.score(scans_[n.heading], ix, iy, child_level)};
+      }
+    }
+    stats_.nodes_scored += static_cast<std::size_t>(count);
+    if (child_level == 0) stats_.leaves_scored += static_cast<std::size_t>(count);
+    // Best first (insertion sort: at most 4).
+    for (int i = 1; i < count; ++i)
+      for (int j = i; j > 0 && children[j].score > children[j - 1].score; --j)
+        std::swap(children[j], children[j - 1]);
+    for (int i = 0; i < count; ++i)
+      if (!pruned(children[i], child_level)) descend(children[i], child_level);
+  }
+
+  void offer(const Leaf& l) {
+    if (!has_best_) {
+      best_ = l;
+      has_best_ = true;
+      accepted_.push_back(l);
+      return;
+    }
+    if (l.score > best_.score) {
+      const Leaf old = best_;
+      best_ = l;
+      accepted_.push_back(l);
+      if (!want_second_) return;
+      if (distinct(l.pose, old.pose)) {
+        second_ = old;
+        has_second_ = true;
+      } else if (has_second_ && !distinct(l.pose, second_.pose)) {
+        // The old second is now near the best: the next best distinct one we know.
+        has_second_ = false;
+        for (const Leaf& a : accepted_) {
+          if (distinct(a.pose, best_.pose) && (!has_second_ || a.score > second_.score)) {
+            second_ = a;
+            has_second_ = true;
+          }
+        }
+      }
+      return;
+    }
+    if (want_second_ && distinct(l.pose, best_.pose) &&
+        (!has_second_ || l.score > second_.score)) {
+      second_ = l;
+      has_second_ = true;
+      accepted_.push_back(l);
+    }
+  }
+
+  const PrecomputationGrids& grids_;
+  std::vector<double> headings_;
+  std::vector<DiscreteScan> scans_;
+  int32_t ix0_, ix1_, iy0_, iy1_;
+  bool want_second_;
+  double sep_d_, sep_a_;
+  SearchStats& stats_;
+  std::size_t n_ = 0;
+  uint32_t min_sum_ = 0;
+  bool has_best_ = false;
+  bool has_second_ = false;
+  Leaf best_, second_;
+  std::vector<Leaf> accepted_;
+};
+
+std::vector<double> headings_for(const std::optional<SearchWindow>& window, double step) {
+  std::vector<double> out;
+  if (!window || window->theta_half >= M_PI) {
+    const auto n = static_cast<std::size_t>(std::ceil(2.0 * M_PI / step));
+    const double d = 2.0 * M_PI / static_cast<double>(n);
+    for (std::size_t j = 0; j < n; ++j) out.push_back(geometry::wrap_angle(static_cast<double>(j) * d));
+    return out;
+  }
+  const auto m = static_cast<int>(std::ceil(window->theta_half / step));
+  for (int j = -m; j <= m; ++j) out.push_back(geometry::wrap_angle(window->center.theta + j * step));
+  return out;
+}
+
+GlobalSearchOptions validated(const GlobalSearchOptions& o, const OccupancyGrid& map) {
+  o.validate();
+  if (!(map.resolution > 0.0) || !std::isfinite(map.resolution))
+    fail("OccupancyGrid", "resolution", "robot map: must be > 0", map.resolution);
+  if (map.data.size() != std::size_t{map.width} * map.height)
+    fail("OccupancyGrid", "data", "robot map: size must be width * height",
+         static_cast<double>(map.data.size()));
+  GlobalSearchOptions out = o;
+  if (out.resolution == 0.0) out.resolution = map.resolution;
+  return out;
+}
+
+double sigma_for(const GlobalSearchOptions& o, double r) { return std::max(o.blur_sigma, r); }
+
+}  // namespace
+
+void GlobalSearchOptions::validate() const {
+  const char* t = "GlobalSearchOptions";
+  check(std::isfinite(resolution) && resolution >= 0.0, t, "resolution", "must be >= 0 (0 = the robot map's)", resolution);
+  check(coarse_factor >= 1 && coarse_factor <= 64, t, "coarse_factor", "must be in [1, 64]", coarse_factor);
+  check(std::isfinite(angular_step) && angular_step >= 0.0 && angular_step <= M_PI, t,
+        "angular_step", "must be in [0, pi] (0 = from the point range)", angular_step);
+  check(min_score >= 0.0 && min_score <= 1.0, t, "min_score", "must be in [0, 1]", min_score);
+  check(pyramid_depth >= 1 && pyramid_depth <= 16, t, "pyramid_depth", "must be in [1, 16]", pyramid_depth);
+  check(std::isfinite(blur_sigma) && blur_sigma >= 0.0, t, "blur_sigma", "must be >= 0", blur_sigma);
+  check(std::isfinite(second_min_distance) && second_min_distance >= 0.0, t,
+        "second_min_distance", "must be >= 0", second_min_distance);
+  check(second_min_angle >= 0.0 && second_min_angle <= M_PI, t, "second_min_angle",
+        "must be in [0, pi]", second_min_angle);
+  check(occupied_threshold >= 1 && occupied_threshold <= 100, t, "occupied_threshold",
+        "must be in [1, 100]", occupied_threshold);
+}
+
+void SearchWindow::validate() const {
+  const char* t = "SearchWindow";
+  check(std::isfinite(center.x) && std::isfinite(center.y) && std::isfinite(center.theta), t,
+        "center", "must be finite", center.x);
+  check(std::isfinite(x_half) && x_half >= 0.0, t, "x_half", "must be >= 0", x_half);
+  check(std::isfinite(y_half) && y_half >= 0.0, t, "y_half", "must be >= 0", y_half);
+  check(theta_half >= 0.0, t, "theta_half", "must be >= 0", theta_half);
+}
+
+std::vector<Point2D> occupied_points(const OccupancyGrid& grid, int threshold) {
+  std::vector<Point2D> out;
+  const double c = std::cos(grid.origin.theta);
+  const double s = std::sin(grid.origin.theta);
+  for (uint32_t y = 0; y < grid.height; ++y) {
+    for (uint32_t x = 0; x < grid.width; ++x) {
+      if (grid.data[std::size_t{y} * grid.width + x] < threshold) continue;
+      const double lx = (x + 0.5) * grid.resolution;
+      const double ly = (y + 0.5) * grid.resolution;
+      out.push_back({grid.origin.x + c * lx - s * ly, grid.origin.y + s * lx + c * ly});
+    }
+  }
+  return out;
+}
+
+PrecomputationGrids::PrecomputationGrids(const OccupancyGrid& map, double resolution,
+                                         double sigma, int depth, int occupied_threshold)
+    : resolution_(resolution), origin_{map.origin.x, map.origin.y}, depth_(depth) {
+  width_ = std::max<int32_t>(1, static_cast<int32_t>(std::ceil(map.width * map.resolution / resolution)));
+  height_ = std::max<int32_t>(1, static_cast<int32_t>(std::ceil(map.height * map.resolution / resolution)));
+  pad_ = (int32_t{1} << (depth - 1)) - 1;
+  stride_ = width_ + pad_;
+  rows_ = height_ + pad_;
+  const auto canvas = static_cast<std::size_t>(stride_) * static_cast<std::size_t>(rows_);
+  levels_.assign(static_cast<std::size_t>(depth), std::vector<uint8_t>(canvas, 0));
+
+  // Level 0: max over walls of a Gaussian of the distance to the cell centre (Olson's
+  // blurred rasterisation), in 0..255.
+  std::vector<Point2D> walls = occupied_points(map, occupied_threshold);
+  const double c = std::cos(map.origin.theta);
+  const double s = std::sin(map.origin.theta);
+  auto& l0 = levels_[0];
+  const double reach = 3.0 * sigma;
+  const auto k = static_cast<int32_t>(std::ceil(reach / resolution));
+  const double inv2s2 = 1.0 / (2.0 * sigma * sigma);
+  for (const Point2D& w : walls) {
+    // Rotate about the origin back into the axis-aligned lattice (no-op for theta = 0).
+    const double rx = w.x - origin_.x;
+    const double ry = w.y - origin_.y;
+    const double px = c * rx + s * ry;
+    const double py = -s * rx + c * ry;
+    const auto cx = static_cast<int32_t>(std::floor(px / resolution));
+    const auto cy = static_cast<int32_t>(std::floor(py / resolution));
+    for (int32_t y = std::max(0, cy - k); y <= std::min(height_ - 1, cy + k); ++y) {
+      for (int32_t x = std::max(0, cx - k); x <= std::min(width_ - 1, cx + k); ++x) {
+        const double dx = (x + 0.5) * resolution - px;
+        const double dy = (y + 0.5) * resolution - py;
+        const double d2 = dx * dx + dy * dy;
+        if (d2 > reach * reach) continue;
+        const auto v = static_cast<uint8_t>(std::lround(kMaxCell * std::exp(-d2 * inv2s2)));
+        auto& cell = l0[static_cast<std::size_t>(y + pad_) * static_cast<std::size_t>(stride_) +
+                        static_cast<std::size_t>(x + pad_)];
+        cell = std::max(cell, v);
+      }
+    }
+  }
+
+  // Level h: max over the 2^h x 2^h translations of a node, by doubling:
+  // P_h(c) = max(P_{h-1}(c), P_{h-1}(c + s)) along x then y, s = 2^(h-1).
+  std::vector<uint8_t> tmp(canvas);
+  for (int h = 1; h < depth; ++h) {
+    const int32_t sh = int32_t{1} << (h - 1);
+    const auto& prev = levels_[static_cast<std::size_t>(h - 1)];
+    auto& cur = levels_[static_cast<std::size_t>(h)];
+    for (int32_t y = 0; y < rows_; ++y) {
+      const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(stride_);
+      for (int32_t x = 0; x < stride_; ++x) {
+        const uint8_t a = prev[row + static_cast<std::size_t>(x)];
+        const uint8_t b = x + sh < stride_ ? prev[row + static_cast<std::size_t>(x + sh)] : 0;
+        tmp[row + static_cast<std::size_t>(x)] = std::max(a, b);
+      }
+    }
+    for (int32_t y = 0; y < rows_; ++y) {
+      const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(stride_);
+      const std::size_t up = static_cast<std::size_t>(y + sh) * static_cast<std::size_t>(stride_);
+      for (int32_t x = 0; x < stride_; ++x) {
+        const uint8_t a = tmp[row + static_cast<std::size_t>(x)];
+        const uint8_t b = y + sh < rows_ ? tmp[up + static_cast<std::size_t>(x)] : 0;
+        cur[row + static_cast<std::size_t>(x)] = std::max(a, b);
+      }
+    }
+  }
+}
+
+DiscreteScan PrecomputationGrids::discretize(const std::vector<Point2D>& points,
+                                             double theta) const {
+  DiscreteScan d;
+  d.theta = theta;
+  const double c = std::cos(theta);
+  const double s = std::sin(theta);
+  d.cx.reserve(points.size());
+  d.cy.reserve(points.size());
+  d.offset.reserve(points.size());
+  d.min_cx = d.min_cy = std::numeric_limits<int32_t>::max();
+  d.max_cx = d.max_cy = std::numeric_limits<int32_t>::min();
+  for (const Point2D& p : points) {
+    const auto x = static_cast<int32_t>(std::floor((c * p.x - s * p.y) / resolution_));
+    const auto y = static_cast<int32_t>(std::floor((s * p.x + c * p.y) / resolution_));
+    d.cx.push_back(x);
+    d.cy.push_back(y);
+    d.offset.push_back(y * stride_ + x);
+    d.min_cx = std::min(d.min_cx, x);
+    d.max_cx = std::max(d.max_cx, x);
+    d.min_cy = std::min(d.min_cy, y);
+    d.max_cy = std::max(d.max_cy, y);
+  }
+  return d;
+}
+
+uint32_t PrecomputationGrids::score(const DiscreteScan& scan, int32_t ix, int32_t iy,
+                                    int level) const {
+  if (scan.cx.empty()) return 0;
+  const uint8_t* grid = levels_[static_cast<std::size_t>(level)].data();
+  const int32_t bx = ix + pad_;
+  const int32_t by = iy + pad_;
+  uint32_t sum = 0;
+  if (bx + scan.min_cx >= 0 && bx + scan.max_cx < stride_ && by + scan.min_cy >= 0 &&
+      by + scan.max_cy < rows_) {
+    const uint8_t* base = grid + static_cast<std::ptrdiff_t>(by) * stride_ + bx;
+    for (const int32_t o : scan.offset) sum += base[o];
+    return sum;
+  }
+  for (std::size_t i = 0; i < scan.cx.size(); ++i) {
+    const int32_t x = bx + scan.cx[i];
+    const int32_t y = by + scan.cy[i];
+    if (x < 0 || y < 0 || x >= stride_ || y >= rows_) continue;
+    sum += grid[static_cast<std::size_t>(y) * static_cast<std::size_t>(stride_) +
+                static_cast<std::size_t>(x)];
+  }
+  return sum;
+}
+
+GlobalSearcher::GlobalSearcher(const OccupancyGrid& robot_map, const GlobalSearchOptions& options)
+    : options_(validated(options, robot_map)),
+      map_min_{robot_map.origin.x, robot_map.origin.y},
+      map_max_{robot_map.origin.x + robot_map.width * robot_map.resolution,
+               robot_map.origin.y + robot_map.height * robot_map.resolution},
+      coarse_(robot_map, options_.resolution * options_.coarse_factor,
+              sigma_for(options_, options_.resolution * options_.coarse_factor),
+              options_.pyramid_depth, options_.occupied_threshold),
+      fine_(robot_map, options_.resolution, sigma_for(options_, options_.resolution),
+            std::min(options_.pyramid_depth, 3), options_.occupied_threshold) {}
+
+GlobalSearchResult GlobalSearcher::search(const OccupancyGrid& local_map,
+                                          const std::optional<SearchWindow>& window) const {
+  if (!(local_map.resolution > 0.0) ||
+      local_map.data.size() != std::size_t{local_map.width} * local_map.height)
+    fail("OccupancyGrid", "data", "local map: size must be width * height, resolution > 0",
+         static_cast<double>(local_map.data.size()));
+  return search(occupied_points(local_map, options_.occupied_threshold), window);
+}
+
+GlobalSearchResult GlobalSearcher::search(const std::vector<Point2D>& points,
+                                          const std::optional<SearchWindow>& window) const {
+  const auto start = std::chrono::steady_clock::now();
+  if (window) window->validate();
+  GlobalSearchResult result;
+  SearchStats& stats = result.stats;
+
+  // Stage 1: the whole (windowed) space on the coarse lattice.
+  const double rc = coarse_.resolution();
+  const std::vector<Point2D> coarse_points = decimate(points, rc);
+  stats.points = coarse_points.size();
+  const double step_c = options_.angular_step > 0.0
+                            ? options_.angular_step * options_.coarse_factor
+                            : angular_step_for(coarse_points, rc);
+  stats.angular_step = step_c;
+  // The sensor origin lies in the robot map (and in the window, if any).
+  double x0 = map_min_.x, x1 = map_max_.x, y0 = map_min_.y, y1 = map_max_.y;
+  if (window) {
+    x0 = std::max(x0, window->center.x - window->x_half);
+    x1 = std::min(x1, window->center.x + window->x_half);
+    y0 = std::max(y0, window->center.y - window->y_half);
+    y1 = std::min(y1, window->center.y + window->y_half);
+  }
+  auto cell_lo = [](double v, double o, double r) {
+    return static_cast<int32_t>(std::floor((v - o) / r));
+  };
+  auto cell_hi = [](double v, double o, double r) {
+    return static_cast<int32_t>(std::ceil((v - o) / r));
+  };
+  const Point2D o = coarse_.origin();
+  std::vector<double> headings = headings_for(window, step_c);
+  stats.headings = headings.size();
+  Stage coarse(coarse_, coarse_points, std::move(headings), cell_lo(x0, o.x, rc),
+               std::min(cell_hi(x1, o.x, rc), coarse_.width() - 1), cell_lo(y0, o.y, rc),
+               std::min(cell_hi(y1, o.y, rc), coarse_.height() - 1), options_.min_score, true,
+               options_.second_min_distance, options_.second_min_angle, stats);
+  if (!(x1 < x0 || y1 < y0)) coarse.run();
+
+  // Stage 2: each coarse solution refined on the fine lattice, one coarse cell and one
+  // coarse step around it.
+  const double rf = fine_.resolution();
+  const std::vector<Point2D> fine_points = rf < rc ? decimate(points, rf) : coarse_points;
+  const double step_f = options_.angular_step > 0.0 ? options_.angular_step
+                                                    : angular_step_for(fine_points, rf);
+  auto refine = [&](const Pose2D& p, Pose2D& out, double& score) {
+    SearchWindow w{p, rc, rc, step_c};
+    std::vector<double> hs = headings_for(w, step_f);
+    const Point2D of = fine_.origin();
+    Stage s(fine_, fine_points, std::move(hs), cell_lo(p.x - rc, of.x, rf),
+            cell_hi(p.x + rc, of.x, rf), cell_lo(p.y - rc, of.y, rf), cell_hi(p.y + rc, of.y, rf),
+            0.0, false, 0.0, 0.0, stats);
+    s.run();
+    if (!s.has_best()) return false;
+    out = s.best().pose;
+    score = s.score(s.best());
+    return true;
+  };
+  if (coarse.has_best()) {
+    result.found = refine(coarse.best().pose, result.pose, result.score) &&
+                   result.score >= options_.min_score;
+  }
+  if (result.found && coarse.has_second())
+    result.has_second = refine(coarse.second().pose, result.second_pose, result.second_score);
+  stats.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace sensornet::registration
