@@ -41,7 +41,7 @@ const GlobalSearcher& searcher() {
   return s;
 }
 
-// Ten poses the robot really stood at (so in free space), spread over the log.
+// Poses the robot really stood at (so in free space), spread over the log.
 std::vector<Pose2D> trajectory_poses(std::size_t count) {
   std::vector<Pose2D> all;
   logs::CarmenReader reader(kIntel);
@@ -69,9 +69,10 @@ bool close(const Pose2D& a, const Pose2D& b, double d = 0.1, double t = 2.0 * kD
 }
 
 TEST(GlobalSearch, FindsSimulatedSensorsInTheIntelLabWithNoGuess) {
-  const std::vector<Pose2D> poses = trajectory_poses(10);
+  const std::vector<Pose2D> poses = trajectory_poses(20);
   int good = 0;
   int unambiguous = 0;
+  int wrong_but_unambiguous = 0;
   double total = 0.0;
   double worst = 0.0;
   for (std::size_t i = 0; i < poses.size(); ++i) {
@@ -84,6 +85,7 @@ TEST(GlobalSearch, FindsSimulatedSensorsInTheIntelLabWithNoGuess) {
     good += ok;
     const bool clear = r.has_second ? r.second_score < 0.85 * r.score : r.found;
     unambiguous += ok && clear;
+    wrong_but_unambiguous += !ok && clear;
     total += r.stats.seconds;
     worst = std::max(worst, r.stats.seconds);
     std::printf(
@@ -98,8 +100,11 @@ TEST(GlobalSearch, FindsSimulatedSensorsInTheIntelLabWithNoGuess) {
   std::printf("%d of %zu within 0.1 m and 2 deg, %d of them unambiguous; mean %.1f ms, worst %.1f ms\n",
               good, poses.size(), unambiguous, 1e3 * total / static_cast<double>(poses.size()),
               1e3 * worst);
-  EXPECT_GE(good, 8);
-  EXPECT_GE(unambiguous, 6);
+  EXPECT_GE(good, 18);
+  EXPECT_GE(unambiguous, 16);
+  // The safety property upstream relies on: a wrong answer is flagged as ambiguous
+  // (its second solution scores at least 85 % of it).
+  EXPECT_EQ(wrong_but_unambiguous, 0);
 }
 
 // A straight 30 m corridor, 2 m wide, no doors: seen from its middle by a 5.6 m lidar,

@@ -67,19 +67,23 @@ struct Leaf {
   uint32_t score = 0;
 };
 
-// One branch-and-bound run over a box of translations and a list of headings.
+// One branch-and-bound run over a box of translations and a list of headings, keeping
+// the best `keep` mutually distinct leaves (greedy non-maximum suppression: each kept
+// leaf is the best of those distinct from every better kept one). A node is pruned
+// when it cannot beat the worst kept leaf (once `keep` are known), nor, when all of it
+// lies near a kept leaf, that leaf.
 class Stage {
  public:
   Stage(const PrecomputationGrids& grids, const std::vector<Point2D>& points,
         std::vector<double> headings, int32_t ix0, int32_t ix1, int32_t iy0, int32_t iy1,
-        double min_score, bool want_second, double sep_d, double sep_a, SearchStats& stats)
+        double min_score, std::size_t keep, double sep_d, double sep_a, SearchStats& stats)
       : grids_(grids),
         headings_(std::move(headings)),
         ix0_(ix0),
         ix1_(ix1),
         iy0_(iy0),
         iy1_(iy1),
-        want_second_(want_second),
+        keep_(std::max<std::size_t>(keep, 1)),
         sep_d_(sep_d),
         sep_a_(sep_a),
         stats_(stats) {
@@ -104,49 +108,46 @@ class Stage {
     std::sort(roots.begin(), roots.end(),
               [](const Node& a, const Node& b) { return a.score > b.score; });
     for (const Node& r : roots) {
-      if (r.score < min_sum_ || (has_second_ && r.score <= second_.score)) break;
+      if (r.score < min_sum_ || (full() && r.score <= kept_.back().score)) break;
       if (!pruned(r, top)) descend(r, top);
     }
   }
 
-  bool has_best() const { return has_best_; }
-  bool has_second() const { return has_second_; }
+  // Best first.
+  const std::vector<Leaf>& kept() const { return kept_; }
   double score(const Leaf& l) const {
     return static_cast<double>(l.score) / static_cast<double>(kMaxCell * n_);
   }
-  const Leaf& best() const { return best_; }
-  const Leaf& second() const { return second_; }
 
  private:
+  bool full() const { return kept_.size() >= keep_; }
+
   Pose2D pose_of(int32_t ix, int32_t iy, uint32_t h) const {
     const double r = grids_.resolution();
     return {grids_.origin().x + ix * r, grids_.origin().y + iy * r, headings_[h]};
   }
 
-  bool distinct(const Pose2D& a, const Pose2D& b) const {
-    return std::hypot(a.x - b.x, a.y - b.y) >= sep_d_ ||
-           std::abs(geometry::wrap_angle(a.theta - b.theta)) >= sep_a_;
+  bool near(const Pose2D& a, const Pose2D& b) const {
+    return std::hypot(a.x - b.x, a.y - b.y) < sep_d_ &&
+           std::abs(geometry::wrap_angle(a.theta - b.theta)) < sep_a_;
   }
 
-  // Every translation of the node (and its heading) is near the best: it can only
-  // matter by beating the best.
-  bool near_best(const Node& n, int level) const {
-    if (std::abs(geometry::wrap_angle(headings_[n.heading] - best_.pose.theta)) >= sep_a_)
-      return false;
-    const double r = grids_.resolution();
-    const double side = ((int32_t{1} << level) - 1) * r;
+  // Every translation of the node (at its heading) is near `k`.
+  bool all_near(const Node& n, int level, const Pose2D& k) const {
+    if (std::abs(geometry::wrap_angle(headings_[n.heading] - k.theta)) >= sep_a_) return false;
+    const double side = ((int32_t{1} << level) - 1) * grids_.resolution();
     const Pose2D p = pose_of(n.ix, n.iy, n.heading);
-    const double dx = std::max(std::abs(p.x - best_.pose.x), std::abs(p.x + side - best_.pose.x));
-    const double dy = std::max(std::abs(p.y - best_.pose.y), std::abs(p.y + side - best_.pose.y));
+    const double dx = std::max(std::abs(p.x - k.x), std::abs(p.x + side - k.x));
+    const double dy = std::max(std::abs(p.y - k.y), std::abs(p.y + side - k.y));
     return std::hypot(dx, dy) < sep_d_;
   }
 
   bool pruned(const Node& n, int level) const {
     if (n.score < min_sum_) return true;
-    if (!has_best_) return false;
-    if (!want_second_) return n.score <= best_.score;
-    if (near_best(n, level)) return n.score <= best_.score;
-    return has_second_ && n.score <= second_.score;
+    if (full() && n.score <= kept_.back().score) return true;
+    for (const Leaf& k : kept_)
+      if (n.score <= k.score && all_near(n, level, k.pose)) return true;
+    return false;
   }
 
   void descend(const Node& n, int level) {
@@ -178,53 +179,26 @@ class Stage {
   }
 
   void offer(const Leaf& l) {
-    if (!has_best_) {
-      best_ = l;
-      has_best_ = true;
-      accepted_.push_back(l);
-      return;
-    }
-    if (l.score > best_.score) {
-      const Leaf old = best_;
-      best_ = l;
-      accepted_.push_back(l);
-      if (!want_second_) return;
-      if (distinct(l.pose, old.pose)) {
-        second_ = old;
-        has_second_ = true;
-      } else if (has_second_ && !distinct(l.pose, second_.pose)) {
-        // The old second is now near the best: the next best distinct one we know.
-        has_second_ = false;
-        for (const Leaf& a : accepted_) {
-          if (distinct(a.pose, best_.pose) && (!has_second_ || a.score > second_.score)) {
-            second_ = a;
-            has_second_ = true;
-          }
-        }
-      }
-      return;
-    }
-    if (want_second_ && distinct(l.pose, best_.pose) &&
-        (!has_second_ || l.score > second_.score)) {
-      second_ = l;
-      has_second_ = true;
-      accepted_.push_back(l);
-    }
+    for (const Leaf& k : kept_)
+      if (k.score >= l.score && near(k.pose, l.pose)) return;  // suppressed by a better one
+    // It suppresses the worse kept leaves near it.
+    std::erase_if(kept_, [&](const Leaf& k) { return near(k.pose, l.pose); });
+    const auto at = std::find_if(kept_.begin(), kept_.end(),
+                                 [&](const Leaf& k) { return k.score < l.score; });
+    kept_.insert(at, l);
+    if (kept_.size() > keep_) kept_.pop_back();
   }
 
   const PrecomputationGrids& grids_;
   std::vector<double> headings_;
   std::vector<DiscreteScan> scans_;
   int32_t ix0_, ix1_, iy0_, iy1_;
-  bool want_second_;
+  std::size_t keep_;
   double sep_d_, sep_a_;
   SearchStats& stats_;
   std::size_t n_ = 0;
   uint32_t min_sum_ = 0;
-  bool has_best_ = false;
-  bool has_second_ = false;
-  Leaf best_, second_;
-  std::vector<Leaf> accepted_;
+  std::vector<Leaf> kept_;
 };
 
 std::vector<double> headings_for(const std::optional<SearchWindow>& window, double step) {
@@ -269,6 +243,7 @@ void GlobalSearchOptions::validate() const {
         "second_min_distance", "must be >= 0", second_min_distance);
   check(second_min_angle >= 0.0 && second_min_angle <= M_PI, t, "second_min_angle",
         "must be in [0, pi]", second_min_angle);
+  check(candidates >= 2 && candidates <= 64, t, "candidates", "must be in [2, 64]", candidates);
   check(occupied_threshold >= 1 && occupied_threshold <= 100, t, "occupied_threshold",
         "must be in [1, 100]", occupied_threshold);
 }
@@ -468,35 +443,50 @@ GlobalSearchResult GlobalSearcher::search(const std::vector<Point2D>& points,
   stats.headings = headings.size();
   Stage coarse(coarse_, coarse_points, std::move(headings), cell_lo(x0, o.x, rc),
                std::min(cell_hi(x1, o.x, rc), coarse_.width() - 1), cell_lo(y0, o.y, rc),
-               std::min(cell_hi(y1, o.y, rc), coarse_.height() - 1), options_.min_score, true,
-               options_.second_min_distance, options_.second_min_angle, stats);
+               std::min(cell_hi(y1, o.y, rc), coarse_.height() - 1), options_.min_score,
+               static_cast<std::size_t>(options_.candidates), options_.second_min_distance,
+               options_.second_min_angle, stats);
   if (!(x1 < x0 || y1 < y0)) coarse.run();
 
-  // Stage 2: each coarse solution refined on the fine lattice, one coarse cell and one
-  // coarse step around it.
+  // Stage 2: each coarse candidate refined on the fine lattice, one coarse cell and one
+  // coarse step around it; the best and second are chosen on the fine scores.
   const double rf = fine_.resolution();
   const std::vector<Point2D> fine_points = rf < rc ? decimate(points, rf) : coarse_points;
   const double step_f = options_.angular_step > 0.0 ? options_.angular_step
                                                     : angular_step_for(fine_points, rf);
-  auto refine = [&](const Pose2D& p, Pose2D& out, double& score) {
-    SearchWindow w{p, rc, rc, step_c};
-    std::vector<double> hs = headings_for(w, step_f);
+  struct Refined {
+    Pose2D pose;
+    double score;
+  };
+  std::vector<Refined> refined;
+  for (const Leaf& c : coarse.kept()) {
+    const Pose2D& p = c.pose;
+    std::vector<double> hs = headings_for(SearchWindow{p, rc, rc, step_c}, step_f);
     const Point2D of = fine_.origin();
     Stage s(fine_, fine_points, std::move(hs), cell_lo(p.x - rc, of.x, rf),
             cell_hi(p.x + rc, of.x, rf), cell_lo(p.y - rc, of.y, rf), cell_hi(p.y + rc, of.y, rf),
-            0.0, false, 0.0, 0.0, stats);
+            0.0, 1, 0.0, 0.0, stats);
     s.run();
-    if (!s.has_best()) return false;
-    out = s.best().pose;
-    score = s.score(s.best());
-    return true;
-  };
-  if (coarse.has_best()) {
-    result.found = refine(coarse.best().pose, result.pose, result.score) &&
-                   result.score >= options_.min_score;
+    if (!s.kept().empty()) refined.push_back({s.kept().front().pose, s.score(s.kept().front())});
   }
-  if (result.found && coarse.has_second())
-    result.has_second = refine(coarse.second().pose, result.second_pose, result.second_score);
+  std::sort(refined.begin(), refined.end(),
+            [](const Refined& a, const Refined& b) { return a.score > b.score; });
+  if (!refined.empty() && refined.front().score >= options_.min_score) {
+    result.found = true;
+    result.pose = refined.front().pose;
+    result.score = refined.front().score;
+    for (std::size_t i = 1; i < refined.size(); ++i) {
+      const Pose2D& q = refined[i].pose;
+      if (std::hypot(q.x - result.pose.x, q.y - result.pose.y) >= options_.second_min_distance ||
+          std::abs(geometry::wrap_angle(q.theta - result.pose.theta)) >=
+              options_.second_min_angle) {
+        result.has_second = true;
+        result.second_pose = q;
+        result.second_score = refined[i].score;
+        break;
+      }
+    }
+  }
   stats.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

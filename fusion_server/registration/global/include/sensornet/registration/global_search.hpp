@@ -16,16 +16,19 @@
 // the result is the sensor frame's pose in the world (world_T_sensor).
 //
 // Two stages (coarse-to-fine): the whole space is searched on a lattice
-// `coarse_factor` times coarser than the robot map, then the best and the second
-// best are each re-searched at the robot map's resolution in a window of one coarse
-// cell and one coarse angular step around them. Scores are the mean over points of
-// the likelihood (0..1) at the fine stage.
+// `coarse_factor` times coarser than the robot map, keeping the `candidates` best
+// mutually distinct solutions (non-maximum suppression: distinct = at least
+// `second_min_distance` apart or `second_min_angle` apart); each is re-searched at
+// the robot map's resolution in a window of one coarse cell and one coarse angular
+// step around it. Scores are the mean over points of the likelihood (0..1) at the
+// fine stage; the best refined one is the answer, the best refined one distinct from
+// it the second solution.
 //
-// Second solution: the best leaf at least `second_min_distance` away or
-// `second_min_angle` apart from the best. The search prunes by the second's score
-// (by the best's for nodes entirely near the best), so the best is exact on the
-// lattice; the second is exact unless the best moved, late in the search, to within
-// the separation of an earlier second (then it may be reported slightly low).
+// Pruning: a node is cut when its bound cannot beat the worst kept candidate (once
+// `candidates` are known), or, when it lies entirely near a kept candidate, that
+// candidate. The best is thus exact on the coarse lattice; the others are exact up to
+// the order in which the suppression saw them (a candidate displaced late may leave
+// a slightly worse one in its place).
 
 #include <cmath>
 #include <cstddef>
@@ -42,19 +45,25 @@ struct GlobalSearchOptions {
   // m per lattice cell of the final stage; 0 = the robot map's resolution.
   double resolution = 0.0;
   // The first stage searches on a lattice this many times coarser (1 = single stage).
-  int coarse_factor = 2;
+  // 4 (20 cm over a 5 cm map): same accuracy after refinement, ~5x faster than 2.
+  int coarse_factor = 4;
   // rad; 0 = from the maximum point range (Hess 2016) at each stage's resolution.
   double angular_step = 0.0;
   // Below this mean likelihood (0..1) nothing is a solution (also prunes from the start).
   double min_score = 0.3;
-  // Levels of the precomputation pyramid (coarsest node = 2^(depth-1) cells).
-  int pyramid_depth = 7;
+  // Levels of the coarse stage's precomputation pyramid (coarsest node = 2^(depth-1)
+  // cells: 5 at 20 cm gives 3.2 m nodes, like Hess's 7 at 5 cm). The fine stage uses
+  // min(depth, 3) (its window is only a few cells).
+  int pyramid_depth = 5;
   // Likelihood blur (Gaussian sigma, m); 0 = one cell of each stage's lattice.
   double blur_sigma = 0.0;
   // A second solution is distinct when this far from the best in position (m) ...
   double second_min_distance = 1.0;
   // ... or this far in heading (rad).
   double second_min_angle = 20.0 * M_PI / 180.0;
+  // Distinct solutions kept by the coarse stage and refined (best, second, ...): the
+  // coarse scores are blurrier than the fine ones and may rank close ones wrongly.
+  int candidates = 3;
   // Local and robot map cells with value >= this are walls/points.
   int occupied_threshold = 65;
   // Throws std::invalid_argument naming the field.
