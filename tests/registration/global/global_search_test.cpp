@@ -47,7 +47,8 @@ std::vector<Pose2D> trajectory_poses(std::size_t count) {
   logs::CarmenReader reader(kIntel);
   while (auto r = reader.next_scan()) all.push_back(r->pose);
   std::vector<Pose2D> out;
-  for (std::size_t i = 0; i < count; ++i) out.push_back(all[(2 * i + 1) * all.size() / (2 * count)]);
+  for (std::size_t i = 0; i < count; ++i)
+    out.push_back(all[(2 * i + 1) * all.size() / (2 * count)]);
   return out;
 }
 
@@ -97,9 +98,10 @@ TEST(GlobalSearch, FindsSimulatedSensorsInTheIntelLabWithNoGuess) {
         r.stats.points, r.stats.headings, r.stats.root_nodes, r.stats.nodes_scored,
         r.stats.leaves_scored, 1e3 * r.stats.seconds, ok ? "OK" : "WRONG");
   }
-  std::printf("%d of %zu within 0.1 m and 2 deg, %d of them unambiguous; mean %.1f ms, worst %.1f ms\n",
-              good, poses.size(), unambiguous, 1e3 * total / static_cast<double>(poses.size()),
-              1e3 * worst);
+  std::printf(
+      "%d of %zu within 0.1 m and 2 deg, %d of them unambiguous; mean %.1f ms, worst %.1f ms\n",
+      good, poses.size(), unambiguous, 1e3 * total / static_cast<double>(poses.size()),
+      1e3 * worst);
   EXPECT_GE(good, 18);
   EXPECT_GE(unambiguous, 16);
   // The safety property upstream relies on: a wrong answer is flagged as ambiguous
@@ -180,9 +182,17 @@ TEST(GlobalSearch, WindowOnlyNarrowsTheSearch) {
   w.theta_half = 5.0 * kDeg;
   const GlobalSearchResult r = searcher().search(map, w);
   if (r.found) {
-    EXPECT_LE(std::abs(r.pose.x - w.center.x), 0.5 + 0.11);
-    EXPECT_LE(std::abs(r.pose.y - w.center.y), 0.5 + 0.11);
+    EXPECT_LE(std::abs(r.pose.x - w.center.x), 0.5);
+    EXPECT_LE(std::abs(r.pose.y - w.center.y), 0.5);
+    EXPECT_LE(std::abs(geometry::wrap_angle(r.pose.theta - w.center.theta)), 5.0 * kDeg);
   }
+  // A tight window around the truth returns a pose inside it, near the truth.
+  const SearchWindow tight{poses[0], 0.06, 0.06, 1.0 * kDeg};
+  const GlobalSearchResult t = searcher().search(map, tight);
+  ASSERT_TRUE(t.found);
+  EXPECT_LE(std::abs(t.pose.x - poses[0].x), 0.06);
+  EXPECT_LE(std::abs(t.pose.y - poses[0].y), 0.06);
+  EXPECT_LE(std::abs(geometry::wrap_angle(t.pose.theta - poses[0].theta)), 1.0 * kDeg);
 }
 
 TEST(PrecomputationGrids, CoarseScoreBoundsEveryLeafBelowIt) {

@@ -165,7 +165,8 @@ class Stage {
         const int32_t ix = n.ix + dx * s;
         const int32_t iy = n.iy + dy * s;
         if (ix > ix1_ || iy > iy1_) continue;
-        children[count++] = {ix, iy, n.heading, grids_.score(scans_[n.heading], ix, iy, child_level)};
+        children[count++] = {ix, iy, n.heading,
+                             grids_.score(scans_[n.heading], ix, iy, child_level)};
       }
     }
     stats_.nodes_scored += static_cast<std::size_t>(count);
@@ -183,8 +184,8 @@ class Stage {
       if (k.score >= l.score && near(k.pose, l.pose)) return;  // suppressed by a better one
     // It suppresses the worse kept leaves near it.
     std::erase_if(kept_, [&](const Leaf& k) { return near(k.pose, l.pose); });
-    const auto at = std::find_if(kept_.begin(), kept_.end(),
-                                 [&](const Leaf& k) { return k.score < l.score; });
+    const auto at =
+        std::find_if(kept_.begin(), kept_.end(), [&](const Leaf& k) { return k.score < l.score; });
     kept_.insert(at, l);
     if (kept_.size() > keep_) kept_.pop_back();
   }
@@ -206,11 +207,13 @@ std::vector<double> headings_for(const std::optional<SearchWindow>& window, doub
   if (!window || window->theta_half >= M_PI) {
     const auto n = static_cast<std::size_t>(std::ceil(2.0 * M_PI / step));
     const double d = 2.0 * M_PI / static_cast<double>(n);
-    for (std::size_t j = 0; j < n; ++j) out.push_back(geometry::wrap_angle(static_cast<double>(j) * d));
+    for (std::size_t j = 0; j < n; ++j)
+      out.push_back(geometry::wrap_angle(static_cast<double>(j) * d));
     return out;
   }
   const auto m = static_cast<int>(std::ceil(window->theta_half / step));
-  for (int j = -m; j <= m; ++j) out.push_back(geometry::wrap_angle(window->center.theta + j * step));
+  for (int j = -m; j <= m; ++j)
+    out.push_back(geometry::wrap_angle(window->center.theta + j * step));
   return out;
 }
 
@@ -232,15 +235,19 @@ double sigma_for(const GlobalSearchOptions& o, double r) { return std::max(o.blu
 
 void GlobalSearchOptions::validate() const {
   const char* t = "GlobalSearchOptions";
-  check(std::isfinite(resolution) && resolution >= 0.0, t, "resolution", "must be >= 0 (0 = the robot map's)", resolution);
-  check(coarse_factor >= 1 && coarse_factor <= 64, t, "coarse_factor", "must be in [1, 64]", coarse_factor);
+  check(std::isfinite(resolution) && resolution >= 0.0, t, "resolution",
+        "must be >= 0 (0 = the robot map's)", resolution);
+  check(coarse_factor >= 1 && coarse_factor <= 64, t, "coarse_factor", "must be in [1, 64]",
+        coarse_factor);
   check(std::isfinite(angular_step) && angular_step >= 0.0 && angular_step <= M_PI, t,
         "angular_step", "must be in [0, pi] (0 = from the point range)", angular_step);
   check(min_score >= 0.0 && min_score <= 1.0, t, "min_score", "must be in [0, 1]", min_score);
-  check(pyramid_depth >= 1 && pyramid_depth <= 16, t, "pyramid_depth", "must be in [1, 16]", pyramid_depth);
-  check(std::isfinite(blur_sigma) && blur_sigma >= 0.0, t, "blur_sigma", "must be >= 0", blur_sigma);
-  check(std::isfinite(second_min_distance) && second_min_distance >= 0.0, t,
-        "second_min_distance", "must be >= 0", second_min_distance);
+  check(pyramid_depth >= 1 && pyramid_depth <= 16, t, "pyramid_depth", "must be in [1, 16]",
+        pyramid_depth);
+  check(std::isfinite(blur_sigma) && blur_sigma >= 0.0, t, "blur_sigma", "must be >= 0",
+        blur_sigma);
+  check(std::isfinite(second_min_distance) && second_min_distance >= 0.0, t, "second_min_distance",
+        "must be >= 0", second_min_distance);
   check(second_min_angle >= 0.0 && second_min_angle <= M_PI, t, "second_min_angle",
         "must be in [0, pi]", second_min_angle);
   check(candidates >= 2 && candidates <= 64, t, "candidates", "must be in [2, 64]", candidates);
@@ -272,11 +279,13 @@ std::vector<Point2D> occupied_points(const OccupancyGrid& grid, int threshold) {
   return out;
 }
 
-PrecomputationGrids::PrecomputationGrids(const OccupancyGrid& map, double resolution,
-                                         double sigma, int depth, int occupied_threshold)
+PrecomputationGrids::PrecomputationGrids(const OccupancyGrid& map, double resolution, double sigma,
+                                         int depth, int occupied_threshold)
     : resolution_(resolution), origin_{map.origin.x, map.origin.y}, depth_(depth) {
-  width_ = std::max<int32_t>(1, static_cast<int32_t>(std::ceil(map.width * map.resolution / resolution)));
-  height_ = std::max<int32_t>(1, static_cast<int32_t>(std::ceil(map.height * map.resolution / resolution)));
+  width_ = std::max<int32_t>(
+      1, static_cast<int32_t>(std::ceil(map.width * map.resolution / resolution)));
+  height_ = std::max<int32_t>(
+      1, static_cast<int32_t>(std::ceil(map.height * map.resolution / resolution)));
   pad_ = (int32_t{1} << (depth - 1)) - 1;
   stride_ = width_ + pad_;
   rows_ = height_ + pad_;
@@ -420,9 +429,8 @@ GlobalSearchResult GlobalSearcher::search(const std::vector<Point2D>& points,
   const double rc = coarse_.resolution();
   const std::vector<Point2D> coarse_points = decimate(points, rc);
   stats.points = coarse_points.size();
-  const double step_c = options_.angular_step > 0.0
-                            ? options_.angular_step * options_.coarse_factor
-                            : angular_step_for(coarse_points, rc);
+  const double step_c = options_.angular_step > 0.0 ? options_.angular_step * options_.coarse_factor
+                                                    : angular_step_for(coarse_points, rc);
   stats.angular_step = step_c;
   // The sensor origin lies in the robot map (and in the window, if any).
   double x0 = map_min_.x, x1 = map_max_.x, y0 = map_min_.y, y1 = map_max_.y;
@@ -452,8 +460,8 @@ GlobalSearchResult GlobalSearcher::search(const std::vector<Point2D>& points,
   // coarse step around it; the best and second are chosen on the fine scores.
   const double rf = fine_.resolution();
   const std::vector<Point2D> fine_points = rf < rc ? decimate(points, rf) : coarse_points;
-  const double step_f = options_.angular_step > 0.0 ? options_.angular_step
-                                                    : angular_step_for(fine_points, rf);
+  const double step_f =
+      options_.angular_step > 0.0 ? options_.angular_step : angular_step_for(fine_points, rf);
   struct Refined {
     Pose2D pose;
     double score;
@@ -462,10 +470,18 @@ GlobalSearchResult GlobalSearcher::search(const std::vector<Point2D>& points,
   for (const Leaf& c : coarse.kept()) {
     const Pose2D& p = c.pose;
     std::vector<double> hs = headings_for(SearchWindow{p, rc, rc, step_c}, step_f);
+    // Never outside the window (or the map): a guess only narrows the search.
+    if (window && window->theta_half < M_PI) {
+      std::erase_if(hs, [&](double t) {
+        return std::abs(geometry::wrap_angle(t - window->center.theta)) > window->theta_half;
+      });
+    }
     const Point2D of = fine_.origin();
-    Stage s(fine_, fine_points, std::move(hs), cell_lo(p.x - rc, of.x, rf),
-            cell_hi(p.x + rc, of.x, rf), cell_lo(p.y - rc, of.y, rf), cell_hi(p.y + rc, of.y, rf),
-            0.0, 1, 0.0, 0.0, stats);
+    Stage s(fine_, fine_points, std::move(hs),
+            std::max(cell_lo(p.x - rc, of.x, rf), cell_hi(x0, of.x, rf)),
+            std::min(cell_hi(p.x + rc, of.x, rf), cell_lo(x1, of.x, rf)),
+            std::max(cell_lo(p.y - rc, of.y, rf), cell_hi(y0, of.y, rf)),
+            std::min(cell_hi(p.y + rc, of.y, rf), cell_lo(y1, of.y, rf)), 0.0, 1, 0.0, 0.0, stats);
     s.run();
     if (!s.kept().empty()) refined.push_back({s.kept().front().pose, s.score(s.kept().front())});
   }
@@ -487,8 +503,7 @@ GlobalSearchResult GlobalSearcher::search(const std::vector<Point2D>& points,
       }
     }
   }
-  stats.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 
