@@ -158,14 +158,16 @@ TEST(GlobalSearch, AGuessWithAWindowGivesTheSameAnswerWithFewerNodes) {
     w.y_half = 1.0;
     w.theta_half = 10.0 * kDeg;
     const GlobalSearchResult win = searcher().search(map, w);
-    std::printf("pose %zu: no guess %zu nodes %.1f ms; window %zu nodes %.1f ms\n", i,
-                full.stats.nodes_scored, 1e3 * full.stats.seconds, win.stats.nodes_scored,
-                1e3 * win.stats.seconds);
+    std::printf(
+        "pose %zu: no guess %zu nodes scored (%zu expanded) %.1f ms; window %zu (%zu) %.1f ms\n", i,
+        full.stats.nodes_scored, full.stats.nodes_expanded, 1e3 * full.stats.seconds,
+        win.stats.nodes_scored, win.stats.nodes_expanded, 1e3 * win.stats.seconds);
     ASSERT_TRUE(win.found);
     EXPECT_TRUE(close(win.pose, full.pose, 0.051, 1.01 * full.stats.angular_step))
         << win.pose.x << " " << win.pose.y << " " << win.pose.theta;
     EXPECT_TRUE(close(win.pose, truth));
     EXPECT_LT(win.stats.nodes_scored, full.stats.nodes_scored / 10);
+    EXPECT_LT(win.stats.nodes_expanded, full.stats.nodes_expanded);
     ++compared;
   }
   EXPECT_GE(compared, 2);

@@ -224,6 +224,9 @@ GlobalSearchOptions validated(const GlobalSearchOptions& o, const OccupancyGrid&
   if (map.data.size() != std::size_t{map.width} * map.height)
     fail("OccupancyGrid", "data", "robot map: size must be width * height",
          static_cast<double>(map.data.size()));
+  if (std::abs(map.origin.theta) > 1e-9)
+    fail("OccupancyGrid", "origin.theta", "robot map: must be 0 (axis-aligned lattice)",
+         map.origin.theta);
   GlobalSearchOptions out = o;
   if (out.resolution == 0.0) out.resolution = map.resolution;
   return out;

@@ -13,7 +13,9 @@
 //   the angular step from the maximum point range (dtheta ~ r / d_max).
 //
 // Frames: the robot map is in the world frame; the local map is in the sensor frame;
-// the result is the sensor frame's pose in the world (world_T_sensor).
+// the result is the sensor frame's pose in the world (world_T_sensor). The robot map
+// must be axis-aligned (origin.theta = 0, as map_server and our SLAM write it); the
+// local map's origin may be any pose in the sensor frame.
 //
 // Two stages (coarse-to-fine): the whole space is searched on a lattice
 // `coarse_factor` times coarser than the robot map, keeping the `candidates` best
