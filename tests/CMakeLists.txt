@@ -34,13 +34,16 @@ target_compile_definitions(demo_smoke_test PRIVATE
   SENSORNET_DEMO_SUBSCRIBER="$<TARGET_FILE:sensornet-demo-subscriber>")
 add_dependencies(demo_smoke_test sensornet-demo-publisher sensornet-demo-subscriber)
 
-# Every binary answers --version and --help.
-foreach(binary sensornet-demo-publisher sensornet-demo-subscriber)
-  add_test(NAME ${binary}.version COMMAND ${binary} --version)
-  set_tests_properties(${binary}.version PROPERTIES PASS_REGULAR_EXPRESSION "^sensornet ${PROJECT_VERSION}")
-  add_test(NAME ${binary}.help COMMAND ${binary} --help)
-  set_tests_properties(${binary}.help PROPERTIES PASS_REGULAR_EXPRESSION "Usage:")
-endforeach()
+# sensornet_cli_tests(binary...): each answers --version ("sensornet X.Y.Z") and --help.
+function(sensornet_cli_tests)
+  foreach(binary ${ARGN})
+    add_test(NAME ${binary}.version COMMAND ${binary} --version)
+    set_tests_properties(${binary}.version PROPERTIES PASS_REGULAR_EXPRESSION "^sensornet ${PROJECT_VERSION}")
+    add_test(NAME ${binary}.help COMMAND ${binary} --help)
+    set_tests_properties(${binary}.help PROPERTIES PASS_REGULAR_EXPRESSION "Usage:")
+  endforeach()
+endfunction()
+sensornet_cli_tests(sensornet-demo-publisher sensornet-demo-subscriber sensornet-world sensornet-dds-bench)
 
 sensornet_test(config_node_test config/config_node_test.cpp)
 target_link_libraries(config_node_test PRIVATE sensornet_config)

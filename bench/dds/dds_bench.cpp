@@ -25,6 +25,7 @@
 
 #include "child_process.hpp"
 #include "fixtures.hpp"
+#include "sensornet/version.hpp"
 #include "sensornet/dds/participant.hpp"
 #include "test_domain.hpp"
 
@@ -331,7 +332,7 @@ int run_driver(const std::string& self, bool quick) {
 int main(int argc, char** argv) {
   using namespace sensornet;
   CLI::App cli{"sensornet DDS benchmark: latency and throughput per vendor pair, vs ddsperf"};
-  cli.set_version_flag("--version", "sensornet-dds-bench 0.1.0");
+  cli.set_version_flag("--version", std::string("sensornet ") + kVersion);
   std::string role = "driver";
   std::string vendor = "fastdds";
   std::string payload = "scan";

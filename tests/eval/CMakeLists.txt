@@ -21,9 +21,6 @@ target_link_libraries(eval_cli_test PRIVATE sensornet_eval)  # headers, nlohmann
 target_compile_definitions(eval_cli_test PRIVATE SENSORNET_EVAL_BINARY="$<TARGET_FILE:sensornet-eval>")
 add_dependencies(eval_cli_test sensornet-eval)
 
-add_test(NAME sensornet-eval.version COMMAND sensornet-eval --version)
-set_tests_properties(sensornet-eval.version PROPERTIES PASS_REGULAR_EXPRESSION "^sensornet ${PROJECT_VERSION}")
-add_test(NAME sensornet-eval.help COMMAND sensornet-eval --help)
-set_tests_properties(sensornet-eval.help PROPERTIES PASS_REGULAR_EXPRESSION "Usage:")
+sensornet_cli_tests(sensornet-eval)
 add_test(NAME sensornet-eval.traj.help COMMAND sensornet-eval traj --help)
 set_tests_properties(sensornet-eval.traj.help PROPERTIES PASS_REGULAR_EXPRESSION "EST.*REF")

@@ -6,12 +6,7 @@ target_compile_definitions(robot_node_live_test PRIVATE SENSORNET_SHARED_DATA="$
   SENSORNET_ROBOT_NODE="$<TARGET_FILE:robot_node>" SENSORNET_SIM_ROBOT="$<TARGET_FILE:sensornet-sim-robot>")
 add_dependencies(robot_node_live_test robot_node sensornet-sim-robot)
 
-foreach(binary robot_node)
-  add_test(NAME ${binary}.version COMMAND ${binary} --version)
-  set_tests_properties(${binary}.version PROPERTIES PASS_REGULAR_EXPRESSION "^sensornet ${PROJECT_VERSION}")
-  add_test(NAME ${binary}.help COMMAND ${binary} --help)
-  set_tests_properties(${binary}.help PROPERTIES PASS_REGULAR_EXPRESSION "Usage:")
-endforeach()
+sensornet_cli_tests(robot_node)
 
 # Offline mode writes every file the issue names, and the map is a real map.
 add_test(NAME robot_node.offline_outputs

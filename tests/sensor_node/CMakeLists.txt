@@ -14,12 +14,7 @@ target_compile_definitions(sensor_node_dds_test PRIVATE SENSORNET_SHARED_DATA="$
   SENSORNET_SENSOR_NODE="$<TARGET_FILE:sensor_node>")
 add_dependencies(sensor_node_dds_test sensor_node)
 
-foreach(binary sensor_node)
-  add_test(NAME ${binary}.version COMMAND ${binary} --version)
-  set_tests_properties(${binary}.version PROPERTIES PASS_REGULAR_EXPRESSION "^sensornet ${PROJECT_VERSION}")
-  add_test(NAME ${binary}.help COMMAND ${binary} --help)
-  set_tests_properties(${binary}.help PROPERTIES PASS_REGULAR_EXPRESSION "Usage:")
-endforeach()
+sensornet_cli_tests(sensor_node)
 
 # It must run on a Pi: no OpenCV or PCL among the libraries it loads.
 add_test(NAME sensor_node.links_no_opencv_or_pcl

@@ -24,7 +24,4 @@ target_compile_definitions(sim_robot_dds_test PRIVATE SENSORNET_SHARED_DATA="${S
   SENSORNET_SIM_ROBOT="$<TARGET_FILE:sensornet-sim-robot>")
 add_dependencies(sim_robot_dds_test sensornet-sim-robot)
 
-add_test(NAME sensornet-sim-robot.version COMMAND sensornet-sim-robot --version)
-set_tests_properties(sensornet-sim-robot.version PROPERTIES PASS_REGULAR_EXPRESSION "^sensornet ${PROJECT_VERSION}")
-add_test(NAME sensornet-sim-robot.help COMMAND sensornet-sim-robot --help)
-set_tests_properties(sensornet-sim-robot.help PROPERTIES PASS_REGULAR_EXPRESSION "Usage:")
+sensornet_cli_tests(sensornet-sim-robot)
