@@ -1,0 +1,105 @@
+#pragma once
+// 2D ICP refinement: point-to-line (default) or point-to-point.
+//
+// Point-to-line after A. Censi, "An ICP variant using a point-to-line metric", ICRA 2008:
+// each source point, moved by the current pose, is paired with its nearest target point,
+// and the error is its distance to the target's local line through that point. Unlike
+// Censi's PL-ICP (line through the two nearest points of an ordered scan, exact
+// constrained minimization), the line here is the PCA fit of the target point's k nearest
+// neighbours within a radius (this works for ordered scans and unordered map points
+// alike), and each iteration takes one Gauss-Newton step on (x, y, theta) from the 3x3
+// normal equations of the linearized point-to-line error. Point-to-point uses the closed
+// form weighted 2D Procrustes solution per iteration.
+//
+// Per iteration: correspondences by nearest neighbour within the current maximum
+// correspondence distance (a schedule: start large, shrink geometrically to a floor);
+// trimming keeps the best trim_fraction of them by distance; a robust kernel (Huber /
+// Cauchy / none) weights the residuals.
+//
+// Coarse rotation search (off by default; on for the csm protocol): plain ICP does not
+// reliably recover 45 degrees. The search is translation-invariant, in the spirit of the
+// GPM step of the csm reference matcher: histograms of the local line orientations
+// (mod pi) of source and target are circularly cross-correlated; the best peaks within
+// +-max_rotation of the initial heading, plus the initial heading itself, each seed a full
+// ICP, and the result with the most inliers (then the lowest RMS) wins.
+//
+// Covariance: the Hessian approximation sigma^2 (J^T W J)^-1 at the final pose, sigma^2
+// the weighted residual variance (sum w r^2 / (n - 3)); not Censi's 2007 closed-form
+// estimate (which also accounts for the correspondence dependence on the pose).
+//
+// Degeneracy: ratio of the smallest to the largest eigenvalue of J^T W J at the final
+// pose, with the rotation column scaled by the RMS lever arm of the inliers so that it is
+// in metres like the translation columns (1: isotropic constraint; ~0: a direction is
+// unconstrained, e.g. a corridor along its axis).
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "sensornet/messages/common.hpp"
+
+namespace sensornet::registration {
+
+enum class IcpMetric { kPointToLine, kPointToPoint };
+enum class RobustKernel { kNone, kHuber, kCauchy };
+
+struct RotationSearchOptions {
+  bool enabled = false;
+  double max_rotation = 50.0 * 3.14159265358979323846 / 180.0;  // rad, |candidate - initial|
+  std::size_t histogram_bins = 360;                               // over [0, pi)
+  double smoothing_bins = 1.5;  // sigma of the circular Gaussian smoothing, in bins
+  std::size_t candidates = 3;   // correlation peaks tried besides the initial heading
+};
+
+struct IcpOptions {
+  IcpMetric metric = IcpMetric::kPointToLine;
+  int max_iterations = 50;
+  double translation_epsilon = 1e-5;  // m: converged when the step is below both
+  double rotation_epsilon = 1e-6;     // rad
+  // Correspondence distance schedule: d_k = max(min, start * decay^k). When the step falls
+  // below the epsilons before d reaches the floor, d jumps to the floor.
+  double max_correspondence_distance = 0.5;  // m, first iteration
+  double min_correspondence_distance = 0.1;  // m, floor
+  double correspondence_distance_decay = 0.7;
+  double trim_fraction = 0.9;  // keep this fraction of the correspondences, closest first
+  RobustKernel kernel = RobustKernel::kHuber;
+  double kernel_scale = 0.05;  // m
+  // Target normals: PCA of up to normal_neighbours nearest points (the point included)
+  // within normal_radius; rejected when fewer than 3 or when the neighbourhood is not
+  // line-like (smallest / largest eigenvalue above normal_max_eigen_ratio).
+  std::size_t normal_neighbours = 5;
+  double normal_radius = 0.3;  // m
+  double normal_max_eigen_ratio = 0.1;
+  double grid_cell_size = 0.1;           // m, nearest-neighbour grid
+  std::size_t min_correspondences = 10;  // fewer: stop, not converged
+  RotationSearchOptions rotation_search;
+
+  // Throws std::invalid_argument naming the offending field.
+  void validate() const;
+};
+
+struct IcpResult {
+  Pose2D pose;  // source -> target: target_point = transform(pose, source_point)
+  int iterations = 0;
+  double rms_error = 0.0;   // of the final inliers (point-to-line or point-to-point), m
+  std::size_t inliers = 0;  // final correspondences kept (within the floor distance, trimmed)
+  bool converged = false;
+  std::array<double, 9> covariance{};  // row-major (x, y, theta), Hessian approximation
+  double degeneracy = 0.0;             // lambda_min / lambda_max of scaled J^T W J
+  std::size_t rotation_candidates = 1;  // ICP runs (1 without rotation search)
+};
+
+// Throws std::invalid_argument for invalid options. Empty or too small inputs give a
+// result with converged == false and pose == initial.
+IcpResult icp_point_to_line(const std::vector<Point2D>& source, const std::vector<Point2D>& target,
+                            const Pose2D& initial, const IcpOptions& options = {});
+
+// Unit normals of points from their neighbourhoods (see IcpOptions); valid[i] false when
+// rejected. Exposed for tests and for callers that want to inspect map structure.
+struct PointNormals {
+  std::vector<Point2D> normals;
+  std::vector<bool> valid;
+};
+PointNormals estimate_normals(const std::vector<Point2D>& points, const IcpOptions& options = {});
+
+}  // namespace sensornet::registration
