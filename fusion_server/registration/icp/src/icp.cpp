@@ -95,9 +95,12 @@ class Matcher {
       if (need_normal && !normals_.valid[nn->index]) continue;
       corr_.push_back({i, nn->index, nn->squared_distance});
     }
-    if (options_.trim_fraction < 1.0 && !corr_.empty()) {
-      const auto keep = static_cast<std::size_t>(
-          std::ceil(options_.trim_fraction * static_cast<double>(corr_.size())));
+    const double trim = max_distance > options_.min_correspondence_distance
+                            ? options_.trim_fraction
+                            : options_.trim_fraction_at_floor;
+    if (trim < 1.0 && !corr_.empty()) {
+      const auto keep =
+          static_cast<std::size_t>(std::ceil(trim * static_cast<double>(corr_.size())));
       if (keep < corr_.size()) {
         std::nth_element(corr_.begin(), corr_.begin() + static_cast<std::ptrdiff_t>(keep),
                          corr_.end(), [](const Correspondence& a, const Correspondence& b) {
@@ -209,8 +212,8 @@ class Matcher {
       result.converged = false;
       result.degeneracy = 0.0;
       result.covariance.fill(0.0);
-      for (int k = 0; k < 3; ++k) result.covariance[static_cast<std::size_t>(4 * k)] =
-          kUnconstrainedVariance;
+      for (int k = 0; k < 3; ++k)
+        result.covariance[static_cast<std::size_t>(4 * k)] = kUnconstrainedVariance;
       return;
     }
     result.rms_error = std::sqrt(sum_r2 / static_cast<double>(n_rows));
@@ -232,7 +235,8 @@ class Matcher {
       cov += var * es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
     }
     for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) result.covariance[static_cast<std::size_t>(3 * r + c)] = cov(r, c);
+      for (int c = 0; c < 3; ++c)
+        result.covariance[static_cast<std::size_t>(3 * r + c)] = cov(r, c);
     }
   }
 
@@ -340,20 +344,20 @@ void IcpOptions::validate() const {
   require(correspondence_distance_decay > 0.0 && correspondence_distance_decay <= 1.0,
           "correspondence_distance_decay", "must be in (0, 1]");
   require(trim_fraction > 0.0 && trim_fraction <= 1.0, "trim_fraction", "must be in (0, 1]");
+  require(trim_fraction_at_floor > 0.0 && trim_fraction_at_floor <= 1.0, "trim_fraction_at_floor",
+          "must be in (0, 1]");
   require(kernel == RobustKernel::kNone || (kernel_scale > 0.0 && std::isfinite(kernel_scale)),
           "kernel_scale", "must be > 0 with a robust kernel");
   require(normal_neighbours >= 3, "normal_neighbours", "must be >= 3");
   require(normal_radius > 0.0 && std::isfinite(normal_radius), "normal_radius", "must be > 0");
-  require(normal_max_eigen_ratio > 0.0 && normal_max_eigen_ratio <= 1.0,
-          "normal_max_eigen_ratio", "must be in (0, 1]");
-  require(grid_cell_size > 0.0 && std::isfinite(grid_cell_size), "grid_cell_size",
-          "must be > 0");
+  require(normal_max_eigen_ratio > 0.0 && normal_max_eigen_ratio <= 1.0, "normal_max_eigen_ratio",
+          "must be in (0, 1]");
+  require(grid_cell_size > 0.0 && std::isfinite(grid_cell_size), "grid_cell_size", "must be > 0");
   require(min_correspondences >= 3, "min_correspondences", "must be >= 3");
   require(rotation_search.max_rotation >= 0.0 && std::isfinite(rotation_search.max_rotation),
           "rotation_search.max_rotation", "must be >= 0");
   require(rotation_search.histogram_bins >= 8, "rotation_search.histogram_bins", "must be >= 8");
-  require(rotation_search.smoothing_bins >= 0.0, "rotation_search.smoothing_bins",
-          "must be >= 0");
+  require(rotation_search.smoothing_bins >= 0.0, "rotation_search.smoothing_bins", "must be >= 0");
 }
 
 PointNormals estimate_normals(const std::vector<Point2D>& points, const IcpOptions& options) {
@@ -400,10 +404,9 @@ IcpResult icp_point_to_line(const std::vector<Point2D>& source, const std::vecto
   options.validate();
   IcpResult result;
   result.pose = initial;
-  result.covariance = {kUnconstrainedVariance, 0, 0, 0, kUnconstrainedVariance, 0,
-                       0, 0, kUnconstrainedVariance};
-  if (source.size() < options.min_correspondences ||
-      target.size() < options.min_correspondences) {
+  result.covariance = {kUnconstrainedVariance, 0, 0, 0, kUnconstrainedVariance, 0, 0, 0,
+                       kUnconstrainedVariance};
+  if (source.size() < options.min_correspondences || target.size() < options.min_correspondences) {
     return result;
   }
   Matcher matcher(source, target, options);

@@ -13,7 +13,10 @@
 //
 // Per iteration: correspondences by nearest neighbour within the current maximum
 // correspondence distance (a schedule: start large, shrink geometrically to a floor);
-// trimming keeps the best trim_fraction of them by distance; a robust kernel (Huber /
+// trimming keeps the closest trim_fraction of them while the distance is above the floor
+// (trim_fraction_at_floor once at it: trimming to the end drops the sparse far points,
+// which carry the rotation, and measurably left fixed points ~0.3 deg off on the csm
+// data; trimming by the point-to-line residual instead was worse); a robust kernel (Huber /
 // Cauchy / none) weights the residuals.
 //
 // Coarse rotation search (off by default; on for the csm protocol): plain ICP does not
@@ -46,7 +49,7 @@ enum class RobustKernel { kNone, kHuber, kCauchy };
 struct RotationSearchOptions {
   bool enabled = false;
   double max_rotation = 50.0 * 3.14159265358979323846 / 180.0;  // rad, |candidate - initial|
-  std::size_t histogram_bins = 360;                               // over [0, pi)
+  std::size_t histogram_bins = 360;                             // over [0, pi)
   double smoothing_bins = 1.5;  // sigma of the circular Gaussian smoothing, in bins
   std::size_t candidates = 3;   // correlation peaks tried besides the initial heading
 };
@@ -61,7 +64,9 @@ struct IcpOptions {
   double max_correspondence_distance = 0.5;  // m, first iteration
   double min_correspondence_distance = 0.1;  // m, floor
   double correspondence_distance_decay = 0.7;
-  double trim_fraction = 0.9;  // keep this fraction of the correspondences, closest first
+  double trim_fraction = 0.9;           // keep this fraction of the correspondences, best first,
+                                        // while the distance is above the floor
+  double trim_fraction_at_floor = 1.0;  // the same once at the floor (and for the result)
   RobustKernel kernel = RobustKernel::kHuber;
   double kernel_scale = 0.05;  // m
   // Target normals: PCA of up to normal_neighbours nearest points (the point included)
@@ -84,8 +89,8 @@ struct IcpResult {
   double rms_error = 0.0;   // of the final inliers (point-to-line or point-to-point), m
   std::size_t inliers = 0;  // final correspondences kept (within the floor distance, trimmed)
   bool converged = false;
-  std::array<double, 9> covariance{};  // row-major (x, y, theta), Hessian approximation
-  double degeneracy = 0.0;             // lambda_min / lambda_max of scaled J^T W J
+  std::array<double, 9> covariance{};   // row-major (x, y, theta), Hessian approximation
+  double degeneracy = 0.0;              // lambda_min / lambda_max of scaled J^T W J
   std::size_t rotation_candidates = 1;  // ICP runs (1 without rotation search)
 };
 

@@ -15,7 +15,7 @@
 namespace sensornet::registration {
 
 struct Neighbour {
-  std::size_t index = 0;        // into the indexed points
+  std::size_t index = 0;  // into the indexed points
   double squared_distance = 0.0;
 };
 
