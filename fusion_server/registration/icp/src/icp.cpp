@@ -323,7 +323,14 @@ std::vector<double> rotation_candidates(const PointNormals& source, const PointN
   return out;
 }
 
+// Clearly more inliers (by over 10 %) first; then converged over not converged (a run
+// that hit max_iterations is usually cycling between correspondence sets); then more
+// inliers, then lower RMS.
 bool better(const IcpResult& a, const IcpResult& b) {
+  const double na = static_cast<double>(a.inliers);
+  const double nb = static_cast<double>(b.inliers);
+  if (std::abs(na - nb) > 0.1 * std::max(na, nb)) return na > nb;
+  if (a.converged != b.converged) return a.converged;
   if (a.inliers != b.inliers) return a.inliers > b.inliers;
   return a.rms_error < b.rms_error;
 }
