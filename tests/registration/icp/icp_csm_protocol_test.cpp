@@ -144,8 +144,11 @@ double run_protocol(const IcpOptions& options, const char* label) {
 // The protocol's configuration: rotation search on; no trimming, since a scan matched
 // against itself has no outliers to trim (trimming only drops good far points there).
 // Measured on the reduced run: 100.00 % (780/780), mean 6.9 iterations of the winning
-// ICP run, 4.0 ICP runs and ~7 ms per registration (one core, -O2). Full 77,800 trials:
-// see the report in docs / the commit that added this test.
+// ICP run, 4.0 ICP runs and 5-9 ms per registration (one core, -O2, shared machine).
+// Full protocol, once (SENSORNET_ICP_PROTOCOL_FULL=1): 77,797 / 77,800 = 99.996 %
+// (3 failures, all scan 291 near +35 deg: converged 0.35 m off along a weakly constrained
+// direction, degeneracy 0.057), mean 6.74 iterations, 3.98 ICP runs, 4.9 ms per
+// registration. The csm reference (GPM then ICP): 99.99 %, mostly 2-4 iterations.
 TEST(IcpCsmProtocol, SelfMatchingWithRandomOffsets) {
   if (!std::filesystem::exists(kLog)) GTEST_SKIP() << "no " << kLog;
   IcpOptions options;
@@ -155,7 +158,7 @@ TEST(IcpCsmProtocol, SelfMatchingWithRandomOffsets) {
 }
 
 // The library defaults (90 % trimming in the coarse phase) plus the rotation search.
-// Measured on the reduced run: 99.87 % (779/780).
+// Measured on the reduced run: 99.87 % (779/780; scan 550, a corridor-like scan).
 TEST(IcpCsmProtocol, SelfMatchingWithDefaultTrimming) {
   if (!std::filesystem::exists(kLog)) GTEST_SKIP() << "no " << kLog;
   IcpOptions options;
