@@ -489,3 +489,29 @@ TEST(LogsRealData, NoisyLogMatchesReferenceTimestamps) {
 
 }  // namespace
 }  // namespace sensornet::logs
+
+namespace sensornet::logs {
+namespace {
+
+// The CSM/MbICP scan-matching log writes "timestamp logger_timestamp host": read both orders.
+TEST(LogsCarmenReaderHostOrder, LoggerTimestampBeforeHostIsAccepted) {
+  const auto rec = parse_line("FLASER 3 1.0 2.0 3.0 0.5 0.25 0.1 0 0 0 12.5 13.5 laserazosSM3", {});
+  ASSERT_TRUE(rec.has_value());
+  const auto* scan = std::get_if<ScanRecord>(&*rec);
+  ASSERT_NE(scan, nullptr);
+  EXPECT_EQ(scan->host, "laserazosSM3");
+  EXPECT_DOUBLE_EQ(scan->timestamp, 12.5);
+  EXPECT_DOUBLE_EQ(scan->logger_timestamp, 13.5);
+  EXPECT_EQ(scan->scan.ranges.size(), 3U);
+}
+
+TEST(LogsCarmenReaderHostOrder, TheCsmLogReadsAll778Scans) {
+  CarmenReader reader(SENSORNET_CARMEN_DIR "/../icp/laserazosSM3.log.gz");
+  std::size_t n = 0;
+  while (reader.next_scan()) ++n;
+  EXPECT_EQ(n, 778U);
+  EXPECT_EQ(reader.stats().malformed, 0U);
+}
+
+}  // namespace
+}  // namespace sensornet::logs

@@ -52,6 +52,26 @@ class Fields {
     return value;
   }
 
+  bool is_number(std::size_t i) const {
+    const std::string_view tok = tokens_.at(i);
+    double value = 0.0;
+    const char* end = tok.data() + tok.size();
+    const auto [ptr, ec] = std::from_chars(tok.data(), end, value);
+    return ec == std::errc{} && ptr == end;
+  }
+
+  // "timestamp host logger_timestamp" (CARMEN) or "timestamp logger_timestamp host"
+  // (as some tools write, e.g. the CSM/MbICP logs): fields i+1 and i+2.
+  void host_and_logger(std::size_t i, std::string& host, double& logger) const {
+    if (is_number(i + 1) && !is_number(i + 2)) {
+      logger = number(i + 1, "logger_timestamp");
+      host = std::string(text(i + 2));
+    } else {
+      host = std::string(text(i + 1));
+      logger = number(i + 2, "logger_timestamp");
+    }
+  }
+
   std::size_t count(std::size_t i, std::string_view name) const {
     const std::string_view tok = tokens_.at(i);
     std::size_t value = 0;
@@ -128,8 +148,7 @@ ScanRecord parse_flaser(const Fields& f, const ReaderOptions& options) {
   rec.pose = pose_at(f, n + 2, "x y theta");
   rec.odom_pose = pose_at(f, n + 5, "odom_x odom_y odom_theta");
   rec.timestamp = f.number(n + 8, "timestamp");
-  rec.host = std::string(f.text(n + 9));
-  rec.logger_timestamp = f.number(n + 10, "logger_timestamp");
+  f.host_and_logger(n + 8, rec.host, rec.logger_timestamp);
   const float threshold =
       options.max_range > 0.0F ? options.max_range : auto_threshold(rec.scan.ranges);
   finish_scan(rec, options, threshold);
@@ -168,8 +187,7 @@ ScanRecord parse_robotlaser1(const Fields& f, const ReaderOptions& options) {
   (void)f.number(k + 9, "side_safety");
   (void)f.number(k + 10, "turn_axis");
   rec.timestamp = f.number(k + 11, "timestamp");
-  rec.host = std::string(f.text(k + 12));
-  rec.logger_timestamp = f.number(k + 13, "logger_timestamp");
+  f.host_and_logger(k + 11, rec.host, rec.logger_timestamp);
   float threshold = options.max_range;
   if (threshold <= 0.0F) {
     threshold =
@@ -187,8 +205,7 @@ OdomRecord parse_odom(const Fields& f) {
   rec.rv = f.number(5, "rv");
   rec.accel = f.number(6, "accel");
   rec.timestamp = f.number(7, "timestamp");
-  rec.host = std::string(f.text(8));
-  rec.logger_timestamp = f.number(9, "logger_timestamp");
+  f.host_and_logger(7, rec.host, rec.logger_timestamp);
   return rec;
 }
 
