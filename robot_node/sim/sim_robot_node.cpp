@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "sensornet/app/dds_cli.hpp"
+#include "sensornet/app/durations.hpp"
 #include "sensornet/version.hpp"
 #include "sensornet/worlds/carmen_world.hpp"
 
@@ -14,16 +15,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
-
-Time wall_now() {
-  return Time::from_nanoseconds(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                    std::chrono::system_clock::now().time_since_epoch())
-                                    .count());
-}
-
-Clock::duration seconds(double s) {
-  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
-}
 
 std::shared_ptr<const sim::World> build_world(const SimRobotNodeOptions& o) {
   spdlog::info("building the world from {} at {} m", o.world_carmen.string(), o.world_resolution);
@@ -96,7 +87,7 @@ SimRobotNode::SimRobotNode(const SimRobotNodeOptions& options)
 
 void SimRobotNode::publish_status(HealthLevel health, const std::string& last_error) {
   NodeStatus s;
-  s.header.stamp = wall_now();
+  s.header.stamp = Time::now();
   s.node_id = options_.robot_id;
   s.role = "robot-sim";
   s.version = kVersion;
@@ -113,15 +104,16 @@ void SimRobotNode::publish_status(HealthLevel health, const std::string& last_er
 }
 
 bool SimRobotNode::run(const std::atomic<bool>& stop) {
-  const auto status_period = seconds(1.0 / options_.status_rate_hz);
+  const auto status_period = app::period(options_.status_rate_hz);
   auto next_status = Clock::now();
   spdlog::info("{}: running on {} domain {}", options_.robot_id,
                dds::to_string(participant_.vendor()), options_.dds.domain);
 
+  bool reader_ready = false;
   if (options_.wait_for_reader > 0.0) {
     spdlog::info("{}: waiting up to {} s for a reader of {}", options_.robot_id,
                  options_.wait_for_reader, topics::kRobotScan.name);
-    const auto deadline = Clock::now() + seconds(options_.wait_for_reader);
+    const auto deadline = Clock::now() + app::seconds(options_.wait_for_reader);
     bool matched = false;
     while (!stop.load() && Clock::now() < deadline) {
       if (Clock::now() >= next_status) {
@@ -135,16 +127,17 @@ bool SimRobotNode::run(const std::atomic<bool>& stop) {
     }
     if (stop.load()) return false;
     if (matched) {
-      // Give the reader time to match us too: samples on volatile topics sent before
-      // that may be dropped (docs/architecture.md).
-      sleep_until(Clock::now() + 300ms, stop);
+      // The SLAM consumer reads odometry too; the first odometry sample is then
+      // held until it is acknowledged (below).
+      reader_ready = odom_writer_.wait_for_matched(
+          1, std::max(Clock::duration::zero(), deadline - Clock::now()));
     } else {
       spdlog::warn("{}: no scan reader after {} s, starting anyway", options_.robot_id,
                    options_.wait_for_reader);
     }
   }
 
-  robot_ = std::make_unique<SimulatedRobot>(robot_options(options_, world_, wall_now()));
+  robot_ = std::make_unique<SimulatedRobot>(robot_options(options_, world_, Time::now()));
   const double duration =
       static_cast<double>(robot_->end_time().nanoseconds() - robot_->start_time().nanoseconds()) *
       1e-9;
@@ -153,8 +146,9 @@ bool SimRobotNode::run(const std::atomic<bool>& stop) {
                options_.realtime ? fmt::format("realtime x{}", options_.realtime_factor)
                                  : std::string("as fast as possible"));
   const int64_t start_ns = robot_->start_time().nanoseconds();
-  const auto wall_start = Clock::now();
-  const auto progress_period = seconds(options_.progress_interval);
+  auto wall_start = Clock::now();
+  bool first_odometry = true;
+  const auto progress_period = app::seconds(options_.progress_interval);
   auto next_progress = wall_start + progress_period;
   bool completed = false;
   while (!stop.load()) {
@@ -165,11 +159,21 @@ bool SimRobotNode::run(const std::atomic<bool>& stop) {
     }
     if (options_.realtime) {
       const double sim_s = static_cast<double>(step->stamp.nanoseconds() - start_ns) * 1e-9;
-      sleep_until(wall_start + seconds(sim_s / options_.realtime_factor), stop);
+      sleep_until(wall_start + app::seconds(sim_s / options_.realtime_factor), stop);
       if (stop.load()) break;
     }
     if (step->kind == StepKind::kOdometry) {
       odom_writer_.write(step->odom);
+      if (first_odometry && reader_ready) {
+        // Volatile samples sent before the reader has discovered this writer are
+        // dropped (docs/architecture.md). Its acknowledgement of the first
+        // odometry sample says it has: drive from then on (the path's clock restarts).
+        if (!odom_writer_.wait_for_acks(app::seconds(options_.wait_for_reader))) {
+          spdlog::warn("{}: first odometry not acknowledged; driving anyway", options_.robot_id);
+        }
+        wall_start = Clock::now();
+      }
+      first_odometry = false;
     } else {
       scan_writer_.write(step->scan);
     }
