@@ -18,25 +18,5 @@ PACKAGES=(
   gzip
 )
 
-missing=()
-for p in "${PACKAGES[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
-    missing+=("$p")
-  fi
-done
-
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-bench-deps: all ${#PACKAGES[@]} packages present"
-  exit 0
-fi
-
-if [ "$(id -u)" -ne 0 ]; then
-  echo "install-bench-deps: missing packages (${missing[*]}); run as root" >&2
-  exit 1
-fi
-
-echo "install-bench-deps: installing ${#missing[@]} packages: ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}"
-echo "install-bench-deps: done"
+. "$(dirname "$0")/lib/apt.sh"
+apt_install_missing install-bench-deps "${PACKAGES[@]}"

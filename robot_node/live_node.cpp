@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "sensornet/app/dds_cli.hpp"
+#include "sensornet/app/durations.hpp"
 #include "sensornet/version.hpp"
 
 namespace sensornet::robot_node {
@@ -10,16 +11,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
-
-Clock::duration period(double hz) {
-  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / hz));
-}
-
-Time wall_now() {
-  return Time::from_nanoseconds(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                    std::chrono::system_clock::now().time_since_epoch())
-                                    .count());
-}
 
 // Scans older than this with no odometry to place them are given up.
 constexpr double kMaxScanWait = 1.0;
@@ -112,9 +103,9 @@ void LiveNode::rebuild_sensor_evidence() {
 
 void LiveNode::publish(bool force) {
   const auto now = Clock::now();
-  const Time stamp = wall_now();
+  const Time stamp = Time::now();
   if (slam_.stats().scans > 0 && (force || now >= next_pose_)) {
-    next_pose_ = now + period(options_.live.pose_rate_hz);
+    next_pose_ = now + app::period(options_.live.pose_rate_hz);
     RobotPose p;
     p.header = {stamp, "map"};
     p.robot_id = options_.live.robot_id;
@@ -123,7 +114,7 @@ void LiveNode::publish(bool force) {
   }
   const bool changed = slam_.stats().steps > last_steps_published_;
   if (slam_.stats().steps > 0 && (force || (changed && now >= next_trajectory_))) {
-    next_trajectory_ = now + period(options_.live.trajectory_rate_hz);
+    next_trajectory_ = now + app::period(options_.live.trajectory_rate_hz);
     Trajectory t;
     t.header = {stamp, "map"};
     t.robot_id = options_.live.robot_id;
@@ -131,7 +122,7 @@ void LiveNode::publish(bool force) {
     trajectory_writer_.write(t);
   }
   if (slam_.stats().steps > 0 && (force || (changed && now >= next_map_))) {
-    next_map_ = now + period(options_.live.map_rate_hz);
+    next_map_ = now + app::period(options_.live.map_rate_hz);
     OccupancyGrid m = slam_.map();
     m.header = {stamp, "map"};
     m.map_id = options_.live.robot_id;
@@ -140,7 +131,7 @@ void LiveNode::publish(bool force) {
     last_steps_published_ = slam_.stats().steps;
   }
   if (force || now >= next_status_) {
-    next_status_ = now + period(options_.live.status_rate_hz);
+    next_status_ = now + app::period(options_.live.status_rate_hz);
     const auto& s = slam_.stats();
     NodeStatus st;
     st.header = {stamp, ""};

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "sensornet/app/dds_cli.hpp"
+#include "sensornet/app/durations.hpp"
 #include "sensornet/version.hpp"
 
 namespace sensornet::sensor_node {
@@ -10,16 +11,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
-
-Time wall_now() {
-  return Time::from_nanoseconds(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                    std::chrono::system_clock::now().time_since_epoch())
-                                    .count());
-}
-
-Clock::duration period(double hz) {
-  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / hz));
-}
 
 }  // namespace
 
@@ -83,8 +74,8 @@ void SensorNode::publish_status(const Time& stamp) {
 }
 
 void SensorNode::run(const std::atomic<bool>& stop) {
-  const auto map_period = period(options_.publish.map_rate_hz);
-  const auto status_period = period(options_.publish.status_rate_hz);
+  const auto map_period = app::period(options_.publish.map_rate_hz);
+  const auto status_period = app::period(options_.publish.status_rate_hz);
   auto next_map = Clock::now() + map_period;
   auto next_status = Clock::now();
   spdlog::info("{}: running on {} domain {}", options_.node_id,
@@ -112,16 +103,16 @@ void SensorNode::run(const std::atomic<bool>& stop) {
       // The first map goes out at once; later ones only when enough of it changed.
       if (maps_published_ == 0 ||
           mapper_.changed_fraction() >= options_.publish.map_change_fraction) {
-        publish_map(wall_now());
+        publish_map(Time::now());
       }
     }
     if (now >= next_status) {
       next_status = now + status_period;
-      publish_status(wall_now());
+      publish_status(Time::now());
     }
   }
-  publish_map(wall_now());
-  publish_status(wall_now());
+  publish_map(Time::now());
+  publish_status(Time::now());
   if (!map_writer_.wait_for_acks(2s)) {
     spdlog::warn("{}: final map not acknowledged by every reader", options_.node_id);
   }

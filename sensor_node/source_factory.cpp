@@ -89,18 +89,14 @@ std::unique_ptr<lidar::LidarSource> make_source(const SensorNodeOptions& options
         throw std::runtime_error("source.sim.pose (" + std::to_string(s.pose.x) + ", " +
                                  std::to_string(s.pose.y) + ") is inside a wall");
       }
-      auto& mutable_world = world;
-      const Time start =
-          Time::from_nanoseconds(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                     std::chrono::system_clock::now().time_since_epoch())
-                                     .count());
+      const Time start = Time::now();
       for (const auto& w : s.walkers) {
         sim::Walker walker;
         walker.path = w.path;
         walker.speed = w.speed;
         walker.radius = w.radius;
         walker.start_time = start.seconds();  // walkers set off when the sensor starts
-        mutable_world->add_walker(walker);
+        world->add_walker(walker);
       }
       sim::SimulatedLidarSourceOptions so;
       // The lidar stands at the mounting offset from the sensor unit's true pose.

@@ -45,14 +45,12 @@ ProcessedScan preprocess(const LaserScan& scan, const PreprocessOptions& options
     const double len = cropped ? options.range_cutoff : r;
     const double a = double{scan.angle_min} + static_cast<double>(i) * double{scan.angle_increment};
     Point2D p = geometry::transform(options.mounting, {len * std::cos(a), len * std::sin(a)});
-    Point2D origin = out.lidar_origin;
     if (correct) {
       // Where the robot was when this beam fired, seen from where it was at the first.
+      // Rays still start at the lidar's position at the scan start (an approximation).
       const Pose2D motion = geometry::compose(
           start_inverse, odometry_at(t0 + static_cast<double>(i) * double{scan.time_increment}));
       p = geometry::transform(motion, p);
-      origin = geometry::transform(motion, origin);
-      (void)origin;  // rays start at the lidar's position at the scan start (approximation)
     }
     out.ray_ends.push_back(p);
     out.hit.push_back(cropped ? 0 : 1);

@@ -19,16 +19,10 @@ namespace {
 using namespace std::chrono_literals;
 using namespace sensornet;
 
-Time now() {
-  return Time::from_nanoseconds(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                    std::chrono::system_clock::now().time_since_epoch())
-                                    .count());
-}
-
 // A URG-04LX-like scan of a round room of radius 3 m seen from off-centre.
 LaserScan make_scan(const std::string& id, int seq) {
   LaserScan s;
-  s.header = {now(), id + "_laser"};
+  s.header = {Time::now(), id + "_laser"};
   s.sensor_id = id;
   s.angle_increment = static_cast<float>(2 * M_PI / 1024);
   s.angle_min = -341 * s.angle_increment;
@@ -47,7 +41,7 @@ LaserScan make_scan(const std::string& id, int seq) {
 
 OccupancyGrid make_map(const std::string& id) {
   OccupancyGrid m;
-  m.header = {now(), id};
+  m.header = {Time::now(), id};
   m.map_id = id;
   m.resolution = 0.05;
   m.width = m.height = 140;
@@ -104,7 +98,7 @@ int main(int argc, char** argv) {
       scan_writer.write(make_scan(id, i));
       if (i % 10 == 0) {
         NodeStatus st{
-            {now(), ""},
+            {Time::now(), ""},
             id,
             "sensor",
             kVersion,

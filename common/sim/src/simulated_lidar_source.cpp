@@ -7,11 +7,7 @@
 namespace sensornet::sim {
 
 namespace {
-int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
+int64_t now_ns() { return Time::now().nanoseconds(); }
 }  // namespace
 
 SimulatedLidarSource::SimulatedLidarSource(std::shared_ptr<const World> world, DeviceModel model,

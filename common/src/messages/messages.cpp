@@ -1,3 +1,4 @@
+#include <chrono>
 #include <cmath>
 
 #include "sensornet/messages.hpp"
@@ -16,6 +17,12 @@ Time Time::from_nanoseconds(int64_t ns) {
 }
 
 Time Time::from_seconds(double s) { return from_nanoseconds(std::llround(s * 1e9)); }
+
+Time Time::now() {
+  return from_nanoseconds(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                              std::chrono::system_clock::now().time_since_epoch())
+                              .count());
+}
 
 std::string_view to_string(RegistrationState state) {
   switch (state) {

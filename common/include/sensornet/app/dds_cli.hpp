@@ -27,15 +27,7 @@ struct DdsFlags {
     cli.add_option("--peer", peers, "unicast discovery peer address (repeatable)");
   }
 
-  dds::ParticipantOptions participant_options(const std::string& name) const {
-    dds::ParticipantOptions o;
-    o.vendor = vendor.empty() ? dds::vendor_from_environment() : dds::parse_vendor(vendor);
-    o.domain_id = domain;
-    o.name = name;
-    if (loopback) o.transport = dds::TransportOptions::loopback();
-    for (const auto& p : peers) o.transport.peers.push_back(p);
-    return o;
-  }
+  dds::ParticipantOptions participant_options(const std::string& name) const;
 };
 
 // A node's `dds:` config section as participant options.
@@ -48,6 +40,10 @@ inline dds::ParticipantOptions participant_options(const config::DdsSection& d,
   if (d.loopback) o.transport = dds::TransportOptions::loopback();
   for (const auto& p : d.peers) o.transport.peers.push_back(p);
   return o;
+}
+
+inline dds::ParticipantOptions DdsFlags::participant_options(const std::string& name) const {
+  return app::participant_options(config::DdsSection{vendor, domain, loopback, peers}, name);
 }
 
 }  // namespace sensornet::app

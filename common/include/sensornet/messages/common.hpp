@@ -14,6 +14,7 @@ struct Time {
 
   static Time from_nanoseconds(int64_t ns);
   static Time from_seconds(double s);
+  static Time now();  // the system (wall) clock
   int64_t nanoseconds() const { return int64_t{sec} * 1'000'000'000 + nanosec; }
   double seconds() const { return sec + nanosec * 1e-9; }
   bool operator==(const Time&) const = default;

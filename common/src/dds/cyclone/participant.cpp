@@ -23,11 +23,7 @@ namespace {
   throw DdsError("cyclonedds: " + what + ": " + dds_strretcode(rc));
 }
 
-int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
+int64_t now_ns() { return Time::now().nanoseconds(); }
 
 dds_duration_t to_dds(Clock::duration d) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(d).count();

@@ -46,11 +46,7 @@ int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
   return int64_t{t.seconds()} * 1'000'000'000 + t.nanosec();
 }
 
-int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
+int64_t now_ns() { return Time::now().nanoseconds(); }
 
 [[noreturn]] void fail(const std::string& what) { throw DdsError("fastdds: " + what); }
 
