@@ -57,8 +57,9 @@ realtime: true               # pace the messages to the wall clock; false = as f
 realtime_factor: 1.0         # simulated seconds per wall second when realtime (> 0)
 stamps: wall                 # wall: the path starts now (trajectory stamps shifted) | path: as given
                              # (waypoints start at 0, trajectories keep the log's timestamps)
-wait_for_reader: 10.0        # s to wait for a reader of sensornet/robot/scan before driving
-                             # (then it starts anyway, with a warning); 0 = do not wait
+wait_for_reader: 10.0        # s to wait for readers of sensornet/robot/scan and /odom, then for the
+                             # first odometry sample's acknowledgement, before driving (then it
+                             # starts anyway, with a warning); 0 = do not wait
 status_rate_hz: 1.0          # NodeStatus (role robot-sim) on sensornet/status
 progress_interval: 5.0       # s between progress lines in the log (0 = none)
 
