@@ -1,0 +1,180 @@
+#pragma once
+// fusion_server's brain without DDS: the registry of sensors, when to register each, the
+// lock / displaced state machine, and the global map. The fusion_server binary feeds it
+// from DDS, the scenario runner from simulation, and both get the same answers.
+//
+// States (SensorPoseEstimate.state):
+//   unregistered - known (a status, scan or map arrived), never tried;
+//   searching    - tried, no registration passed the quality gate yet;
+//   locked       - a registration passed; its pose is published and its map joined;
+//   displaced    - was locked, but its scans stopped fitting the robot's map at the
+//                  locked pose: the sensor was moved. Its published local map now mixes
+//                  two places, so it is set aside: a fresh map is built here from the
+//                  scans that follow and registered globally (no window) once it has
+//                  enough scans. A restart of the sensor (its uptime went back) gives a
+//                  fresh local map again, which is then used instead.
+//
+// Triggers (checked by step(); a registration needs a robot map newer than the last
+// attempt's, or a newer local map):
+//   first     - the first time a sensor has a local map and there is a robot map;
+//   motion    - the sensor saw something move (the robot passing: the robot's map now
+//               holds the sensor's surroundings), at most once per motion_holdoff;
+//   coverage  - a sensor with a guess whose surroundings the robot map has just come to
+//               cover (min_guess_coverage of its walls at the guess land in observed
+//               robot-map ground);
+//   growth    - the robot map's observed area grew by min_map_growth since the last try;
+//   periodic  - retry_period passed since the last try;
+//   refine    - a locked sensor is re-registered in a narrow window around its pose every
+//               refine_period, following the robot map as it improves (loop closures);
+//               a refinement that fails the gate leaves the lock as it was.
+//
+// Time is the caller's clock in seconds (simulated or message stamps), so runs replay
+// identically.
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sensornet/fusion/map_joiner.hpp"
+#include "sensornet/fusion/registration_pipeline.hpp"
+#include "sensornet/fusion/scan_fit.hpp"
+#include "sensornet/mapping/inverse_sensor_model.hpp"
+#include "sensornet/mapping/log_odds_grid.hpp"
+#include "sensornet/messages/laser_scan.hpp"
+#include "sensornet/messages/motion_event.hpp"
+#include "sensornet/messages/node_status.hpp"
+#include "sensornet/messages/occupancy_grid.hpp"
+#include "sensornet/messages/sensor_pose_estimate.hpp"
+
+namespace sensornet::fusion {
+
+struct FusionOptions {
+  RegistrationOptions registration;
+  ScanFitOptions fit;
+  JoinOptions join;
+  double retry_period = 10.0;         // s
+  double motion_holdoff = 2.0;        // s
+  double min_map_growth = 0.05;       // fraction of the robot map's observed cells
+  double min_guess_coverage = 0.6;    // fraction of a guessed sensor's walls
+  double refine_period = 30.0;        // s; 0 = never refine a locked sensor
+  double refine_window_xy = 0.2;      // m
+  double refine_window_theta = 0.09;  // rad
+  double fit_check_period = 1.0;      // s between scan-fit checks of a locked sensor
+  double displaced_fit = 0.5;         // fraction of fitting returns below which a check fails
+  int displaced_checks = 8;           // failed checks in a row that make a sensor displaced
+  std::size_t fit_min_judged = 50;    // returns in observed ground needed to judge a scan
+  int rebuild_min_scans = 20;         // scans in a displaced sensor's fresh map before a try
+  mapping::LogOddsOptions rebuild_grid;
+  mapping::ScanInsertOptions rebuild_insert;
+  void validate() const;  // std::invalid_argument naming the field
+};
+
+enum class Trigger { kNone, kFirst, kMotion, kCoverage, kGrowth, kPeriodic, kRefine };
+std::string_view to_string(Trigger trigger);
+
+struct SensorRecord {
+  std::string id;
+  RegistrationState state = RegistrationState::kUnregistered;
+  std::optional<Pose2D> guess;  // configured initial guess (world_T_sensor)
+  std::optional<OccupancyGrid> local_map;
+  uint64_t local_map_version = 0;
+  std::optional<NodeStatus> status;
+  std::optional<LaserScan> last_scan;
+  uint64_t scans = 0;
+  uint64_t motion_events = 0;
+  bool has_estimate = false;
+  Pose2DWithCovariance estimate;
+  double fit_score = 0.0;  // the accepted registration's search score
+  double overlap = 0.0;
+  double first_seen = 0.0;
+  std::optional<double> locked_at;  // time of the first lock
+  uint64_t attempts = 0;
+  uint64_t accepted = 0;
+  uint64_t displacements = 0;
+  Trigger last_trigger = Trigger::kNone;
+  RegistrationResult last_result;
+  // Trigger bookkeeping.
+  std::optional<double> last_attempt;
+  uint64_t attempt_robot_version = 0;
+  uint64_t attempt_map_version = 0;
+  std::size_t attempt_known_cells = 0;
+  std::optional<double> last_motion;
+  bool motion_since_attempt = false;
+  std::optional<double> last_fit_check;
+  int failed_fits = 0;
+  double last_fit = 0.0;
+  // Displaced: the fresh map built here from the scans after the displacement.
+  std::optional<mapping::LogOddsGrid> rebuilt;
+  uint64_t rebuilt_scans = 0;
+  uint64_t rebuilt_version = 0;
+
+  // The map registration and joining use: the fresh one when set aside, else the sensor's.
+  const OccupancyGrid* map_for_use() const;
+  std::optional<OccupancyGrid> rebuilt_map;  // export of `rebuilt` (kept current)
+};
+
+class FusionCore {
+ public:
+  explicit FusionCore(const FusionOptions& options = {});
+
+  void set_guess(const std::string& sensor_id, const Pose2D& guess);
+  void on_status(const NodeStatus& status, double t);
+  void on_local_map(const OccupancyGrid& map, double t);  // map_id = sensor id
+  void on_scan(const LaserScan& scan, double t);          // sensor_id
+  void on_motion(const MotionEvent& event, double t);
+  void on_robot_map(const OccupancyGrid& map, double t);
+
+  // Runs the registrations that are due; returns the estimates whose state or pose
+  // changed (to publish), stamped t.
+  std::vector<SensorPoseEstimate> step(double t);
+
+  // The robot map joined with every locked sensor's map; nullopt before a robot map.
+  std::optional<OccupancyGrid> global_map(double t) const;
+  SensorPoseEstimate estimate_of(const SensorRecord& record, double t) const;
+
+  const std::map<std::string, SensorRecord>& sensors() const { return sensors_; }
+  const OccupancyGrid* robot_map() const { return robot_map_ ? &*robot_map_ : nullptr; }
+  uint64_t robot_map_version() const { return robot_version_; }
+  const FusionOptions& options() const { return options_; }
+  uint64_t registrations() const { return registrations_; }
+
+  // Persistence: what a restart needs (estimates, states, the maps used).
+  struct Persisted {
+    std::string id;
+    RegistrationState state = RegistrationState::kUnregistered;
+    Pose2DWithCovariance estimate;
+    bool has_estimate = false;
+    double fit_score = 0.0;
+    double overlap = 0.0;
+    std::optional<double> locked_at;
+    std::optional<Pose2D> guess;
+    std::optional<OccupancyGrid> map;
+  };
+  std::vector<Persisted> snapshot() const;
+  // Restores sensors (their maps stand in until the sensor sends a new one).
+  void restore(const std::vector<Persisted>& sensors, double t);
+
+ private:
+  SensorRecord& record(const std::string& id, double t);
+  Trigger due(const SensorRecord& s, double t) const;
+  void attempt(SensorRecord& s, Trigger trigger, double t);
+  void check_fit(SensorRecord& s, const LaserScan& scan, double t);
+  void ensure_robot_tools();
+
+  FusionOptions options_;
+  std::map<std::string, SensorRecord> sensors_;
+  std::optional<OccupancyGrid> robot_map_;
+  uint64_t robot_version_ = 0;
+  std::size_t robot_known_cells_ = 0;
+  std::unique_ptr<Registrar> registrar_;
+  std::unique_ptr<ScanFit> scan_fit_;
+  uint64_t tools_version_ = 0;
+  uint64_t registrations_ = 0;
+  std::vector<std::string> changed_;  // ids whose estimate or state changed since step()
+};
+
+}  // namespace sensornet::fusion

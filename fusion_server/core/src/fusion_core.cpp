@@ -1,0 +1,349 @@
+#include "sensornet/fusion/fusion_core.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "sensornet/geometry/pose2d.hpp"
+#include "sensornet/mapping/grid_geometry.hpp"
+#include "sensornet/registration/global_search.hpp"
+
+namespace sensornet::fusion {
+namespace {
+
+std::size_t known_cells(const OccupancyGrid& g) {
+  return static_cast<std::size_t>(
+      std::count_if(g.data.begin(), g.data.end(), [](int8_t v) { return v >= 0; }));
+}
+
+// Fraction of the map's walls that land in observed robot-map ground when placed at pose.
+double coverage(const OccupancyGrid& local, const Pose2D& pose, const OccupancyGrid& robot,
+                int threshold) {
+  const std::vector<Point2D> walls = registration::occupied_points(local, threshold);
+  if (walls.empty()) return 0.0;
+  std::size_t in = 0;
+  const double inv = 1.0 / robot.resolution;
+  for (const Point2D& p : walls) {
+    const Point2D w = geometry::transform(pose, p);
+    const long x = static_cast<long>(std::floor((w.x - robot.origin.x) * inv));
+    const long y = static_cast<long>(std::floor((w.y - robot.origin.y) * inv));
+    if (x < 0 || y < 0 || x >= static_cast<long>(robot.width) ||
+        y >= static_cast<long>(robot.height))
+      continue;
+    if (robot.data[static_cast<std::size_t>(y) * robot.width + static_cast<std::size_t>(x)] >= 0)
+      ++in;
+  }
+  return static_cast<double>(in) / static_cast<double>(walls.size());
+}
+
+void require(bool ok, const char* field, const char* what) {
+  if (!ok) throw std::invalid_argument(std::string("FusionOptions.") + field + ": " + what);
+}
+
+}  // namespace
+
+std::string_view to_string(Trigger trigger) {
+  switch (trigger) {
+    case Trigger::kNone: return "none";
+    case Trigger::kFirst: return "first";
+    case Trigger::kMotion: return "motion";
+    case Trigger::kCoverage: return "coverage";
+    case Trigger::kGrowth: return "growth";
+    case Trigger::kPeriodic: return "periodic";
+    case Trigger::kRefine: return "refine";
+  }
+  return "unknown";
+}
+
+void FusionOptions::validate() const {
+  registration.validate();
+  fit.validate();
+  join.validate();
+  rebuild_grid.validate();
+  rebuild_insert.validate();
+  require(retry_period > 0.0, "retry_period", "must be > 0");
+  require(motion_holdoff >= 0.0, "motion_holdoff", "must be >= 0");
+  require(min_map_growth > 0.0, "min_map_growth", "must be > 0");
+  require(min_guess_coverage > 0.0 && min_guess_coverage <= 1.0, "min_guess_coverage",
+          "must be in (0, 1]");
+  require(refine_period >= 0.0, "refine_period", "must be >= 0");
+  require(refine_window_xy > 0.0, "refine_window_xy", "must be > 0");
+  require(refine_window_theta > 0.0, "refine_window_theta", "must be > 0");
+  require(fit_check_period >= 0.0, "fit_check_period", "must be >= 0");
+  require(displaced_fit > 0.0 && displaced_fit < 1.0, "displaced_fit", "must be in (0, 1)");
+  require(displaced_checks >= 1, "displaced_checks", "must be >= 1");
+  require(rebuild_min_scans >= 1, "rebuild_min_scans", "must be >= 1");
+}
+
+const OccupancyGrid* SensorRecord::map_for_use() const {
+  if (rebuilt) return rebuilt_map ? &*rebuilt_map : nullptr;
+  return local_map ? &*local_map : nullptr;
+}
+
+FusionCore::FusionCore(const FusionOptions& options) : options_(options) { options_.validate(); }
+
+SensorRecord& FusionCore::record(const std::string& id, double t) {
+  auto [it, inserted] = sensors_.try_emplace(id);
+  if (inserted) {
+    it->second.id = id;
+    it->second.first_seen = t;
+    changed_.push_back(id);
+  }
+  return it->second;
+}
+
+void FusionCore::set_guess(const std::string& sensor_id, const Pose2D& guess) {
+  record(sensor_id, 0.0).guess = guess;
+}
+
+void FusionCore::on_status(const NodeStatus& status, double t) {
+  SensorRecord& s = record(status.node_id, t);
+  // A restarted sensor starts a fresh local map: a displaced sensor's own map is again
+  // the one to use.
+  if (s.status && status.uptime_s + 1.0 < s.status->uptime_s && s.rebuilt) {
+    s.rebuilt.reset();
+    s.rebuilt_map.reset();
+    s.rebuilt_scans = 0;
+    s.local_map.reset();
+  }
+  s.status = status;
+}
+
+void FusionCore::on_local_map(const OccupancyGrid& map, double t) {
+  SensorRecord& s = record(map.map_id, t);
+  s.local_map = map;
+  ++s.local_map_version;
+}
+
+void FusionCore::on_motion(const MotionEvent& event, double t) {
+  SensorRecord& s = record(event.sensor_id, t);
+  ++s.motion_events;
+  s.last_motion = t;
+  s.motion_since_attempt = true;
+}
+
+void FusionCore::on_robot_map(const OccupancyGrid& map, double /*t*/) {
+  if (!(map.resolution > 0.0) || map.width == 0 || map.height == 0 ||
+      map.data.size() != static_cast<std::size_t>(map.width) * map.height) {
+    throw std::invalid_argument("FusionCore::on_robot_map: empty or inconsistent map '" +
+                                map.map_id + "'");
+  }
+  robot_map_ = map;
+  ++robot_version_;
+  robot_known_cells_ = known_cells(map);
+}
+
+void FusionCore::ensure_robot_tools() {
+  if (!robot_map_ || tools_version_ == robot_version_) return;
+  registrar_ = std::make_unique<Registrar>(*robot_map_, options_.registration);
+  scan_fit_ = std::make_unique<ScanFit>(*robot_map_, options_.fit);
+  tools_version_ = robot_version_;
+}
+
+void FusionCore::on_scan(const LaserScan& scan, double t) {
+  SensorRecord& s = record(scan.sensor_id, t);
+  s.last_scan = scan;
+  ++s.scans;
+  if (s.state == RegistrationState::kLocked) check_fit(s, scan, t);
+  if (s.rebuilt) {
+    // The sensor frame is its lidar's frame (mounting identity, as sensor_node's default).
+    mapping::insert_scan(*s.rebuilt, scan, Pose2D{}, options_.rebuild_insert);
+    ++s.rebuilt_scans;
+    ++s.rebuilt_version;
+    s.rebuilt_map = s.rebuilt->to_occupancy_grid();
+    s.rebuilt_map->map_id = s.id;
+  }
+}
+
+void FusionCore::check_fit(SensorRecord& s, const LaserScan& scan, double t) {
+  if (s.last_fit_check && t - *s.last_fit_check < options_.fit_check_period) return;
+  ensure_robot_tools();
+  if (!scan_fit_) return;
+  s.last_fit_check = t;
+  const Fit f = scan_fit_->fit(scan, s.estimate.pose);
+  if (f.judged < options_.fit_min_judged) return;
+  s.last_fit = f.fraction();
+  if (s.last_fit >= options_.displaced_fit) {
+    s.failed_fits = 0;
+    return;
+  }
+  if (++s.failed_fits < options_.displaced_checks) return;
+  // Moved: set its published map aside and start a fresh one from the next scans.
+  s.state = RegistrationState::kDisplaced;
+  ++s.displacements;
+  s.failed_fits = 0;
+  const OccupancyGrid* basis = s.local_map ? &*s.local_map : nullptr;
+  const double res = basis ? basis->resolution : 0.05;
+  const int w = basis ? static_cast<int>(basis->width) : 240;
+  const int h = basis ? static_cast<int>(basis->height) : 240;
+  const Pose2D origin = basis ? basis->origin : Pose2D{-6.0, -6.0, 0.0};
+  s.rebuilt.emplace(mapping::GridGeometry(res, origin, w, h), options_.rebuild_grid);
+  s.rebuilt_map.reset();
+  s.rebuilt_scans = 0;
+  s.last_attempt.reset();
+  changed_.push_back(s.id);
+}
+
+Trigger FusionCore::due(const SensorRecord& s, double t) const {
+  const OccupancyGrid* map = s.map_for_use();
+  if (map == nullptr || !robot_map_) return Trigger::kNone;
+  const uint64_t map_version = s.rebuilt ? s.rebuilt_version : s.local_map_version;
+  const bool news =
+      robot_version_ != s.attempt_robot_version || map_version != s.attempt_map_version;
+  if (!news) return Trigger::kNone;
+  if (s.state == RegistrationState::kLocked) {
+    if (options_.refine_period > 0.0 && s.last_attempt &&
+        t - *s.last_attempt >= options_.refine_period)
+      return Trigger::kRefine;
+    return Trigger::kNone;
+  }
+  if (s.rebuilt && s.rebuilt_scans < static_cast<uint64_t>(options_.rebuild_min_scans))
+    return Trigger::kNone;
+  if (!s.last_attempt) return Trigger::kFirst;
+  const double since = t - *s.last_attempt;
+  if (s.motion_since_attempt && since >= options_.motion_holdoff) return Trigger::kMotion;
+  if (robot_known_cells_ > s.attempt_known_cells &&
+      static_cast<double>(robot_known_cells_) >=
+          (1.0 + options_.min_map_growth) * static_cast<double>(s.attempt_known_cells))
+    return Trigger::kGrowth;
+  if (since >= options_.retry_period) return Trigger::kPeriodic;
+  if (s.guess && !s.rebuilt &&
+      coverage(*map, *s.guess, *robot_map_, options_.registration.search.occupied_threshold) >=
+          options_.min_guess_coverage)
+    return Trigger::kCoverage;
+  return Trigger::kNone;
+}
+
+void FusionCore::attempt(SensorRecord& s, Trigger trigger, double t) {
+  ensure_robot_tools();
+  const OccupancyGrid& map = *s.map_for_use();
+  std::optional<registration::SearchWindow> window;
+  if (trigger == Trigger::kRefine) {
+    registration::SearchWindow w;
+    w.center = s.estimate.pose;
+    w.x_half = w.y_half = options_.refine_window_xy;
+    w.theta_half = options_.refine_window_theta;
+    window = w;
+  } else if (s.guess && !s.rebuilt) {
+    window = registrar_->window_around(*s.guess);
+  }
+  const RegistrationResult r = registrar_->register_points(
+      registration::occupied_points(map, options_.registration.search.occupied_threshold), window);
+  ++registrations_;
+  ++s.attempts;
+  s.last_trigger = trigger;
+  s.last_result = r;
+  s.last_attempt = t;
+  s.attempt_robot_version = robot_version_;
+  s.attempt_map_version = s.rebuilt ? s.rebuilt_version : s.local_map_version;
+  s.attempt_known_cells = robot_known_cells_;
+  s.motion_since_attempt = false;
+  if (!r.accepted) {
+    if (s.state == RegistrationState::kUnregistered) {
+      s.state = RegistrationState::kSearching;
+      changed_.push_back(s.id);
+    }
+    return;
+  }
+  ++s.accepted;
+  const bool moved = !s.has_estimate || s.estimate.pose != r.pose;
+  s.has_estimate = true;
+  s.estimate.pose = r.pose;
+  s.estimate.covariance = r.covariance;
+  s.fit_score = r.search_score;
+  s.overlap = r.overlap;
+  s.failed_fits = 0;
+  if (s.state != RegistrationState::kLocked) {
+    s.state = RegistrationState::kLocked;
+    if (!s.locked_at) s.locked_at = t;
+    changed_.push_back(s.id);
+  } else if (moved) {
+    changed_.push_back(s.id);
+  }
+}
+
+std::vector<SensorPoseEstimate> FusionCore::step(double t) {
+  for (auto& [id, s] : sensors_) {
+    const Trigger trigger = due(s, t);
+    if (trigger != Trigger::kNone) attempt(s, trigger, t);
+  }
+  std::sort(changed_.begin(), changed_.end());
+  changed_.erase(std::unique(changed_.begin(), changed_.end()), changed_.end());
+  std::vector<SensorPoseEstimate> out;
+  for (const std::string& id : changed_) out.push_back(estimate_of(sensors_.at(id), t));
+  changed_.clear();
+  return out;
+}
+
+SensorPoseEstimate FusionCore::estimate_of(const SensorRecord& s, double t) const {
+  SensorPoseEstimate e;
+  e.header.stamp = Time::from_seconds(t);
+  e.header.frame_id = robot_map_ ? robot_map_->map_id : "map";
+  if (e.header.frame_id.empty()) e.header.frame_id = "map";
+  e.sensor_id = s.id;
+  e.state = s.state;
+  if (s.has_estimate) {
+    e.pose = s.estimate;
+  } else if (s.guess) {
+    e.pose.pose = *s.guess;
+  }
+  e.fit_score = s.fit_score;
+  e.overlap = s.overlap;
+  return e;
+}
+
+std::optional<OccupancyGrid> FusionCore::global_map(double t) const {
+  if (!robot_map_) return std::nullopt;
+  std::vector<PlacedMap> placed;
+  for (const auto& [id, s] : sensors_) {
+    if (s.state != RegistrationState::kLocked || !s.has_estimate) continue;
+    const OccupancyGrid* map = s.map_for_use();
+    if (map == nullptr) continue;
+    placed.push_back({map, s.estimate.pose, 1.0});
+  }
+  OccupancyGrid g = join_maps(*robot_map_, placed, options_.join);
+  g.header.stamp = Time::from_seconds(t);
+  g.header.frame_id = robot_map_->header.frame_id.empty() ? "map" : robot_map_->header.frame_id;
+  return g;
+}
+
+std::vector<FusionCore::Persisted> FusionCore::snapshot() const {
+  std::vector<Persisted> out;
+  for (const auto& [id, s] : sensors_) {
+    Persisted p;
+    p.id = id;
+    p.state = s.state == RegistrationState::kDisplaced ? RegistrationState::kDisplaced : s.state;
+    p.estimate = s.estimate;
+    p.has_estimate = s.has_estimate;
+    p.fit_score = s.fit_score;
+    p.overlap = s.overlap;
+    p.locked_at = s.locked_at;
+    p.guess = s.guess;
+    if (const OccupancyGrid* m = s.map_for_use()) p.map = *m;
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+void FusionCore::restore(const std::vector<Persisted>& sensors, double t) {
+  for (const Persisted& p : sensors) {
+    SensorRecord& s = record(p.id, t);
+    s.state = p.state;
+    s.estimate = p.estimate;
+    s.has_estimate = p.has_estimate;
+    s.fit_score = p.fit_score;
+    s.overlap = p.overlap;
+    s.locked_at = p.locked_at;
+    if (p.guess) s.guess = p.guess;
+    if (p.map) {
+      s.local_map = p.map;
+      ++s.local_map_version;
+    }
+    // A displaced sensor that was never re-placed starts its search over.
+    if (s.state == RegistrationState::kDisplaced) s.state = RegistrationState::kSearching;
+    if (s.state == RegistrationState::kLocked) s.last_attempt = t;
+    changed_.push_back(p.id);
+  }
+}
+
+}  // namespace sensornet::fusion

@@ -1,0 +1,215 @@
+#include "sensornet/fusion/registration_pipeline.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "sensornet/geometry/pose2d.hpp"
+
+namespace sensornet::fusion {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+void require(bool ok, const char* owner, const char* field, const char* what) {
+  if (!ok) throw std::invalid_argument(std::string(owner) + "." + field + ": " + what);
+}
+
+std::string figure(const char* name, double value, const char* op, double threshold) {
+  std::ostringstream out;
+  out << name << " " << value << " " << op << " " << threshold;
+  return out.str();
+}
+
+RegistrationResult reject(RegistrationResult r, RejectReason reason, std::string detail) {
+  r.accepted = false;
+  r.reason = reason;
+  r.detail = std::move(detail);
+  return r;
+}
+
+}  // namespace
+
+std::string_view to_string(RejectReason reason) {
+  switch (reason) {
+    case RejectReason::kNone: return "accepted";
+    case RejectReason::kTooFewPoints: return "too few points";
+    case RejectReason::kLowScore: return "low match score";
+    case RejectReason::kAmbiguous: return "ambiguous";
+    case RejectReason::kIcpFailed: return "icp disagrees";
+    case RejectReason::kLowOverlap: return "low overlap";
+    case RejectReason::kHighRms: return "poor fit";
+    case RejectReason::kDegenerate: return "degenerate";
+    case RejectReason::kUncertain: return "uncertain";
+  }
+  return "unknown";
+}
+
+void QualityThresholds::validate() const {
+  const char* o = "QualityThresholds";
+  require(min_search_score >= 0.0 && min_search_score <= 1.0, o, "min_search_score",
+          "must be in [0, 1]");
+  require(max_ambiguity > 0.0 && max_ambiguity <= 1.0, o, "max_ambiguity", "must be in (0, 1]");
+  require(max_refinement_shift > 0.0, o, "max_refinement_shift", "must be > 0");
+  require(max_refinement_turn > 0.0, o, "max_refinement_turn", "must be > 0");
+  require(min_overlap >= 0.0 && min_overlap <= 1.0, o, "min_overlap", "must be in [0, 1]");
+  require(overlap_distance > 0.0, o, "overlap_distance", "must be > 0");
+  require(max_rms > 0.0, o, "max_rms", "must be > 0");
+  require(min_degeneracy >= 0.0 && min_degeneracy <= 1.0, o, "min_degeneracy", "must be in [0, 1]");
+  require(max_position_sigma > 0.0, o, "max_position_sigma", "must be > 0");
+  require(max_heading_sigma > 0.0, o, "max_heading_sigma", "must be > 0");
+}
+
+void RegistrationOptions::validate() const {
+  search.validate();
+  icp.validate();
+  gate.validate();
+  const char* o = "RegistrationOptions";
+  require(guess_window_xy > 0.0 && std::isfinite(guess_window_xy), o, "guess_window_xy",
+          "must be > 0");
+  require(guess_window_theta > 0.0 && std::isfinite(guess_window_theta), o, "guess_window_theta",
+          "must be > 0");
+  require(target_margin >= 0.0 && std::isfinite(target_margin), o, "target_margin", "must be >= 0");
+}
+
+Registrar::Registrar(const OccupancyGrid& robot_map, const RegistrationOptions& options)
+    : built_(Clock::now()),
+      options_((options.validate(), options)),
+      searcher_(robot_map, options.search),
+      robot_points_(registration::occupied_points(robot_map, options.search.occupied_threshold)),
+      robot_index_(robot_points_, std::max(robot_map.resolution, 0.05)) {
+  precompute_seconds_ = seconds_since(built_);
+}
+
+std::optional<registration::SearchWindow> Registrar::window_around(const Pose2D& guess) const {
+  registration::SearchWindow w;
+  w.center = guess;
+  w.x_half = options_.guess_window_xy;
+  w.y_half = options_.guess_window_xy;
+  w.theta_half = options_.guess_window_theta;
+  return w;
+}
+
+RegistrationResult Registrar::register_map(const OccupancyGrid& local_map,
+                                           const std::optional<Pose2D>& guess) const {
+  return register_points(
+      registration::occupied_points(local_map, options_.search.occupied_threshold),
+      guess ? window_around(*guess) : std::nullopt);
+}
+
+RegistrationResult Registrar::register_points(
+    const std::vector<Point2D>& points,
+    const std::optional<registration::SearchWindow>& window) const {
+  const QualityThresholds& gate = options_.gate;
+  RegistrationResult r;
+  r.points = points.size();
+  if (points.size() < gate.min_points) {
+    return reject(r, RejectReason::kTooFewPoints,
+                  figure("points", static_cast<double>(points.size()), "<",
+                         static_cast<double>(gate.min_points)));
+  }
+
+  const auto search_start = Clock::now();
+  const registration::GlobalSearchResult found = searcher_.search(points, window);
+  r.search_seconds = seconds_since(search_start);
+  r.search_score = found.score;
+  r.search_pose = found.pose;
+  r.pose = found.pose;
+  r.second_score = found.has_second ? found.second_score : 0.0;
+  if (!found.found || found.score < gate.min_search_score) {
+    return reject(r, RejectReason::kLowScore,
+                  figure("score", found.score, "<", gate.min_search_score));
+  }
+  if (found.has_second && found.second_score >= gate.max_ambiguity * found.score) {
+    const double d =
+        std::hypot(found.second_pose.x - found.pose.x, found.second_pose.y - found.pose.y);
+    std::ostringstream out;
+    out << "second solution " << d << " m away scores " << found.second_score << " vs "
+        << found.score << " (ratio >= " << gate.max_ambiguity << ")";
+    return reject(r, RejectReason::kAmbiguous, out.str());
+  }
+
+  // ICP's target: only the robot walls the matched local map can reach (a whole
+  // building's points would make the nearest-neighbour index and the normals cost more
+  // than the registration).
+  const auto icp_start = Clock::now();
+  double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
+  for (const Point2D& p : points) {
+    const Point2D w = geometry::transform(found.pose, p);
+    min_x = std::min(min_x, w.x);
+    min_y = std::min(min_y, w.y);
+    max_x = std::max(max_x, w.x);
+    max_y = std::max(max_y, w.y);
+  }
+  const double m = options_.target_margin;
+  std::vector<Point2D> target;
+  for (const Point2D& p : robot_points_) {
+    if (p.x >= min_x - m && p.x <= max_x + m && p.y >= min_y - m && p.y <= max_y + m) {
+      target.push_back(p);
+    }
+  }
+  const registration::IcpResult icp =
+      registration::icp_point_to_line(points, target, found.pose, options_.icp);
+  r.icp_seconds = seconds_since(icp_start);
+  r.icp_iterations = icp.iterations;
+  r.rms = icp.rms_error;
+  r.degeneracy = icp.degeneracy;
+  r.covariance = icp.covariance;
+  const double shift = std::hypot(icp.pose.x - found.pose.x, icp.pose.y - found.pose.y);
+  const double turn = std::abs(geometry::wrap_angle(icp.pose.theta - found.pose.theta));
+  // Not converging within the iterations is common on lattice points (correspondences
+  // flip between neighbouring cells by less than a millimetre); no inliers at all is not.
+  r.icp_converged = icp.converged;
+  if (icp.inliers < options_.icp.min_correspondences) {
+    return reject(r, RejectReason::kIcpFailed, "icp found too few correspondences");
+  }
+  r.pose = icp.pose;
+  if (shift > gate.max_refinement_shift) {
+    return reject(r, RejectReason::kIcpFailed,
+                  figure("icp shift (m)", shift, ">", gate.max_refinement_shift));
+  }
+  if (turn > gate.max_refinement_turn) {
+    return reject(r, RejectReason::kIcpFailed,
+                  figure("icp turn (rad)", turn, ">", gate.max_refinement_turn));
+  }
+
+  std::size_t on_walls = 0;
+  for (const Point2D& p : points) {
+    if (robot_index_.nearest(geometry::transform(icp.pose, p), gate.overlap_distance)) ++on_walls;
+  }
+  r.overlap = static_cast<double>(on_walls) / static_cast<double>(points.size());
+  if (r.overlap < gate.min_overlap) {
+    return reject(r, RejectReason::kLowOverlap,
+                  figure("overlap", r.overlap, "<", gate.min_overlap));
+  }
+  if (r.rms > gate.max_rms) {
+    return reject(r, RejectReason::kHighRms, figure("rms (m)", r.rms, ">", gate.max_rms));
+  }
+  if (r.degeneracy < gate.min_degeneracy) {
+    return reject(r, RejectReason::kDegenerate,
+                  figure("degeneracy", r.degeneracy, "<", gate.min_degeneracy));
+  }
+  const Eigen::Matrix2d xy{{r.covariance[0], r.covariance[1]}, {r.covariance[3], r.covariance[4]}};
+  const double position_sigma =
+      std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(xy).eigenvalues()(1)));
+  const double heading_sigma = std::sqrt(std::max(0.0, r.covariance[8]));
+  if (!(position_sigma <= gate.max_position_sigma)) {
+    return reject(r, RejectReason::kUncertain,
+                  figure("position sigma (m)", position_sigma, ">", gate.max_position_sigma));
+  }
+  if (!(heading_sigma <= gate.max_heading_sigma)) {
+    return reject(r, RejectReason::kUncertain,
+                  figure("heading sigma (rad)", heading_sigma, ">", gate.max_heading_sigma));
+  }
+  r.accepted = true;
+  r.reason = RejectReason::kNone;
+  return r;
+}
+
+}  // namespace sensornet::fusion

@@ -1,0 +1,242 @@
+// fusion_server's core without DDS: sensors lock against the robot map, triggers fire
+// when they should, a moved sensor is detected and placed again, and the state survives
+// a restart through the state directory.
+
+#include "sensornet/fusion/fusion_core.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "fusion_fixtures.hpp"
+#include "sensornet/fusion/fusion_state_store.hpp"
+#include "sensornet/geometry/pose2d.hpp"
+
+namespace sensornet::fusion {
+namespace {
+
+using testing::intel;
+using testing::intel_world;
+using testing::local_map;
+using testing::sensor_scans;
+using testing::trajectory_poses;
+constexpr double kDeg = M_PI / 180.0;
+
+double position_error(const Pose2D& a, const Pose2D& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+struct Placed {
+  std::string id;
+  Pose2D truth;
+};
+
+std::vector<Placed> four_sensors() {
+  const std::vector<Pose2D> p = trajectory_poses(8);
+  return {{"s0", p[0]}, {"s1", p[2]}, {"s2", p[4]}, {"s3", p[6]}};
+}
+
+void feed_maps(FusionCore& core, const std::vector<Placed>& sensors, double t) {
+  uint64_t seed = 1;
+  for (const Placed& s : sensors)
+    core.on_local_map(local_map(intel_world(), s.truth, seed++, 30, s.id), t);
+}
+
+TEST(FusionCore, SensorsLockAgainstTheRobotMapAndAreReportedOnce) {
+  FusionCore core;
+  const auto sensors = four_sensors();
+  feed_maps(core, sensors, 0.0);
+  // No robot map yet: the sensors are known, not tried.
+  auto first = core.step(1.0);
+  ASSERT_EQ(first.size(), 4U);
+  for (const auto& e : first) EXPECT_EQ(e.state, RegistrationState::kUnregistered);
+  EXPECT_EQ(core.registrations(), 0U);
+
+  core.on_robot_map(intel(), 2.0);
+  const auto changed = core.step(3.0);
+  EXPECT_EQ(core.registrations(), 4U);
+  int locked = 0;
+  for (const Placed& s : sensors) {
+    const SensorRecord& r = core.sensors().at(s.id);
+    EXPECT_EQ(r.last_trigger, Trigger::kFirst);
+    const RegistrationResult& x = r.last_result;
+    std::printf(
+        "%s: %s %s err %.1f mm score %.3f second %.3f overlap %.2f rms %.1f mm degeneracy "
+        "%.3f cov %.2g %.2g %.2g\n",
+        s.id.c_str(), std::string(to_string(r.state)).c_str(), x.detail.c_str(),
+        1e3 * position_error(x.pose, s.truth), x.search_score, x.second_score, x.overlap,
+        1e3 * x.rms, x.degeneracy, x.covariance[0], x.covariance[4], x.covariance[8]);
+    if (r.state != RegistrationState::kLocked) continue;
+    ++locked;
+    EXPECT_LE(position_error(r.estimate.pose, s.truth), 0.05) << s.id;
+    EXPECT_LE(std::abs(geometry::wrap_angle(r.estimate.pose.theta - s.truth.theta)), 1.0 * kDeg);
+    EXPECT_DOUBLE_EQ(*r.locked_at, 3.0);
+  }
+  // The gate sets aside the two corridor views (ambiguous along the corridor).
+  EXPECT_GE(locked, 2);
+  EXPECT_EQ(changed.size(), 4U);  // each changed state once
+  // Nothing new: nothing is tried again, nothing is re-reported.
+  EXPECT_TRUE(core.step(4.0).empty());
+  EXPECT_EQ(core.registrations(), 4U);
+}
+
+TEST(FusionCore, TriggersFireOnMotionOnGrowthAndPeriodically) {
+  FusionOptions o;
+  o.retry_period = 100.0;
+  o.refine_period = 0.0;
+  FusionCore core(o);
+  const Pose2D truth = trajectory_poses(8)[3];
+  core.on_local_map(local_map(intel_world(), truth, 4, 30, "s"), 0.0);
+  // A robot map that does not hold the sensor's surroundings: nothing within 8 m of it.
+  OccupancyGrid partial = intel();
+  for (uint32_t y = 0; y < partial.height; ++y) {
+    for (uint32_t x = 0; x < partial.width; ++x) {
+      const double wx = partial.origin.x + (x + 0.5) * partial.resolution;
+      const double wy = partial.origin.y + (y + 0.5) * partial.resolution;
+      if (std::hypot(wx - truth.x, wy - truth.y) < 8.0) partial.data[y * partial.width + x] = -1;
+    }
+  }
+  core.on_robot_map(partial, 1.0);
+  core.step(1.0);
+  EXPECT_EQ(core.sensors().at("s").state, RegistrationState::kSearching)
+      << core.sensors().at("s").last_result.detail << " at "
+      << core.sensors().at("s").estimate.pose.x << " " << core.sensors().at("s").estimate.pose.y
+      << " truth " << truth.x << " " << truth.y << " score "
+      << core.sensors().at("s").last_result.search_score << " second "
+      << core.sensors().at("s").last_result.second_score << " overlap "
+      << core.sensors().at("s").last_result.overlap;
+  EXPECT_EQ(core.sensors().at("s").last_trigger, Trigger::kFirst);
+  // The same map again: no growth, no motion, not yet periodic -> nothing.
+  core.on_robot_map(partial, 2.0);
+  core.step(2.0);
+  EXPECT_EQ(core.sensors().at("s").attempts, 1U) << to_string(core.sensors().at("s").last_trigger);
+  // The sensor sees the robot pass: tried again.
+  MotionEvent motion;
+  motion.sensor_id = "s";
+  core.on_motion(motion, 3.0);
+  core.on_robot_map(partial, 3.0);
+  core.step(3.5);
+  EXPECT_EQ(core.sensors().at("s").attempts, 2U);
+  EXPECT_EQ(core.sensors().at("s").last_trigger, Trigger::kMotion);
+  // The robot maps the rest of the building: growth triggers, and the sensor locks.
+  core.on_robot_map(intel(), 4.0);
+  core.step(4.0);
+  EXPECT_EQ(core.sensors().at("s").last_trigger, Trigger::kGrowth);
+  EXPECT_EQ(core.sensors().at("s").state, RegistrationState::kLocked);
+}
+
+TEST(FusionCore, AMovedSensorIsDetectedAndPlacedAgain) {
+  FusionOptions o;
+  o.fit_check_period = 0.0;
+  o.refine_period = 0.0;
+  FusionCore core(o);
+  core.on_robot_map(intel(), 0.0);
+  const std::vector<Pose2D> poses = trajectory_poses(10);
+  const Pose2D before = poses[2], after = poses[8];
+  core.on_local_map(local_map(intel_world(), before, 9, 30, "s"), 0.0);
+  core.step(0.0);
+  ASSERT_EQ(core.sensors().at("s").state, RegistrationState::kLocked)
+      << core.sensors().at("s").last_result.detail;
+  // Scans from where it stands still fit.
+  double t = 1.0;
+  for (const LaserScan& scan : sensor_scans(intel_world(), before, 10, 10, "s", t))
+    core.on_scan(scan, t += 0.1);
+  EXPECT_EQ(core.sensors().at("s").state, RegistrationState::kLocked);
+  EXPECT_GT(core.sensors().at("s").last_fit, 0.8);
+  // Someone carries it elsewhere; its published map still shows the old place.
+  const auto moved = sensor_scans(intel_world(), after, 11, 40, "s", t);
+  for (std::size_t i = 0; i < moved.size(); ++i) {
+    core.on_scan(moved[i], t += 0.1);
+    if (i + 1 == static_cast<std::size_t>(o.displaced_checks)) {
+      EXPECT_EQ(core.sensors().at("s").state, RegistrationState::kDisplaced);
+      const auto changed = core.step(t);
+      ASSERT_EQ(changed.size(), 1U);
+      EXPECT_EQ(changed[0].state, RegistrationState::kDisplaced);
+    }
+  }
+  core.step(t);
+  const SensorRecord& r = core.sensors().at("s");
+  EXPECT_EQ(r.state, RegistrationState::kLocked) << r.last_result.detail;
+  EXPECT_EQ(r.displacements, 1U);
+  EXPECT_LE(position_error(r.estimate.pose, after), 0.05);
+}
+
+TEST(FusionCore, StateSurvivesARestartThroughTheStateDirectory) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("sensornet-fusion-state-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  FusionCore core;
+  core.set_guess("s3", {1.0, 2.0, 0.5});
+  feed_maps(core, four_sensors(), 0.0);
+  core.on_robot_map(intel(), 0.0);
+  core.step(1.0);
+  save_state(dir, core.snapshot());
+
+  const auto loaded = load_state(dir);
+  const auto original = core.snapshot();
+  ASSERT_EQ(loaded.size(), original.size());
+  for (std::size_t i = 0; i < loaded.size(); ++i) {
+    EXPECT_EQ(loaded[i].id, original[i].id);
+    EXPECT_EQ(loaded[i].state, original[i].state);
+    EXPECT_EQ(loaded[i].estimate, original[i].estimate);  // exact: YAML keeps 17 digits
+    EXPECT_EQ(loaded[i].guess, original[i].guess);
+    ASSERT_TRUE(loaded[i].map);
+    EXPECT_EQ(loaded[i].map->data, original[i].map->data);
+  }
+  FusionCore resumed;
+  resumed.restore(loaded, 10.0);
+  resumed.on_robot_map(intel(), 10.0);
+  const auto published = resumed.step(10.0);
+  EXPECT_EQ(published.size(), 4U);  // every restored sensor is announced at once
+  // Locked ones are not searched again; the others are.
+  std::size_t unlocked = 0;
+  for (const auto& p : loaded) unlocked += p.state != RegistrationState::kLocked;
+  EXPECT_EQ(resumed.registrations(), unlocked);
+  EXPECT_EQ(resumed.global_map(10.0)->data, core.global_map(10.0)->data);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(FusionCore, ADamagedStateFileIsNamed) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("sensornet-fusion-bad-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream f(dir / "state.yaml");
+    f << "format: sensornet-fusion-state-1\nsensors:\n  - {id: s9, state: locked, pose: [1, 2]}\n";
+  }
+  try {
+    load_state(dir);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("s9"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("pose"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(FusionCore, TheGlobalMapHoldsTheLockedSensorsMaps) {
+  FusionCore core;
+  feed_maps(core, four_sensors(), 0.0);
+  EXPECT_FALSE(core.global_map(0.0));
+  core.on_robot_map(intel(), 0.0);
+  core.step(0.0);
+  const OccupancyGrid g = *core.global_map(0.0);
+  // Same lattice as the robot map; its walls reinforced where sensors saw them.
+  EXPECT_GE(g.width, intel().width);
+  std::size_t stronger = 0;
+  const long ox = std::lround((intel().origin.x - g.origin.x) / g.resolution);
+  const long oy = std::lround((intel().origin.y - g.origin.y) / g.resolution);
+  for (uint32_t y = 0; y < intel().height; ++y) {
+    for (uint32_t x = 0; x < intel().width; ++x) {
+      const int8_t r = intel().data[y * intel().width + x];
+      const int8_t v =
+          g.data[static_cast<std::size_t>(y + oy) * g.width + static_cast<std::size_t>(x + ox)];
+      if (r == 100 && v > 97) ++stronger;
+    }
+  }
+  EXPECT_GT(stronger, 500U);
+}
+
+}  // namespace
+}  // namespace sensornet::fusion
