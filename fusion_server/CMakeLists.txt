@@ -1,4 +1,12 @@
 # Registration (no DDS): global search, then ICP refinement.
 add_subdirectory(registration/icp)
 add_subdirectory(registration/global)
+# The core (no DDS): quality gate, registry, triggers, joining, persisted state.
 add_subdirectory(core)
+
+# The binary: a thin DDS shell over the core.
+add_executable(fusion_server main.cpp fusion_node.cpp fusion_server_options.cpp)
+target_link_libraries(fusion_server PRIVATE sensornet_fusion sensornet_config sensornet_dds
+  sensornet_app CLI11::CLI11)
+sensornet_warnings(fusion_server)
+install(TARGETS fusion_server RUNTIME DESTINATION bin)

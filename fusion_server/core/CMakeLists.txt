@@ -5,7 +5,8 @@ add_library(sensornet_fusion STATIC
   src/scan_fit.cpp
   src/map_joiner.cpp
   src/fusion_core.cpp
-  src/fusion_state_store.cpp)
+  src/fusion_state_store.cpp
+  src/map_outputs.cpp)
 target_include_directories(sensornet_fusion PUBLIC include)
 find_package(Eigen3 REQUIRED)
 target_link_libraries(sensornet_fusion

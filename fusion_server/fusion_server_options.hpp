@@ -1,0 +1,37 @@
+#pragma once
+// fusion_server's configuration, read once from YAML (deploy/config/fusion.yaml documents
+// every key and its default).
+
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "sensornet/config/dds_section.hpp"
+#include "sensornet/fusion/fusion_core.hpp"
+
+namespace sensornet::fusion_server {
+
+struct ServerOptions {
+  std::string robot_id = "robot";     // whose map (OccupancyGrid.map_id) to register against
+  std::filesystem::path state_dir;    // persisted state; "" = none
+  std::filesystem::path output_dir;   // global.pgm/.yaml/.png written here; "" = none
+  double step_rate_hz = 2.0;          // registrations are considered this often
+  double global_map_rate_hz = 1.0;    // at most (<= 1)
+  double status_rate_hz = 1.0;
+  double save_period_s = 10.0;        // state and map files at most this often (and at exit)
+  std::map<std::string, Pose2D> guesses;  // sensor id -> initial guess (world_T_sensor)
+  config::DdsSection dds;
+};
+
+struct FusionServerOptions {
+  std::string log_level = "info";
+  fusion::FusionOptions fusion;
+  ServerOptions server;
+};
+
+// Throws config::ConfigError naming the file and the key.
+FusionServerOptions load_fusion_server_options(const std::filesystem::path& file);
+FusionServerOptions parse_fusion_server_options(const std::string& yaml,
+                                                const std::string& source_name);
+
+}  // namespace sensornet::fusion_server

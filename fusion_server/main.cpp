@@ -1,0 +1,57 @@
+// fusion_server: finds every fixed sensor's pose in the robot's map (global search, then
+// ICP, then a quality gate), joins all maps into one global map, publishes both.
+//   fusion_server --config FILE [--state-dir DIR] [--out DIR]
+
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <cstdio>
+
+#include "fusion_node.hpp"
+#include "fusion_server_options.hpp"
+#include "sensornet/app/logging.hpp"
+#include "sensornet/app/shutdown.hpp"
+#include "sensornet/config/config_node.hpp"
+#include "sensornet/version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace sensornet;
+  app::Shutdown shutdown;
+  CLI::App cli{"sensornet fusion_server: sensor poses from the robot's map, and the global map"};
+  cli.set_version_flag("--version", std::string("sensornet ") + kVersion);
+  std::filesystem::path config_file;
+  std::filesystem::path state_dir;
+  std::filesystem::path out;
+  std::string log_level;
+  std::optional<uint32_t> domain;
+  cli.add_option("--config", config_file, "YAML configuration (see deploy/config/fusion.yaml)")
+      ->check(CLI::ExistingFile);
+  cli.add_option("--state-dir", state_dir, "persist state here and resume from it (overrides server.state_dir)");
+  cli.add_option("--out", out, "write global.pgm/.yaml/.png here (overrides server.output_dir)");
+  cli.add_option("--domain", domain, "DDS domain (overrides dds.domain)")->check(CLI::Range(0, 232));
+  cli.add_option("--log-level", log_level, "trace, debug, info, warn, error");
+  CLI11_PARSE(cli, argc, argv);
+
+  fusion_server::FusionServerOptions options;
+  try {
+    if (!config_file.empty()) options = fusion_server::load_fusion_server_options(config_file);
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "fusion_server: %s\n", e.what());
+    return 2;
+  }
+  if (!state_dir.empty()) options.server.state_dir = state_dir;
+  if (!out.empty()) options.server.output_dir = out;
+  if (domain) options.server.dds.domain = *domain;
+  try {
+    app::setup_logging("fusion_server", log_level.empty() ? options.log_level : log_level);
+    std::atomic<bool> stop{false};
+    shutdown.on_request([&] { stop = true; });
+    fusion_server::FusionNode node(options);
+    node.run(stop);
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::critical("{}", e.what());
+    return 1;
+  }
+}
