@@ -215,6 +215,14 @@ TEST(PrecomputationGrids, CoarseScoreBoundsEveryLeafBelowIt) {
     const int32_t ix = ux(rng);
     const int32_t iy = uy(rng);
     const uint32_t bound = g.score(scan, ix, iy, level);
+    // The fused four-node pass equals four single ones (inside the canvas or clipped).
+    uint32_t four[4];
+    const int32_t d = int32_t{1} << (level - 1);
+    g.score4(scan, ix, iy, d, level - 1, four);
+    ASSERT_EQ(four[0], g.score(scan, ix, iy, level - 1));
+    ASSERT_EQ(four[1], g.score(scan, ix + d, iy, level - 1));
+    ASSERT_EQ(four[2], g.score(scan, ix, iy + d, level - 1));
+    ASSERT_EQ(four[3], g.score(scan, ix + d, iy + d, level - 1));
     uint32_t best_leaf = 0;
     const int32_t side = int32_t{1} << level;
     for (int32_t dy = 0; dy < side; ++dy)

@@ -97,11 +97,24 @@ class Stage {
     if (n_ == 0 || ix1_ < ix0_ || iy1_ < iy0_ || headings_.empty()) return;
     const int top = grids_.depth() - 1;
     const int32_t step = int32_t{1} << top;
-    std::vector<Node> roots;
-    for (uint32_t h = 0; h < headings_.size(); ++h)
-      for (int32_t iy = iy0_; iy <= iy1_; iy += step)
-        for (int32_t ix = ix0_; ix <= ix1_; ix += step)
-          roots.push_back({ix, iy, h, grids_.score(scans_[h], ix, iy, top)});
+    std::vector<Node> roots, upper;
+    // Roots in 2 x 2 blocks (score4), in the order of the former row-by-row loop.
+    for (uint32_t h = 0; h < headings_.size(); ++h) {
+      for (int32_t iy = iy0_; iy <= iy1_; iy += 2 * step) {
+        for (int32_t ix = ix0_; ix <= ix1_; ix += 2 * step) {
+          uint32_t sums[4];
+          grids_.score4(scans_[h], ix, iy, step, top, sums);
+          roots.push_back({ix, iy, h, sums[0]});
+          if (ix + step <= ix1_) roots.push_back({ix + step, iy, h, sums[1]});
+          if (iy + step <= iy1_) {
+            upper.push_back({ix, iy + step, h, sums[2]});
+            if (ix + step <= ix1_) upper.push_back({ix + step, iy + step, h, sums[3]});
+          }
+        }
+        roots.insert(roots.end(), upper.begin(), upper.end());
+        upper.clear();
+      }
+    }
     stats_.root_nodes += roots.size();
     stats_.nodes_scored += roots.size();
     if (top == 0) stats_.leaves_scored += roots.size();
@@ -160,13 +173,14 @@ class Stage {
     const int32_t s = int32_t{1} << child_level;
     Node children[4];
     int count = 0;
+    uint32_t sums[4];
+    grids_.score4(scans_[n.heading], n.ix, n.iy, s, child_level, sums);
     for (int32_t dy = 0; dy < 2; ++dy) {
       for (int32_t dx = 0; dx < 2; ++dx) {
         const int32_t ix = n.ix + dx * s;
         const int32_t iy = n.iy + dy * s;
         if (ix > ix1_ || iy > iy1_) continue;
-        children[count++] = {ix, iy, n.heading,
-                             grids_.score(scans_[n.heading], ix, iy, child_level)};
+        children[count++] = {ix, iy, n.heading, sums[dy * 2 + dx]};
       }
     }
     stats_.nodes_scored += static_cast<std::size_t>(count);
@@ -290,8 +304,14 @@ PrecomputationGrids::PrecomputationGrids(const OccupancyGrid& map, double resolu
   height_ = std::max<int32_t>(
       1, static_cast<int32_t>(std::ceil(map.height * map.resolution / resolution)));
   pad_ = (int32_t{1} << (depth - 1)) - 1;
-  stride_ = width_ + pad_;
-  rows_ = height_ + pad_;
+  // Zero margin on every side: a node whose points fall off the canvas takes score()'s
+  // per-point clipped path, several times slower. Without it every node within a scan's
+  // reach (5.6 m for a URG-04LX) of the high-side edges, and within reach minus the pad
+  // of the low-side ones, took it (~10 % of the scoring time on Intel). 32 cells is
+  // 6.4 m at the coarse stage's 20 cm; the canvas stays small (76 KB per level on Intel).
+  margin_ = 32;
+  stride_ = width_ + pad_ + 2 * margin_;
+  rows_ = height_ + pad_ + 2 * margin_;
   const auto canvas = static_cast<std::size_t>(stride_) * static_cast<std::size_t>(rows_);
   levels_.assign(static_cast<std::size_t>(depth), std::vector<uint8_t>(canvas, 0));
 
@@ -319,8 +339,9 @@ PrecomputationGrids::PrecomputationGrids(const OccupancyGrid& map, double resolu
         const double d2 = dx * dx + dy * dy;
         if (d2 > reach * reach) continue;
         const auto v = static_cast<uint8_t>(std::lround(kMaxCell * std::exp(-d2 * inv2s2)));
-        auto& cell = l0[static_cast<std::size_t>(y + pad_) * static_cast<std::size_t>(stride_) +
-                        static_cast<std::size_t>(x + pad_)];
+        auto& cell =
+            l0[static_cast<std::size_t>(y + pad_ + margin_) * static_cast<std::size_t>(stride_) +
+               static_cast<std::size_t>(x + pad_ + margin_)];
         cell = std::max(cell, v);
       }
     }
@@ -378,15 +399,19 @@ DiscreteScan PrecomputationGrids::discretize(const std::vector<Point2D>& points,
   return d;
 }
 
+bool PrecomputationGrids::inside(const DiscreteScan& scan, int32_t bx, int32_t by) const {
+  return bx + scan.min_cx >= 0 && bx + scan.max_cx < stride_ && by + scan.min_cy >= 0 &&
+         by + scan.max_cy < rows_;
+}
+
 uint32_t PrecomputationGrids::score(const DiscreteScan& scan, int32_t ix, int32_t iy,
                                     int level) const {
   if (scan.cx.empty()) return 0;
   const uint8_t* grid = levels_[static_cast<std::size_t>(level)].data();
-  const int32_t bx = ix + pad_;
-  const int32_t by = iy + pad_;
+  const int32_t bx = ix + pad_ + margin_;
+  const int32_t by = iy + pad_ + margin_;
   uint32_t sum = 0;
-  if (bx + scan.min_cx >= 0 && bx + scan.max_cx < stride_ && by + scan.min_cy >= 0 &&
-      by + scan.max_cy < rows_) {
+  if (inside(scan, bx, by)) {
     const uint8_t* base = grid + static_cast<std::ptrdiff_t>(by) * stride_ + bx;
     for (const int32_t o : scan.offset) sum += base[o];
     return sum;
@@ -399,6 +424,35 @@ uint32_t PrecomputationGrids::score(const DiscreteScan& scan, int32_t ix, int32_
                 static_cast<std::size_t>(x)];
   }
   return sum;
+}
+
+void PrecomputationGrids::score4(const DiscreteScan& scan, int32_t ix, int32_t iy, int32_t d,
+                                 int level, uint32_t out[4]) const {
+  const int32_t bx = ix + pad_ + margin_;
+  const int32_t by = iy + pad_ + margin_;
+  if (scan.cx.empty() || !inside(scan, bx, by) || !inside(scan, bx + d, by + d)) {
+    out[0] = score(scan, ix, iy, level);
+    out[1] = score(scan, ix + d, iy, level);
+    out[2] = score(scan, ix, iy + d, level);
+    out[3] = score(scan, ix + d, iy + d, level);
+    return;
+  }
+  const uint8_t* b0 = levels_[static_cast<std::size_t>(level)].data() +
+                      static_cast<std::ptrdiff_t>(by) * stride_ + bx;
+  const uint8_t* b1 = b0 + d;
+  const uint8_t* b2 = b0 + static_cast<std::ptrdiff_t>(d) * stride_;
+  const uint8_t* b3 = b2 + d;
+  uint32_t s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  for (const int32_t o : scan.offset) {
+    s0 += b0[o];
+    s1 += b1[o];
+    s2 += b2[o];
+    s3 += b3[o];
+  }
+  out[0] = s0;
+  out[1] = s1;
+  out[2] = s2;
+  out[3] = s3;
 }
 
 GlobalSearcher::GlobalSearcher(const OccupancyGrid& robot_map, const GlobalSearchOptions& options)

@@ -126,6 +126,11 @@ class PrecomputationGrids {
   // Sum over points of level `level` (0 = likelihood itself, 0..255 per point) for
   // the node covering translations [ix, ix + 2^level) x [iy, iy + 2^level).
   uint32_t score(const DiscreteScan& scan, int32_t ix, int32_t iy, int level) const;
+  // The same for the four nodes at (ix, iy), (ix + d, iy), (ix, iy + d), (ix + d, iy + d),
+  // in that order, in one pass over the points (the four share each point's offset, and
+  // four independent sums keep the loads in flight: ~2x faster than four score() calls).
+  void score4(const DiscreteScan& scan, int32_t ix, int32_t iy, int32_t d, int level,
+              uint32_t out[4]) const;
 
   int depth() const { return depth_; }
   double resolution() const { return resolution_; }
@@ -139,7 +144,9 @@ class PrecomputationGrids {
   int depth_;
   int32_t width_, height_;  // likelihood grid
   int32_t pad_;             // low-side padding of every level: 2^(depth-1) - 1
+  int32_t margin_;          // zero cells on every side beyond that (see the constructor)
   int32_t stride_, rows_;   // canvas size
+  bool inside(const DiscreteScan& scan, int32_t bx, int32_t by) const;
   std::vector<std::vector<uint8_t>> levels_;
 };
 
