@@ -4,12 +4,14 @@
 #include "sensornet/registration/global_search.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
 #include "sensornet/geometry/pose2d.hpp"
@@ -66,6 +68,24 @@ struct Leaf {
   Pose2D pose;
   uint32_t score = 0;
 };
+
+bool near_pose(const Pose2D& a, const Pose2D& b, double sep_d, double sep_a) {
+  return std::hypot(a.x - b.x, a.y - b.y) < sep_d &&
+         std::abs(geometry::wrap_angle(a.theta - b.theta)) < sep_a;
+}
+
+// Greedy non-maximum suppression into `kept` (best first, at most `keep`).
+void offer_leaf(std::vector<Leaf>& kept, const Leaf& l, std::size_t keep, double sep_d,
+                double sep_a) {
+  for (const Leaf& k : kept)
+    if (k.score >= l.score && near_pose(k.pose, l.pose, sep_d, sep_a)) return;  // suppressed
+  // It suppresses the worse kept leaves near it.
+  std::erase_if(kept, [&](const Leaf& k) { return near_pose(k.pose, l.pose, sep_d, sep_a); });
+  const auto at =
+      std::find_if(kept.begin(), kept.end(), [&](const Leaf& k) { return k.score < l.score; });
+  kept.insert(at, l);
+  if (kept.size() > keep) kept.pop_back();
+}
 
 // One branch-and-bound run over a box of translations and a list of headings, keeping
 // the best `keep` mutually distinct leaves (greedy non-maximum suppression: each kept
@@ -140,14 +160,9 @@ class Stage {
     return {grids_.origin().x + ix * r, grids_.origin().y + iy * r, headings_[h]};
   }
 
-  bool near(const Pose2D& a, const Pose2D& b) const {
-    return std::hypot(a.x - b.x, a.y - b.y) < sep_d_ &&
-           std::abs(geometry::wrap_angle(a.theta - b.theta)) < sep_a_;
-  }
-
-  // Every translation of the node (at its heading) is near `k`.
+  // Every translation of the node (at its heading) is near `k` (its heading is: see
+  // pruned()).
   bool all_near(const Node& n, int level, const Pose2D& k) const {
-    if (std::abs(geometry::wrap_angle(headings_[n.heading] - k.theta)) >= sep_a_) return false;
     const double side = ((int32_t{1} << level) - 1) * grids_.resolution();
     const Pose2D p = pose_of(n.ix, n.iy, n.heading);
     const double dx = std::max(std::abs(p.x - k.x), std::abs(p.x + side - k.x));
@@ -155,11 +170,22 @@ class Stage {
     return std::hypot(dx, dy) < sep_d_;
   }
 
-  bool pruned(const Node& n, int level) const {
+  bool pruned(const Node& n, int level) {
     if (n.score < min_sum_) return true;
     if (full() && n.score <= kept_.back().score) return true;
-    for (const Leaf& k : kept_)
-      if (n.score <= k.score && all_near(n, level, k.pose)) return true;
+    // Which kept leaves are near the node's heading, cached per heading until the kept
+    // list changes (the wrap_angle's fmod per node and kept leaf was ~5 % of a search).
+    HeadingMask& m = near_heading_[n.heading];
+    if (m.version != version_) {
+      m.version = version_;
+      m.bits = 0;
+      for (std::size_t i = 0; i < kept_.size(); ++i)
+        if (std::abs(geometry::wrap_angle(headings_[n.heading] - kept_[i].pose.theta)) < sep_a_)
+          m.bits |= uint64_t{1} << i;
+    }
+    for (std::size_t i = 0; i < kept_.size(); ++i)
+      if ((m.bits >> i & 1U) && n.score <= kept_[i].score && all_near(n, level, kept_[i].pose))
+        return true;
     return false;
   }
 
@@ -194,15 +220,14 @@ class Stage {
   }
 
   void offer(const Leaf& l) {
-    for (const Leaf& k : kept_)
-      if (k.score >= l.score && near(k.pose, l.pose)) return;  // suppressed by a better one
-    // It suppresses the worse kept leaves near it.
-    std::erase_if(kept_, [&](const Leaf& k) { return near(k.pose, l.pose); });
-    const auto at =
-        std::find_if(kept_.begin(), kept_.end(), [&](const Leaf& k) { return k.score < l.score; });
-    kept_.insert(at, l);
-    if (kept_.size() > keep_) kept_.pop_back();
+    offer_leaf(kept_, l, keep_, sep_d_, sep_a_);
+    ++version_;  // (even when unchanged: cheap, and leaves are few)
   }
+
+  struct HeadingMask {
+    uint64_t version = ~uint64_t{0};
+    uint64_t bits = 0;  // kept leaf i is near the heading (candidates <= 64)
+  };
 
   const PrecomputationGrids& grids_;
   std::vector<double> headings_;
@@ -214,6 +239,8 @@ class Stage {
   std::size_t n_ = 0;
   uint32_t min_sum_ = 0;
   std::vector<Leaf> kept_;
+  uint64_t version_ = 0;
+  std::vector<HeadingMask> near_heading_ = std::vector<HeadingMask>(headings_.size());
 };
 
 std::vector<double> headings_for(const std::optional<SearchWindow>& window, double step) {
