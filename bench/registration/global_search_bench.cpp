@@ -6,14 +6,17 @@
 //
 // Variants, run interleaved (round r runs every pose with each variant in turn, so that
 // the load of a shared machine hits them alike):
-//   baseline  the previous path: one thread, no seeded bound (SENSORNET's search before
-//             the speed work, same lattice, same answers)
-//   1 thread  the default options with threads = 1
-//   N threads the default options (threads = 0: hardware concurrency)
+//   previous path  partitions = 1, threads = 1: the answers of the search before the
+//                  partitions existed, one core (with this build's faster scoring; the
+//                  build before it is compared by running both binaries, see
+//                  docs/benchmarks.md)
+//   threads = 1    the default options (2 heading partitions) on one thread
+//   threads = 0    the default options: the partitions on hardware_concurrency threads
+// The last two must give bit-identical answers (checked; exit status 1 otherwise).
 // It prints per variant the median ms per search over every (round, pose), the median of
 // the per-round means, the speed-up of the medians against the baseline, and the
 // accuracy (within 0.1 m / 2 deg, error range, unambiguous count, corridor ratio); and
-// whether every variant returned bit-identical answers.
+// a digest of the answers (to compare builds).
 //
 //   build/bench/registration/sensornet-global-search-bench [--rounds 5] [--quick]
 
@@ -23,6 +26,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <memory>
 #include <string>
 #include <thread>
@@ -78,6 +82,12 @@ OccupancyGrid corridor_world() {
   return g;
 }
 
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -90,7 +100,8 @@ struct Variant {
   GlobalSearchOptions options;
   std::unique_ptr<GlobalSearcher> searcher;
   std::unique_ptr<GlobalSearcher> corridor;
-  std::vector<double> ms;          // every search
+  std::vector<double> ms;          // every search, wall clock
+  std::vector<double> cpu_ms;      // every search, CPU time of the process (all threads)
   std::vector<double> round_mean;  // per round
   std::vector<GlobalSearchResult> last;
   GlobalSearchResult corridor_result;
@@ -144,7 +155,15 @@ int main(int argc, char** argv) {
   const OccupancyGrid corridor_map = local_map(corridor, {17.5, 3.0, 0.0}, 5);
 
   std::vector<Variant> variants;
-  variants.push_back({"baseline (previous path)", {}, {}, {}, {}, {}, {}, {}, 0});
+  GlobalSearchOptions previous;  // one partition, one thread: the answers of the former path
+  previous.partitions = 1;
+  previous.threads = 1;
+  GlobalSearchOptions one = {};
+  one.threads = 1;
+  variants.push_back(
+      {"previous path (1 partition, 1 thread)", previous, {}, {}, {}, {}, {}, {}, {}, 0});
+  variants.push_back({"default, threads = 1", one, {}, {}, {}, {}, {}, {}, {}, 0});
+  variants.push_back({"default (threads = 0)", {}, {}, {}, {}, {}, {}, {}, {}, 0});
   for (Variant& v : variants) {
     v.searcher = std::make_unique<GlobalSearcher>(intel, v.options);
     v.corridor = std::make_unique<GlobalSearcher>(corridor, v.options);
@@ -158,10 +177,12 @@ int main(int argc, char** argv) {
     for (Variant& v : variants) v.round_mean.push_back(0.0);
     for (std::size_t i = 0; i < count; ++i) {
       for (Variant& v : variants) {
+        const double c0 = cpu_seconds();
         const auto t0 = std::chrono::steady_clock::now();
         GlobalSearchResult res = v.searcher->search(maps[i]);
         const double ms =
             1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        v.cpu_ms.push_back(1e3 * (cpu_seconds() - c0));
         v.ms.push_back(ms);
         v.round_mean.back() += ms / static_cast<double>(count);
         if (r == 0) v.nodes += res.stats.nodes_scored;
@@ -174,7 +195,8 @@ int main(int argc, char** argv) {
   const double base = median(variants.front().ms);
   bool identical = true;
   std::printf(
-      "| variant | median ms/search | median of round means | speed-up | nodes scored/search | "
+      "| variant | median ms/search | median of round means | speed-up | median CPU ms/search | "
+      "nodes scored/search | "
       "correct | error m | max err deg | unambiguous | corridor second/best | answers digest |\n");
   for (const Variant& v : variants) {
     int good = 0, clear = 0;
@@ -189,19 +211,25 @@ int main(int argc, char** argv) {
       emin = std::min(emin, e);
       emax = std::max(emax, e);
       amax = std::max(amax, a);
-      identical = identical && same(res, variants.front().last[i]);
+      if (&v != &variants.front()) identical = identical && same(res, variants[1].last[i]);
     }
-    identical = identical && same(v.corridor_result, variants.front().corridor_result);
+    // (the previous path has other partitions, so may have other answers)
+    if (&v != &variants.front())
+      identical = identical && same(v.corridor_result, variants[1].corridor_result);
     const GlobalSearchResult& c = v.corridor_result;
     std::vector<GlobalSearchResult> all = v.last;
     all.push_back(c);
     std::printf(
-        "| %s | %.1f | %.1f | %.2fx | %zu | %d/%zu | %.3f-%.3f | %.2f | %d | %.3f%s | %016llx |\n",
-        v.name.c_str(), median(v.ms), median(v.round_mean), base / median(v.ms), v.nodes / count,
-        good, count, emin, emax, amax, clear, c.score > 0 ? c.second_score / c.score : 0.0,
+        "| %s | %.1f | %.1f | %.2fx | %.1f | %zu | %d/%zu | %.3f-%.3f | %.2f | %d | %.3f%s | "
+        "%016llx "
+        "|\n",
+        v.name.c_str(), median(v.ms), median(v.round_mean), base / median(v.ms), median(v.cpu_ms),
+        v.nodes / count, good, count, emin, emax, amax, clear,
+        c.score > 0 ? c.second_score / c.score : 0.0,
         c.has_second && c.second_score >= 0.95 * c.score ? " (ambiguous)" : " (NOT)",
         static_cast<unsigned long long>(digest(all)));
   }
-  std::printf("answers bit-identical across variants: %s\n", identical ? "yes" : "NO");
+  std::printf("default answers bit-identical for threads = 1 and %u: %s\n",
+              std::thread::hardware_concurrency(), identical ? "yes" : "NO");
   return identical ? 0 : 1;
 }

@@ -173,6 +173,41 @@ TEST(GlobalSearch, AGuessWithAWindowGivesTheSameAnswerWithFewerNodes) {
   EXPECT_GE(compared, 2);
 }
 
+// The heading partitions make the answer; threads only run them: any thread count gives
+// the same bits (pose, score, second, node counts).
+TEST(GlobalSearch, ResultsAreBitIdenticalForAnyThreadCount) {
+  const std::vector<Pose2D> poses = trajectory_poses(10);
+  for (const int partitions : {2, 3}) {
+    std::vector<GlobalSearcher> searchers;
+    for (const int threads : {1, 2, 3, 0}) {
+      GlobalSearchOptions o;
+      o.partitions = partitions;
+      o.threads = threads;
+      searchers.emplace_back(intel(), o);
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      const OccupancyGrid map = local_map(intel(), poses[i], 11 + i);
+      const GlobalSearchResult a = searchers[0].search(map);
+      EXPECT_TRUE(close(a.pose, poses[i]));
+      for (std::size_t k = 1; k < searchers.size(); ++k) {
+        const GlobalSearchResult b = searchers[k].search(map);
+        EXPECT_EQ(a.found, b.found);
+        EXPECT_EQ(a.pose.x, b.pose.x);
+        EXPECT_EQ(a.pose.y, b.pose.y);
+        EXPECT_EQ(a.pose.theta, b.pose.theta);
+        EXPECT_EQ(a.score, b.score);
+        EXPECT_EQ(a.has_second, b.has_second);
+        EXPECT_EQ(a.second_pose.x, b.second_pose.x);
+        EXPECT_EQ(a.second_pose.y, b.second_pose.y);
+        EXPECT_EQ(a.second_pose.theta, b.second_pose.theta);
+        EXPECT_EQ(a.second_score, b.second_score);
+        EXPECT_EQ(a.stats.nodes_scored, b.stats.nodes_scored);
+        EXPECT_EQ(a.stats.leaves_scored, b.stats.leaves_scored);
+      }
+    }
+  }
+}
+
 TEST(GlobalSearch, WindowOnlyNarrowsTheSearch) {
   const std::vector<Pose2D> poses = trajectory_poses(10);
   const OccupancyGrid map = local_map(intel(), poses[0], 11);
@@ -264,6 +299,12 @@ TEST(GlobalSearchOptions, ValidationNamesTheField) {
   o = {};
   o.coarse_factor = 0;
   EXPECT_NE(message(o).find("coarse_factor"), std::string::npos);
+  o = {};
+  o.partitions = 0;
+  EXPECT_NE(message(o).find("partitions"), std::string::npos);
+  o = {};
+  o.threads = -1;
+  EXPECT_NE(message(o).find("threads"), std::string::npos);
   SearchWindow w;
   w.x_half = -1.0;
   EXPECT_THROW(w.validate(), std::invalid_argument);

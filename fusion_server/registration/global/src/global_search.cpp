@@ -297,6 +297,9 @@ void GlobalSearchOptions::validate() const {
   check(candidates >= 2 && candidates <= 64, t, "candidates", "must be in [2, 64]", candidates);
   check(occupied_threshold >= 1 && occupied_threshold <= 100, t, "occupied_threshold",
         "must be in [1, 100]", occupied_threshold);
+  check(partitions >= 1 && partitions <= 64, t, "partitions", "must be in [1, 64]", partitions);
+  check(threads >= 0 && threads <= 256, t, "threads", "must be in [0, 256] (0 = hardware)",
+        threads);
 }
 
 void SearchWindow::validate() const {
@@ -531,14 +534,60 @@ GlobalSearchResult GlobalSearcher::search(const std::vector<Point2D>& points,
     return static_cast<int32_t>(std::ceil((v - o) / r));
   };
   const Point2D o = coarse_.origin();
-  std::vector<double> headings = headings_for(window, step_c);
+  const std::vector<double> headings = headings_for(window, step_c);
   stats.headings = headings.size();
-  Stage coarse(coarse_, coarse_points, std::move(headings), cell_lo(x0, o.x, rc),
-               std::min(cell_hi(x1, o.x, rc), coarse_.width() - 1), cell_lo(y0, o.y, rc),
-               std::min(cell_hi(y1, o.y, rc), coarse_.height() - 1), options_.min_score,
-               static_cast<std::size_t>(options_.candidates), options_.second_min_distance,
-               options_.second_min_angle, stats);
-  if (!(x1 < x0 || y1 < y0)) coarse.run();
+  // Partitions of the headings (round-robin), each its own branch and bound.
+  const std::size_t parts = std::max<std::size_t>(
+      1, std::min(static_cast<std::size_t>(options_.partitions), headings.size()));
+  std::vector<std::vector<double>> part_headings(parts);
+  for (std::size_t j = 0; j < headings.size(); ++j) part_headings[j % parts].push_back(headings[j]);
+  std::vector<SearchStats> part_stats(parts);
+  std::vector<std::vector<Leaf>> part_kept(parts);
+  const std::size_t keep = static_cast<std::size_t>(options_.candidates);
+  auto run_part = [&](std::size_t p) {
+    Stage st(coarse_, coarse_points, std::move(part_headings[p]), cell_lo(x0, o.x, rc),
+             std::min(cell_hi(x1, o.x, rc), coarse_.width() - 1), cell_lo(y0, o.y, rc),
+             std::min(cell_hi(y1, o.y, rc), coarse_.height() - 1), options_.min_score, keep,
+             options_.second_min_distance, options_.second_min_angle, part_stats[p]);
+    st.run();
+    part_kept[p] = st.kept();
+  };
+  if (!(x1 < x0 || y1 < y0)) {
+    const unsigned hw = std::max(1U, std::thread::hardware_concurrency());
+    const std::size_t workers =
+        std::min(parts, options_.threads == 0 ? std::size_t{hw}
+                                              : static_cast<std::size_t>(options_.threads));
+    // Partition p goes to whichever worker is free: the results do not depend on who.
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+      for (std::size_t p = next++; p < parts; p = next++) run_part(p);
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+  }
+  // Deterministic merge: every partition's candidates in score order (ties: partition,
+  // then rank), through the same suppression as within a partition.
+  struct Tagged {
+    Leaf leaf;
+    std::size_t part, rank;
+  };
+  std::vector<Tagged> all;
+  for (std::size_t p = 0; p < parts; ++p) {
+    stats.root_nodes += part_stats[p].root_nodes;
+    stats.nodes_scored += part_stats[p].nodes_scored;
+    stats.nodes_expanded += part_stats[p].nodes_expanded;
+    stats.leaves_scored += part_stats[p].leaves_scored;
+    for (std::size_t i = 0; i < part_kept[p].size(); ++i) all.push_back({part_kept[p][i], p, i});
+  }
+  std::sort(all.begin(), all.end(), [](const Tagged& a, const Tagged& b) {
+    if (a.leaf.score != b.leaf.score) return a.leaf.score > b.leaf.score;
+    return a.part != b.part ? a.part < b.part : a.rank < b.rank;
+  });
+  std::vector<Leaf> coarse_kept;
+  for (const Tagged& t : all)
+    offer_leaf(coarse_kept, t.leaf, keep, options_.second_min_distance, options_.second_min_angle);
 
   // Stage 2: each coarse candidate refined on the fine lattice, one coarse cell and one
   // coarse step around it; the best and second are chosen on the fine scores.
@@ -551,7 +600,7 @@ GlobalSearchResult GlobalSearcher::search(const std::vector<Point2D>& points,
     double score;
   };
   std::vector<Refined> refined;
-  for (const Leaf& c : coarse.kept()) {
+  for (const Leaf& c : coarse_kept) {
     const Pose2D& p = c.pose;
     std::vector<double> hs = headings_for(SearchWindow{p, rc, rc, step_c}, step_f);
     // Never outside the window (or the map): a guess only narrows the search.

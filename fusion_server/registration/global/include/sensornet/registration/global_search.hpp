@@ -68,6 +68,18 @@ struct GlobalSearchOptions {
   int candidates = 3;
   // Local and robot map cells with value >= this are walls/points.
   int occupied_threshold = 65;
+  // The coarse stage's headings are dealt round-robin into this many partitions, each a
+  // branch and bound of its own (own candidates, own bound), merged afterwards in score
+  // order (ties: partition, then rank) by the same suppression: the answer depends on
+  // this, never on `threads`. Round-robin, not contiguous sectors, so that every
+  // partition holds headings next to the true one and reaches a bound about as tight as
+  // a single search's (on Intel 2 partitions score ~2 % more nodes than 1). 1 = the
+  // search before partitions existed (same answers). 2 fits the 2-core target machine;
+  // more partitions than threads only costs nodes.
+  int partitions = 2;
+  // Threads running the partitions (0 = std::thread::hardware_concurrency()); at most
+  // `partitions` are used. Any value gives bit-identical results.
+  int threads = 0;
   // Throws std::invalid_argument naming the field.
   void validate() const;
 };
