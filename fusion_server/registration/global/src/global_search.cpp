@@ -4,12 +4,14 @@
 #include "sensornet/registration/global_search.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
 #include "sensornet/geometry/pose2d.hpp"
@@ -67,6 +69,24 @@ struct Leaf {
   uint32_t score = 0;
 };
 
+bool near_pose(const Pose2D& a, const Pose2D& b, double sep_d, double sep_a) {
+  return std::hypot(a.x - b.x, a.y - b.y) < sep_d &&
+         std::abs(geometry::wrap_angle(a.theta - b.theta)) < sep_a;
+}
+
+// Greedy non-maximum suppression into `kept` (best first, at most `keep`).
+void offer_leaf(std::vector<Leaf>& kept, const Leaf& l, std::size_t keep, double sep_d,
+                double sep_a) {
+  for (const Leaf& k : kept)
+    if (k.score >= l.score && near_pose(k.pose, l.pose, sep_d, sep_a)) return;  // suppressed
+  // It suppresses the worse kept leaves near it.
+  std::erase_if(kept, [&](const Leaf& k) { return near_pose(k.pose, l.pose, sep_d, sep_a); });
+  const auto at =
+      std::find_if(kept.begin(), kept.end(), [&](const Leaf& k) { return k.score < l.score; });
+  kept.insert(at, l);
+  if (kept.size() > keep) kept.pop_back();
+}
+
 // One branch-and-bound run over a box of translations and a list of headings, keeping
 // the best `keep` mutually distinct leaves (greedy non-maximum suppression: each kept
 // leaf is the best of those distinct from every better kept one). A node is pruned
@@ -97,11 +117,24 @@ class Stage {
     if (n_ == 0 || ix1_ < ix0_ || iy1_ < iy0_ || headings_.empty()) return;
     const int top = grids_.depth() - 1;
     const int32_t step = int32_t{1} << top;
-    std::vector<Node> roots;
-    for (uint32_t h = 0; h < headings_.size(); ++h)
-      for (int32_t iy = iy0_; iy <= iy1_; iy += step)
-        for (int32_t ix = ix0_; ix <= ix1_; ix += step)
-          roots.push_back({ix, iy, h, grids_.score(scans_[h], ix, iy, top)});
+    std::vector<Node> roots, upper;
+    // Roots in 2 x 2 blocks (score4), in the order of the former row-by-row loop.
+    for (uint32_t h = 0; h < headings_.size(); ++h) {
+      for (int32_t iy = iy0_; iy <= iy1_; iy += 2 * step) {
+        for (int32_t ix = ix0_; ix <= ix1_; ix += 2 * step) {
+          uint32_t sums[4];
+          grids_.score4(scans_[h], ix, iy, step, top, sums);
+          roots.push_back({ix, iy, h, sums[0]});
+          if (ix + step <= ix1_) roots.push_back({ix + step, iy, h, sums[1]});
+          if (iy + step <= iy1_) {
+            upper.push_back({ix, iy + step, h, sums[2]});
+            if (ix + step <= ix1_) upper.push_back({ix + step, iy + step, h, sums[3]});
+          }
+        }
+        roots.insert(roots.end(), upper.begin(), upper.end());
+        upper.clear();
+      }
+    }
     stats_.root_nodes += roots.size();
     stats_.nodes_scored += roots.size();
     if (top == 0) stats_.leaves_scored += roots.size();
@@ -127,14 +160,9 @@ class Stage {
     return {grids_.origin().x + ix * r, grids_.origin().y + iy * r, headings_[h]};
   }
 
-  bool near(const Pose2D& a, const Pose2D& b) const {
-    return std::hypot(a.x - b.x, a.y - b.y) < sep_d_ &&
-           std::abs(geometry::wrap_angle(a.theta - b.theta)) < sep_a_;
-  }
-
-  // Every translation of the node (at its heading) is near `k`.
+  // Every translation of the node (at its heading) is near `k` (its heading is: see
+  // pruned()).
   bool all_near(const Node& n, int level, const Pose2D& k) const {
-    if (std::abs(geometry::wrap_angle(headings_[n.heading] - k.theta)) >= sep_a_) return false;
     const double side = ((int32_t{1} << level) - 1) * grids_.resolution();
     const Pose2D p = pose_of(n.ix, n.iy, n.heading);
     const double dx = std::max(std::abs(p.x - k.x), std::abs(p.x + side - k.x));
@@ -142,11 +170,22 @@ class Stage {
     return std::hypot(dx, dy) < sep_d_;
   }
 
-  bool pruned(const Node& n, int level) const {
+  bool pruned(const Node& n, int level) {
     if (n.score < min_sum_) return true;
     if (full() && n.score <= kept_.back().score) return true;
-    for (const Leaf& k : kept_)
-      if (n.score <= k.score && all_near(n, level, k.pose)) return true;
+    // Which kept leaves are near the node's heading, cached per heading until the kept
+    // list changes (the wrap_angle's fmod per node and kept leaf was ~5 % of a search).
+    HeadingMask& m = near_heading_[n.heading];
+    if (m.version != version_) {
+      m.version = version_;
+      m.bits = 0;
+      for (std::size_t i = 0; i < kept_.size(); ++i)
+        if (std::abs(geometry::wrap_angle(headings_[n.heading] - kept_[i].pose.theta)) < sep_a_)
+          m.bits |= uint64_t{1} << i;
+    }
+    for (std::size_t i = 0; i < kept_.size(); ++i)
+      if ((m.bits >> i & 1U) && n.score <= kept_[i].score && all_near(n, level, kept_[i].pose))
+        return true;
     return false;
   }
 
@@ -160,13 +199,14 @@ class Stage {
     const int32_t s = int32_t{1} << child_level;
     Node children[4];
     int count = 0;
+    uint32_t sums[4];
+    grids_.score4(scans_[n.heading], n.ix, n.iy, s, child_level, sums);
     for (int32_t dy = 0; dy < 2; ++dy) {
       for (int32_t dx = 0; dx < 2; ++dx) {
         const int32_t ix = n.ix + dx * s;
         const int32_t iy = n.iy + dy * s;
         if (ix > ix1_ || iy > iy1_) continue;
-        children[count++] = {ix, iy, n.heading,
-                             grids_.score(scans_[n.heading], ix, iy, child_level)};
+        children[count++] = {ix, iy, n.heading, sums[dy * 2 + dx]};
       }
     }
     stats_.nodes_scored += static_cast<std::size_t>(count);
@@ -180,15 +220,14 @@ class Stage {
   }
 
   void offer(const Leaf& l) {
-    for (const Leaf& k : kept_)
-      if (k.score >= l.score && near(k.pose, l.pose)) return;  // suppressed by a better one
-    // It suppresses the worse kept leaves near it.
-    std::erase_if(kept_, [&](const Leaf& k) { return near(k.pose, l.pose); });
-    const auto at =
-        std::find_if(kept_.begin(), kept_.end(), [&](const Leaf& k) { return k.score < l.score; });
-    kept_.insert(at, l);
-    if (kept_.size() > keep_) kept_.pop_back();
+    offer_leaf(kept_, l, keep_, sep_d_, sep_a_);
+    ++version_;  // (even when unchanged: cheap, and leaves are few)
   }
+
+  struct HeadingMask {
+    uint64_t version = ~uint64_t{0};
+    uint64_t bits = 0;  // kept leaf i is near the heading (candidates <= 64)
+  };
 
   const PrecomputationGrids& grids_;
   std::vector<double> headings_;
@@ -200,6 +239,8 @@ class Stage {
   std::size_t n_ = 0;
   uint32_t min_sum_ = 0;
   std::vector<Leaf> kept_;
+  uint64_t version_ = 0;
+  std::vector<HeadingMask> near_heading_ = std::vector<HeadingMask>(headings_.size());
 };
 
 std::vector<double> headings_for(const std::optional<SearchWindow>& window, double step) {
@@ -256,6 +297,9 @@ void GlobalSearchOptions::validate() const {
   check(candidates >= 2 && candidates <= 64, t, "candidates", "must be in [2, 64]", candidates);
   check(occupied_threshold >= 1 && occupied_threshold <= 100, t, "occupied_threshold",
         "must be in [1, 100]", occupied_threshold);
+  check(partitions >= 1 && partitions <= 64, t, "partitions", "must be in [1, 64]", partitions);
+  check(threads >= 0 && threads <= 256, t, "threads", "must be in [0, 256] (0 = hardware)",
+        threads);
 }
 
 void SearchWindow::validate() const {
@@ -290,8 +334,14 @@ PrecomputationGrids::PrecomputationGrids(const OccupancyGrid& map, double resolu
   height_ = std::max<int32_t>(
       1, static_cast<int32_t>(std::ceil(map.height * map.resolution / resolution)));
   pad_ = (int32_t{1} << (depth - 1)) - 1;
-  stride_ = width_ + pad_;
-  rows_ = height_ + pad_;
+  // Zero margin on every side: a node whose points fall off the canvas takes score()'s
+  // per-point clipped path, several times slower. Without it every node within a scan's
+  // reach (5.6 m for a URG-04LX) of the high-side edges, and within reach minus the pad
+  // of the low-side ones, took it (~10 % of the scoring time on Intel). 32 cells is
+  // 6.4 m at the coarse stage's 20 cm; the canvas stays small (76 KB per level on Intel).
+  margin_ = 32;
+  stride_ = width_ + pad_ + 2 * margin_;
+  rows_ = height_ + pad_ + 2 * margin_;
   const auto canvas = static_cast<std::size_t>(stride_) * static_cast<std::size_t>(rows_);
   levels_.assign(static_cast<std::size_t>(depth), std::vector<uint8_t>(canvas, 0));
 
@@ -319,8 +369,9 @@ PrecomputationGrids::PrecomputationGrids(const OccupancyGrid& map, double resolu
         const double d2 = dx * dx + dy * dy;
         if (d2 > reach * reach) continue;
         const auto v = static_cast<uint8_t>(std::lround(kMaxCell * std::exp(-d2 * inv2s2)));
-        auto& cell = l0[static_cast<std::size_t>(y + pad_) * static_cast<std::size_t>(stride_) +
-                        static_cast<std::size_t>(x + pad_)];
+        auto& cell =
+            l0[static_cast<std::size_t>(y + pad_ + margin_) * static_cast<std::size_t>(stride_) +
+               static_cast<std::size_t>(x + pad_ + margin_)];
         cell = std::max(cell, v);
       }
     }
@@ -378,15 +429,19 @@ DiscreteScan PrecomputationGrids::discretize(const std::vector<Point2D>& points,
   return d;
 }
 
+bool PrecomputationGrids::inside(const DiscreteScan& scan, int32_t bx, int32_t by) const {
+  return bx + scan.min_cx >= 0 && bx + scan.max_cx < stride_ && by + scan.min_cy >= 0 &&
+         by + scan.max_cy < rows_;
+}
+
 uint32_t PrecomputationGrids::score(const DiscreteScan& scan, int32_t ix, int32_t iy,
                                     int level) const {
   if (scan.cx.empty()) return 0;
   const uint8_t* grid = levels_[static_cast<std::size_t>(level)].data();
-  const int32_t bx = ix + pad_;
-  const int32_t by = iy + pad_;
+  const int32_t bx = ix + pad_ + margin_;
+  const int32_t by = iy + pad_ + margin_;
   uint32_t sum = 0;
-  if (bx + scan.min_cx >= 0 && bx + scan.max_cx < stride_ && by + scan.min_cy >= 0 &&
-      by + scan.max_cy < rows_) {
+  if (inside(scan, bx, by)) {
     const uint8_t* base = grid + static_cast<std::ptrdiff_t>(by) * stride_ + bx;
     for (const int32_t o : scan.offset) sum += base[o];
     return sum;
@@ -399,6 +454,35 @@ uint32_t PrecomputationGrids::score(const DiscreteScan& scan, int32_t ix, int32_
                 static_cast<std::size_t>(x)];
   }
   return sum;
+}
+
+void PrecomputationGrids::score4(const DiscreteScan& scan, int32_t ix, int32_t iy, int32_t d,
+                                 int level, uint32_t out[4]) const {
+  const int32_t bx = ix + pad_ + margin_;
+  const int32_t by = iy + pad_ + margin_;
+  if (scan.cx.empty() || !inside(scan, bx, by) || !inside(scan, bx + d, by + d)) {
+    out[0] = score(scan, ix, iy, level);
+    out[1] = score(scan, ix + d, iy, level);
+    out[2] = score(scan, ix, iy + d, level);
+    out[3] = score(scan, ix + d, iy + d, level);
+    return;
+  }
+  const uint8_t* b0 = levels_[static_cast<std::size_t>(level)].data() +
+                      static_cast<std::ptrdiff_t>(by) * stride_ + bx;
+  const uint8_t* b1 = b0 + d;
+  const uint8_t* b2 = b0 + static_cast<std::ptrdiff_t>(d) * stride_;
+  const uint8_t* b3 = b2 + d;
+  uint32_t s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  for (const int32_t o : scan.offset) {
+    s0 += b0[o];
+    s1 += b1[o];
+    s2 += b2[o];
+    s3 += b3[o];
+  }
+  out[0] = s0;
+  out[1] = s1;
+  out[2] = s2;
+  out[3] = s3;
 }
 
 GlobalSearcher::GlobalSearcher(const OccupancyGrid& robot_map, const GlobalSearchOptions& options)
@@ -450,14 +534,60 @@ GlobalSearchResult GlobalSearcher::search(const std::vector<Point2D>& points,
     return static_cast<int32_t>(std::ceil((v - o) / r));
   };
   const Point2D o = coarse_.origin();
-  std::vector<double> headings = headings_for(window, step_c);
+  const std::vector<double> headings = headings_for(window, step_c);
   stats.headings = headings.size();
-  Stage coarse(coarse_, coarse_points, std::move(headings), cell_lo(x0, o.x, rc),
-               std::min(cell_hi(x1, o.x, rc), coarse_.width() - 1), cell_lo(y0, o.y, rc),
-               std::min(cell_hi(y1, o.y, rc), coarse_.height() - 1), options_.min_score,
-               static_cast<std::size_t>(options_.candidates), options_.second_min_distance,
-               options_.second_min_angle, stats);
-  if (!(x1 < x0 || y1 < y0)) coarse.run();
+  // Partitions of the headings (round-robin), each its own branch and bound.
+  const std::size_t parts = std::max<std::size_t>(
+      1, std::min(static_cast<std::size_t>(options_.partitions), headings.size()));
+  std::vector<std::vector<double>> part_headings(parts);
+  for (std::size_t j = 0; j < headings.size(); ++j) part_headings[j % parts].push_back(headings[j]);
+  std::vector<SearchStats> part_stats(parts);
+  std::vector<std::vector<Leaf>> part_kept(parts);
+  const std::size_t keep = static_cast<std::size_t>(options_.candidates);
+  auto run_part = [&](std::size_t p) {
+    Stage st(coarse_, coarse_points, std::move(part_headings[p]), cell_lo(x0, o.x, rc),
+             std::min(cell_hi(x1, o.x, rc), coarse_.width() - 1), cell_lo(y0, o.y, rc),
+             std::min(cell_hi(y1, o.y, rc), coarse_.height() - 1), options_.min_score, keep,
+             options_.second_min_distance, options_.second_min_angle, part_stats[p]);
+    st.run();
+    part_kept[p] = st.kept();
+  };
+  if (!(x1 < x0 || y1 < y0)) {
+    const unsigned hw = std::max(1U, std::thread::hardware_concurrency());
+    const std::size_t workers =
+        std::min(parts, options_.threads == 0 ? std::size_t{hw}
+                                              : static_cast<std::size_t>(options_.threads));
+    // Partition p goes to whichever worker is free: the results do not depend on who.
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+      for (std::size_t p = next++; p < parts; p = next++) run_part(p);
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+  }
+  // Deterministic merge: every partition's candidates in score order (ties: partition,
+  // then rank), through the same suppression as within a partition.
+  struct Tagged {
+    Leaf leaf;
+    std::size_t part, rank;
+  };
+  std::vector<Tagged> all;
+  for (std::size_t p = 0; p < parts; ++p) {
+    stats.root_nodes += part_stats[p].root_nodes;
+    stats.nodes_scored += part_stats[p].nodes_scored;
+    stats.nodes_expanded += part_stats[p].nodes_expanded;
+    stats.leaves_scored += part_stats[p].leaves_scored;
+    for (std::size_t i = 0; i < part_kept[p].size(); ++i) all.push_back({part_kept[p][i], p, i});
+  }
+  std::sort(all.begin(), all.end(), [](const Tagged& a, const Tagged& b) {
+    if (a.leaf.score != b.leaf.score) return a.leaf.score > b.leaf.score;
+    return a.part != b.part ? a.part < b.part : a.rank < b.rank;
+  });
+  std::vector<Leaf> coarse_kept;
+  for (const Tagged& t : all)
+    offer_leaf(coarse_kept, t.leaf, keep, options_.second_min_distance, options_.second_min_angle);
 
   // Stage 2: each coarse candidate refined on the fine lattice, one coarse cell and one
   // coarse step around it; the best and second are chosen on the fine scores.
@@ -470,7 +600,7 @@ GlobalSearchResult GlobalSearcher::search(const std::vector<Point2D>& points,
     double score;
   };
   std::vector<Refined> refined;
-  for (const Leaf& c : coarse.kept()) {
+  for (const Leaf& c : coarse_kept) {
     const Pose2D& p = c.pose;
     std::vector<double> hs = headings_for(SearchWindow{p, rc, rc, step_c}, step_f);
     // Never outside the window (or the map): a guess only narrows the search.

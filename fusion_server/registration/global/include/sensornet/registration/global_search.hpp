@@ -68,6 +68,18 @@ struct GlobalSearchOptions {
   int candidates = 3;
   // Local and robot map cells with value >= this are walls/points.
   int occupied_threshold = 65;
+  // The coarse stage's headings are dealt round-robin into this many partitions, each a
+  // branch and bound of its own (own candidates, own bound), merged afterwards in score
+  // order (ties: partition, then rank) by the same suppression: the answer depends on
+  // this, never on `threads`. Round-robin, not contiguous sectors, so that every
+  // partition holds headings next to the true one and reaches a bound about as tight as
+  // a single search's (on Intel 2 partitions score ~2 % more nodes than 1). 1 = the
+  // search before partitions existed (same answers). 2 fits the 2-core target machine;
+  // more partitions than threads only costs nodes.
+  int partitions = 2;
+  // Threads running the partitions (0 = std::thread::hardware_concurrency()); at most
+  // `partitions` are used. Any value gives bit-identical results.
+  int threads = 0;
   // Throws std::invalid_argument naming the field.
   void validate() const;
 };
@@ -126,6 +138,11 @@ class PrecomputationGrids {
   // Sum over points of level `level` (0 = likelihood itself, 0..255 per point) for
   // the node covering translations [ix, ix + 2^level) x [iy, iy + 2^level).
   uint32_t score(const DiscreteScan& scan, int32_t ix, int32_t iy, int level) const;
+  // The same for the four nodes at (ix, iy), (ix + d, iy), (ix, iy + d), (ix + d, iy + d),
+  // in that order, in one pass over the points (the four share each point's offset, and
+  // four independent sums keep the loads in flight: ~2x faster than four score() calls).
+  void score4(const DiscreteScan& scan, int32_t ix, int32_t iy, int32_t d, int level,
+              uint32_t out[4]) const;
 
   int depth() const { return depth_; }
   double resolution() const { return resolution_; }
@@ -139,7 +156,9 @@ class PrecomputationGrids {
   int depth_;
   int32_t width_, height_;  // likelihood grid
   int32_t pad_;             // low-side padding of every level: 2^(depth-1) - 1
+  int32_t margin_;          // zero cells on every side beyond that (see the constructor)
   int32_t stride_, rows_;   // canvas size
+  bool inside(const DiscreteScan& scan, int32_t bx, int32_t by) const;
   std::vector<std::vector<uint8_t>> levels_;
 };
 
