@@ -6,7 +6,10 @@ foreach(name demo_publisher demo_subscriber)
   sensornet_warnings(${binary})
 endforeach()
 
+add_subdirectory(scenario)
+
 add_executable(sensornet-world world/world_main.cpp)
-target_link_libraries(sensornet-world PRIVATE sensornet_worlds sensornet_mapio sensornet_app CLI11::CLI11)
+target_link_libraries(sensornet-world PRIVATE sensornet_worlds sensornet_scenario_worlds sensornet_mapio
+  sensornet_app CLI11::CLI11)
 sensornet_warnings(sensornet-world)
 add_subdirectory(eval)

@@ -1,6 +1,8 @@
-// sensornet-world: builds a simulation world (ground-truth map) from a corrected
-// CARMEN log and writes it as map_server PGM + YAML and PNG.
+// sensornet-world: builds a simulation world (ground-truth map) and writes it as
+// map_server PGM + YAML and PNG: from a corrected CARMEN log, or a generated one.
 //   sensornet-world --carmen intel-corrected.log.gz --out DIR [--resolution 0.05]
+//   sensornet-world --rooms-loop --out DIR [--name rooms-loop]   (the original experiment's
+//                                                                 loop of rooms)
 
 #include <spdlog/spdlog.h>
 
@@ -11,36 +13,56 @@
 #include "sensornet/app/logging.hpp"
 #include "sensornet/mapping/map_io.hpp"
 #include "sensornet/mapping/map_render.hpp"
+#include "sensornet/scenario/rooms_loop_world.hpp"
 #include "sensornet/version.hpp"
 #include "sensornet/worlds/carmen_world.hpp"
 
 int main(int argc, char** argv) {
   using namespace sensornet;
-  CLI::App cli{"Build a simulation world from a corrected CARMEN log (PGM + YAML and PNG)"};
+  CLI::App cli{
+      "Build a simulation world (PGM + YAML and PNG) from a corrected CARMEN log, "
+      "or generate one"};
   cli.set_version_flag("--version", std::string("sensornet ") + kVersion);
   std::filesystem::path log;
+  bool rooms_loop = false;
   std::filesystem::path out = "world";
+  std::string name = "world";
   worlds::CarmenWorldOptions options;
   std::string log_level = "info";
-  cli.add_option("--carmen", log, "corrected CARMEN log (.log or .log.gz)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  cli.add_option("--out", out, "output directory (world.pgm, world.yaml, world.png)");
-  cli.add_option("--resolution", options.resolution, "m per cell")->check(CLI::Range(0.01, 1.0));
-  cli.add_option("--range-cutoff", options.range_cutoff, "m: longer returns are ignored")
+  auto* carmen_opt = cli.add_option("--carmen", log, "corrected CARMEN log (.log or .log.gz)")
+                         ->check(CLI::ExistingFile);
+  auto* rooms_opt = cli.add_flag("--rooms-loop", rooms_loop,
+                                 "generate the loop of rooms of the original experiment "
+                                 "(deploy/scenarios/worlds/rooms-loop.*)");
+  carmen_opt->excludes(rooms_opt);
+  cli.add_option("--out", out, "output directory");
+  cli.add_option("--name", name, "file stem: NAME.pgm, NAME.yaml, NAME.png");
+  cli.add_option("--resolution", options.resolution, "m per cell (--carmen)")
+      ->check(CLI::Range(0.01, 1.0));
+  cli.add_option("--range-cutoff", options.range_cutoff, "m: longer returns are ignored (--carmen)")
       ->check(CLI::PositiveNumber);
   cli.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   CLI11_PARSE(cli, argc, argv);
   try {
     app::setup_logging("sensornet-world", log_level);
-    options.progress = [](double f) { std::fprintf(stderr, "\rmapping %5.1f %%", 100.0 * f); };
-    const OccupancyGrid map = worlds::map_carmen_log(log, options);
-    std::fprintf(stderr, "\n");
+    if (log.empty() && !rooms_loop) {
+      spdlog::critical("give --carmen LOG or --rooms-loop");
+      return 2;
+    }
+    OccupancyGrid map;
+    if (rooms_loop) {
+      map = scenario::rooms_loop_grid();
+    } else {
+      options.progress = [](double f) { std::fprintf(stderr, "\rmapping %5.1f %%", 100.0 * f); };
+      map = worlds::map_carmen_log(log, options);
+      std::fprintf(stderr, "\n");
+    }
     std::filesystem::create_directories(out);
-    mapping::save_map(map, out / "world.yaml");
-    mapping::render_map_png(map, out / "world.png");
-    spdlog::info("{} x {} cells at {} m, origin ({:.2f}, {:.2f}): wrote {}/world.yaml, .pgm, .png",
-                 map.width, map.height, map.resolution, map.origin.x, map.origin.y, out.string());
+    const auto yaml = out / (name + ".yaml");
+    mapping::save_map(map, yaml);
+    mapping::render_map_png(map, out / (name + ".png"));
+    spdlog::info("{} x {} cells at {} m, origin ({:.2f}, {:.2f}): wrote {}, .pgm, .png", map.width,
+                 map.height, map.resolution, map.origin.x, map.origin.y, yaml.string());
     return 0;
   } catch (const std::exception& e) {
     spdlog::critical("{}", e.what());
