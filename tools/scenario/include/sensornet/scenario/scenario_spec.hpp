@@ -110,13 +110,15 @@ bool known_model(const std::string& name);
 std::shared_ptr<sim::World> build_world(const ScenarioSpec& spec);
 
 // Throws config::ConfigError naming the sensor id (and the scenario file) when a sensor's
-// pose is outside the world's bounds or on a wall cell, when ids repeat or are empty, when
-// a pose or guess has a non-finite number, or when a model name is unknown. (load_scenario
-// already checks the last three; this repeats them for specs built in code.)
+// pose is outside the world's grid, on a wall cell, or on an unknown (-1) cell (never
+// observed: outside the building or inside a solid block, so no place to mount a sensor);
+// when ids repeat or are empty, when a pose or guess has a non-finite number, or when a
+// model name is unknown (load_scenario already checks the last three; this repeats them
+// for specs built in code). Guesses may lie anywhere: they are only guesses.
 void validate_sensor_poses(const ScenarioSpec& spec, const sim::World& world);
-// Throws config::ConfigError naming the waypoint when one is outside the world or on a wall
-// cell, or when the straight leg to it crosses a wall cell. Trajectory paths are not checked
-// (a reference trajectory was driven by a real robot).
+// Throws config::ConfigError naming the waypoint when one is outside the world, on a wall
+// or unknown cell, or when the straight leg to it crosses a wall cell. Trajectory paths are not
+// checked (a reference trajectory was driven by a real robot).
 void validate_waypoints(const ScenarioSpec& spec, const sim::World& world);
 // Both of the above.
 void validate_scenario(const ScenarioSpec& spec, const sim::World& world);
