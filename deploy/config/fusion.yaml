@@ -1,0 +1,72 @@
+# fusion_server configuration. Every key is shown with its default; unknown keys and
+# out-of-range values are errors that name the key.
+
+log_level: info              # trace, debug, info, warn, error, critical, off
+
+fusion:
+  registration:              # one registration: global search, ICP, quality gate
+    guess_window_xy: 1.0     # m: with a guess, the search covers guess +- this
+    guess_window_theta: 0.35 # rad (20 deg)
+    target_margin: 1.0       # m of robot-map walls around the match given to ICP
+    search:                  # branch-and-bound correlative matching (Olson 2009; Hess et al. 2016)
+      coarse_factor: 4       # the first stage's lattice is this many robot-map cells
+      min_score: 0.3         # below this mean likelihood nothing is a solution
+      pyramid_depth: 5       # levels of the coarse stage's precomputation grids
+      candidates: 3          # distinct coarse solutions refined at full resolution
+      second_min_distance: 1.0   # m: a second solution this far from the best is distinct ...
+      second_min_angle: 0.349    # rad: ... or this far in heading
+      occupied_threshold: 65 # map cells >= this are walls
+    icp:                     # point-to-line ICP (Censi 2008)
+      max_iterations: 100
+      max_correspondence_distance: 0.5   # m, first iteration
+      min_correspondence_distance: 0.1   # m, floor of the shrinking schedule
+      kernel_scale: 0.05     # m: Huber kernel
+      trim_fraction: 0.9     # fraction of correspondences kept above the floor
+    gate:                    # accept only when every check passes
+      min_points: 60         # walls (occupied cells) in the local map
+      min_search_score: 0.6  # mean likelihood of the global match (0..1)
+      max_ambiguity: 0.85    # a distinct second solution scoring this fraction of the best: ambiguous
+      max_refinement_shift: 0.25   # m: ICP moved further from the global match: they disagree
+      max_refinement_turn: 0.09    # rad
+      min_overlap: 0.75      # fraction of local walls within overlap_distance of robot walls
+      overlap_distance: 0.1  # m
+      max_rms: 0.06          # m: point-to-line RMS of the aligned walls
+      min_degeneracy: 0.005  # smallest / largest eigenvalue of ICP's information (corridors ~0)
+      max_position_sigma: 0.02   # m
+      max_heading_sigma: 0.01    # rad
+  triggers:                  # when an unlocked sensor is tried again
+    retry_period: 10.0       # s: at least this often
+    motion_holdoff: 2.0      # s: motion in view (the robot passing) triggers at most this often
+    min_map_growth: 0.05     # the robot map's observed area grew by this fraction
+    min_guess_coverage: 0.6  # a guessed sensor's walls at the guess fall in mapped ground
+    refine_period: 30.0      # s: locked sensors are refined in a narrow window; 0 = never
+    refine_window_xy: 0.2    # m
+    refine_window_theta: 0.09  # rad
+  displacement:              # a locked sensor whose scans stop fitting has been moved
+    fit_check_period: 1.0    # s between checks
+    displaced_fit: 0.5       # fraction of returns near robot walls below which a check fails
+    displaced_checks: 8      # failed checks in a row
+    fit_min_judged: 50       # returns in mapped ground needed to judge a scan
+    rebuild_min_scans: 20    # scans in the fresh map before it is registered again
+    wall_distance: 0.15      # m: a return this close to a robot wall fits
+    range_cutoff: 5.0        # m
+  join:                      # the global map: log-odds sum of the robot map and placed sensor maps
+    robot_weight: 1.0
+    clamp_min_probability: 0.12
+    clamp_max_probability: 0.97
+
+server:
+  robot_id: robot            # whose map (OccupancyGrid.map_id on sensornet/robot/map) to use
+  state_dir: ""              # persist estimates and maps here, resume after a restart; "" = off
+  output_dir: ""             # write global.pgm/.yaml/.png here; "" = off
+  step_rate_hz: 2.0          # registrations are considered this often
+  global_map_rate_hz: 1.0    # the global map at most this often (<= 1)
+  status_rate_hz: 1.0
+  save_period_s: 10.0        # state and map files at most this often, and at exit
+  guesses: []                # initial guesses: [{id: s0, pose: [x, y, theta]}, ...]
+
+dds:
+  vendor: ""                 # fastdds or cyclonedds; "" = $SENSORNET_DDS, else fastdds
+  domain: 0                  # 0..232
+  loopback: true             # 127.0.0.1 only, unicast discovery (all nodes on one machine)
+  peers: []
