@@ -82,9 +82,12 @@ FusionNode::FusionNode(const FusionServerOptions& options)
   });
 }
 
-double FusionNode::now() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }
+double FusionNode::now() const {
+  return std::chrono::duration<double>(Clock::now() - started_).count();
+}
 
-void FusionNode::guarded(const char* what, const std::string& from, const std::function<void()>& f) {
+void FusionNode::guarded(const char* what, const std::string& from,
+                         const std::function<void()>& f) {
   try {
     f();
   } catch (const std::exception& e) {
@@ -102,11 +105,12 @@ void FusionNode::step() {
     state_dirty_ = true;
     const fusion::SensorRecord& r = core_.sensors().at(e.sensor_id);
     if (e.state == RegistrationState::kLocked) {
-      spdlog::info("{}: locked at ({:.3f}, {:.3f}, {:.2f} deg) score {:.2f} overlap {:.2f} "
-                   "[{}; search {:.1f} ms, icp {:.1f} ms]",
-                   e.sensor_id, e.pose.pose.x, e.pose.pose.y, e.pose.pose.theta * kDeg,
-                   e.fit_score, e.overlap, to_string(r.last_trigger),
-                   1e3 * r.last_result.search_seconds, 1e3 * r.last_result.icp_seconds);
+      spdlog::info(
+          "{}: locked at ({:.3f}, {:.3f}, {:.2f} deg) score {:.2f} overlap {:.2f} "
+          "[{}; search {:.1f} ms, icp {:.1f} ms]",
+          e.sensor_id, e.pose.pose.x, e.pose.pose.y, e.pose.pose.theta * kDeg, e.fit_score,
+          e.overlap, to_string(r.last_trigger), 1e3 * r.last_result.search_seconds,
+          1e3 * r.last_result.icp_seconds);
     } else {
       spdlog::info("{}: {}{}", e.sensor_id, to_string(e.state),
                    r.attempts > 0 ? " (last try: " + r.last_result.detail + ")" : std::string());
@@ -129,7 +133,8 @@ void FusionNode::publish_global_map() {
 void FusionNode::save(bool force) {
   if (!state_dirty_ && !force) return;
   try {
-    if (!options_.server.state_dir.empty()) fusion::save_state(options_.server.state_dir, core_.snapshot());
+    if (!options_.server.state_dir.empty())
+      fusion::save_state(options_.server.state_dir, core_.snapshot());
     if (!options_.server.output_dir.empty()) {
       if (auto g = core_.global_map(now())) {
         fusion::write_global_map_files(options_.server.output_dir, *g, core_.sensors());

@@ -6,8 +6,8 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
-#include <string>
 #include <optional>
+#include <string>
 
 #include "fusion_server_options.hpp"
 #include "sensornet/dds/participant.hpp"

@@ -35,9 +35,11 @@ void read_registration(const ConfigNode& n, fusion::RegistrationOptions& o) {
   o.search.min_score = s.get("min_score", o.search.min_score, unit);
   o.search.pyramid_depth = s.get("pyramid_depth", o.search.pyramid_depth, int_range(1, 10));
   o.search.candidates = s.get("candidates", o.search.candidates, int_range(1, 50));
-  o.search.second_min_distance = s.get("second_min_distance", o.search.second_min_distance, positive);
+  o.search.second_min_distance =
+      s.get("second_min_distance", o.search.second_min_distance, positive);
   o.search.second_min_angle = s.get("second_min_angle", o.search.second_min_angle, positive);
-  o.search.occupied_threshold = s.get("occupied_threshold", o.search.occupied_threshold, int_range(1, 100));
+  o.search.occupied_threshold =
+      s.get("occupied_threshold", o.search.occupied_threshold, int_range(1, 100));
   const ConfigNode i = n["icp"];
   o.icp.max_iterations = i.get("max_iterations", o.icp.max_iterations, int_range(1, 10000));
   o.icp.max_correspondence_distance =
@@ -51,7 +53,8 @@ void read_registration(const ConfigNode& n, fusion::RegistrationOptions& o) {
       g.get("min_points", static_cast<int>(o.gate.min_points), int_range(3, 1000000)));
   o.gate.min_search_score = g.get("min_search_score", o.gate.min_search_score, unit);
   o.gate.max_ambiguity = g.get("max_ambiguity", o.gate.max_ambiguity, config::in_range(0.01, 1.0));
-  o.gate.max_refinement_shift = g.get("max_refinement_shift", o.gate.max_refinement_shift, positive);
+  o.gate.max_refinement_shift =
+      g.get("max_refinement_shift", o.gate.max_refinement_shift, positive);
   o.gate.max_refinement_turn = g.get("max_refinement_turn", o.gate.max_refinement_turn, positive);
   o.gate.min_overlap = g.get("min_overlap", o.gate.min_overlap, unit);
   o.gate.overlap_distance = g.get("overlap_distance", o.gate.overlap_distance, positive);
@@ -67,7 +70,8 @@ void read_fusion(const ConfigNode& n, fusion::FusionOptions& o) {
   o.retry_period = t.get("retry_period", o.retry_period, positive);
   o.motion_holdoff = t.get("motion_holdoff", o.motion_holdoff, non_negative);
   o.min_map_growth = t.get("min_map_growth", o.min_map_growth, positive);
-  o.min_guess_coverage = t.get("min_guess_coverage", o.min_guess_coverage, config::in_range(0.01, 1.0));
+  o.min_guess_coverage =
+      t.get("min_guess_coverage", o.min_guess_coverage, config::in_range(0.01, 1.0));
   o.refine_period = t.get("refine_period", o.refine_period, non_negative);
   o.refine_window_xy = t.get("refine_window_xy", o.refine_window_xy, positive);
   o.refine_window_theta = t.get("refine_window_theta", o.refine_window_theta, positive);

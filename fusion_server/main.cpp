@@ -27,9 +27,11 @@ int main(int argc, char** argv) {
   std::optional<uint32_t> domain;
   cli.add_option("--config", config_file, "YAML configuration (see deploy/config/fusion.yaml)")
       ->check(CLI::ExistingFile);
-  cli.add_option("--state-dir", state_dir, "persist state here and resume from it (overrides server.state_dir)");
+  cli.add_option("--state-dir", state_dir,
+                 "persist state here and resume from it (overrides server.state_dir)");
   cli.add_option("--out", out, "write global.pgm/.yaml/.png here (overrides server.output_dir)");
-  cli.add_option("--domain", domain, "DDS domain (overrides dds.domain)")->check(CLI::Range(0, 232));
+  cli.add_option("--domain", domain, "DDS domain (overrides dds.domain)")
+      ->check(CLI::Range(0, 232));
   cli.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   CLI11_PARSE(cli, argc, argv);
 

@@ -55,3 +55,4 @@ run:                         # the runner's knobs (these are the defaults)
   robot_particles: 30        # grid FastSLAM particles (the original used 30)
   # end_time_s: 60           # stop after this many simulated seconds (default: path's end)
   # max_wall_time_s: 600     # stop after this many wall seconds (default: no limit)
+  register_against_world: false  # diagnostic: register against the true world, not the SLAM map

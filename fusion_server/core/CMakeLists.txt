@@ -3,6 +3,7 @@
 add_library(sensornet_fusion STATIC
   src/registration_pipeline.cpp
   src/scan_fit.cpp
+  src/scan_median.cpp
   src/map_joiner.cpp
   src/fusion_core.cpp
   src/fusion_state_store.cpp

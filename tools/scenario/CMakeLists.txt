@@ -11,5 +11,20 @@ add_library(sensornet_scenario_spec STATIC src/scenario_spec.cpp)
 target_include_directories(sensornet_scenario_spec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sensornet_scenario_spec
   PUBLIC sensornet_scenario_worlds sensornet_config sensornet_sim sensornet_sim_robot
-  PRIVATE sensornet_worlds sensornet_mapfiles yaml-cpp)
+  PRIVATE sensornet_worlds sensornet_mapio yaml-cpp)
 sensornet_warnings(sensornet_scenario_spec)
+
+# sensornet_scenario: the runner (the robot with FastSLAM, sensors with their mappers,
+# fusion's core), and the sensornet-scenario binary.
+find_package(nlohmann_json REQUIRED)
+add_library(sensornet_scenario STATIC src/scenario_runner.cpp)
+target_include_directories(sensornet_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sensornet_scenario
+  PUBLIC sensornet_scenario_spec sensornet_fusion
+  PRIVATE sensornet_slam sensornet_sensor_core sensornet_eval sensornet_mapio nlohmann_json::nlohmann_json)
+sensornet_warnings(sensornet_scenario)
+
+add_executable(sensornet-scenario scenario_main.cpp)
+target_link_libraries(sensornet-scenario PRIVATE sensornet_scenario sensornet_config sensornet_app CLI11::CLI11)
+sensornet_warnings(sensornet-scenario)
+install(TARGETS sensornet-scenario RUNTIME DESTINATION bin)

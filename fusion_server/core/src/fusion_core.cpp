@@ -61,6 +61,7 @@ void FusionOptions::validate() const {
   join.validate();
   rebuild_grid.validate();
   rebuild_insert.validate();
+  scan_median.validate();
   require(retry_period > 0.0, "retry_period", "must be > 0");
   require(motion_holdoff >= 0.0, "motion_holdoff", "must be >= 0");
   require(min_map_growth > 0.0, "min_map_growth", "must be > 0");
@@ -86,6 +87,7 @@ SensorRecord& FusionCore::record(const std::string& id, double t) {
   auto [it, inserted] = sensors_.try_emplace(id);
   if (inserted) {
     it->second.id = id;
+    it->second.median = ScanMedian(options_.scan_median);
     it->second.first_seen = t;
     changed_.push_back(id);
   }
@@ -144,6 +146,7 @@ void FusionCore::on_scan(const LaserScan& scan, double t) {
   SensorRecord& s = record(scan.sensor_id, t);
   s.last_scan = scan;
   ++s.scans;
+  s.median.add(scan);
   if (s.state == RegistrationState::kLocked) check_fit(s, scan, t);
   if (s.rebuilt) {
     // The sensor frame is its lidar's frame (mounting identity, as sensor_node's default).
@@ -180,6 +183,7 @@ void FusionCore::check_fit(SensorRecord& s, const LaserScan& scan, double t) {
   s.rebuilt.emplace(mapping::GridGeometry(res, origin, w, h), options_.rebuild_grid);
   s.rebuilt_map.reset();
   s.rebuilt_scans = 0;
+  s.median.reset();
   s.last_attempt.reset();
   changed_.push_back(s.id);
 }
@@ -227,8 +231,10 @@ void FusionCore::attempt(SensorRecord& s, Trigger trigger, double t) {
   } else if (s.guess && !s.rebuilt) {
     window = registrar_->window_around(*s.guess);
   }
-  const RegistrationResult r = registrar_->register_points(
-      registration::occupied_points(map, options_.registration.search.occupied_threshold), window);
+  std::vector<Point2D> median;
+  if (s.median.scans() >= options_.min_median_scans) median = s.median.points();
+  const RegistrationResult r =
+      registrar_->register_map_in(map, window, median.empty() ? nullptr : &median);
   ++registrations_;
   ++s.attempts;
   s.last_trigger = trigger;

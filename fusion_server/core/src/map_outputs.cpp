@@ -15,8 +15,9 @@ void write_global_map_files(const std::filesystem::path& dir, const OccupancyGri
   render.pixels_per_cell = global.width < 600 && global.height < 600 ? 3 : 2;
   for (const auto& [id, s] : sensors) {
     if (!s.has_estimate) continue;
-    const std::string label =
-        s.state == RegistrationState::kLocked ? id : id + " (" + std::string(to_string(s.state)) + ")";
+    const std::string label = s.state == RegistrationState::kLocked
+                                  ? id
+                                  : id + " (" + std::string(to_string(s.state)) + ")";
     render.markers.push_back({s.estimate.pose, label});
   }
   mapping::render_map_png(global, dir / (stem + ".png"), render);

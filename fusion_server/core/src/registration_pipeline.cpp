@@ -82,7 +82,7 @@ Registrar::Registrar(const OccupancyGrid& robot_map, const RegistrationOptions& 
     : built_(Clock::now()),
       options_((options.validate(), options)),
       searcher_(robot_map, options.search),
-      robot_points_(registration::occupied_points(robot_map, options.search.occupied_threshold)),
+      robot_points_(surface_points(robot_map, options.search.occupied_threshold)),
       robot_index_(robot_points_, std::max(robot_map.resolution, 0.05)) {
   precompute_seconds_ = seconds_since(built_);
 }
@@ -96,15 +96,53 @@ std::optional<registration::SearchWindow> Registrar::window_around(const Pose2D&
   return w;
 }
 
+std::vector<Point2D> surface_points(const OccupancyGrid& grid, int occupied_threshold,
+                                    int free_threshold) {
+  std::vector<Point2D> out;
+  const long w = grid.width, h = grid.height;
+  if (grid.data.size() != static_cast<std::size_t>(w * h)) return out;
+  auto value = [&](long x, long y) -> int {
+    if (x < 0 || y < 0 || x >= w || y >= h) return -1;
+    return grid.data[static_cast<std::size_t>(y * w + x)];
+  };
+  auto is_free = [&](long x, long y) {
+    const int v = value(x, y);
+    return v >= 0 && v <= free_threshold;
+  };
+  for (long y = 0; y < h; ++y) {
+    for (long x = 0; x < w; ++x) {
+      if (value(x, y) < occupied_threshold) continue;
+      if (!is_free(x + 1, y) && !is_free(x - 1, y) && !is_free(x, y + 1) && !is_free(x, y - 1))
+        continue;
+      const Point2D local{(static_cast<double>(x) + 0.5) * grid.resolution,
+                          (static_cast<double>(y) + 0.5) * grid.resolution};
+      out.push_back(geometry::transform(grid.origin, local));
+    }
+  }
+  return out;
+}
+
 RegistrationResult Registrar::register_map(const OccupancyGrid& local_map,
                                            const std::optional<Pose2D>& guess) const {
-  return register_points(
-      registration::occupied_points(local_map, options_.search.occupied_threshold),
-      guess ? window_around(*guess) : std::nullopt);
+  return register_map_in(local_map, guess ? window_around(*guess) : std::nullopt);
+}
+
+RegistrationResult Registrar::register_map_in(
+    const OccupancyGrid& local_map, const std::optional<registration::SearchWindow>& window,
+    const std::vector<Point2D>* icp_points) const {
+  const int occupied = options_.search.occupied_threshold;
+  return register_impl(registration::occupied_points(local_map, occupied),
+                       icp_points ? *icp_points : surface_points(local_map, occupied), window);
 }
 
 RegistrationResult Registrar::register_points(
     const std::vector<Point2D>& points,
+    const std::optional<registration::SearchWindow>& window) const {
+  return register_impl(points, points, window);
+}
+
+RegistrationResult Registrar::register_impl(
+    const std::vector<Point2D>& points, const std::vector<Point2D>& icp_points,
     const std::optional<registration::SearchWindow>& window) const {
   const QualityThresholds& gate = options_.gate;
   RegistrationResult r;
@@ -140,7 +178,7 @@ RegistrationResult Registrar::register_points(
   // than the registration).
   const auto icp_start = Clock::now();
   double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
-  for (const Point2D& p : points) {
+  for (const Point2D& p : icp_points) {
     const Point2D w = geometry::transform(found.pose, p);
     min_x = std::min(min_x, w.x);
     min_y = std::min(min_y, w.y);
@@ -155,7 +193,7 @@ RegistrationResult Registrar::register_points(
     }
   }
   const registration::IcpResult icp =
-      registration::icp_point_to_line(points, target, found.pose, options_.icp);
+      registration::icp_point_to_line(icp_points, target, found.pose, options_.icp);
   r.icp_seconds = seconds_since(icp_start);
   r.icp_iterations = icp.iterations;
   r.rms = icp.rms_error;
@@ -180,10 +218,12 @@ RegistrationResult Registrar::register_points(
   }
 
   std::size_t on_walls = 0;
-  for (const Point2D& p : points) {
+  for (const Point2D& p : icp_points) {
     if (robot_index_.nearest(geometry::transform(icp.pose, p), gate.overlap_distance)) ++on_walls;
   }
-  r.overlap = static_cast<double>(on_walls) / static_cast<double>(points.size());
+  r.overlap = icp_points.empty()
+                  ? 0.0
+                  : static_cast<double>(on_walls) / static_cast<double>(icp_points.size());
   if (r.overlap < gate.min_overlap) {
     return reject(r, RejectReason::kLowOverlap,
                   figure("overlap", r.overlap, "<", gate.min_overlap));

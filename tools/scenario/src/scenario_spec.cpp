@@ -185,6 +185,7 @@ RunSpec read_run(const ConfigNode& root) {
   if (node.has("max_wall_time_s")) {
     r.max_wall_time_s = node.require<double>("max_wall_time_s", kPositive);
   }
+  r.register_against_world = node.get("register_against_world", r.register_against_world);
   return r;
 }
 
@@ -241,11 +242,15 @@ ScenarioSpec load_scenario(const std::filesystem::path& file) {
 }
 
 std::shared_ptr<sim::World> build_world(const ScenarioSpec& spec) {
+  return std::make_shared<sim::World>(world_grid(spec));
+}
+
+OccupancyGrid world_grid(const ScenarioSpec& spec) {
   const WorldSpec& w = spec.world;
   if (w.kind == WorldSpec::Kind::kCarmen) {
     worlds::CarmenWorldOptions options;
     options.resolution = w.resolution;
-    return worlds::world_from_carmen(w.carmen, options);
+    return worlds::map_carmen_log(w.carmen, options);
   }
   if (!w.image.empty()) {
     // map_server's YAML names its image; a second name in the scenario could only disagree.
@@ -265,7 +270,7 @@ std::shared_ptr<sim::World> build_world(const ScenarioSpec& spec) {
                         ")");
     }
   }
-  return std::make_shared<sim::World>(mapping::load_map(w.yaml));
+  return mapping::load_map(w.yaml);
 }
 
 void validate_sensor_poses(const ScenarioSpec& spec, const sim::World& world) {

@@ -42,6 +42,7 @@
 #include "sensornet/fusion/map_joiner.hpp"
 #include "sensornet/fusion/registration_pipeline.hpp"
 #include "sensornet/fusion/scan_fit.hpp"
+#include "sensornet/fusion/scan_median.hpp"
 #include "sensornet/mapping/inverse_sensor_model.hpp"
 #include "sensornet/mapping/log_odds_grid.hpp"
 #include "sensornet/messages/laser_scan.hpp"
@@ -68,6 +69,10 @@ struct FusionOptions {
   int displaced_checks = 8;           // failed checks in a row that make a sensor displaced
   std::size_t fit_min_judged = 50;    // returns in observed ground needed to judge a scan
   int rebuild_min_scans = 20;         // scans in a displaced sensor's fresh map before a try
+  // ICP aligns the per-beam median of the sensor's recent scans once it has this many
+  // (the lidar frame is taken as the sensor frame); before that, its map's wall surfaces.
+  ScanMedianOptions scan_median;
+  std::size_t min_median_scans = 10;
   mapping::LogOddsOptions rebuild_grid;
   mapping::ScanInsertOptions rebuild_insert;
   void validate() const;  // std::invalid_argument naming the field
@@ -86,6 +91,7 @@ struct SensorRecord {
   std::optional<LaserScan> last_scan;
   uint64_t scans = 0;
   uint64_t motion_events = 0;
+  ScanMedian median;  // of its recent scans (reset when it is moved)
   bool has_estimate = false;
   Pose2DWithCovariance estimate;
   double fit_score = 0.0;  // the accepted registration's search score

@@ -40,6 +40,14 @@
 
 namespace sensornet::fusion {
 
+// Occupied cells (value >= occupied_threshold) with a free 4-neighbour (0 <= value <=
+// free_threshold), at their centres, in the grid's frame: the surfaces walls show to free
+// space. ICP aligns these, not every occupied cell: a wall drawn 3 cells thick (a
+// map_server map, or noisy returns landing behind a wall in a local map) has no line-like
+// neighbourhoods inside it, and its far side is not what either lidar saw.
+std::vector<Point2D> surface_points(const OccupancyGrid& grid, int occupied_threshold = 65,
+                                    int free_threshold = 25);
+
 struct QualityThresholds {
   std::size_t min_points = 60;         // occupied cells of the local map
   double min_search_score = 0.6;       // mean likelihood of the global match, 0..1
@@ -118,7 +126,12 @@ class Registrar {
   // the search to guess +- the guess window.
   RegistrationResult register_map(const OccupancyGrid& local_map,
                                   const std::optional<Pose2D>& guess = std::nullopt) const;
-  // The same from sensor-frame points (e.g. a batch of scans).
+  // The same in an explicit window (nullopt: everywhere). ICP aligns `icp_points`
+  // (sensor frame, e.g. a ScanMedian's) when given, else the local map's wall surfaces.
+  RegistrationResult register_map_in(const OccupancyGrid& local_map,
+                                     const std::optional<registration::SearchWindow>& window,
+                                     const std::vector<Point2D>* icp_points = nullptr) const;
+  // The same from sensor-frame points (e.g. a batch of scans): they serve both stages.
   RegistrationResult register_points(
       const std::vector<Point2D>& points,
       const std::optional<registration::SearchWindow>& window = std::nullopt) const;
@@ -129,6 +142,10 @@ class Registrar {
   double precompute_seconds() const { return precompute_seconds_; }
 
  private:
+  RegistrationResult register_impl(const std::vector<Point2D>& search_points,
+                                   const std::vector<Point2D>& icp_points,
+                                   const std::optional<registration::SearchWindow>& window) const;
+
   std::chrono::steady_clock::time_point built_;  // first: times the members after it
   RegistrationOptions options_;
   registration::GlobalSearcher searcher_;

@@ -80,6 +80,9 @@ struct RunSpec {
   std::optional<double> end_time_s;
   // Stop after this many wall-clock seconds whatever the simulated time; none: no limit.
   std::optional<double> max_wall_time_s;
+  // Register the sensors against the ground-truth world instead of the robot's SLAM map:
+  // a diagnostic that separates the registration's own error from the robot map's.
+  bool register_against_world = false;
 };
 
 struct ScenarioSpec {
@@ -108,6 +111,8 @@ bool known_model(const std::string& name);
 // The ground-truth world (a CARMEN log mapped at its poses, or a map_server map). Throws
 // std::runtime_error naming the file on failure.
 std::shared_ptr<sim::World> build_world(const ScenarioSpec& spec);
+// The world's grid itself (what build_world wraps).
+OccupancyGrid world_grid(const ScenarioSpec& spec);
 
 // Throws config::ConfigError naming the sensor id (and the scenario file) when a sensor's
 // pose is outside the world's grid, on a wall cell, or on an unknown (-1) cell (never

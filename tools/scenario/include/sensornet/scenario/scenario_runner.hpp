@@ -1,0 +1,69 @@
+#pragma once
+// A whole scenario in one process, deterministically, through the code the nodes run: the
+// simulated robot (robot_sim) feeding robot_node's FastSLAM, simulated fixed sensors
+// feeding sensor_node's LocalMapper, and fusion_server's FusionCore registering them
+// against the robot's map as it grows and joining the maps. Simulated time drives
+// everything, so the same scenario gives the same result on every run and any machine.
+//
+// The robot is visible to the fixed sensors (a 0.25 m disc at its true position), so they
+// report motion as it passes, like the original system's moving-object detection; that
+// is one of fusion_server's registration triggers.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sensornet/fusion/fusion_core.hpp"
+#include "sensornet/scenario/scenario_spec.hpp"
+
+namespace sensornet::scenario {
+
+struct SensorOutcome {
+  std::string id;
+  Pose2D truth;
+  std::optional<Pose2D> guess;
+  RegistrationState state = RegistrationState::kUnregistered;
+  std::optional<Pose2D> estimate;        // when it has one (locked, or displaced)
+  std::optional<double> locked_after_s;  // simulated seconds from the start
+  double position_error = 0.0;           // m (estimate vs truth), when estimated
+  double heading_error = 0.0;            // rad, absolute
+  uint64_t attempts = 0;
+  fusion::RegistrationResult last;  // the last registration's figures (diagnostics)
+  std::string last_rejection;       // the gate's reason at the last failed try
+};
+
+struct ScenarioResult {
+  std::vector<SensorOutcome> sensors;
+  std::vector<TimedPose2D> trajectory;  // FastSLAM's best particle
+  std::vector<TimedPose2D> truth;       // the robot's true poses at the same stamps
+  OccupancyGrid robot_map;
+  OccupancyGrid global_map;
+  double simulated_s = 0.0;
+  double wall_s = 0.0;
+  double slam_s = 0.0;                    // wall time in FastSLAM
+  double sensors_s = 0.0;                 // wall time simulating and mapping the sensors
+  double fusion_s = 0.0;                  // wall time in the fusion core (all of it)
+  std::vector<double> registration_ms;    // each registration: global search + ICP
+  std::vector<double> search_ms, icp_ms;  // its parts
+  uint64_t robot_scans = 0;
+  uint64_t sensor_scans = 0;
+  uint64_t motion_events = 0;
+};
+
+struct RunnerOptions {
+  // Called now and then with the fraction of the path done and a one-line status.
+  std::function<void(double, const std::string&)> progress;
+};
+
+// Throws config::ConfigError for an invalid scenario (naming the sensor or key).
+ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& options = {});
+
+// DIR/sensors.csv, DIR/global.{pgm,yaml,png}, DIR/trajectory.txt, DIR/summary.json.
+void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec& spec,
+                            const ScenarioResult& result);
+
+}  // namespace sensornet::scenario

@@ -1,0 +1,74 @@
+// sensornet-scenario: a whole scenario (world, robot with FastSLAM, fixed sensors with their
+// local maps, fusion_server's registration and joining) in one process, deterministically.
+//   sensornet-scenario FILE.yaml --out DIR
+
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "sensornet/app/logging.hpp"
+#include "sensornet/config/config_node.hpp"
+#include "sensornet/scenario/scenario_runner.hpp"
+#include "sensornet/version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace sensornet;
+  CLI::App cli{"sensornet-scenario: run a scenario (deploy/scenarios/*.yaml) in one process"};
+  cli.set_version_flag("--version", std::string("sensornet ") + kVersion);
+  std::filesystem::path file;
+  std::filesystem::path out = "scenario_out";
+  std::string log_level = "info";
+  bool quiet = false;
+  cli.add_option("scenario", file, "scenario YAML")->required()->check(CLI::ExistingFile);
+  cli.add_option("--out", out,
+                 "output directory (sensors.csv, global.*, trajectory.txt, summary.json)");
+  cli.add_option("--log-level", log_level, "trace, debug, info, warn, error");
+  cli.add_flag("--quiet", quiet, "no progress line");
+  CLI11_PARSE(cli, argc, argv);
+  app::setup_logging("sensornet-scenario", log_level);
+
+  scenario::ScenarioSpec spec;
+  try {
+    spec = scenario::load_scenario(file);
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "sensornet-scenario: %s\n", e.what());
+    return 2;
+  }
+  try {
+    scenario::RunnerOptions options;
+    if (!quiet) {
+      options.progress = [](double f, const std::string& line) {
+        std::fprintf(stderr, "\r%5.1f %%  %s   ", 100.0 * f, line.c_str());
+      };
+    }
+    const scenario::ScenarioResult r = scenario::run_scenario(spec, options);
+    if (!quiet) std::fprintf(stderr, "\n");
+    scenario::write_scenario_outputs(out, spec, r);
+    std::printf("%-12s %-10s %10s %10s %9s %s\n", "sensor", "state", "error_mm", "heading_deg",
+                "locked_s", "");
+    for (const auto& s : r.sensors) {
+      std::printf("%-12s %-10s ", s.id.c_str(), std::string(to_string(s.state)).c_str());
+      if (s.estimate) {
+        std::printf("%10.1f %10.2f ", 1e3 * s.position_error, s.heading_error * 180.0 / M_PI);
+      } else {
+        std::printf("%10s %10s ", "-", "-");
+      }
+      if (s.locked_after_s) {
+        std::printf("%9.1f", *s.locked_after_s);
+      } else {
+        std::printf("%9s", "-");
+      }
+      std::printf(" %s\n", s.last_rejection.c_str());
+    }
+    std::printf("wrote %s (%.1f s simulated in %.1f s)\n", out.string().c_str(), r.simulated_s,
+                r.wall_s);
+    return 0;
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "sensornet-scenario: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::critical("{}", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,380 @@
+#include "sensornet/scenario/scenario_runner.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+
+#include "fastslam.hpp"
+#include "local_mapper.hpp"
+#include "sensornet/eval/metrics.hpp"
+#include "sensornet/fusion/map_outputs.hpp"
+#include "sensornet/geometry/pose2d.hpp"
+#include "sensornet/robot_sim/simulated_robot.hpp"
+#include "sensornet/sim/simulated_lidar.hpp"
+
+namespace sensornet::scenario {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// splitmix64: a sensor's noise seed from the scenario seed and its index, so adding a
+// sensor does not change the others' noise.
+uint64_t mix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+constexpr double kRobotRadius = 0.25;  // m: a Pioneer 3-DX seen by the fixed sensors
+
+// The robot's body in a fixed sensor's scan: the nearer of the wall and the disc wins.
+void add_robot(LaserScan& scan, const Pose2D& sensor, const Point2D& robot) {
+  const Point2D c = geometry::transform(geometry::inverse(sensor), robot);
+  const double d2 = c.x * c.x + c.y * c.y;
+  if (d2 > static_cast<double>(scan.range_max) * static_cast<double>(scan.range_max)) return;
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double a = static_cast<double>(scan.angle_min) +
+                     static_cast<double>(i) * static_cast<double>(scan.angle_increment);
+    const double ux = std::cos(a), uy = std::sin(a);
+    const double along = c.x * ux + c.y * uy;
+    if (along <= 0.0) continue;
+    const double off2 = d2 - along * along;
+    if (off2 > kRobotRadius * kRobotRadius) continue;
+    const double hit = along - std::sqrt(kRobotRadius * kRobotRadius - off2);
+    const double r = static_cast<double>(scan.ranges[i]);
+    if (hit > static_cast<double>(scan.range_min) && (!std::isfinite(r) || hit < r))
+      scan.ranges[i] = static_cast<float>(hit);
+  }
+}
+
+struct FixedSensor {
+  SensorSpec spec;
+  sim::SimulatedLidar lidar;
+  sensor_node::LocalMapper mapper;
+};
+
+slam::FastSlamOptions slam_options(const ScenarioSpec& spec) {
+  slam::FastSlamOptions o;
+  o.particles = static_cast<int>(spec.run.robot_particles);
+  o.seed = spec.robot.seed;
+  return o;
+}
+
+}  // namespace
+
+ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& options) {
+  const auto wall_start = Clock::now();
+  const OccupancyGrid truth_grid = world_grid(spec);
+  const auto world = std::make_shared<sim::World>(truth_grid);
+  validate_scenario(spec, *world);
+
+  robot_sim::SimRobotOptions ro = robot_options(spec, world);
+  if (!ro.trajectory.empty()) {
+    // A log's path: scan where the log scanned (~5-40 Hz), not at the UTM-30LX's 40 Hz
+    // over a 45-minute run.
+    ro.scan_timing = robot_sim::ScanTiming::kTrajectoryStamps;
+  } else {
+    ro.scan_every = 4;  // 10 Hz: FastSLAM steps every 0.5 m, 10 Hz is plenty at 0.5 m/s
+  }
+  robot_sim::SimulatedRobot robot(ro);
+  slam::FastSlam slam(slam_options(spec));
+  fusion::FusionCore core;
+
+  std::vector<FixedSensor> sensors;
+  for (std::size_t i = 0; i < spec.sensors.size(); ++i) {
+    const SensorSpec& s = spec.sensors[i];
+    sensor_node::LocalMapperOptions mo;
+    mo.sensor_id = s.id;
+    sensors.push_back(
+        {s,
+         sim::SimulatedLidar(world, device_model(s.model), mix(spec.robot.seed * 1000 + i),
+                             {.sensor_id = s.id, .frame_id = s.id}),
+         sensor_node::LocalMapper(mo)});
+    if (s.guess) core.set_guess(s.id, *s.guess);
+  }
+
+  ScenarioResult result;
+  const double start = robot.start_time().seconds();
+  const double end =
+      spec.run.end_time_s ? start + *spec.run.end_time_s : robot.end_time().seconds();
+  double next_sensor_scan = start;
+  double next_registration = start + spec.run.registration_period_s;
+  double next_progress = 0.0;
+  std::map<std::string, uint64_t> attempts_seen;
+
+  // Odometry at a scan's stamp: scans wait for the odometry event after them, then the
+  // pose is interpolated between the two events around the stamp.
+  std::optional<TimedPose2D> last_odom;
+  std::deque<robot_sim::RobotStep> pending_scans;
+
+  auto register_now = [&](double t) {
+    const auto t0 = Clock::now();
+    OccupancyGrid map = slam.map();
+    if (spec.run.register_against_world) map = truth_grid;
+    map.map_id = "robot";
+    map.header.frame_id = "map";
+    for (FixedSensor& f : sensors) {
+      OccupancyGrid local = f.mapper.map_message(Time::from_seconds(t));
+      core.on_local_map(local, t);
+    }
+    core.on_robot_map(map, t);
+    core.step(t);
+    for (const auto& [id, r] : core.sensors()) {
+      uint64_t& seen = attempts_seen[id];
+      if (r.attempts == seen) continue;
+      seen = r.attempts;
+      result.search_ms.push_back(1e3 * r.last_result.search_seconds);
+      result.icp_ms.push_back(1e3 * r.last_result.icp_seconds);
+      result.registration_ms.push_back(1e3 *
+                                       (r.last_result.search_seconds + r.last_result.icp_seconds));
+    }
+    result.fusion_s += since(t0);
+  };
+
+  auto scan_sensors = [&](double t, const Pose2D& robot_pose) {
+    const auto t0 = Clock::now();
+    for (FixedSensor& f : sensors) {
+      LaserScan scan = f.lidar.scan_at(f.spec.pose, Time::from_seconds(t));
+      add_robot(scan, f.spec.pose, {robot_pose.x, robot_pose.y});
+      const sensor_node::ScanResult r = f.mapper.process(scan);
+      ++result.sensor_scans;
+      const auto tf = Clock::now();
+      if (r.motion) {
+        ++result.motion_events;
+        core.on_motion(*r.motion, t);
+      }
+      core.on_scan(scan, t);
+      result.fusion_s += since(tf);
+    }
+    result.sensors_s += since(t0);
+  };
+
+  while (auto step = robot.next()) {
+    const double t = step->stamp.seconds();
+    if (t > end) break;
+    if (step->kind == robot_sim::StepKind::kScan) {
+      pending_scans.push_back(std::move(*step));
+    } else {
+      const TimedPose2D odom{step->stamp, step->odom.pose.pose};
+      while (!pending_scans.empty() && pending_scans.front().stamp <= odom.stamp) {
+        const robot_sim::RobotStep& s = pending_scans.front();
+        Pose2D at = odom.pose;
+        if (last_odom && odom.stamp > last_odom->stamp) {
+          const double f = (s.stamp.seconds() - last_odom->stamp.seconds()) /
+                           (odom.stamp.seconds() - last_odom->stamp.seconds());
+          at = geometry::interpolate(last_odom->pose, odom.pose, std::clamp(f, 0.0, 1.0));
+        }
+        const auto t0 = Clock::now();
+        slam.add_scan(s.scan, at);
+        result.slam_s += since(t0);
+        ++result.robot_scans;
+        result.truth.push_back({s.stamp, s.true_pose});
+        pending_scans.pop_front();
+      }
+      last_odom = odom;
+    }
+    while (t >= next_sensor_scan) {
+      scan_sensors(next_sensor_scan, robot.true_pose_at(Time::from_seconds(next_sensor_scan)));
+      next_sensor_scan += spec.run.sensor_scan_period_s;
+    }
+    if (t >= next_registration && slam.stats().steps > 0) {
+      register_now(t);
+      next_registration = t + spec.run.registration_period_s;
+    }
+    if (options.progress && robot.progress() >= next_progress) {
+      next_progress = robot.progress() + 0.01;
+      std::size_t locked = 0;
+      for (const auto& [id, r] : core.sensors()) locked += r.state == RegistrationState::kLocked;
+      std::ostringstream line;
+      line << "t " << std::fixed << std::setprecision(0) << t - start << " s, "
+           << slam.stats().steps << " SLAM steps, " << locked << "/" << sensors.size()
+           << " sensors locked, " << core.registrations() << " registrations";
+      options.progress(robot.progress(), line.str());
+    }
+    if (spec.run.max_wall_time_s && since(wall_start) > *spec.run.max_wall_time_s) break;
+  }
+  result.simulated_s = (last_odom ? last_odom->stamp.seconds() : start) - start;
+  // The final map: one last round, then the locked sensors refined against it.
+  register_now(start + result.simulated_s + spec.run.registration_period_s);
+
+  // FastSLAM's path has one pose per scan: the truth list was filled in the same order.
+  result.trajectory = slam.trajectory();
+  result.robot_map = slam.map();
+  result.robot_map.map_id = "robot";
+  result.global_map = *core.global_map(start + result.simulated_s);
+  for (const FixedSensor& f : sensors) {
+    const fusion::SensorRecord& r = core.sensors().at(f.spec.id);
+    SensorOutcome o;
+    o.id = f.spec.id;
+    o.truth = f.spec.pose;
+    o.guess = f.spec.guess;
+    o.state = r.state;
+    o.attempts = r.attempts;
+    o.last = r.last_result;
+    if (r.has_estimate) {
+      o.estimate = r.estimate.pose;
+      o.position_error = std::hypot(r.estimate.pose.x - o.truth.x, r.estimate.pose.y - o.truth.y);
+      o.heading_error = std::abs(geometry::wrap_angle(r.estimate.pose.theta - o.truth.theta));
+    }
+    if (r.locked_at) o.locked_after_s = *r.locked_at - start;
+    if (!r.last_result.accepted) o.last_rejection = r.last_result.detail;
+    result.sensors.push_back(std::move(o));
+  }
+  result.wall_s = since(wall_start);
+  return result;
+}
+
+namespace {
+
+nlohmann::json stats(std::vector<double> v) {
+  if (v.empty()) return {{"count", 0}};
+  std::sort(v.begin(), v.end());
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  return {{"count", v.size()},
+          {"mean", sum / static_cast<double>(v.size())},
+          {"median", v[v.size() / 2]},
+          {"p95", v[std::min(v.size() - 1, v.size() * 95 / 100)]},
+          {"max", v.back()}};
+}
+
+nlohmann::json pose_json(const Pose2D& p) { return {p.x, p.y, p.theta}; }
+
+}  // namespace
+
+void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec& spec,
+                            const ScenarioResult& result) {
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream csv(dir / "sensors.csv");
+    csv << "id,true_x,true_y,true_theta,est_x,est_y,est_theta,state,locked_after_s\n";
+    csv << std::setprecision(9);
+    for (const SensorOutcome& s : result.sensors) {
+      csv << s.id << ',' << s.truth.x << ',' << s.truth.y << ',' << s.truth.theta << ',';
+      if (s.estimate) {
+        csv << s.estimate->x << ',' << s.estimate->y << ',' << s.estimate->theta << ',';
+      } else {
+        csv << ",,,";
+      }
+      csv << to_string(s.state) << ',';
+      if (s.locked_after_s) csv << *s.locked_after_s;
+      csv << '\n';
+    }
+  }
+  {
+    std::ofstream traj(dir / "trajectory.txt");
+    traj << std::setprecision(9);
+    for (const TimedPose2D& p : result.trajectory)
+      traj << p.stamp.seconds() << ' ' << p.pose.x << ' ' << p.pose.y << ' ' << p.pose.theta
+           << '\n';
+  }
+  std::map<std::string, fusion::SensorRecord> drawn;
+  for (const SensorOutcome& s : result.sensors) {
+    if (!s.estimate) continue;
+    fusion::SensorRecord r;
+    r.id = s.id;
+    r.state = s.state;
+    r.has_estimate = true;
+    r.estimate.pose = *s.estimate;
+    drawn[s.id] = std::move(r);
+  }
+  fusion::write_global_map_files(dir, result.global_map, drawn);
+
+  nlohmann::json sensors = nlohmann::json::array();
+  std::vector<double> locked_errors, locked_heading;
+  std::size_t locked = 0, wrong = 0;
+  for (const SensorOutcome& s : result.sensors) {
+    nlohmann::json j = {{"id", s.id},
+                        {"state", std::string(to_string(s.state))},
+                        {"truth", pose_json(s.truth)},
+                        {"attempts", s.attempts}};
+    if (s.guess) j["guess"] = pose_json(*s.guess);
+    if (s.estimate) {
+      j["estimate"] = pose_json(*s.estimate);
+      j["position_error_m"] = s.position_error;
+      j["heading_error_deg"] = s.heading_error * 180.0 / M_PI;
+    }
+    if (s.locked_after_s) j["locked_after_s"] = *s.locked_after_s;
+    j["last_registration"] = {
+        {"accepted", s.last.accepted},
+        {"search_pose", pose_json(s.last.search_pose)},
+        {"search_error_m",
+         std::hypot(s.last.search_pose.x - s.truth.x, s.last.search_pose.y - s.truth.y)},
+        {"search_heading_error_deg",
+         std::abs(geometry::wrap_angle(s.last.search_pose.theta - s.truth.theta)) * 180.0 / M_PI},
+        {"search_score", s.last.search_score},
+        {"second_score", s.last.second_score},
+        {"overlap", s.last.overlap},
+        {"rms_m", s.last.rms},
+        {"degeneracy", s.last.degeneracy},
+        {"icp_iterations", s.last.icp_iterations},
+        {"icp_converged", s.last.icp_converged},
+        {"points", s.last.points}};
+    if (!s.last_rejection.empty()) j["last_rejection"] = s.last_rejection;
+    if (s.state == RegistrationState::kLocked) {
+      ++locked;
+      locked_errors.push_back(s.position_error);
+      locked_heading.push_back(s.heading_error * 180.0 / M_PI);
+      wrong += s.position_error > 0.3;
+    }
+    sensors.push_back(std::move(j));
+  }
+  auto summarize = [](const std::vector<double>& v) -> nlohmann::json {
+    if (v.empty()) return nullptr;
+    double sum = 0.0, mx = 0.0;
+    for (double x : v) {
+      sum += x;
+      mx = std::max(mx, x);
+    }
+    return {{"mean", sum / static_cast<double>(v.size())}, {"max", mx}};
+  };
+  std::vector<eval::StampedPose> est, ref;
+  const std::size_t n = std::min(result.trajectory.size(), result.truth.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const TimedPose2D& e = result.trajectory[i];
+    const TimedPose2D& r = result.truth[i];
+    est.push_back({e.stamp.seconds(), e.pose.x, e.pose.y, e.pose.theta});
+    ref.push_back({r.stamp.seconds(), r.pose.x, r.pose.y, r.pose.theta});
+  }
+  nlohmann::json robot = {{"scans", result.robot_scans}};
+  if (n >= 3) {
+    const eval::AteResult ate = eval::compute_ate(est, ref);
+    robot["ate_rmse_m"] = ate.rmse;
+    robot["ate_max_m"] = ate.max;
+    robot["unaligned_rmse_m"] = ate.unaligned_rmse;
+  }
+  const nlohmann::json summary = {
+      {"scenario", spec.name},
+      {"sensors", sensors},
+      {"locked", locked},
+      {"total", result.sensors.size()},
+      {"locked_wrong", wrong},
+      {"position_error_m", summarize(locked_errors)},
+      {"heading_error_deg", summarize(locked_heading)},
+      {"robot", robot},
+      {"timings",
+       {{"simulated_s", result.simulated_s},
+        {"wall_s", result.wall_s},
+        {"slam_s", result.slam_s},
+        {"sensors_s", result.sensors_s},
+        {"fusion_s", result.fusion_s},
+        {"registration_ms", stats(result.registration_ms)},
+        {"search_ms", stats(result.search_ms)},
+        {"icp_ms", stats(result.icp_ms)}}},
+      {"counts", {{"sensor_scans", result.sensor_scans}, {"motion_events", result.motion_events}}}};
+  std::ofstream(dir / "summary.json") << summary.dump(2) << '\n';
+}
+
+}  // namespace sensornet::scenario
