@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
+#include <stdexcept>
+
 #include "sensornet/app/dds_cli.hpp"
 #include "sensornet/app/durations.hpp"
 #include "sensornet/fusion/fusion_state_store.hpp"
@@ -15,6 +18,36 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 constexpr double kDeg = 180.0 / M_PI;
+
+bool finite(const Pose2D& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
+}
+
+// The shell's checks of what peers send (the core assumes well-formed messages): a
+// malformed sample throws, is counted in rejected_inputs and costs that sample only.
+void check_local_map(const OccupancyGrid& m) {
+  if (m.map_id.empty()) throw std::invalid_argument("no map id");
+  if (!(std::isfinite(m.resolution) && m.resolution > 0.0) || !finite(m.origin))
+    throw std::invalid_argument("resolution or origin not finite and positive");
+  if (m.width == 0 || m.height == 0 || m.data.size() != std::size_t{m.width} * m.height)
+    throw std::invalid_argument("empty or inconsistent grid (" + std::to_string(m.data.size()) +
+                                " cells for " + std::to_string(m.width) + " x " +
+                                std::to_string(m.height) + ")");
+}
+
+// Sources write +-inf for no return / too close; NaN is never a reading.
+void check_scan(const LaserScan& s) {
+  if (s.sensor_id.empty()) throw std::invalid_argument("no sensor id");
+  if (s.ranges.empty()) throw std::invalid_argument("no ranges");
+  if (!std::isfinite(s.angle_min) || !std::isfinite(s.angle_increment) ||
+      !(s.angle_increment != 0.0F))
+    throw std::invalid_argument("angle_min or angle_increment not finite and non-zero");
+  if (!s.intensities.empty() && s.intensities.size() != s.ranges.size())
+    throw std::invalid_argument("intensities and ranges differ in size");
+  std::size_t nan = 0;
+  for (const float r : s.ranges) nan += std::isnan(r) ? 1U : 0U;
+  if (nan > 0) throw std::invalid_argument(std::to_string(nan) + " NaN ranges");
+}
 
 }  // namespace
 
@@ -53,38 +86,45 @@ FusionNode::FusionNode(const FusionServerOptions& options)
   // Every input is checked by the core; a peer sending garbage costs that sample only.
   sensor_map_reader_.on_sample([this](const dds::Sample<OccupancyGrid>& s) {
     guarded("local map", s.data.map_id, [&] {
-      const OccupancyGrid& m = s.data;
-      if (m.map_id.empty() || !(m.resolution > 0.0) || m.width == 0 || m.height == 0 ||
-          m.data.size() != std::size_t{m.width} * m.height)
-        throw std::invalid_argument("empty or inconsistent grid");
-      core_.on_local_map(m, now());
+      check_local_map(s.data);
+      core_.on_local_map(s.data, now());
     });
   });
   scan_reader_.on_sample([this](const dds::Sample<LaserScan>& s) {
     guarded("scan", s.data.sensor_id, [&] {
-      if (s.data.sensor_id.empty()) throw std::invalid_argument("no sensor id");
+      check_scan(s.data);
       core_.on_scan(s.data, now());
     });
   });
   motion_reader_.on_sample([this](const dds::Sample<MotionEvent>& s) {
-    guarded("motion", s.data.sensor_id, [&] { core_.on_motion(s.data, now()); });
+    guarded("motion", s.data.sensor_id, [&] {
+      if (s.data.sensor_id.empty()) throw std::invalid_argument("no sensor id");
+      core_.on_motion(s.data, now());
+    });
   });
   status_reader_.on_sample([this](const dds::Sample<NodeStatus>& s) {
     if (s.data.role != "sensor") return;
-    guarded("status", s.data.node_id, [&] { core_.on_status(s.data, now()); });
+    guarded("status", s.data.node_id, [&] {
+      if (s.data.node_id.empty()) throw std::invalid_argument("no node id");
+      core_.on_status(s.data, now());
+    });
   });
   robot_map_reader_.on_sample([this](const dds::Sample<OccupancyGrid>& s) {
     if (s.data.map_id != options_.server.robot_id) return;
     guarded("robot map", s.data.map_id, [&] {
+      check_local_map(s.data);  // the same checks
       core_.on_robot_map(s.data, now());
       ++robot_maps_;
     });
   });
 }
 
-double FusionNode::now() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }
+double FusionNode::now() const {
+  return std::chrono::duration<double>(Clock::now() - started_).count();
+}
 
-void FusionNode::guarded(const char* what, const std::string& from, const std::function<void()>& f) {
+void FusionNode::guarded(const char* what, const std::string& from,
+                         const std::function<void()>& f) {
   try {
     f();
   } catch (const std::exception& e) {
@@ -95,18 +135,26 @@ void FusionNode::guarded(const char* what, const std::string& from, const std::f
 }
 
 void FusionNode::step() {
-  const auto changed = core_.step(now());
-  for (const SensorPoseEstimate& e : changed) {
+  auto changed = core_.step(now());
+  for (SensorPoseEstimate& e : changed) {
+    e.header.stamp = Time::now();  // the core stamps its own clock (s since start)
     estimate_writer_.write(e);
     ++estimates_published_;
     state_dirty_ = true;
     const fusion::SensorRecord& r = core_.sensors().at(e.sensor_id);
-    if (e.state == RegistrationState::kLocked) {
-      spdlog::info("{}: locked at ({:.3f}, {:.3f}, {:.2f} deg) score {:.2f} overlap {:.2f} "
-                   "[{}; search {:.1f} ms, icp {:.1f} ms]",
-                   e.sensor_id, e.pose.pose.x, e.pose.pose.y, e.pose.pose.theta * kDeg,
-                   e.fit_score, e.overlap, to_string(r.last_trigger),
-                   1e3 * r.last_result.search_seconds, 1e3 * r.last_result.icp_seconds);
+    if (e.state == RegistrationState::kLocked && r.attempts == 0) {
+      spdlog::info(
+          "{}: locked at ({:.3f}, {:.3f}, {:.2f} deg) score {:.2f} overlap {:.2f} "
+          "[resumed from the state]",
+          e.sensor_id, e.pose.pose.x, e.pose.pose.y, e.pose.pose.theta * kDeg, e.fit_score,
+          e.overlap);
+    } else if (e.state == RegistrationState::kLocked) {
+      spdlog::info(
+          "{}: locked at ({:.3f}, {:.3f}, {:.2f} deg) score {:.2f} overlap {:.2f} "
+          "[{}; search {:.1f} ms, icp {:.1f} ms]",
+          e.sensor_id, e.pose.pose.x, e.pose.pose.y, e.pose.pose.theta * kDeg, e.fit_score,
+          e.overlap, to_string(r.last_trigger), 1e3 * r.last_result.search_seconds,
+          1e3 * r.last_result.icp_seconds);
     } else {
       spdlog::info("{}: {}{}", e.sensor_id, to_string(e.state),
                    r.attempts > 0 ? " (last try: " + r.last_result.detail + ")" : std::string());
@@ -129,7 +177,8 @@ void FusionNode::publish_global_map() {
 void FusionNode::save(bool force) {
   if (!state_dirty_ && !force) return;
   try {
-    if (!options_.server.state_dir.empty()) fusion::save_state(options_.server.state_dir, core_.snapshot());
+    if (!options_.server.state_dir.empty())
+      fusion::save_state(options_.server.state_dir, core_.snapshot());
     if (!options_.server.output_dir.empty()) {
       if (auto g = core_.global_map(now())) {
         fusion::write_global_map_files(options_.server.output_dir, *g, core_.sensors());

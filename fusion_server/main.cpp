@@ -1,6 +1,6 @@
 // fusion_server: finds every fixed sensor's pose in the robot's map (global search, then
 // ICP, then a quality gate), joins all maps into one global map, publishes both.
-//   fusion_server --config FILE [--state-dir DIR] [--out DIR]
+//   fusion_server --config FILE [--state-dir DIR] [--out DIR] [--dds VENDOR] [--domain N]
 
 #include <spdlog/spdlog.h>
 
@@ -25,11 +25,16 @@ int main(int argc, char** argv) {
   std::filesystem::path out;
   std::string log_level;
   std::optional<uint32_t> domain;
+  std::string dds_override;
   cli.add_option("--config", config_file, "YAML configuration (see deploy/config/fusion.yaml)")
       ->check(CLI::ExistingFile);
-  cli.add_option("--state-dir", state_dir, "persist state here and resume from it (overrides server.state_dir)");
+  cli.add_option("--state-dir", state_dir,
+                 "persist state here and resume from it (overrides server.state_dir)");
   cli.add_option("--out", out, "write global.pgm/.yaml/.png here (overrides server.output_dir)");
-  cli.add_option("--domain", domain, "DDS domain (overrides dds.domain)")->check(CLI::Range(0, 232));
+  cli.add_option("--dds", dds_override, "override dds.vendor: fastdds or cyclonedds")
+      ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
+  cli.add_option("--domain", domain, "DDS domain (overrides dds.domain)")
+      ->check(CLI::Range(0, 232));
   cli.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   CLI11_PARSE(cli, argc, argv);
 
@@ -43,6 +48,7 @@ int main(int argc, char** argv) {
   if (!state_dir.empty()) options.server.state_dir = state_dir;
   if (!out.empty()) options.server.output_dir = out;
   if (domain) options.server.dds.domain = *domain;
+  if (!dds_override.empty()) options.server.dds.vendor = dds_override;
   try {
     app::setup_logging("fusion_server", log_level.empty() ? options.log_level : log_level);
     std::atomic<bool> stop{false};
