@@ -14,7 +14,7 @@ fusion:
       pyramid_depth: 5       # levels of the coarse stage's precomputation grids
       candidates: 3          # distinct coarse solutions refined at full resolution
       second_min_distance: 1.0   # m: a second solution this far from the best is distinct ...
-      second_min_angle: 0.349    # rad: ... or this far in heading
+      second_min_angle: 0.3490658503988659   # rad (20 deg): ... or this far in heading
       occupied_threshold: 65 # map cells >= this are walls
     icp:                     # point-to-line ICP (Censi 2008)
       max_iterations: 100

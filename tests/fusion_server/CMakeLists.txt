@@ -1,0 +1,11 @@
+set(SENSORNET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
+
+# The options parser is part of the binary, not a library: compiled in here.
+sensornet_test(fusion_server_options_test options_test.cpp
+  ${PROJECT_SOURCE_DIR}/fusion_server/fusion_server_options.cpp)
+target_include_directories(fusion_server_options_test PRIVATE ${PROJECT_SOURCE_DIR}/fusion_server)
+target_link_libraries(fusion_server_options_test PRIVATE sensornet_fusion sensornet_config)
+target_compile_definitions(fusion_server_options_test PRIVATE
+  SENSORNET_CONFIG_DIR="${PROJECT_SOURCE_DIR}/deploy/config")
+
+sensornet_cli_tests(fusion_server)
