@@ -33,20 +33,22 @@ class WithIterations : public Base {
   int iterations() const { return this->nr_iterations_; }
 };
 
-Eigen::Matrix4f to_matrix(const Pose2D& p) {
-  Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
-  const auto c = static_cast<float>(std::cos(p.theta));
-  const auto s = static_cast<float>(std::sin(p.theta));
+template <class Scalar>
+Eigen::Matrix<Scalar, 4, 4> to_matrix(const Pose2D& p) {
+  Eigen::Matrix<Scalar, 4, 4> m = Eigen::Matrix<Scalar, 4, 4>::Identity();
+  const auto c = static_cast<Scalar>(std::cos(p.theta));
+  const auto s = static_cast<Scalar>(std::sin(p.theta));
   m(0, 0) = c;
   m(0, 1) = -s;
   m(1, 0) = s;
   m(1, 1) = c;
-  m(0, 3) = static_cast<float>(p.x);
-  m(1, 3) = static_cast<float>(p.y);
+  m(0, 3) = static_cast<Scalar>(p.x);
+  m(1, 3) = static_cast<Scalar>(p.y);
   return m;
 }
 
-Pose2D to_pose(const Eigen::Matrix4f& m) {
+template <class Scalar>
+Pose2D to_pose(const Eigen::Matrix<Scalar, 4, 4>& m) {
   return {static_cast<double>(m(0, 3)), static_cast<double>(m(1, 3)),
           std::atan2(static_cast<double>(m(1, 0)), static_cast<double>(m(0, 0)))};
 }
@@ -120,14 +122,15 @@ void run(Registration& reg, const typename pcl::PointCloud<PointT>::Ptr& source,
          const typename pcl::PointCloud<PointT>::Ptr& target, const Pose2D& initial,
          const PclIcpOptions& o, IcpResult& result) {
   pcl::PointCloud<PointT> aligned;
-  reg.align(aligned, to_matrix(initial));
-  const Eigen::Matrix4f final_pose = reg.getFinalTransformation();
+  using Matrix4 = typename Registration::Matrix4;
+  reg.align(aligned, to_matrix<typename Matrix4::Scalar>(initial));
+  const Matrix4 final_pose = reg.getFinalTransformation();
   result.pose = to_pose(final_pose);
   result.iterations = reg.iterations();
   result.converged = reg.hasConverged();
   pcl::KdTreeFLANN<PointT> tree;
   tree.setInputCloud(target);
-  fill_residuals(*source, tree, final_pose,
+  fill_residuals(*source, tree, Eigen::Matrix4f(final_pose.template cast<float>()),
                  o.inlier_distance > 0.0 ? o.inlier_distance : o.max_correspondence_distance,
                  result);
 }
@@ -161,25 +164,21 @@ void icp_point_to_plane(const std::vector<Point2D>& source, const std::vector<Po
   const auto src = to_cloud<P>(source);
   for (auto& p : *src) p.normal_x = p.normal_y = p.normal_z = 0.0F;
   const auto normals = estimate_normals(target, normal_options(o));
-  auto tgt = std::make_shared<pcl::PointCloud<P>>();
-  tgt->reserve(target.size());
+  // Target points without a valid normal stay (so that their source counterparts do not
+  // pair with a wrong neighbour) with a zero normal: no residual, as ours skips them.
+  const auto tgt = to_cloud<P>(target);
   for (std::size_t i = 0; i < target.size(); ++i) {
-    if (!normals.valid[i]) continue;
-    P q;
-    q.x = static_cast<float>(target[i].x);
-    q.y = static_cast<float>(target[i].y);
-    q.z = 0.0F;
-    q.normal_x = static_cast<float>(normals.normals[i].x);
-    q.normal_y = static_cast<float>(normals.normals[i].y);
+    auto& q = (*tgt)[i];
+    q.normal_x = normals.valid[i] ? static_cast<float>(normals.normals[i].x) : 0.0F;
+    q.normal_y = normals.valid[i] ? static_cast<float>(normals.normals[i].y) : 0.0F;
     q.normal_z = 0.0F;
-    tgt->push_back(q);
   }
-  if (tgt->size() < 3) return;
-  WithIterations<pcl::IterativeClosestPointWithNormals<P, P>> icp;
+  WithIterations<pcl::IterativeClosestPointWithNormals<P, P, double>> icp;
   configure_icp(icp, o);
   auto estimation =
-      std::make_shared<pcl::registration::TransformationEstimationPointToPlane<P, P>>();
-  estimation->setWarpFunction(std::make_shared<pcl::registration::WarpPointRigid3D<P, P>>());
+      std::make_shared<pcl::registration::TransformationEstimationPointToPlane<P, P, double>>();
+  estimation->setWarpFunction(
+      std::make_shared<pcl::registration::WarpPointRigid3D<P, P, double>>());
   icp.setTransformationEstimation(estimation);
   icp.setInputSource(src);
   icp.setInputTarget(tgt);

@@ -15,11 +15,17 @@
 //     TransformationEstimationPointToPlane (Levenberg-Marquardt) over
 //     pcl::registration::WarpPointRigid3D, i.e. x, y and yaw only. Target normals are
 //     in-plane (nx, ny, 0) from estimate_normals() of icp.hpp (the same normals as ours;
-//     target points without a valid normal are left out), so point-to-plane against
+//     target points without a valid normal get a zero normal, i.e. no residual, as ours
+//     skips them; leaving them out instead made their source counterparts pair with wrong
+//     neighbours: 6 % success on the csm protocol), so point-to-plane against
 //     vertical planes through the scan is point-to-line in 2D (Y. Chen, G. Medioni,
 //     "Object modelling by registration of multiple range images", IVC 10(3), 1992).
 //     PCL's default linearized solver (PointToPlaneLLS) is 6-DoF and singular on planar
-//     data, hence the LM solver with the 3-DoF warp.
+//     data, hence the LM solver with the 3-DoF warp (in double: its numerical Jacobian).
+//
+// PCL's k-d tree (FLANN, libpcl_kdtree) opens an OpenMP parallel region for every query,
+// even a single-threaded one; on the benchmark machine libgomp is a large part of PCL's
+// time. That is PCL as shipped (Debian 12's libpcl-dev 1.13) and is left as it is.
 //   kGicp: pcl::GeneralizedIterativeClosestPoint (A. Segal, D. Haehnel, S. Thrun,
 //     "Generalized-ICP", RSS 2009), plane-to-plane. PCL has no 2D GICP; its own
 //     covariances from the 3D k nearest neighbours put the near-zero variance on z for
