@@ -1,0 +1,17 @@
+# PCL backend tests (sensornet_icp_pcl): only when PCL was found. The csm subset reads
+# SENSORNET_SHARED_DATA/icp and skips when it is absent.
+if(NOT TARGET sensornet_icp_pcl)
+  return()
+endif()
+if(NOT SENSORNET_SHARED_DATA)
+  if(EXISTS "${PROJECT_SOURCE_DIR}/../shared/data")
+    set(SENSORNET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
+  else()
+    set(SENSORNET_SHARED_DATA "/work/shared/data")
+  endif()
+endif()
+
+sensornet_test(pcl_icp_test pcl_icp_test.cpp)
+target_include_directories(pcl_icp_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
+target_link_libraries(pcl_icp_test PRIVATE sensornet_icp_pcl sensornet_icp sensornet_logs)
+target_compile_definitions(pcl_icp_test PRIVATE SENSORNET_SHARED_DATA="${SENSORNET_SHARED_DATA}")
