@@ -14,3 +14,9 @@ echo "== local map update per scan vs the naive insert"
 "$BUILD/bench/mapping/mapping_update_bench"
 echo "== FastSLAM vs MRPT rbpf-slam on the three CARMEN logs"
 bench/slam/run_slam_comparison.sh "$BUILD" --runs 5
+echo "== 2D ICP vs PCL ICP / point-to-plane ICP / GICP on the csm protocol"
+if [ -x "$BUILD/bench/registration/sensornet-icp-bench" ]; then
+  "$BUILD/bench/registration/sensornet-icp-bench"   # every scan x 10 trials (--trials 100: full)
+else
+  echo "skipped: PCL not found (deploy/install-deps.sh installs libpcl-dev)"
+fi

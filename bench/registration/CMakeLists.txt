@@ -1,1 +1,26 @@
-# see issue 5
+# sensornet-icp-bench: our ICP against PCL's ICP / point-to-plane ICP / GICP on the csm
+# protocol (laserazosSM3, shared data). Built only when sensornet_icp_pcl is (PCL found).
+if(NOT TARGET sensornet_icp_pcl)
+  message(STATUS "sensornet_icp_pcl not built: sensornet-icp-bench (ICP vs PCL) is disabled")
+  return()
+endif()
+if(NOT SENSORNET_SHARED_DATA)
+  if(EXISTS "${PROJECT_SOURCE_DIR}/../shared/data")
+    set(SENSORNET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
+  else()
+    set(SENSORNET_SHARED_DATA "/work/shared/data")
+  endif()
+endif()
+add_executable(sensornet-icp-bench icp_bench.cpp)
+target_include_directories(sensornet-icp-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/registration/support)
+target_link_libraries(sensornet-icp-bench PRIVATE sensornet_icp_pcl sensornet_icp sensornet_logs
+                      CLI11::CLI11)
+target_compile_definitions(sensornet-icp-bench PRIVATE SENSORNET_SHARED_DATA="${SENSORNET_SHARED_DATA}")
+sensornet_warnings(sensornet-icp-bench)
+if(SENSORNET_BUILD_TESTS)
+  add_test(NAME bench.icp_quick COMMAND sensornet-icp-bench --quick)
+  set_tests_properties(bench.icp_quick PROPERTIES TIMEOUT 300)
+  add_test(NAME sensornet-icp-bench.version COMMAND sensornet-icp-bench --version)
+  set_tests_properties(sensornet-icp-bench.version PROPERTIES PASS_REGULAR_EXPRESSION
+                       "^sensornet ${PROJECT_VERSION}")
+endif()
