@@ -17,9 +17,11 @@
 // about 50 ms per trial together, so the full protocol, --trials 100 = 77,800 trials, is
 // about an hour for all and 6-7 minutes for ours alone: --trials 100 --backends ours).
 // --stride/--scans for smaller subsets, e.g. --stride 10 (778 trials).
-// Prints one row per backend: success, mean/median error, mean iterations, ms per
-// registration and the ratios against ours (time: backend / ours; success: backend /
-// ours). Progress on stderr.
+// Prints one row per backend: success, mean/median error, mean iterations, CPU and wall
+// ms per registration and the ratios against ours (CPU time: backend / ours; success:
+// backend / ours). CPU time is the figure on a loaded machine. Progress on stderr.
+
+#include <time.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -53,8 +55,15 @@ struct Backend {
   std::size_t successes = 0;
   std::size_t converged = 0;
   double iterations = 0.0;
-  double seconds = 0.0;
+  double seconds = 0.0;      // wall
+  double cpu_seconds = 0.0;  // process CPU time (counts any helper thread, e.g. OpenMP's)
 };
+
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -148,9 +157,11 @@ int main(int argc, char** argv) {
     const auto& target = scans[trial.scan];
     const auto source = registration::csm::displaced(target, trial.truth);
     for (auto& b : backends) {
+      const double c0 = cpu_now();
       const auto t0 = Clock::now();
       const IcpResult r = b.match(source, target);
       b.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+      b.cpu_seconds += cpu_now() - c0;
       const auto e = registration::csm::error(r.pose, trial.truth);
       b.translation_errors.push_back(e.translation);
       b.rotation_errors.push_back(e.rotation);
@@ -176,29 +187,34 @@ int main(int argc, char** argv) {
 
   const double n = static_cast<double>(plan.size());
   const Backend* ref = backends.front().name == "ours" ? &backends.front() : nullptr;
-  const double ref_ms = ref != nullptr ? 1e3 * ref->seconds / n : 0.0;
+  const double ref_ms = ref != nullptr ? 1e3 * ref->cpu_seconds / n : 0.0;
   const double ref_rate = ref != nullptr ? static_cast<double>(ref->successes) / n : 0.0;
   std::printf(
       "\n| backend | trials | success | converged | mean error (mm / deg) | median error (mm / "
-      "deg) | mean iterations | ms per registration | time vs ours | success vs ours |\n"
-      "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+      "deg) | mean iterations | CPU ms per registration | wall ms | CPU time vs ours | success "
+      "vs ours |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& b : backends) {
     const double rate = static_cast<double>(b.successes) / n;
-    const double ms = 1e3 * b.seconds / n;
+    const double ms = 1e3 * b.cpu_seconds / n;
+    char time_ratio[32] = "-";
+    char success_ratio[32] = "-";
+    if (ref != nullptr) std::snprintf(time_ratio, sizeof time_ratio, "%.2fx", ms / ref_ms);
+    if (ref != nullptr && ref_rate > 0.0) {
+      std::snprintf(success_ratio, sizeof success_ratio, "%.4f", rate / ref_rate);
+    }
     std::printf(
         "| %s | %zu | %.3f %% (%zu failed) | %.1f %% | %.1f / %.3f | %.4f / %.5f | %.2f | %.2f | "
-        "%s | %s |\n",
+        "%.2f | %s | %s |\n",
         b.name.c_str(), plan.size(), 100.0 * rate, plan.size() - b.successes,
         100.0 * static_cast<double>(b.converged) / n, 1e3 * mean(b.translation_errors),
         mean(b.rotation_errors) * 180.0 / M_PI, 1e3 * median(b.translation_errors),
-        median(b.rotation_errors) * 180.0 / M_PI, b.iterations / n, ms,
-        ref != nullptr ? (std::to_string(ms / ref_ms).substr(0, 5) + "x").c_str() : "-",
-        ref != nullptr && ref_rate > 0.0 ? (std::to_string(rate / ref_rate).substr(0, 5)).c_str()
-                                         : "-");
+        median(b.rotation_errors) * 180.0 / M_PI, b.iterations / n, ms, 1e3 * b.seconds / n,
+        time_ratio, success_ratio);
   }
   std::printf(
       "\nsuccess: error < 1 mm and < 0.001 rad. Iterations: ours, of the winning ICP run of "
-      "the rotation search (about 4 runs per registration); PCL, nr_iterations_. Time: wall, "
-      "one thread, the whole call (ours includes the rotation search and the covariance).\n");
+      "the rotation search (about 4 runs per registration); PCL, nr_iterations_. Time: process CPU "
+      "time (and wall) of the whole call, one thread (ours includes the rotation search and "
+      "the covariance; PCL's includes the inlier count). The ratios use CPU time.\n");
   return 0;
 }
