@@ -83,7 +83,9 @@ Registrar::Registrar(const OccupancyGrid& robot_map, const RegistrationOptions& 
       options_((options.validate(), options)),
       searcher_(robot_map, options.search),
       robot_points_(surface_points(robot_map, options.search.occupied_threshold)),
-      robot_index_(robot_points_, std::max(robot_map.resolution, 0.05)) {
+      robot_index_(robot_points_, std::max(robot_map.resolution, 0.05)),
+      field_(options.refine_on_field ? LikelihoodField(robot_points_, options.field)
+                                     : LikelihoodField({}, options.field)) {
   precompute_seconds_ = seconds_since(built_);
 }
 
@@ -105,9 +107,11 @@ std::vector<Point2D> surface_points(const OccupancyGrid& grid, int occupied_thre
     if (x < 0 || y < 0 || x >= w || y >= h) return -1;
     return grid.data[static_cast<std::size_t>(y * w + x)];
   };
+  // Not a wall: free, or unknown (a wall next to unmapped ground may face a sensor that
+  // sees what the robot did not).
   auto is_free = [&](long x, long y) {
     const int v = value(x, y);
-    return v >= 0 && v <= free_threshold;
+    return v <= free_threshold;
   };
   for (long y = 0; y < h; ++y) {
     for (long x = 0; x < w; ++x) {
@@ -217,9 +221,18 @@ RegistrationResult Registrar::register_impl(
                   figure("icp turn (rad)", turn, ">", gate.max_refinement_turn));
   }
 
+  if (options_.refine_on_field) {
+    const FieldRefinement a = refine_on_field(field_, icp_points, icp.pose, options_.field);
+    const FieldRefinement b = refine_on_field(field_, icp_points, found.pose, options_.field);
+    const FieldRefinement& best = b.score > a.score ? b : a;
+    r.pose = best.pose;
+    r.field_score = best.score;
+  }
+  r.icp_seconds = seconds_since(icp_start);
+
   std::size_t on_walls = 0;
   for (const Point2D& p : icp_points) {
-    if (robot_index_.nearest(geometry::transform(icp.pose, p), gate.overlap_distance)) ++on_walls;
+    if (robot_index_.nearest(geometry::transform(r.pose, p), gate.overlap_distance)) ++on_walls;
   }
   r.overlap = icp_points.empty()
                   ? 0.0

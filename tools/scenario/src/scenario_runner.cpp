@@ -81,13 +81,11 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
   validate_scenario(spec, *world);
 
   robot_sim::SimRobotOptions ro = robot_options(spec, world);
-  if (!ro.trajectory.empty()) {
-    // A log's path: scan where the log scanned (~5-40 Hz), not at the UTM-30LX's 40 Hz
-    // over a 45-minute run.
-    ro.scan_timing = robot_sim::ScanTiming::kTrajectoryStamps;
-  } else {
-    ro.scan_every = 4;  // 10 Hz: FastSLAM steps every 0.5 m, 10 Hz is plenty at 0.5 m/s
-  }
+  // FastSLAM steps every 0.5 m of travel: a few scans per step are plenty, and each costs a
+  // 1081-beam ray cast. 10 Hz on waypoints (0.5 m/s); 5 Hz along a log's path, whose poses
+  // are ~3 s apart (Intel: 910 over 44 min) so scanning at its stamps would leave the
+  // filter blind between them.
+  ro.scan_every = ro.trajectory.empty() ? 4 : 8;
   robot_sim::SimulatedRobot robot(ro);
   slam::FastSlam slam(slam_options(spec));
   fusion::FusionCore core;

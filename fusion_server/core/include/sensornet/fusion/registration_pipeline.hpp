@@ -32,6 +32,7 @@
 #include <string_view>
 #include <vector>
 
+#include "sensornet/fusion/field_refinement.hpp"
 #include "sensornet/messages/common.hpp"
 #include "sensornet/messages/occupancy_grid.hpp"
 #include "sensornet/registration/global_search.hpp"
@@ -40,9 +41,9 @@
 
 namespace sensornet::fusion {
 
-// Occupied cells (value >= occupied_threshold) with a free 4-neighbour (0 <= value <=
-// free_threshold), at their centres, in the grid's frame: the surfaces walls show to free
-// space. ICP aligns these, not every occupied cell: a wall drawn 3 cells thick (a
+// Occupied cells (value >= occupied_threshold) with a 4-neighbour that is free (value <=
+// free_threshold) or unknown, at their centres, in the grid's frame: the surfaces walls
+// show to open space. ICP aligns these, not every occupied cell: a wall drawn 3 cells thick (a
 // map_server map, or noisy returns landing behind a wall in a local map) has no line-like
 // neighbourhoods inside it, and its far side is not what either lidar saw.
 std::vector<Point2D> surface_points(const OccupancyGrid& grid, int occupied_threshold = 65,
@@ -88,6 +89,10 @@ struct RegistrationOptions {
     return o;
   }();
   QualityThresholds gate;
+  // Last, sub-cell refinement on the robot walls' likelihood field (field_refinement.hpp),
+  // from ICP's pose and from the global match's; the better one is the answer.
+  bool refine_on_field = true;
+  FieldRefinementOptions field;
   // With a guess, the search covers guess +- these (a guess never widens the search).
   double guess_window_xy = 1.0;      // m: the original guesses were up to 0.51 m off
   double guess_window_theta = 0.35;  // rad (20 deg)
@@ -108,6 +113,7 @@ struct RegistrationResult {
   double overlap = 0.0;  // after ICP
   double rms = 0.0;
   double degeneracy = 0.0;
+  double field_score = 0.0;  // mean wall likelihood at the final pose (0..1)
   int icp_iterations = 0;
   bool icp_converged = false;
   std::size_t points = 0;
@@ -151,6 +157,7 @@ class Registrar {
   registration::GlobalSearcher searcher_;
   std::vector<Point2D> robot_points_;
   registration::PointGridIndex robot_index_;
+  LikelihoodField field_;
   double precompute_seconds_ = 0.0;
 };
 
