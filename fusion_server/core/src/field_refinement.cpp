@@ -7,7 +7,8 @@
 namespace sensornet::fusion {
 
 void FieldRefinementOptions::validate() const {
-  if (!(node_spacing > 0.0)) throw std::invalid_argument("FieldRefinementOptions.node_spacing: must be > 0");
+  if (!(node_spacing > 0.0))
+    throw std::invalid_argument("FieldRefinementOptions.node_spacing: must be > 0");
   if (!(sigma > 0.0)) throw std::invalid_argument("FieldRefinementOptions.sigma: must be > 0");
   for (const Stage& s : stages) {
     if (!(s.step_xy > 0.0) || !(s.step_theta > 0.0) || s.half < 0)

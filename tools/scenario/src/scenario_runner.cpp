@@ -81,11 +81,25 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
   validate_scenario(spec, *world);
 
   robot_sim::SimRobotOptions ro = robot_options(spec, world);
-  // FastSLAM steps every 0.5 m of travel: a few scans per step are plenty, and each costs a
-  // 1081-beam ray cast. 10 Hz on waypoints (0.5 m/s); 5 Hz along a log's path, whose poses
-  // are ~3 s apart (Intel: 910 over 44 min) so scanning at its stamps would leave the
-  // filter blind between them.
-  ro.scan_every = ro.trajectory.empty() ? 4 : 8;
+  if (!ro.trajectory.empty()) {
+    // A log's path is driven through its poses like a differential drive (turn on the
+    // spot, then straight). Followed verbatim, poses ~3 s apart (Intel: 910 in 44 min)
+    // make the robot slide sideways between them, and the odometry model of Probabilistic
+    // Robotics then draws rotation noise in proportion to that fictitious rot1: at 50 Hz
+    // it turned the heading by radians within a minute, and FastSLAM with it.
+    const std::vector<TimedPose2D> path = std::move(ro.trajectory);
+    ro.trajectory.clear();
+    ro.waypoints.push_back({path.front().pose.x, path.front().pose.y});
+    for (const TimedPose2D& p : path) {
+      const Point2D& last = ro.waypoints.back();
+      if (std::hypot(p.pose.x - last.x, p.pose.y - last.y) >= 0.05)
+        ro.waypoints.push_back({p.pose.x, p.pose.y});
+    }
+    ro.initial_heading = path.front().pose.theta;
+  }
+  // FastSLAM steps every 0.5 m of travel: at 0.5 m/s, 10 Hz gives it plenty, and each scan
+  // costs a 1081-beam ray cast.
+  ro.scan_every = 4;
   robot_sim::SimulatedRobot robot(ro);
   slam::FastSlam slam(slam_options(spec));
   fusion::FusionCore core;
