@@ -41,6 +41,18 @@ void read_registration(const ConfigNode& n, fusion::RegistrationOptions& o) {
   o.search.occupied_threshold =
       s.get("occupied_threshold", o.search.occupied_threshold, int_range(1, 100));
   const ConfigNode i = n["icp"];
+  const std::string backend = i.get("backend", std::string(fusion::to_string(o.icp_backend)));
+  if (backend == "ours") {
+    o.icp_backend = fusion::IcpBackend::kOurs;
+  } else if (backend == "pcl_icp") {
+    o.icp_backend = fusion::IcpBackend::kPclIcp;
+  } else if (backend == "pcl_gicp") {
+    o.icp_backend = fusion::IcpBackend::kPclGicp;
+  } else {
+    throw i.error("backend", "'" + backend + "' is not one of ours, pcl_icp, pcl_gicp");
+  }
+  if (!fusion::icp_backend_available(o.icp_backend))
+    throw i.error("backend", "'" + backend + "' needs a build with PCL (libpcl-dev)");
   o.icp.max_iterations = i.get("max_iterations", o.icp.max_iterations, int_range(1, 10000));
   o.icp.max_correspondence_distance =
       i.get("max_correspondence_distance", o.icp.max_correspondence_distance, positive);

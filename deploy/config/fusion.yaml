@@ -17,6 +17,7 @@ fusion:
       second_min_angle: 0.3490658503988659   # rad (20 deg): ... or this far in heading
       occupied_threshold: 65 # map cells >= this are walls
     icp:                     # point-to-line ICP (Censi 2008)
+      backend: ours          # ours | pcl_icp | pcl_gicp (PCL baselines, builds with PCL only)
       max_iterations: 100
       max_correspondence_distance: 0.5   # m, first iteration
       min_correspondence_distance: 0.1   # m, floor of the shrinking schedule

@@ -56,3 +56,4 @@ run:                         # the runner's knobs (these are the defaults)
   # end_time_s: 60           # stop after this many simulated seconds (default: path's end)
   # max_wall_time_s: 600     # stop after this many wall seconds (default: no limit)
   register_against_world: false  # diagnostic: register against the true world, not the SLAM map
+  robot_uses_sensor_maps: false  # FastSLAM also weighs particles by the locked sensors' maps

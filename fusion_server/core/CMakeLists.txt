@@ -15,3 +15,8 @@ target_link_libraries(sensornet_fusion
   PUBLIC sensornet_global_search sensornet_icp sensornet_mapping sensornet_messages
   PRIVATE sensornet_mapio yaml-cpp Eigen3::Eigen)
 sensornet_warnings(sensornet_fusion)
+# PCL's ICP / GICP as the alternate refinement backend, where PCL is installed.
+if(TARGET sensornet_icp_pcl)
+  target_link_libraries(sensornet_fusion PRIVATE sensornet_icp_pcl)
+  target_compile_definitions(sensornet_fusion PRIVATE SENSORNET_HAVE_PCL)
+endif()

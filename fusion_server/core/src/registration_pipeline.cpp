@@ -7,6 +7,9 @@
 #include <stdexcept>
 
 #include "sensornet/geometry/pose2d.hpp"
+#ifdef SENSORNET_HAVE_PCL
+#include "sensornet/registration/pcl_icp.hpp"
+#endif
 
 namespace sensornet::fusion {
 namespace {
@@ -35,6 +38,24 @@ RegistrationResult reject(RegistrationResult r, RejectReason reason, std::string
 }
 
 }  // namespace
+
+std::string_view to_string(IcpBackend backend) {
+  switch (backend) {
+    case IcpBackend::kOurs: return "ours";
+    case IcpBackend::kPclIcp: return "pcl_icp";
+    case IcpBackend::kPclGicp: return "pcl_gicp";
+  }
+  return "unknown";
+}
+
+bool icp_backend_available(IcpBackend backend) {
+#ifdef SENSORNET_HAVE_PCL
+  (void)backend;
+  return true;
+#else
+  return backend == IcpBackend::kOurs;
+#endif
+}
 
 std::string_view to_string(RejectReason reason) {
   switch (reason) {
@@ -71,6 +92,8 @@ void RegistrationOptions::validate() const {
   icp.validate();
   gate.validate();
   const char* o = "RegistrationOptions";
+  require(icp_backend_available(icp_backend), o, "icp_backend",
+          "PCL backends need a build with PCL (libpcl-dev)");
   require(guess_window_xy > 0.0 && std::isfinite(guess_window_xy), o, "guess_window_xy",
           "must be > 0");
   require(guess_window_theta > 0.0 && std::isfinite(guess_window_theta), o, "guess_window_theta",
@@ -196,8 +219,29 @@ RegistrationResult Registrar::register_impl(
       target.push_back(p);
     }
   }
-  const registration::IcpResult icp =
-      registration::icp_point_to_line(icp_points, target, found.pose, options_.icp);
+  registration::IcpResult icp;
+  if (options_.icp_backend == IcpBackend::kOurs) {
+    icp = registration::icp_point_to_line(icp_points, target, found.pose, options_.icp);
+  } else {
+#ifdef SENSORNET_HAVE_PCL
+    registration::PclIcpOptions pcl;
+    pcl.variant = options_.icp_backend == IcpBackend::kPclGicp ? registration::PclVariant::kGicp
+                                                               : registration::PclVariant::kIcp;
+    pcl.max_correspondence_distance = options_.icp.max_correspondence_distance;
+    pcl.inlier_distance = options_.icp.min_correspondence_distance;
+    icp = registration::icp_pcl(icp_points, target, found.pose, pcl);
+    // PCL reports no information matrix: the gate's covariance and degeneracy come from
+    // one evaluation of ours at PCL's pose (its step is discarded).
+    registration::IcpOptions one = options_.icp;
+    one.max_iterations = 1;
+    one.max_correspondence_distance = one.min_correspondence_distance;
+    const registration::IcpResult at =
+        registration::icp_point_to_line(icp_points, target, icp.pose, one);
+    icp.covariance = at.covariance;
+    icp.degeneracy = at.degeneracy;
+    icp.rms_error = at.rms_error;
+#endif
+  }
   r.icp_seconds = seconds_since(icp_start);
   r.icp_iterations = icp.iterations;
   r.rms = icp.rms_error;

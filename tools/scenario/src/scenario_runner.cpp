@@ -69,6 +69,7 @@ slam::FastSlamOptions slam_options(const ScenarioSpec& spec) {
   slam::FastSlamOptions o;
   o.particles = static_cast<int>(spec.run.robot_particles);
   o.seed = spec.robot.seed;
+  o.use_sensor_maps = spec.run.robot_uses_sensor_maps;
   return o;
 }
 
@@ -142,7 +143,18 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
       core.on_local_map(local, t);
     }
     core.on_robot_map(map, t);
-    core.step(t);
+    const auto changed = core.step(t);
+    if (spec.run.robot_uses_sensor_maps && !changed.empty()) {
+      std::vector<slam::PlacedSensorMap> placed;
+      for (const auto& [id, r] : core.sensors()) {
+        const OccupancyGrid* m = r.map_for_use();
+        if (r.state == RegistrationState::kLocked && m != nullptr)
+          placed.push_back({*m, r.estimate.pose});
+      }
+      slam.set_sensor_evidence(
+          placed.empty() ? nullptr
+                         : std::make_shared<slam::SensorEvidence>(slam.options().map, placed));
+    }
     for (const auto& [id, r] : core.sensors()) {
       uint64_t& seen = attempts_seen[id];
       if (r.attempts == seen) continue;

@@ -186,6 +186,7 @@ RunSpec read_run(const ConfigNode& root) {
     r.max_wall_time_s = node.require<double>("max_wall_time_s", kPositive);
   }
   r.register_against_world = node.get("register_against_world", r.register_against_world);
+  r.robot_uses_sensor_maps = node.get("robot_uses_sensor_maps", r.robot_uses_sensor_maps);
   return r;
 }
 

@@ -77,6 +77,14 @@ enum class RejectReason {
 };
 std::string_view to_string(RejectReason reason);
 
+// The refinement after the global match: ours (point-to-line, icp.hpp), or PCL's ICP or
+// GICP (pcl_icp.hpp; only in builds with PCL). Ours is the default: on the csm protocol it
+// is more accurate than every PCL variant and 4x faster than PCL's ICP
+// (docs/benchmarks.md, iii).
+enum class IcpBackend { kOurs, kPclIcp, kPclGicp };
+std::string_view to_string(IcpBackend backend);
+bool icp_backend_available(IcpBackend backend);
+
 struct RegistrationOptions {
   registration::GlobalSearchOptions search;
   // ICP on map cells: the points sit on a 5 cm lattice, so correspondences flip between
@@ -88,6 +96,7 @@ struct RegistrationOptions {
     o.rotation_epsilon = 1e-4;
     return o;
   }();
+  IcpBackend icp_backend = IcpBackend::kOurs;
   QualityThresholds gate;
   // Last, sub-cell refinement on the robot walls' likelihood field (field_refinement.hpp),
   // from ICP's pose and from the global match's; the better one is the answer.

@@ -83,6 +83,9 @@ struct RunSpec {
   // Register the sensors against the ground-truth world instead of the robot's SLAM map:
   // a diagnostic that separates the registration's own error from the robot map's.
   bool register_against_world = false;
+  // The robot's FastSLAM also weighs its particles by the locked sensors' maps placed at
+  // their estimates (slam.use_sensor_maps: the original system's "mutual" correction).
+  bool robot_uses_sensor_maps = false;
 };
 
 struct ScenarioSpec {
