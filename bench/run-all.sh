@@ -20,3 +20,5 @@ if [ -x "$BUILD/bench/registration/sensornet-icp-bench" ]; then
 else
   echo "skipped: PCL not found (deploy/install-deps.sh installs libpcl-dev)"
 fi
+echo "== fusion_server scenarios (i) rooms-loop and (ii) intel-20, end to end"
+bench/scenario/run_scenarios.sh "$BUILD" --against-world

@@ -14,3 +14,13 @@ target_compile_definitions(scenario_runner_test PRIVATE
   SENSORNET_SCENARIO_BIN="$<TARGET_FILE:sensornet-scenario>")
 add_dependencies(scenario_runner_test sensornet-scenario)
 sensornet_cli_tests(sensornet-scenario)
+
+# Scenario (ii) from its committed file through the binary, cut to its first 500 simulated
+# seconds (the whole run takes ~3 minutes: bench/scenario/run_scenarios.sh): the contract
+# files are written and no sensor that locked is wrong.
+add_test(NAME scenario.intel20_first_500s
+  COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:sensornet-scenario>
+          -DSCENARIO=${PROJECT_SOURCE_DIR}/deploy/scenarios/intel-20.yaml
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/intel20-500s
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/run_intel20.cmake)
+set_tests_properties(scenario.intel20_first_500s PROPERTIES TIMEOUT 300)

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <optional>
 
 #include "sensornet/app/logging.hpp"
 #include "sensornet/config/config_node.hpp"
@@ -20,17 +21,26 @@ int main(int argc, char** argv) {
   std::filesystem::path out = "scenario_out";
   std::string log_level = "info";
   bool quiet = false;
+  std::optional<double> end_time;
+  bool against_world = false;
   cli.add_option("scenario", file, "scenario YAML")->required()->check(CLI::ExistingFile);
   cli.add_option("--out", out,
                  "output directory (sensors.csv, global.*, trajectory.txt, summary.json)");
   cli.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   cli.add_flag("--quiet", quiet, "no progress line");
+  cli.add_option("--end-time", end_time,
+                 "stop after this many simulated seconds (overrides run.end_time_s)")
+      ->check(CLI::PositiveNumber);
+  cli.add_flag("--against-world", against_world,
+               "register against the true world, not the robot's map (run.register_against_world)");
   CLI11_PARSE(cli, argc, argv);
   app::setup_logging("sensornet-scenario", log_level);
 
   scenario::ScenarioSpec spec;
   try {
     spec = scenario::load_scenario(file);
+    if (end_time) spec.run.end_time_s = *end_time;
+    if (against_world) spec.run.register_against_world = true;
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "sensornet-scenario: %s\n", e.what());
     return 2;
@@ -58,6 +68,10 @@ int main(int argc, char** argv) {
         std::printf("%9.1f", *s.locked_after_s);
       } else {
         std::printf("%9s", "-");
+      }
+      if (s.baseline) {
+        std::printf("  (original method, point-to-point ICP from the guess: %.1f mm)",
+                    1e3 * s.baseline_position_error);
       }
       std::printf(" %s\n", s.last_rejection.c_str());
     }

@@ -16,6 +16,8 @@
 #include "sensornet/eval/metrics.hpp"
 #include "sensornet/fusion/map_outputs.hpp"
 #include "sensornet/geometry/pose2d.hpp"
+#include "sensornet/registration/global_search.hpp"
+#include "sensornet/registration/icp.hpp"
 #include "sensornet/robot_sim/simulated_robot.hpp"
 #include "sensornet/sim/simulated_lidar.hpp"
 
@@ -238,6 +240,7 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
   result.robot_map = slam.map();
   result.robot_map.map_id = "robot";
   result.global_map = *core.global_map(start + result.simulated_s);
+  const std::vector<Point2D> robot_walls = registration::occupied_points(result.robot_map);
   for (const FixedSensor& f : sensors) {
     const fusion::SensorRecord& r = core.sensors().at(f.spec.id);
     SensorOutcome o;
@@ -253,6 +256,17 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
       o.heading_error = std::abs(geometry::wrap_angle(r.estimate.pose.theta - o.truth.theta));
     }
     if (r.locked_at) o.locked_after_s = *r.locked_at - start;
+    if (o.guess && r.local_map) {
+      registration::IcpOptions icp;
+      icp.metric = registration::IcpMetric::kPointToPoint;
+      icp.kernel = registration::RobustKernel::kNone;
+      icp.trim_fraction = 1.0;
+      const registration::IcpResult b = registration::icp_point_to_line(
+          registration::occupied_points(*r.local_map), robot_walls, *o.guess, icp);
+      o.baseline = b.pose;
+      o.baseline_position_error = std::hypot(b.pose.x - o.truth.x, b.pose.y - o.truth.y);
+      o.baseline_heading_error = std::abs(geometry::wrap_angle(b.pose.theta - o.truth.theta));
+    }
     if (!r.last_result.accepted) o.last_rejection = r.last_result.detail;
     result.sensors.push_back(std::move(o));
   }
@@ -317,7 +331,7 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
   fusion::write_global_map_files(dir, result.global_map, drawn);
 
   nlohmann::json sensors = nlohmann::json::array();
-  std::vector<double> locked_errors, locked_heading;
+  std::vector<double> locked_errors, locked_heading, baseline_errors, baseline_heading;
   std::size_t locked = 0, wrong = 0;
   for (const SensorOutcome& s : result.sensors) {
     nlohmann::json j = {{"id", s.id},
@@ -331,6 +345,12 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
       j["heading_error_deg"] = s.heading_error * 180.0 / M_PI;
     }
     if (s.locked_after_s) j["locked_after_s"] = *s.locked_after_s;
+    if (s.baseline) {
+      j["baseline_point_to_point_icp"] = {
+          {"pose", pose_json(*s.baseline)},
+          {"position_error_m", s.baseline_position_error},
+          {"heading_error_deg", s.baseline_heading_error * 180.0 / M_PI}};
+    }
     j["last_registration"] = {
         {"accepted", s.last.accepted},
         {"search_pose", pose_json(s.last.search_pose)},
@@ -347,6 +367,10 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
         {"icp_converged", s.last.icp_converged},
         {"points", s.last.points}};
     if (!s.last_rejection.empty()) j["last_rejection"] = s.last_rejection;
+    if (s.baseline) {
+      baseline_errors.push_back(s.baseline_position_error);
+      baseline_heading.push_back(s.baseline_heading_error * 180.0 / M_PI);
+    }
     if (s.state == RegistrationState::kLocked) {
       ++locked;
       locked_errors.push_back(s.position_error);
@@ -387,6 +411,9 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
       {"locked_wrong", wrong},
       {"position_error_m", summarize(locked_errors)},
       {"heading_error_deg", summarize(locked_heading)},
+      {"baseline_point_to_point_icp",
+       {{"position_error_m", summarize(baseline_errors)},
+        {"heading_error_deg", summarize(baseline_heading)}}},
       {"robot", robot},
       {"timings",
        {{"simulated_s", result.simulated_s},

@@ -33,7 +33,13 @@ struct SensorOutcome {
   double heading_error = 0.0;            // rad, absolute
   uint64_t attempts = 0;
   fusion::RegistrationResult last;  // the last registration's figures (diagnostics)
-  std::string last_rejection;       // the gate's reason at the last failed try
+  // The original system's method on the same final maps, as the baseline: point-to-point
+  // ICP of the local map's walls against the robot map's, from the guess (sensors with a
+  // guess only).
+  std::optional<Pose2D> baseline;
+  double baseline_position_error = 0.0;
+  double baseline_heading_error = 0.0;
+  std::string last_rejection;  // the gate's reason at the last failed try
 };
 
 struct ScenarioResult {
