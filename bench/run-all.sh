@@ -20,3 +20,5 @@ if [ -x "$BUILD/bench/registration/sensornet-icp-bench" ]; then
 else
   echo "skipped: PCL not found (deploy/install-deps.sh installs libpcl-dev)"
 fi
+echo "== whole registration of one sensor (global search + ICP + refinement) vs the 20 ms target"
+"$BUILD/bench/registration/sensornet-registration-bench"   # 20 sensors x 3 rounds, every backend built

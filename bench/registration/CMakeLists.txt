@@ -19,6 +19,23 @@ if(SENSORNET_BUILD_TESTS)
   set_tests_properties(bench.global_search_quick PROPERTIES TIMEOUT 300)
 endif()
 
+# Whole registration of one sensor (fusion::Registrar: global search + ICP + sub-cell
+# refinement + gate) against the issue's 20 ms target, for each available ICP backend.
+add_executable(sensornet-registration-bench registration_bench.cpp)
+target_link_libraries(sensornet-registration-bench PRIVATE sensornet_fusion
+                      sensornet_sensor_core sensornet_sim sensornet_worlds sensornet_logs
+                      CLI11::CLI11)
+target_compile_definitions(sensornet-registration-bench
+                           PRIVATE SENSORNET_SHARED_DATA="${SENSORNET_SHARED_DATA}")
+sensornet_warnings(sensornet-registration-bench)
+if(SENSORNET_BUILD_TESTS)
+  add_test(NAME bench.registration_quick COMMAND sensornet-registration-bench --quick)
+  set_tests_properties(bench.registration_quick PROPERTIES TIMEOUT 300)
+  add_test(NAME sensornet-registration-bench.version COMMAND sensornet-registration-bench --version)
+  set_tests_properties(sensornet-registration-bench.version PROPERTIES PASS_REGULAR_EXPRESSION
+                       "^sensornet ${PROJECT_VERSION}")
+endif()
+
 # sensornet-icp-bench: our ICP against PCL's ICP / point-to-plane ICP / GICP on the csm
 # protocol (laserazosSM3, shared data). Built only when sensornet_icp_pcl is (PCL found).
 if(NOT TARGET sensornet_icp_pcl)
