@@ -20,5 +20,7 @@ if [ -x "$BUILD/bench/registration/sensornet-icp-bench" ]; then
 else
   echo "skipped: PCL not found (deploy/install-deps.sh installs libpcl-dev)"
 fi
+echo "== whole registration of one sensor (global search + ICP + refinement) vs the 20 ms target"
+"$BUILD/bench/registration/sensornet-registration-bench"   # 20 sensors x 3 rounds, every backend built
 echo "== fusion_server scenarios (i) rooms-loop and (ii) intel-20, end to end"
 bench/scenario/run_scenarios.sh "$BUILD" --against-world

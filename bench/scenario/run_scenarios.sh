@@ -15,7 +15,9 @@ run() {  # name file [run overrides]
   local name=$1 file=$2 extra=${3:-}
   local yaml="$OUT/$name.yaml"
   # The scenario with absolute paths (so it may live elsewhere) and optional run overrides.
-  sed -e "s|^\(  *\)\(carmen\|yaml\|image\): \([^/ ][^ ]*\)|\1\2: $(cd "$(dirname "$file")" && pwd)/\3|" "$file" > "$yaml"
+  local dir
+  dir=$(cd "$(dirname "$file")" && pwd)
+  sed -E "s@^( +)(carmen|yaml|image): ([^/ ][^ ]*)@\\1\\2: $dir/\\3@" "$file" > "$yaml"
   if [ -n "$extra" ]; then
     sed -i '/^run:/,$d' "$yaml"
     printf "run:\n%s\n" "$extra" >> "$yaml"

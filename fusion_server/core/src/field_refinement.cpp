@@ -10,6 +10,7 @@ void FieldRefinementOptions::validate() const {
   if (!(node_spacing > 0.0))
     throw std::invalid_argument("FieldRefinementOptions.node_spacing: must be > 0");
   if (!(sigma > 0.0)) throw std::invalid_argument("FieldRefinementOptions.sigma: must be > 0");
+  if (stride < 1) throw std::invalid_argument("FieldRefinementOptions.stride: must be >= 1");
   for (const Stage& s : stages) {
     if (!(s.step_xy > 0.0) || !(s.step_theta > 0.0) || s.half < 0)
       throw std::invalid_argument("FieldRefinementOptions.stages: steps must be > 0, half >= 0");
@@ -71,8 +72,12 @@ double LikelihoodField::score(const std::vector<Point2D>& points, const Pose2D& 
   return sum / static_cast<double>(points.size());
 }
 
-FieldRefinement refine_on_field(const LikelihoodField& field, const std::vector<Point2D>& points,
-                                const Pose2D& start, const FieldRefinementOptions& options) {
+FieldRefinement refine_on_field(const LikelihoodField& field,
+                                const std::vector<Point2D>& all_points, const Pose2D& start,
+                                const FieldRefinementOptions& options) {
+  std::vector<Point2D> points;
+  for (std::size_t i = 0; i < all_points.size(); i += static_cast<std::size_t>(options.stride))
+    points.push_back(all_points[i]);
   FieldRefinement best{start, field.score(points, start)};
   for (const FieldRefinementOptions::Stage& stage : options.stages) {
     const Pose2D centre = best.pose;

@@ -28,7 +28,15 @@ struct FieldRefinementOptions {
     double step_theta;  // rad
     int half;           // steps either side
   };
-  std::vector<Stage> stages = {{0.01, 0.0035, 4}, {0.004, 0.0012, 3}, {0.0015, 0.0005, 3}};
+  // 343 + 125 + 125 poses cover +-3 cm / +-0.6 deg to 1.5 mm / 0.03 deg (the global match
+  // is within half a 5 cm cell and a fraction of a degree, and ICP closer).
+  std::vector<Stage> stages = {{0.01, 0.002, 3}, {0.004, 0.0008, 2}, {0.0015, 0.0003, 2}};
+  // Every this many-th point is scored (1 = all): a scan's beams are 1-2 cm apart at the
+  // ranges that matter, far denser than the field's detail, and half the points halve the
+  // cost. A stride keeps the scan's own weighting (near walls, which are the most accurate,
+  // have the most points); centroids per cell instead weighed far, noisy walls up and cost
+  // accuracy in the rooms scenario (mean 28.9 -> 34.0 mm).
+  int stride = 2;
   void validate() const;
 };
 
