@@ -1,12 +1,5 @@
 # Global search with no initial guess (issue 5): ms per search, speed-up against the
 # previous path in the same run, accuracy. Not a ctest except the --quick run.
-if(NOT SENSORNET_SHARED_DATA)
-  if(EXISTS "${PROJECT_SOURCE_DIR}/../shared/data")
-    set(SENSORNET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
-  else()
-    set(SENSORNET_SHARED_DATA "/work/shared/data")
-  endif()
-endif()
 add_executable(sensornet-global-search-bench global_search_bench.cpp)
 target_link_libraries(sensornet-global-search-bench PRIVATE sensornet_global_search
                       sensornet_sensor_core sensornet_sim sensornet_worlds sensornet_logs

@@ -3,7 +3,7 @@
 // &median) exactly as FusionCore calls it for a sensor with no guess.
 //
 // N simulated URG-04LX sensors (default 20) stand at poses of the Intel trajectory (spread
-// over the log like tests/fusion/fusion_fixtures.hpp's trajectory_poses; seed + i seeds
+// over the log like tests/support/intel_sensor_fixtures.hpp's trajectory_poses; seed + i seeds
 // sensor i's noise). Each builds its local map from 30 scans (sensor_node's LocalMapper,
 // 0.1 s apart) and a ScanMedian from the next 40 scans (0.5 s apart, the median's
 // min_interval). One Registrar per backend is built once from the Intel ground-truth map

@@ -1,13 +1,5 @@
 # Trajectory evaluation tests. Suites are named Eval* (`ctest -R ^Eval`); the real-data
 # tests read SENSORNET_SHARED_DATA/carmen and skip when it is absent.
-if(NOT SENSORNET_SHARED_DATA)
-  if(EXISTS "${PROJECT_SOURCE_DIR}/../shared/data")
-    set(SENSORNET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
-  else()
-    set(SENSORNET_SHARED_DATA "/work/shared/data")
-  endif()
-endif()
-
 sensornet_test(eval_test
   trajectory_io_test.cpp
   association_test.cpp

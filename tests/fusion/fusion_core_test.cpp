@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "fusion_fixtures.hpp"
+#include "intel_sensor_fixtures.hpp"
 #include "sensornet/fusion/fusion_state_store.hpp"
 #include "sensornet/geometry/pose2d.hpp"
 

@@ -8,7 +8,7 @@
 
 #include <cstdio>
 
-#include "fusion_fixtures.hpp"
+#include "intel_sensor_fixtures.hpp"
 #include "sensornet/geometry/pose2d.hpp"
 
 namespace sensornet::fusion {

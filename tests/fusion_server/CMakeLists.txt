@@ -1,4 +1,3 @@
-set(SENSORNET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
 
 # The options parser is part of the binary, not a library: compiled in here.
 sensornet_test(fusion_server_options_test options_test.cpp

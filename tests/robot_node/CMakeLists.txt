@@ -1,4 +1,3 @@
-set(SENSORNET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
 
 sensornet_test(robot_node_live_test robot_node_live_test.cpp)
 target_link_libraries(robot_node_live_test PRIVATE sensornet_sim_robot)

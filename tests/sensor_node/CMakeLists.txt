@@ -1,4 +1,3 @@
-set(SENSORNET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
 
 sensornet_test(sensor_local_mapper_test local_mapper_test.cpp)
 target_link_libraries(sensor_local_mapper_test PRIVATE sensornet_sensor_core sensornet_sim sensornet_worlds)

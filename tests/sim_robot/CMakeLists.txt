@@ -1,11 +1,5 @@
 # The simulated robot: odometry noise statistics, paths, scans and distortion, the
 # CARMEN reference trajectory, the node's YAML, and the node over DDS.
-if(EXISTS "${PROJECT_SOURCE_DIR}/../shared/data")
-  set(SENSORNET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
-else()
-  set(SENSORNET_SHARED_DATA "/work/shared/data")
-endif()
-
 sensornet_test(sim_robot_test simulated_robot_test.cpp)
 target_link_libraries(sim_robot_test PRIVATE sensornet_sim_robot)
 

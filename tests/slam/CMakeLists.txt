@@ -1,4 +1,3 @@
-set(SENSORNET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
 
 sensornet_test(slam_test scan_matcher_test.cpp cow_and_resampling_test.cpp)
 sensornet_test(fastslam_test fastslam_test.cpp scan_preprocess_test.cpp sensor_evidence_test.cpp)

@@ -1,11 +1,3 @@
-if(NOT SENSORNET_SHARED_DATA)
-  if(EXISTS "${PROJECT_SOURCE_DIR}/../shared/data")
-    set(SENSORNET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
-  else()
-    set(SENSORNET_SHARED_DATA "/work/shared/data")
-  endif()
-endif()
-
 sensornet_test(global_search_test global_search_test.cpp)
 target_link_libraries(global_search_test PRIVATE sensornet_global_search sensornet_sensor_core
                       sensornet_sim sensornet_worlds sensornet_logs)

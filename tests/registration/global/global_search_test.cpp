@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "intel_sensor_fixtures.hpp"
 #include "local_mapper.hpp"
 #include "sensornet/geometry/pose2d.hpp"
 #include "sensornet/logs/carmen_reader.hpp"
@@ -21,13 +22,9 @@
 namespace sensornet::registration {
 namespace {
 
-const char* kIntel = SENSORNET_SHARED_DATA "/carmen/intel-corrected.log.gz";
+using fusion::testing::intel;
+using fusion::testing::trajectory_poses;
 constexpr double kDeg = M_PI / 180.0;
-
-const OccupancyGrid& intel() {
-  static const OccupancyGrid g = worlds::map_carmen_log(kIntel);
-  return g;
-}
 
 const GlobalSearcher& searcher() {
   static const GlobalSearcher s = [] {
@@ -39,17 +36,6 @@ const GlobalSearcher& searcher() {
     return g;
   }();
   return s;
-}
-
-// Poses the robot really stood at (so in free space), spread over the log.
-std::vector<Pose2D> trajectory_poses(std::size_t count) {
-  std::vector<Pose2D> all;
-  logs::CarmenReader reader(kIntel);
-  while (auto r = reader.next_scan()) all.push_back(r->pose);
-  std::vector<Pose2D> out;
-  for (std::size_t i = 0; i < count; ++i)
-    out.push_back(all[(2 * i + 1) * all.size() / (2 * count)]);
-  return out;
 }
 
 OccupancyGrid local_map(const OccupancyGrid& world_grid, const Pose2D& pose, uint64_t seed,

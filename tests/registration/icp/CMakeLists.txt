@@ -1,13 +1,5 @@
 # ICP refinement tests. The csm protocol test reads SENSORNET_SHARED_DATA/icp and skips
 # when it is absent.
-if(NOT SENSORNET_SHARED_DATA)
-  if(EXISTS "${PROJECT_SOURCE_DIR}/../shared/data")
-    set(SENSORNET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
-  else()
-    set(SENSORNET_SHARED_DATA "/work/shared/data")
-  endif()
-endif()
-
 sensornet_test(icp_test point_grid_index_test.cpp icp_synthetic_test.cpp icp_csm_protocol_test.cpp)
 find_package(ZLIB REQUIRED)
 target_link_libraries(icp_test PRIVATE sensornet_icp sensornet_logs ZLIB::ZLIB)

@@ -1,5 +1,5 @@
 #pragma once
-// Shared by the fusion tests: the Intel lab world, poses a sensor could stand at, and a
+// Shared by the fusion and registration tests: the Intel lab world, poses a sensor could stand at, and a
 // simulated URG-04LX local map built by sensor_node's own mapper.
 
 #include <memory>
