@@ -13,3 +13,4 @@ target_link_libraries(sensornet-world PRIVATE sensornet_worlds sensornet_scenari
   sensornet_app CLI11::CLI11)
 sensornet_warnings(sensornet-world)
 add_subdirectory(eval)
+add_subdirectory(mcap)

@@ -1,0 +1,83 @@
+#pragma once
+// MCAP reader. Reader uses the index (Footer -> Summary -> Chunk Indexes) and reads only the
+// chunks it needs; files without a summary are scanned once. recover() scans from the start
+// and hands out every complete message before the first damage.
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sensornet/mcap/types.hpp"
+
+namespace sensornet::mcap {
+
+struct ReadOptions {
+  std::vector<std::string> topics;                        // empty: all
+  Timestamp start = 0;                                    // log_time >= start
+  Timestamp end = std::numeric_limits<Timestamp>::max();  // log_time <= end
+};
+
+// Return false to stop.
+using MessageCallback = std::function<bool(const Message&)>;
+
+class Reader {
+ public:
+  // Opens and reads the summary. Throws Error naming the file and offset when the file is not
+  // MCAP, is truncated (no footer) or its summary is damaged.
+  explicit Reader(std::filesystem::path file);
+
+  const Header& header() const { return header_; }
+  const std::map<std::uint16_t, Schema>& schemas() const { return schemas_; }
+  const std::map<std::uint16_t, Channel>& channels() const { return channels_; }
+  const Statistics& statistics() const { return stats_; }
+  const std::vector<ChunkIndex>& chunk_indexes() const { return chunk_indexes_; }
+  // True when the summary came from the file's own Summary section (no scan needed).
+  bool indexed() const { return indexed_; }
+  std::uint64_t file_size() const { return size_; }
+  const std::filesystem::path& file() const { return file_; }
+
+  // Messages in log-time order (ties in file order). Throws Error (file, chunk offset) on a
+  // damaged chunk: a CRC mismatch, bad compression, a malformed record.
+  void for_each_message(const ReadOptions& options, const MessageCallback& callback);
+  std::vector<Message> read_messages(const ReadOptions& options = {});
+
+ private:
+  void read_summary(std::uint64_t summary_start, std::uint64_t summary_end);
+  void scan();  // no summary: one linear pass
+
+  std::filesystem::path file_;
+  std::ifstream in_;
+  std::uint64_t size_ = 0;
+  Header header_;
+  std::map<std::uint16_t, Schema> schemas_;
+  std::map<std::uint16_t, Channel> channels_;
+  Statistics stats_;
+  std::vector<ChunkIndex> chunk_indexes_;
+  bool indexed_ = false;
+};
+
+struct RecoverResult {
+  Header header;
+  std::map<std::uint16_t, Schema> schemas;
+  std::map<std::uint16_t, Channel> channels;
+  Statistics statistics;  // of the recovered messages (chunk_count: complete chunks)
+  std::map<std::string, std::uint32_t> chunk_compressions;  // compression -> complete chunks
+  bool complete = false;  // the whole file is intact, footer and magic included
+  // When !complete: where the damage starts and what it is ("file: offset N: ...").
+  std::optional<std::uint64_t> damage_offset;
+  std::string error;
+};
+
+// Scans `file` from the start; `callback` (optional) receives every complete message in file
+// order up to the first damage. Never throws for damaged contents (only for a file that
+// cannot be opened, as Error); the damage is described in the result.
+RecoverResult recover(const std::filesystem::path& file,
+                      const std::function<void(const Message&)>& callback = {});
+
+}  // namespace sensornet::mcap

@@ -1,0 +1,549 @@
+#include "sensornet/mcap/reader.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <set>
+#include <system_error>
+
+#include "format.hpp"
+
+namespace sensornet::mcap {
+
+using detail::Malformed;
+
+namespace {
+
+const std::string kRecoverHint = " (sensornet-info --recover reads every complete message)";
+
+std::ifstream open_file(const std::filesystem::path& file, std::uint64_t& size) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Error(file, std::string("cannot open: ") + std::strerror(errno));
+  std::error_code ec;
+  size = std::filesystem::file_size(file, ec);
+  if (ec) throw Error(file, "cannot stat: " + ec.message());
+  return in;
+}
+
+std::vector<std::uint8_t> read_at(std::ifstream& in, const std::filesystem::path& file,
+                                  std::uint64_t offset, std::uint64_t n) {
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(n));
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(offset));
+  in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(n));
+  if (static_cast<std::uint64_t>(in.gcount()) != n) {
+    throw Error(file, offset, "read of " + std::to_string(n) + " bytes failed");
+  }
+  return out;
+}
+
+std::string op_label(std::uint8_t op) {
+  char text[48];
+  std::snprintf(text, sizeof text, "%s (opcode 0x%02x)", detail::op_name(op), op);
+  return text;
+}
+
+void count(Statistics& stats, const Message& m) {
+  if (stats.message_count == 0) {
+    stats.message_start_time = stats.message_end_time = m.log_time;
+  } else {
+    stats.message_start_time = std::min(stats.message_start_time, m.log_time);
+    stats.message_end_time = std::max(stats.message_end_time, m.log_time);
+  }
+  ++stats.message_count;
+  ++stats.channel_message_counts[m.channel_id];
+}
+
+// One pass from the start of the file, checking framing, chunk CRCs and the data CRC.
+// Stops at the first damage and describes it; hands out only complete, verified contents
+// (plus the decodable prefix of a chunk cut off by the end of the file).
+struct LinearScan {
+  const std::filesystem::path& file;
+  std::ifstream& in;
+  std::uint64_t size;
+  std::function<void(const Schema&)> on_schema;
+  std::function<void(const Channel&)> on_channel;
+  std::function<void(Message&&)> on_message;
+  std::function<void(const ChunkIndex&)> on_chunk;
+
+  LinearScan(const std::filesystem::path& file_, std::ifstream& in_, std::uint64_t size_,
+             std::function<void(const Schema&)> on_schema_,
+             std::function<void(const Channel&)> on_channel_,
+             std::function<void(Message&&)> on_message_,
+             std::function<void(const ChunkIndex&)> on_chunk_)
+      : file(file_),
+        in(in_),
+        size(size_),
+        on_schema(std::move(on_schema_)),
+        on_channel(std::move(on_channel_)),
+        on_message(std::move(on_message_)),
+        on_chunk(std::move(on_chunk_)) {}
+
+  Header header;
+  bool complete = false;
+  std::optional<std::uint64_t> damage_offset;
+  std::string damage_what;  // the damage, without file and offset
+  std::string error;        // "file: offset N: what"
+
+  void damage(std::uint64_t offset, const std::string& text) {
+    damage_offset = offset;
+    damage_what = text;
+    error = Error(file, offset, text).what();
+  }
+
+  void deliver(detail::DecodedChunk& chunk) {
+    for (const Schema& s : chunk.schemas) on_schema(s);
+    for (const Channel& c : chunk.channels) on_channel(c);
+    for (Message& m : chunk.messages) on_message(std::move(m));
+  }
+
+  void run() {
+    if (size < detail::kMagic.size()) {
+      damage(0, "not an MCAP file: only " + std::to_string(size) + " bytes");
+      return;
+    }
+    const auto magic = read_at(in, file, 0, detail::kMagic.size());
+    if (!std::equal(magic.begin(), magic.end(), detail::kMagic.begin())) {
+      damage(0, "not an MCAP file: bad magic");
+      return;
+    }
+    std::uint32_t data_crc = detail::crc32_update(0xFFFFFFFFu, magic);
+    std::uint64_t pos = detail::kMagic.size();
+    bool seen_header = false;
+    bool in_summary = false;
+    while (true) {
+      if (pos == size) {
+        damage(pos, std::string("the file ends here, ") +
+                        (in_summary ? "inside the summary section" : "inside the data section") +
+                        ", without a footer: truncated");
+        return;
+      }
+      if (size - pos < detail::kRecordHeader) {
+        damage(pos, "truncated record header (" + std::to_string(size - pos) + " of 9 bytes)");
+        return;
+      }
+      const auto head = read_at(in, file, pos, detail::kRecordHeader);
+      detail::Cursor hc(head);
+      const std::uint8_t op = hc.u8();
+      const std::uint64_t len = hc.u64();
+      if (op == 0 || (op > detail::kDataEnd && op < 0x80)) {
+        damage(
+            pos, "unknown record opcode 0x" + [&] {
+              char t[8];
+              std::snprintf(t, sizeof t, "%02x", op);
+              return std::string(t);
+            }() + " (corrupt data)");
+        return;
+      }
+      if (!seen_header && op != detail::kHeader) {
+        damage(pos, "the first record is " + op_label(op) + ", not a Header");
+        return;
+      }
+      const std::uint64_t available = size - pos - detail::kRecordHeader;
+      if (len > available) {
+        std::string what = op_label(op) + " record of " + std::to_string(len) +
+                           " bytes runs past the end of the file at offset " +
+                           std::to_string(size) + ": truncated";
+        if (op == detail::kChunk && !in_summary) {
+          what += "; " + std::to_string(recover_partial_chunk(pos, available)) +
+                  " messages recovered from the chunk's complete part";
+        }
+        damage(pos, what);
+        return;
+      }
+      if (op == detail::kChunk && len > detail::kMaxChunkUncompressed) {
+        damage(pos, "Chunk record claims " + std::to_string(len) + " bytes (corrupt length)");
+        return;
+      }
+      const auto content = read_at(in, file, pos + detail::kRecordHeader, len);
+      try {
+        switch (op) {
+          case detail::kHeader:
+            header = detail::parse_header(content);
+            seen_header = true;
+            break;
+          case detail::kSchema:
+            if (!in_summary) on_schema(detail::parse_schema(content));
+            break;
+          case detail::kChannel:
+            if (!in_summary) on_channel(detail::parse_channel(content));
+            break;
+          case detail::kMessage:
+            if (!in_summary) on_message(detail::parse_message(content));
+            break;
+          case detail::kChunk: {
+            if (in_summary) break;
+            detail::DecodedChunk chunk = detail::decode_chunk(content);
+            ChunkIndex ci;
+            ci.message_start_time = chunk.record.message_start_time;
+            ci.message_end_time = chunk.record.message_end_time;
+            ci.chunk_start_offset = pos;
+            ci.chunk_length = detail::kRecordHeader + len;
+            ci.compression = chunk.record.compression;
+            ci.compressed_size = chunk.record.records_size;
+            ci.uncompressed_size = chunk.record.uncompressed_size;
+            deliver(chunk);
+            on_chunk(ci);
+            break;
+          }
+          case detail::kDataEnd: {
+            detail::Cursor c(content);
+            const std::uint32_t stored = c.u32();
+            const std::uint32_t computed = data_crc ^ 0xFFFFFFFFu;
+            if (stored != 0 && stored != computed) {
+              char t[96];
+              std::snprintf(t, sizeof t,
+                            "data section CRC mismatch (stored 0x%08x, computed 0x%08x)", stored,
+                            computed);
+              damage(pos, t);
+              return;
+            }
+            in_summary = true;
+            break;
+          }
+          case detail::kFooter: {
+            if (len != detail::kFooterContent) {
+              damage(pos, "Footer record has " + std::to_string(len) + " bytes, not 20");
+              return;
+            }
+            const std::uint64_t end = pos + detail::kRecordHeader + len;
+            if (size - end < detail::kMagic.size()) {
+              damage(end, "the closing magic is missing or cut short: truncated");
+              return;
+            }
+            const auto tail = read_at(in, file, end, detail::kMagic.size());
+            if (!std::equal(tail.begin(), tail.end(), detail::kMagic.begin())) {
+              damage(end, "bad closing magic");
+              return;
+            }
+            if (end + detail::kMagic.size() != size) {
+              damage(end + detail::kMagic.size(), "unexpected bytes after the closing magic");
+              return;
+            }
+            complete = true;
+            return;
+          }
+          default: break;  // indexes, attachments, metadata, private records
+        }
+      } catch (const Malformed& e) {
+        damage(pos, op_label(op) + ": " + e.what());
+        return;
+      }
+      if (!in_summary) {
+        data_crc = detail::crc32_update(data_crc, head);
+        data_crc = detail::crc32_update(data_crc, content);
+      }
+      pos += detail::kRecordHeader + len;
+    }
+  }
+
+  // A chunk cut off by the end of the file: its complete leading records, unverified.
+  std::size_t recover_partial_chunk(std::uint64_t pos, std::uint64_t available) {
+    try {
+      const auto content = read_at(in, file, pos + detail::kRecordHeader, available);
+      const detail::ChunkRecord record = detail::parse_chunk(content, true);
+      const auto records =
+          detail::decompress_prefix(record.compression, record.records, record.uncompressed_size);
+      detail::DecodedChunk chunk;
+      detail::decode_records(records, chunk, true);
+      const std::size_t n = chunk.messages.size();
+      deliver(chunk);
+      return n;
+    } catch (const Malformed&) {
+      return 0;
+    }
+  }
+};
+
+}  // namespace
+
+Reader::Reader(std::filesystem::path file) : file_(std::move(file)) {
+  in_ = open_file(file_, size_);
+  constexpr std::uint64_t kMagicSize = detail::kMagic.size();
+  if (size_ < kMagicSize) {
+    throw Error(file_, 0, "not an MCAP file: only " + std::to_string(size_) + " bytes");
+  }
+  const auto magic = read_at(in_, file_, 0, kMagicSize);
+  if (!std::equal(magic.begin(), magic.end(), detail::kMagic.begin())) {
+    throw Error(file_, 0, "not an MCAP file: bad magic");
+  }
+  if (size_ - kMagicSize < detail::kRecordHeader) {
+    throw Error(file_, kMagicSize, "truncated: no Header record" + kRecoverHint);
+  }
+  {
+    const auto head = read_at(in_, file_, kMagicSize, detail::kRecordHeader);
+    detail::Cursor c(head);
+    const std::uint8_t op = c.u8();
+    const std::uint64_t len = c.u64();
+    if (op != detail::kHeader) {
+      throw Error(file_, kMagicSize, "the first record is " + op_label(op) + ", not a Header");
+    }
+    if (len > size_ - kMagicSize - detail::kRecordHeader) {
+      throw Error(file_, kMagicSize, "truncated Header record" + kRecoverHint);
+    }
+    try {
+      header_ = detail::parse_header(read_at(in_, file_, kMagicSize + detail::kRecordHeader, len));
+    } catch (const Malformed& e) {
+      throw Error(file_, kMagicSize, std::string("malformed Header: ") + e.what());
+    }
+  }
+
+  constexpr std::uint64_t kTail = detail::kRecordHeader + detail::kFooterContent + kMagicSize;
+  const std::string truncated =
+      "the file ends without its footer and closing magic (truncated, or its writer did not "
+      "finish)" +
+      kRecoverHint;
+  if (size_ < 2 * kMagicSize + kTail - kMagicSize) throw Error(file_, size_, truncated);
+  const std::uint64_t footer_pos = size_ - kTail;
+  const auto tail = read_at(in_, file_, footer_pos, kTail);
+  if (!std::equal(tail.end() - static_cast<std::ptrdiff_t>(kMagicSize), tail.end(),
+                  detail::kMagic.begin())) {
+    throw Error(file_, size_, truncated);
+  }
+  detail::Cursor fc(tail);
+  const std::uint8_t op = fc.u8();
+  const std::uint64_t len = fc.u64();
+  if (op != detail::kFooter || len != detail::kFooterContent) {
+    throw Error(file_, footer_pos, "no Footer record before the closing magic" + kRecoverHint);
+  }
+  const std::uint64_t summary_start = fc.u64();
+  const std::uint64_t summary_offset_start = fc.u64();
+  const std::uint32_t summary_crc = fc.u32();
+
+  if (summary_start == 0) {
+    scan();
+    return;
+  }
+  if (summary_start < kMagicSize || summary_start > footer_pos ||
+      (summary_offset_start != 0 &&
+       (summary_offset_start < summary_start || summary_offset_start > footer_pos))) {
+    throw Error(file_, footer_pos,
+                "Footer points outside the file (summary at " + std::to_string(summary_start) +
+                    ")" + kRecoverHint);
+  }
+  if (summary_crc != 0) {
+    const std::uint64_t crc_end = footer_pos + detail::kRecordHeader + 16;
+    const auto bytes = read_at(in_, file_, summary_start, crc_end - summary_start);
+    const std::uint32_t computed = detail::crc32(bytes);
+    if (computed != summary_crc) {
+      char t[112];
+      std::snprintf(t, sizeof t, "summary section CRC mismatch (stored 0x%08x, computed 0x%08x)",
+                    summary_crc, computed);
+      throw Error(file_, summary_start, t + kRecoverHint);
+    }
+  }
+  read_summary(summary_start, summary_offset_start != 0 ? summary_offset_start : footer_pos);
+}
+
+void Reader::read_summary(std::uint64_t summary_start, std::uint64_t summary_end) {
+  bool have_stats = false;
+  std::uint64_t pos = summary_start;
+  while (pos < summary_end) {
+    if (summary_end - pos < detail::kRecordHeader) {
+      throw Error(file_, pos, "summary record header cut short" + kRecoverHint);
+    }
+    const auto head = read_at(in_, file_, pos, detail::kRecordHeader);
+    detail::Cursor hc(head);
+    const std::uint8_t op = hc.u8();
+    const std::uint64_t len = hc.u64();
+    if (len > summary_end - pos - detail::kRecordHeader) {
+      throw Error(file_, pos,
+                  op_label(op) + " record runs past the summary section" + kRecoverHint);
+    }
+    const auto content = read_at(in_, file_, pos + detail::kRecordHeader, len);
+    try {
+      switch (op) {
+        case detail::kSchema: {
+          Schema s = detail::parse_schema(content);
+          schemas_[s.id] = std::move(s);
+          break;
+        }
+        case detail::kChannel: {
+          Channel c = detail::parse_channel(content);
+          channels_[c.id] = std::move(c);
+          break;
+        }
+        case detail::kStatistics:
+          stats_ = detail::parse_statistics(content);
+          have_stats = true;
+          break;
+        case detail::kChunkIndex: {
+          ChunkIndex ci = detail::parse_chunk_index(content);
+          if (ci.chunk_start_offset < detail::kMagic.size() || ci.chunk_length > summary_start ||
+              ci.chunk_start_offset > summary_start - ci.chunk_length) {
+            throw Malformed("points outside the data section (chunk at " +
+                            std::to_string(ci.chunk_start_offset) + ")");
+          }
+          chunk_indexes_.push_back(std::move(ci));
+          break;
+        }
+        default: break;
+      }
+    } catch (const Malformed& e) {
+      throw Error(file_, pos, "malformed " + op_label(op) + ": " + e.what() + kRecoverHint);
+    }
+    pos += detail::kRecordHeader + len;
+  }
+  if (!have_stats) {
+    // Without statistics the counts need every message: fall back to one pass.
+    schemas_.clear();
+    channels_.clear();
+    chunk_indexes_.clear();
+    scan();
+    return;
+  }
+  indexed_ = true;
+}
+
+void Reader::scan() {
+  Statistics stats;
+  LinearScan s{file_,
+               in_,
+               size_,
+               [&](const Schema& x) { schemas_[x.id] = x; },
+               [&](const Channel& x) { channels_[x.id] = x; },
+               [&](Message&& m) { count(stats, m); },
+               [&](const ChunkIndex& ci) { chunk_indexes_.push_back(ci); }};
+  s.run();
+  if (!s.complete) throw Error(file_, s.damage_offset.value_or(0), s.damage_what + kRecoverHint);
+  stats.schema_count = static_cast<std::uint16_t>(schemas_.size());
+  stats.channel_count = static_cast<std::uint32_t>(channels_.size());
+  stats.chunk_count = static_cast<std::uint32_t>(chunk_indexes_.size());
+  stats_ = stats;
+  indexed_ = false;
+}
+
+void Reader::for_each_message(const ReadOptions& options, const MessageCallback& callback) {
+  std::set<std::uint16_t> wanted;
+  for (const auto& [id, channel] : channels_) {
+    if (options.topics.empty() || std::find(options.topics.begin(), options.topics.end(),
+                                            channel.topic) != options.topics.end()) {
+      wanted.insert(id);
+    }
+  }
+  if (wanted.empty()) return;
+  auto keep = [&](const Message& m) {
+    return m.log_time >= options.start && m.log_time <= options.end &&
+           (options.topics.empty() || wanted.count(m.channel_id) > 0);
+  };
+
+  if (!indexed_) {
+    std::vector<Message> messages;
+    LinearScan s{file_,
+                 in_,
+                 size_,
+                 [](const Schema&) {},
+                 [](const Channel&) {},
+                 [&](Message&& m) {
+                   if (keep(m)) messages.push_back(std::move(m));
+                 },
+                 [](const ChunkIndex&) {}};
+    s.run();
+    if (!s.complete) throw Error(file_, s.damage_offset.value_or(0), s.damage_what + kRecoverHint);
+    std::stable_sort(messages.begin(), messages.end(),
+                     [](const Message& a, const Message& b) { return a.log_time < b.log_time; });
+    for (const Message& m : messages) {
+      if (!callback(m)) return;
+    }
+    return;
+  }
+
+  std::vector<const ChunkIndex*> chunks;
+  for (const ChunkIndex& ci : chunk_indexes_) {
+    if (ci.message_end_time < options.start || ci.message_start_time > options.end) continue;
+    if (!options.topics.empty() && !ci.message_index_offsets.empty() &&
+        std::none_of(ci.message_index_offsets.begin(), ci.message_index_offsets.end(),
+                     [&](const auto& entry) { return wanted.count(entry.first) > 0; })) {
+      continue;
+    }
+    chunks.push_back(&ci);
+  }
+  std::stable_sort(chunks.begin(), chunks.end(), [](const ChunkIndex* a, const ChunkIndex* b) {
+    return a->message_start_time < b->message_start_time;
+  });
+
+  struct Pending {
+    Timestamp time;
+    std::uint64_t order;
+    Message message;
+  };
+  auto later = [](const Pending& a, const Pending& b) {
+    return a.time != b.time ? a.time > b.time : a.order > b.order;
+  };
+  std::vector<Pending> heap;
+  std::uint64_t order = 0;
+  std::size_t next = 0;
+  auto load = [&](const ChunkIndex& ci) {
+    const std::uint64_t at = ci.chunk_start_offset;
+    const auto record = read_at(in_, file_, at, ci.chunk_length);
+    detail::Cursor c(record);
+    const std::uint8_t op = c.u8();
+    const std::uint64_t len = c.u64();
+    if (op != detail::kChunk || len != ci.chunk_length - detail::kRecordHeader) {
+      throw Error(file_, at,
+                  "the chunk index points at " + op_label(op) + ", not at a Chunk of its length");
+    }
+    try {
+      detail::DecodedChunk chunk = detail::decode_chunk(c.take(len, "chunk"));
+      for (Message& m : chunk.messages) {
+        if (!keep(m)) continue;
+        const Timestamp t = m.log_time;
+        heap.push_back(Pending{t, order++, std::move(m)});
+        std::push_heap(heap.begin(), heap.end(), later);
+      }
+    } catch (const Malformed& e) {
+      throw Error(file_, at, std::string("Chunk: ") + e.what());
+    }
+  };
+  while (true) {
+    while (next < chunks.size() &&
+           (heap.empty() || chunks[next]->message_start_time <= heap.front().time)) {
+      load(*chunks[next++]);
+    }
+    if (heap.empty()) break;
+    std::pop_heap(heap.begin(), heap.end(), later);
+    Pending p = std::move(heap.back());
+    heap.pop_back();
+    if (!callback(p.message)) return;
+  }
+}
+
+std::vector<Message> Reader::read_messages(const ReadOptions& options) {
+  std::vector<Message> out;
+  for_each_message(options, [&](const Message& m) {
+    out.push_back(m);
+    return true;
+  });
+  return out;
+}
+
+RecoverResult recover(const std::filesystem::path& file,
+                      const std::function<void(const Message&)>& callback) {
+  std::uint64_t size = 0;
+  std::ifstream in = open_file(file, size);
+  RecoverResult result;
+  LinearScan s{file,
+               in,
+               size,
+               [&](const Schema& x) { result.schemas[x.id] = x; },
+               [&](const Channel& x) { result.channels[x.id] = x; },
+               [&](Message&& m) {
+                 count(result.statistics, m);
+                 if (callback) callback(m);
+               },
+               [&](const ChunkIndex& ci) {
+                 ++result.statistics.chunk_count;
+                 ++result.chunk_compressions[ci.compression];
+               }};
+  s.run();
+  result.header = s.header;
+  result.statistics.schema_count = static_cast<std::uint16_t>(result.schemas.size());
+  result.statistics.channel_count = static_cast<std::uint32_t>(result.channels.size());
+  result.complete = s.complete;
+  result.damage_offset = s.damage_offset;
+  result.error = s.error;
+  return result;
+}
+
+}  // namespace sensornet::mcap
