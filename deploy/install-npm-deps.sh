@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Installs the npm packages of the independent MCAP reader check (tools/mcap/js: @mcap/core and
+# its zstd/lz4 decompressors) into DEST (default: build/npm) with `npm ci` from the committed
+# package-lock.json. Idempotent: does nothing when DEST already holds that lock's packages.
+#   deploy/install-npm-deps.sh [--optional] [DEST]
+# --optional (used by the test setup): a missing node/npm or a failed install is a warning and
+# exit 0; the @mcap/core test then skips and says why.
+set -euo pipefail
+
+optional=0
+if [[ "${1:-}" == "--optional" ]]; then
+  optional=1
+  shift
+fi
+here="$(cd "$(dirname "$0")" && pwd)"
+src="$here/../tools/mcap/js"
+dest="${1:-$here/../build/npm}"
+
+give_up() {
+  echo "install-npm-deps: $1" >&2
+  if [[ $optional == 1 ]]; then
+    echo "install-npm-deps: continuing without it: the @mcap/core reader check will be skipped" >&2
+    exit 0
+  fi
+  exit 1
+}
+
+command -v node >/dev/null 2>&1 || give_up "node not found (Debian: apt-get install nodejs npm)"
+command -v npm >/dev/null 2>&1 || give_up "npm not found (Debian: apt-get install npm)"
+
+mkdir -p "$dest"
+stamp="$dest/node_modules/.sensornet-package-lock.json"
+if [[ -d "$dest/node_modules/@mcap/core" ]] && cmp -s "$src/package-lock.json" "$stamp"; then
+  echo "install-npm-deps: $dest is up to date"
+  exit 0
+fi
+cp "$src/package.json" "$src/package-lock.json" "$dest/"
+if ! (cd "$dest" && npm ci --no-audit --no-fund --loglevel=error); then
+  give_up "npm ci failed in $dest (is the npm registry reachable?)"
+fi
+cp "$src/package-lock.json" "$stamp"
+echo "install-npm-deps: installed $(cd "$dest" && npm ls --depth=0 --parseable 2>/dev/null | tail -n +2 | xargs -n1 basename | tr '\n' ' ')into $dest"
