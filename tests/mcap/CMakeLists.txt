@@ -16,7 +16,8 @@ target_link_libraries(mcap_node_reader_test PRIVATE sensornet_mcap nlohmann_json
   GTest::gtest_main)
 target_compile_definitions(mcap_node_reader_test PRIVATE
   SENSORNET_NPM_DIR="${SENSORNET_NPM_DIR}"
-  SENSORNET_MCAP_JS="${PROJECT_SOURCE_DIR}/tools/mcap/js/read_mcap.cjs")
+  SENSORNET_MCAP_JS="${PROJECT_SOURCE_DIR}/tools/mcap/js/read_mcap.cjs"
+  SENSORNET_MCAP_WRITE_JS="${PROJECT_SOURCE_DIR}/tools/mcap/js/write_mcap.cjs")
 sensornet_warnings(mcap_node_reader_test)
 gtest_discover_tests(mcap_node_reader_test DISCOVERY_TIMEOUT 30
   PROPERTIES FIXTURES_REQUIRED mcap_npm TIMEOUT 180)

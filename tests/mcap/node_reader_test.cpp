@@ -11,6 +11,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "mcap_test_util.hpp"
 
@@ -26,11 +27,13 @@ std::uint32_t fnv1a(const Bytes& data) {
   return h;
 }
 
-// Runs the node script on `file`; returns its stdout, or "" (and says why) when it fails.
-std::string run_node(const std::filesystem::path& file, std::string& why) {
-  const std::string command = "NODE_PATH='" + std::string(SENSORNET_NPM_DIR) +
-                              "/node_modules' node '" + SENSORNET_MCAP_JS + "' '" + file.string() +
-                              "' 2>&1";
+// Runs a node script; returns its stdout, or "" (and says why) when it fails.
+std::string run_node(const std::string& script, const std::vector<std::string>& args,
+                     std::string& why) {
+  std::string command =
+      "NODE_PATH='" + std::string(SENSORNET_NPM_DIR) + "/node_modules' node '" + script + "'";
+  for (const std::string& arg : args) command += " '" + arg + "'";
+  command += " 2>&1";
   FILE* pipe = ::popen(command.c_str(), "r");
   if (pipe == nullptr) {
     why = "popen failed";
@@ -94,7 +97,7 @@ TEST_P(McapNodeReader, AgreesWithWhatWasWritten) {
     e.hash += fnv1a(m.data);
   }
 
-  const std::string out = run_node(file, why);
+  const std::string out = run_node(SENSORNET_MCAP_JS, {file.string()}, why);
   ASSERT_FALSE(out.empty()) << why;
   const nlohmann::json got = nlohmann::json::parse(out);
   for (const char* view : {"indexed", "stream"}) {
@@ -138,6 +141,58 @@ TEST_P(McapNodeReader, AgreesWithWhatWasWritten) {
   EXPECT_EQ(got.at("stream").at("records").at("Footer").get<int>(), 1);
   EXPECT_EQ(got.at("stream").at("records").at("DataEnd").get<int>(), 1);
 }
+
+// The reverse direction: files written by @mcap/core's McapWriter, read by ours.
+class McapNodeWriter : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(McapNodeWriter, OurReaderReadsItsFiles) {
+  std::string why;
+  if (!node_ready(why)) GTEST_SKIP() << why;
+  const auto file = test::scratch_dir("nodew") / "foreign.mcap";
+  run_node(SENSORNET_MCAP_WRITE_JS, {file.string(), GetParam()}, why);
+  ASSERT_TRUE(why.empty()) << why;
+
+  // What write_mcap.cjs writes (see its header).
+  std::vector<Message> want;
+  for (std::uint32_t i = 0; i < 600; ++i) {
+    Message m;
+    m.sequence = i;
+    m.log_time = 1'000'000'000ull + i * 1'000'000ull - (i % 10 == 0 ? 5'000'000ull : 0ull);
+    m.publish_time = m.log_time - 7;
+    for (std::uint32_t k = 0; k < 4 + i % 50; ++k) {
+      m.data.push_back(static_cast<std::uint8_t>((31 * i + k) & 0xffu));
+    }
+    want.push_back(m);
+  }
+  Reader reader(file);
+  ASSERT_EQ(reader.channels().size(), 3u);
+  ASSERT_EQ(reader.schemas().size(), 3u);
+  EXPECT_EQ(reader.statistics().message_count, 600u);
+  for (const auto& [id, channel] : reader.channels()) {
+    const char letter = channel.topic.back();
+    EXPECT_EQ(reader.schemas().at(channel.schema_id).name,
+              std::string("foreign::") + static_cast<char>(letter - 'a' + 'A'));
+    EXPECT_EQ(channel.metadata.at("index"), std::to_string(letter - 'a'));
+  }
+  const auto got = reader.read_messages();
+  const auto sorted = test::time_ordered(want);
+  ASSERT_EQ(got.size(), sorted.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].sequence, sorted[i].sequence) << i;
+    EXPECT_EQ(got[i].log_time, sorted[i].log_time) << i;
+    EXPECT_EQ(got[i].publish_time, sorted[i].publish_time) << i;
+    EXPECT_EQ(got[i].data, sorted[i].data) << i;
+    EXPECT_EQ(reader.channels().at(got[i].channel_id).topic,
+              std::string("foreign/") + "abc"[sorted[i].sequence % 3])
+        << i;
+  }
+  std::size_t n = 0;
+  const RecoverResult rec = recover(file, [&](const Message&) { ++n; });
+  EXPECT_TRUE(rec.complete) << rec.error;
+  EXPECT_EQ(n, 600u);
+}
+
+INSTANTIATE_TEST_SUITE_P(All, McapNodeWriter, ::testing::Values("zstd", "none", "unchunked"));
 
 INSTANTIATE_TEST_SUITE_P(All, McapNodeReader,
                          ::testing::Values(Compression::kZstd, Compression::kLz4,

@@ -428,7 +428,8 @@ void Reader::for_each_message(const ReadOptions& options, const MessageCallback&
            (options.topics.empty() || wanted.count(m.channel_id) > 0);
   };
 
-  if (!indexed_) {
+  // No summary, or messages outside chunks (a writer without chunking): one linear pass.
+  if (!indexed_ || (chunk_indexes_.empty() && stats_.message_count > 0)) {
     std::vector<Message> messages;
     LinearScan s{file_,
                  in_,
