@@ -21,3 +21,9 @@ target_compile_definitions(mcap_node_reader_test PRIVATE
 sensornet_warnings(mcap_node_reader_test)
 gtest_discover_tests(mcap_node_reader_test DISCOVERY_TIMEOUT 30
   PROPERTIES FIXTURES_REQUIRED mcap_npm TIMEOUT 180)
+
+sensornet_test(mcap_info_cli_test info_cli_test.cpp)
+target_link_libraries(mcap_info_cli_test PRIVATE sensornet_mcap)
+target_compile_definitions(mcap_info_cli_test PRIVATE
+  SENSORNET_INFO_BINARY="$<TARGET_FILE:sensornet-info>")
+add_dependencies(mcap_info_cli_test sensornet-info)

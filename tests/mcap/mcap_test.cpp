@@ -14,7 +14,7 @@ using test::make_recording;
 using test::read_file;
 using test::Recording;
 using test::same;
-using test::scratch_dir;
+using test::ScratchDir;
 using test::time_ordered;
 using test::write_file;
 using test::write_recording;
@@ -22,7 +22,7 @@ using test::write_recording;
 class McapCompression : public ::testing::TestWithParam<Compression> {};
 
 TEST_P(McapCompression, RoundTripIsByteExact) {
-  const auto dir = scratch_dir("rt");
+  const ScratchDir dir("rt");
   const auto file = dir / "rt.mcap";
   const Recording r = make_recording(3000, 7, /*jitter=*/false);
   WriterOptions options;
@@ -84,7 +84,8 @@ INSTANTIATE_TEST_SUITE_P(All, McapCompression,
                          });
 
 TEST(McapWriter, StatisticsAreCorrect) {
-  const auto file = scratch_dir("stats") / "s.mcap";
+  const test::ScratchDir dir("stats");
+  const auto file = dir / "s.mcap";
   const Recording r = make_recording(1234, 5, /*jitter=*/true);
   WriterOptions options;
   options.chunk_size = 8 * 1024;
@@ -109,7 +110,8 @@ TEST(McapWriter, StatisticsAreCorrect) {
 }
 
 TEST(McapWriter, ManyChannelsAndTopicFilter) {
-  const auto file = scratch_dir("many") / "m.mcap";
+  const test::ScratchDir dir("many");
+  const auto file = dir / "m.mcap";
   const Recording r = make_recording(2000, 400, /*jitter=*/false);
   WriterOptions options;
   options.chunk_size = 32 * 1024;
@@ -131,7 +133,8 @@ TEST(McapWriter, ManyChannelsAndTopicFilter) {
 }
 
 TEST(McapReader, TimeOrderedAcrossChunksAndTimeRange) {
-  const auto file = scratch_dir("order") / "o.mcap";
+  const test::ScratchDir dir("order");
+  const auto file = dir / "o.mcap";
   // Jittered log times (up to +-40 ms around a 10 ms step) in small chunks: chunks overlap in time.
   const Recording r = make_recording(2500, 4, /*jitter=*/true);
   WriterOptions options;
@@ -162,7 +165,7 @@ TEST(McapReader, TimeOrderedAcrossChunksAndTimeRange) {
 }
 
 TEST(McapWriter, EmptyFileAndErrors) {
-  const auto dir = scratch_dir("empty");
+  const ScratchDir dir("empty");
   {
     Writer w(dir / "e.mcap");
     w.close();
@@ -193,7 +196,7 @@ TEST(McapWriter, EmptyFileAndErrors) {
 }
 
 TEST(McapSplitWriter, BySizeAndByDuration) {
-  const auto dir = scratch_dir("split");
+  const ScratchDir dir("split");
   const Recording r = make_recording(3000, 3, /*jitter=*/false);
   WriterOptions options;
   options.chunk_size = 4 * 1024;
@@ -257,7 +260,7 @@ std::vector<std::uint64_t> message_ends(const std::vector<std::uint8_t>& bytes,
 }
 
 TEST_P(McapCompression, TruncatedFilesRecoverEveryCompleteMessage) {
-  const auto dir = scratch_dir("trunc");
+  const ScratchDir dir("trunc");
   const auto file = dir / "t.mcap";
   const auto cut_file = dir / "cut.mcap";
   const Recording r = make_recording(600, 3, /*jitter=*/false);
@@ -320,7 +323,7 @@ TEST_P(McapCompression, TruncatedFilesRecoverEveryCompleteMessage) {
 }
 
 TEST_P(McapCompression, CorruptChunkIsNamed) {
-  const auto dir = scratch_dir("crc");
+  const ScratchDir dir("crc");
   const auto file = dir / "c.mcap";
   const auto bad = dir / "bad.mcap";
   const Recording r = make_recording(500, 3, /*jitter=*/false);
@@ -366,7 +369,7 @@ TEST_P(McapCompression, CorruptChunkIsNamed) {
 }
 
 TEST(McapReader, FlippedBytesNeverCrash) {
-  const auto dir = scratch_dir("fuzz");
+  const ScratchDir dir("fuzz");
   const auto file = dir / "f.mcap";
   const auto bad = dir / "flipped.mcap";
   for (const Compression c : {Compression::kZstd, Compression::kLz4, Compression::kNone}) {

@@ -18,19 +18,33 @@
 
 namespace sensornet::mcap::test {
 
-inline std::filesystem::path scratch_dir(const std::string& name) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string test =
-      info == nullptr ? "x" : std::string(info->test_suite_name()) + "." + info->name();
-  for (char& c : test) {
-    if (c == '/') c = '_';
+// A fresh directory under the temp dir, named after the test; removed when it goes out of scope.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name) {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string test =
+        info == nullptr ? "x" : std::string(info->test_suite_name()) + "." + info->name();
+    for (char& c : test) {
+      if (c == '/') c = '_';
+    }
+    path_ = std::filesystem::temp_directory_path() /
+            ("sensornet_mcap_" + std::to_string(::getpid()) + "_" + test + "_" + name);
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
   }
-  auto dir = std::filesystem::temp_directory_path() /
-             ("sensornet_mcap_" + std::to_string(::getpid()) + "_" + test + "_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 inline std::vector<std::uint8_t> read_file(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);

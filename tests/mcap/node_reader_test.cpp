@@ -72,7 +72,8 @@ class McapNodeReader : public ::testing::TestWithParam<Compression> {};
 TEST_P(McapNodeReader, AgreesWithWhatWasWritten) {
   std::string why;
   if (!node_ready(why)) GTEST_SKIP() << why;
-  const auto file = test::scratch_dir("node") / "check.mcap";
+  const test::ScratchDir dir("node");
+  const auto file = dir / "check.mcap";
   const test::Recording r = test::make_recording(1500, 6, /*jitter=*/true);
   WriterOptions options;
   options.compression = GetParam();
@@ -148,7 +149,8 @@ class McapNodeWriter : public ::testing::TestWithParam<std::string> {};
 TEST_P(McapNodeWriter, OurReaderReadsItsFiles) {
   std::string why;
   if (!node_ready(why)) GTEST_SKIP() << why;
-  const auto file = test::scratch_dir("nodew") / "foreign.mcap";
+  const test::ScratchDir dir("nodew");
+  const auto file = dir / "foreign.mcap";
   run_node(SENSORNET_MCAP_WRITE_JS, {file.string(), GetParam()}, why);
   ASSERT_TRUE(why.empty()) << why;
 
