@@ -195,6 +195,35 @@ TEST(McapWriter, EmptyFileAndErrors) {
   }
 }
 
+TEST(McapWriter, FlushedMessagesSurviveACrash) {
+  const ScratchDir dir("flush");
+  const Recording r = make_recording(40, 2, /*jitter=*/false);
+  WriterOptions options;
+  options.chunk_size = 1024 * 1024;  // nothing would reach the disk before close() otherwise
+  Writer w(dir / "live.mcap", options);
+  for (const Schema& s : r.schemas) w.add_schema(s.name, s.encoding, s.data);
+  for (const Channel& c : r.channels) {
+    w.add_channel(c.schema_id, c.topic, c.message_encoding, c.metadata);
+  }
+  for (std::size_t i = 0; i < 25; ++i) w.write(r.messages[i]);
+  w.flush();
+  for (std::size_t i = 25; i < 40; ++i) w.write(r.messages[i]);
+  // The file as a crash would leave it: the writer never closed.
+  const auto bytes = read_file(dir / "live.mcap");
+  write_file(dir / "crashed.mcap", bytes.data(), bytes.size());
+  std::vector<Message> got;
+  const RecoverResult rec =
+      recover(dir / "crashed.mcap", [&](const Message& m) { got.push_back(m); });
+  EXPECT_FALSE(rec.complete);
+  EXPECT_EQ(rec.damage_offset, bytes.size()) << rec.error;
+  EXPECT_NE(rec.error.find("without a footer"), std::string::npos) << rec.error;
+  ASSERT_EQ(got.size(), 25u);
+  for (std::size_t i = 0; i < got.size(); ++i) EXPECT_TRUE(same(got[i], r.messages[i]));
+  EXPECT_EQ(rec.channels.size(), 2u);
+  w.close();
+  EXPECT_EQ(Reader(dir / "live.mcap").read_messages().size(), 40u);
+}
+
 TEST(McapSplitWriter, BySizeAndByDuration) {
   const ScratchDir dir("split");
   const Recording r = make_recording(3000, 3, /*jitter=*/false);

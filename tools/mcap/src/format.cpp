@@ -293,6 +293,15 @@ std::vector<std::uint8_t> decompress(const std::string& compression,
                                                          : std::to_string(content) + " bytes") +
                       ", chunk declares " + std::to_string(size));
     }
+    if (content == size) {  // the size is known and checked: one call into the exact buffer
+      std::vector<std::uint8_t> out(static_cast<std::size_t>(size));
+      const std::size_t n = ZSTD_decompress(out.data(), out.size(), data.data(), data.size());
+      if (ZSTD_isError(n) != 0u || n != size) {
+        throw Malformed(std::string("zstd chunk data does not decode: ") +
+                        (ZSTD_isError(n) != 0u ? ZSTD_getErrorName(n) : "short output"));
+      }
+      return out;
+    }
   }
   auto [out, clean] = stream_decompress(compression, data, size);
   if (!clean || out.size() != size) {

@@ -192,6 +192,13 @@ void Writer::flush_chunk() {
   chunk_has_messages_ = false;
 }
 
+void Writer::flush() {
+  if (closed_) return;
+  flush_chunk();
+  out_.flush();
+  if (!out_) throw Error(file_, pos_, std::string("flush failed: ") + std::strerror(errno));
+}
+
 void Writer::close() {
   if (closed_) return;
   closed_ = true;

@@ -52,6 +52,11 @@ class Writer {
              Timestamp publish_time, std::span<const std::uint8_t> data);
   void write(const Message& message);
 
+  // Ends the open chunk (if it has records) and flushes the file: everything written so far is
+  // on disk and recoverable even if the process dies. For low-rate recordings, call it
+  // periodically; each call may end a small chunk.
+  void flush();
+
   // Flushes the open chunk and writes DataEnd, the summary, the footer and the magic.
   void close();
   bool closed() const { return closed_; }
@@ -98,6 +103,7 @@ struct SplitOptions {
 // carries all schemas and channels (same ids), so each one is readable on its own.
 class SplitWriter {
  public:
+  // Not thread-safe (nor is Writer): one thread writes.
   SplitWriter(std::filesystem::path base, WriterOptions options, SplitOptions split);
   std::uint16_t add_schema(const std::string& name, const std::string& encoding,
                            const std::string& text);
@@ -106,6 +112,7 @@ class SplitWriter {
                             const std::map<std::string, std::string>& metadata = {});
   void write(std::uint16_t channel_id, std::uint32_t sequence, Timestamp log_time,
              Timestamp publish_time, std::span<const std::uint8_t> data);
+  void flush() { writer_->flush(); }
   void close();
   // Files created so far, in order (the last one is open until close()).
   const std::vector<std::filesystem::path>& files() const { return files_; }
