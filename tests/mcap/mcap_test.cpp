@@ -397,6 +397,39 @@ TEST_P(McapCompression, CorruptChunkIsNamed) {
   for (std::size_t i = 0; i < got.size(); ++i) EXPECT_TRUE(same(got[i], r.messages[i]));
 }
 
+TEST(McapReader, CorruptSummaryIsNamedAndRecoverKeepsEveryMessage) {
+  const ScratchDir dir("summary");
+  const Recording r = make_recording(300, 3, /*jitter=*/false);
+  write_recording(dir / "s.mcap", r, {});
+  auto bytes = read_file(dir / "s.mcap");
+  // The footer's summary_start, then a byte inside the summary (a channel's topic).
+  std::uint64_t summary_start = 0;
+  const std::size_t footer = bytes.size() - 8 - 29;
+  for (int i = 0; i < 8; ++i) {
+    summary_start |= std::uint64_t{bytes[footer + 9 + static_cast<std::size_t>(i)]} << (8 * i);
+  }
+  const std::string topic = r.channels[1].topic;
+  const auto at = std::search(bytes.begin() + static_cast<std::ptrdiff_t>(summary_start),
+                              bytes.end(), topic.begin(), topic.end());
+  ASSERT_NE(at, bytes.end());
+  *(at + 3) ^= 0x20;
+  write_file(dir / "bad.mcap", bytes.data(), bytes.size());
+  try {
+    Reader reader(dir / "bad.mcap");
+    FAIL() << "a corrupt summary was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.offset(), summary_start) << e.what();
+    EXPECT_NE(std::string(e.what()).find("summary section CRC mismatch"), std::string::npos)
+        << e.what();
+  }
+  std::size_t n = 0;
+  const RecoverResult rec = recover(dir / "bad.mcap", [&](const Message&) { ++n; });
+  EXPECT_EQ(n, r.messages.size());
+  EXPECT_FALSE(rec.complete);
+  EXPECT_EQ(rec.damage_offset, summary_start) << rec.error;
+  EXPECT_EQ(rec.channels.at(2).topic, topic);  // from the data section, intact
+}
+
 TEST(McapReader, FlippedBytesNeverCrash) {
   const ScratchDir dir("fuzz");
   const auto file = dir / "f.mcap";

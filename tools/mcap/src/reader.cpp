@@ -221,6 +221,29 @@ struct LinearScan {
               damage(end + detail::kMagic.size(), "unexpected bytes after the closing magic");
               return;
             }
+            detail::Cursor fc(content);
+            const std::uint64_t summary_start = fc.u64();
+            fc.u64();
+            const std::uint32_t stored = fc.u32();
+            if (summary_start != 0 && stored != 0) {
+              if (summary_start > pos) {
+                damage(pos, "the Footer's summary start " + std::to_string(summary_start) +
+                                " is past the Footer");
+                return;
+              }
+              std::uint32_t crc = detail::crc32_update(
+                  0xFFFFFFFFu, read_at(in, file, summary_start, pos - summary_start));
+              crc = detail::crc32_update(crc, head);
+              crc = detail::crc32_update(crc, std::span(content).first(16)) ^ 0xFFFFFFFFu;
+              if (crc != stored) {
+                char t[112];
+                std::snprintf(t, sizeof t,
+                              "summary section CRC mismatch (stored 0x%08x, computed 0x%08x)",
+                              stored, crc);
+                damage(summary_start, t);
+                return;
+              }
+            }
             complete = true;
             return;
           }
