@@ -3,8 +3,9 @@
 # its zstd/lz4 decompressors) into DEST (default: build/npm) with `npm ci` from the committed
 # package-lock.json. Idempotent: does nothing when DEST already holds that lock's packages.
 #   deploy/install-npm-deps.sh [--optional] [DEST]
-# --optional (used by the test setup): a missing node/npm or a failed install is a warning and
-# exit 0; the @mcap/core test then skips and says why.
+# Without node/npm, as root, it first installs Debian's nodejs and npm. --optional (used by the
+# test setup): never runs apt; a missing node/npm or a failed install is a warning and exit 0,
+# and the @mcap/core tests then skip and say why.
 set -euo pipefail
 
 optional=0
@@ -25,8 +26,16 @@ give_up() {
   exit 1
 }
 
-command -v node >/dev/null 2>&1 || give_up "node not found (Debian: apt-get install nodejs npm)"
-command -v npm >/dev/null 2>&1 || give_up "npm not found (Debian: apt-get install npm)"
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  # Without --optional (run by hand or by CI as root), Debian's nodejs and npm are installed;
+  # the test setup never runs apt.
+  if [[ $optional == 0 && "$(id -u)" == 0 ]]; then
+    . "$here/lib/apt.sh"
+    apt_install_missing install-npm-deps nodejs npm
+  fi
+  command -v node >/dev/null 2>&1 || give_up "node not found (Debian: apt-get install nodejs npm)"
+  command -v npm >/dev/null 2>&1 || give_up "npm not found (Debian: apt-get install npm)"
+fi
 
 mkdir -p "$dest"
 stamp="$dest/node_modules/.sensornet-package-lock.json"
