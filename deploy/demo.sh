@@ -1,22 +1,136 @@
 #!/usr/bin/env bash
-# The smoke demo (until the full system lands): a publisher node on $SENSORNET_DDS
-# (default fastdds) and a subscriber node on the other vendor exchange scans, a map
-# and status over loopback DDS, and print what was received.
+# The live multi-node demo: the whole system on one machine as separate processes over
+# loopback DDS. A simulated robot drives the Intel lab (the first ~250 m of the log's path,
+# 6x real time) with robot_node's FastSLAM mapping it; eight sensor_nodes with simulated
+# URG-04LX lidars stand where intel-20 mounts them (half on Fast DDS, half on Cyclone
+# DDS); fusion_server finds each sensor's pose with no initial guess and joins the maps.
+# Ends with the global map (PNG, PGM + YAML) and each sensor's estimated pose against its
+# true pose. Every process must exit cleanly.
+#   deploy/demo.sh BUILD_DIR        (make demo)
 set -euo pipefail
 BUILD=${1:-build}
-PUB_VENDOR=${SENSORNET_DDS:-fastdds}
-case "$PUB_VENDOR" in
-  fastdds) SUB_VENDOR=cyclonedds ;;
-  cyclonedds) SUB_VENDOR=fastdds ;;
-  *) echo "demo: SENSORNET_DDS must be fastdds or cyclonedds, not '$PUB_VENDOR'" >&2; exit 2 ;;
-esac
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+DATA="$ROOT/../shared/data/carmen/intel-corrected.log.gz"
+[ -f "$DATA" ] || DATA=/work/shared/data/carmen/intel-corrected.log.gz
+[ -f "$DATA" ] || { echo "demo: the Intel log is missing (../shared/data/carmen)" >&2; exit 2; }
 DOMAIN=${SENSORNET_DOMAIN:-42}
+FACTOR=${SENSORNET_DEMO_SPEED:-6}
+OUT="$ROOT/out/demo-$(date +%Y%m%d-%H%M%S)"
+mkdir -p "$OUT/logs" "$OUT/state" "$OUT/map"
 
-echo "demo: publisher on $PUB_VENDOR, subscriber on $SUB_VENDOR, DDS domain $DOMAIN (loopback)"
-"$BUILD/tools/sensornet-demo-subscriber" --dds "$SUB_VENDOR" --domain "$DOMAIN" --loopback --scans 25 &
-SUB=$!
-trap 'kill $SUB 2>/dev/null || true' EXIT
-"$BUILD/tools/sensornet-demo-publisher" --dds "$PUB_VENDOR" --domain "$DOMAIN" --loopback --scans 30
-wait $SUB
+# Eight of intel-20's sensors along the first part of the path: id x y theta vendor seed.
+SENSORS="s-corridor 5.22 -18.23 -2.53 fastdds 1
+w-room-m -9.18 -12.97 -1.75 cyclonedds 2
+n-room-e 4.62 5.48 -1.68 fastdds 3
+inner-ne 5.82 -1.42 -0.09 cyclonedds 4
+ne-hall 10.02 0.38 1.02 fastdds 5
+e-corridor 14.07 -8.18 0.09 cyclonedds 6
+e-room-n 17.68 -5.62 1.73 fastdds 7
+e-room-s 18.13 -12.67 -2.05 cyclonedds 8"
+
+dds() { printf 'dds: {vendor: %s, domain: %s, loopback: true}\n' "$1" "$DOMAIN"; }
+
+# The log's poses as waypoints (driven like a differential drive), up to 250 m of path.
+# (awk reads to the end: an early exit would kill zcat with SIGPIPE under pipefail.)
+WAYPOINTS=$(zcat "$DATA" | awk '/^FLASER/ && !done { n = $2; x = $(n + 3); y = $(n + 4);
+    if (have) { d = sqrt((x - px)^2 + (y - py)^2); if (d < 0.05) next; len += d }
+    if (len > 250) { done = 1; next }
+    printf "%s[%.3f, %.3f]", (have ? ", " : ""), x, y; px = x; py = y; have = 1 }')
+FIRST_THETA=$(zcat "$DATA" | awk '/^FLASER/ && !done { n = $2; print $(n + 5); done = 1 }')
+
+cat > "$OUT/sim-robot.yaml" <<YAML
+robot_id: robot
+log_level: warn
+world: {carmen: $DATA}
+path:
+  waypoints: [$WAYPOINTS]
+  initial_heading: $FIRST_THETA
+  speed: 0.5
+lidar: {scan_every: 4}
+realtime: true
+realtime_factor: $FACTOR
+wait_for_reader: 30
+progress_interval: 0
+$(dds fastdds)
+YAML
+cat > "$OUT/robot.yaml" <<YAML
+log_level: warn
+$(dds cyclonedds)
+YAML
+cat > "$OUT/fusion.yaml" <<YAML
+log_level: info
+server: {robot_id: robot, state_dir: $OUT/state, output_dir: $OUT/map, save_period_s: 5.0}
+$(dds fastdds)
+YAML
+while read -r id x y t vendor seed; do
+  cat > "$OUT/$id.yaml" <<YAML
+node_id: $id
+log_level: warn
+$(dds "$vendor")
+source:
+  type: sim
+  sim:
+    world: {carmen: $DATA}
+    pose: [$x, $y, $t]
+    seed: $seed
+    realtime: true
+YAML
+done <<< "$SENSORS"
+
+PIDS=()
+cleanup() { for p in "${PIDS[@]}"; do kill "$p" 2>/dev/null || true; done; }
+trap cleanup EXIT
+echo "demo: domain $DOMAIN, outputs in $OUT"
+"$BUILD/fusion_server/fusion_server" --config "$OUT/fusion.yaml" > "$OUT/logs/fusion_server.log" 2>&1 &
+FUSION=$!; PIDS+=("$FUSION")
+"$BUILD/robot_node/robot_node" --config "$OUT/robot.yaml" > "$OUT/logs/robot_node.log" 2>&1 &
+ROBOT=$!; PIDS+=("$ROBOT")
+SENSOR_PIDS=()
+while read -r id x y t vendor seed; do
+  "$BUILD/sensor_node/sensor_node" --config "$OUT/$id.yaml" > "$OUT/logs/$id.log" 2>&1 &
+  SENSOR_PIDS+=($!); PIDS+=($!)
+done <<< "$SENSORS"
+echo "demo: fusion_server (fastdds), robot_node (cyclonedds), 8 sensor_nodes (4 fastdds, 4 cyclonedds) started"
+"$BUILD/robot_node/sim/sensornet-sim-robot" --config "$OUT/sim-robot.yaml" > "$OUT/logs/sim-robot.log" 2>&1 &
+SIM=$!; PIDS+=("$SIM")
+START=$(date +%s)
+# Sensors fusion_server has logged as locked at least once (refinements log again).
+locked() {
+  { grep ": locked at" "$OUT/logs/fusion_server.log" 2>/dev/null || true; } |
+    sed -E 's/.* ([^ ]+): locked at.*/\1/' | sort -u | wc -l
+}
+while kill -0 "$SIM" 2>/dev/null; do
+  sleep 5
+  printf 'demo: %3d s, sensors locked: %s/8\n' "$(( $(date +%s) - START ))" "$(locked)"
+done
+wait "$SIM" || { echo "demo: the simulated robot failed (logs/sim-robot.log)" >&2; exit 1; }
+# The robot is done; the last maps reach fusion_server within a few seconds.
+for _ in $(seq 1 10); do
+  [ "$(locked)" -ge 8 ] && break
+  sleep 2
+done
+status=0
+for p in "${SENSOR_PIDS[@]}" "$ROBOT" "$FUSION"; do kill -TERM "$p" 2>/dev/null || true; done
+for p in "${SENSOR_PIDS[@]}" "$ROBOT" "$FUSION"; do wait "$p" || status=1; done
 trap - EXIT
-echo "demo: done: both nodes exited cleanly"
+[ $status -eq 0 ] || echo "demo: a process did not exit cleanly (see $OUT/logs)" >&2
+
+echo
+echo "Sensor poses: fusion_server's estimate against the true pose"
+printf '%-12s %-10s %22s %22s %9s %9s\n' sensor state "true (x, y, deg)" "estimate (x, y, deg)" "error_mm" "head_deg"
+while read -r id x y t vendor seed; do
+  awk -v id="$id" -v tx="$x" -v ty="$y" -v tt="$t" '
+    function wrap(a) { while (a > 180) a -= 360; while (a <= -180) a += 360; return a }
+    /^  - / { cur = "" } / id: / { cur = $NF } cur == id && / state: / { state = $NF }
+    cur == id && / pose: / { gsub(/[\[\],]/, " "); ex = $2; ey = $3; et = $4 }
+    END {
+      if (state == "") state = "unknown";
+      if (ex == "") { printf "%-12s %-10s (%6.2f, %6.2f, %6.1f) %22s %9s %9s\n", id, state, tx, ty, tt * 57.2958, "-", "-", "-"; exit }
+      printf "%-12s %-10s (%6.2f, %6.2f, %6.1f) (%6.2f, %6.2f, %6.1f) %9.1f %9.2f\n", id, state, tx, ty, tt * 57.2958,
+        ex, ey, et * 57.2958, 1000 * sqrt((ex - tx)^2 + (ey - ty)^2), wrap((et - tt) * 57.2958) < 0 ? -wrap((et - tt) * 57.2958) : wrap((et - tt) * 57.2958) }' "$OUT/state/state.yaml"
+done <<< "$SENSORS"
+echo
+echo "global map: $OUT/map/global.png (and global.pgm + global.yaml, map_server)"
+echo "state (resumable): $OUT/state; logs: $OUT/logs"
+echo "recording: not yet (sensornet-record arrives with issue 6)"
+exit $status
