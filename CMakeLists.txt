@@ -35,6 +35,27 @@ add_subdirectory(robot_node)
 add_subdirectory(fusion_server)
 add_subdirectory(tools)
 
+# Install layout (docs/deploy.md): the node binaries in bin/ (each folder's install(TARGETS)),
+# the entrypoint of the container image, the configs in etc/sensornet/, the systemd units in
+# lib/systemd/system (their paths filled in for the prefix given at install time), the
+# system user in lib/sysusers.d, the Hokuyo udev rule in lib/udev/rules.d.
+install(PROGRAMS deploy/docker/sensornet-entrypoint DESTINATION bin)
+file(GLOB SENSORNET_CONFIGS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/deploy/config/*.yaml)
+install(FILES ${SENSORNET_CONFIGS} DESTINATION etc/sensornet)
+install(FILES deploy/udev/99-sensornet-hokuyo.rules DESTINATION lib/udev/rules.d)
+install(FILES deploy/systemd/sensornet.sysusers DESTINATION lib/sysusers.d RENAME sensornet.conf)
+install(CODE "set(SENSORNET_UNITS_IN \"${CMAKE_CURRENT_SOURCE_DIR}/deploy/systemd\")
+set(SENSORNET_UNITS_OUT \"${CMAKE_CURRENT_BINARY_DIR}/deploy/systemd\")")
+install(CODE [[
+  set(SENSORNET_BIN "${CMAKE_INSTALL_PREFIX}/bin")
+  set(SENSORNET_ETC "${CMAKE_INSTALL_PREFIX}/etc/sensornet")
+  foreach(unit sensornet-sensor@.service sensornet-robot.service sensornet-fusion.service)
+    configure_file("${SENSORNET_UNITS_IN}/${unit}.in" "${SENSORNET_UNITS_OUT}/${unit}" @ONLY)
+    file(INSTALL DESTINATION "${CMAKE_INSTALL_PREFIX}/lib/systemd/system" TYPE FILE
+         FILES "${SENSORNET_UNITS_OUT}/${unit}")
+  endforeach()
+]])
+
 if(SENSORNET_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
