@@ -20,6 +20,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # network tests
   iproute2
+  # validating deploy/docker-compose.yml (`docker-compose config`, ctest deploy.compose_config)
+  docker-compose
 )
 
 . "$(dirname "$0")/lib/apt.sh"
