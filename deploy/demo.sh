@@ -46,7 +46,9 @@ path:
   waypoints: [$WAYPOINTS]
   initial_heading: $FIRST_THETA
   speed: 0.5
-lidar: {scan_every: 4}
+# The lidar spins (beams cast at their own time): robot_node corrects motion distortion, and
+# correcting instantaneous scans as if they spun shifted the whole map by ~13 cm.
+lidar: {scan_every: 4, distortion: true}
 realtime: true
 realtime_factor: $FACTOR
 wait_for_reader: 30
