@@ -46,8 +46,8 @@ path:
   waypoints: [$WAYPOINTS]
   initial_heading: $FIRST_THETA
   speed: 0.5
-# The lidar spins (beams cast at their own time): robot_node corrects motion distortion, and
-# correcting instantaneous scans as if they spun shifted the whole map by ~13 cm.
+# The lidar spins like a real one (each beam cast at its own time); robot_node corrects the
+# motion distortion.
 lidar: {scan_every: 4, distortion: true}
 realtime: true
 realtime_factor: $FACTOR

@@ -349,7 +349,8 @@ TEST(SimulatedRobot, InstantaneousScansEqualSimulatedLidarAtTheMountedPose) {
     const Pose2D lidar_pose{p.x + std::cos(p.theta) * 0.2 - std::sin(p.theta) * 0.05,
                             p.y + std::sin(p.theta) * 0.2 + std::cos(p.theta) * 0.05,
                             p.theta + 0.1};
-    const LaserScan expected = reference.scan_at(compose(p, o.mounting), s->stamp);
+    LaserScan expected = reference.scan_at(compose(p, o.mounting), s->stamp);
+    expected.time_increment = 0.0F;  // instantaneous: every beam at the stamp
     ASSERT_EQ(s->scan, expected) << "scan " << scans;
     EXPECT_NEAR(compose(p, o.mounting).x, lidar_pose.x, 1e-12);
     EXPECT_NEAR(compose(p, o.mounting).y, lidar_pose.y, 1e-12);
@@ -357,7 +358,7 @@ TEST(SimulatedRobot, InstantaneousScansEqualSimulatedLidarAtTheMountedPose) {
     EXPECT_EQ(s->scan.sensor_id, "robot7");
     EXPECT_EQ(s->scan.header.stamp, s->stamp);
     EXPECT_FLOAT_EQ(s->scan.scan_time, 0.025F);
-    EXPECT_FLOAT_EQ(s->scan.time_increment, 0.025F / 1440.0F);
+    EXPECT_FLOAT_EQ(s->scan.time_increment, 0.0F);
     EXPECT_EQ(s->scan.ranges.size(), 1081U);
   }
   EXPECT_GT(scans, 50U);
@@ -382,7 +383,14 @@ TEST(SimulatedRobot, DistortionChangesNothingWhenStandingStill) {
   ASSERT_EQ(a.size(), b.size());
   std::size_t scans = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(a[i].scan, b[i].scan);  // noise draws included
+    // The same ranges, noise draws included; only the beam timing says which one spun.
+    LaserScan spun = b[i].scan;
+    if (a[i].kind == StepKind::kScan) {
+      EXPECT_FLOAT_EQ(a[i].scan.time_increment, 0.0F);
+      EXPECT_GT(spun.time_increment, 0.0F);
+      spun.time_increment = 0.0F;
+    }
+    EXPECT_EQ(a[i].scan, spun);
     scans += a[i].kind == StepKind::kScan ? 1U : 0U;
   }
   EXPECT_EQ(scans, 3U);

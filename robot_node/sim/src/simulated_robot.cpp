@@ -344,6 +344,10 @@ RobotStep SimulatedRobot::make_scan(int64_t t) {
   step.true_pose = pose_at_ns(t);
   if (!options_.distortion) {
     step.scan = lidar_->scan_at(compose(step.true_pose, options_.mounting), step.stamp);
+    // Every beam was cast at the stamp: say so, or a consumer that corrects motion
+    // distortion (robot_node does by default) "corrects" a spin that never happened (it
+    // shifted a whole live map by ~13 cm at 6x real time).
+    step.scan.time_increment = 0.0F;
   } else {
     const sim::DeviceModel& m = options_.lidar;
     LaserScan& scan = step.scan;

@@ -54,12 +54,13 @@
 // Period: model.scan_time (rounded to whole microseconds; 25 ms for the UTM-30LX) times
 // `scan_every` (0 = no scans). With scan_timing = kTrajectoryStamps (trajectory paths
 // only) the scans fall exactly at the trajectory's stamps instead. header.stamp is the
-// time of beam 0; scan_time and time_increment are the model's, so that motion
-// distortion can be corrected downstream.
+// time of beam 0; scan_time is the model's, time_increment too when the scan spins (so
+// that motion distortion can be corrected downstream) and 0 when it is instantaneous.
 //   distortion = false (default): the scan is instantaneous: every beam is cast from
 //     the pose at the stamp; it equals sim::SimulatedLidar::scan_at(true_pose o
 //     mounting, stamp) of a SimulatedLidar seeded with `seed` that made the same earlier
-//     scans.
+//     scans, except that time_increment is 0 (all beams at the stamp, so downstream
+//     motion correction leaves it alone).
 //   distortion = true: the lidar spins: beam i is cast at stamp + i * time_increment
 //     from the (exact, path-interpolated) pose at that time, with the walkers at that
 //     time. The noise draws are the same as without distortion, so a robot standing
