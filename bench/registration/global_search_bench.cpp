@@ -32,6 +32,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_stats.hpp"
 #include "local_mapper.hpp"
 #include "sensornet/geometry/pose2d.hpp"
 #include "sensornet/logs/carmen_reader.hpp"
@@ -82,18 +83,8 @@ OccupancyGrid corridor_world() {
   return g;
 }
 
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using bench::cpu_seconds;
+using bench::median;
 
 struct Variant {
   std::string name;

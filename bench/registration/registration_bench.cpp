@@ -40,6 +40,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_stats.hpp"
 #include "local_mapper.hpp"
 #include "sensornet/fusion/field_refinement.hpp"
 #include "sensornet/fusion/registration_pipeline.hpp"
@@ -88,18 +89,8 @@ Sensor make_sensor(const std::shared_ptr<sim::World>& world, const Pose2D& pose,
   return {pose, mapper.map_message(Time{}), median.points()};
 }
 
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using bench::cpu_seconds;
+using bench::median;
 double mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }

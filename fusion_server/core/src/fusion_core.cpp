@@ -318,7 +318,7 @@ std::vector<FusionCore::Persisted> FusionCore::snapshot() const {
   for (const auto& [id, s] : sensors_) {
     Persisted p;
     p.id = id;
-    p.state = s.state == RegistrationState::kDisplaced ? RegistrationState::kDisplaced : s.state;
+    p.state = s.state;
     p.estimate = s.estimate;
     p.has_estimate = s.has_estimate;
     p.fit_score = s.fit_score;

@@ -242,7 +242,6 @@ RegistrationResult Registrar::register_impl(
     icp.rms_error = at.rms_error;
 #endif
   }
-  r.icp_seconds = seconds_since(icp_start);
   r.icp_iterations = icp.iterations;
   r.rms = icp.rms_error;
   r.degeneracy = icp.degeneracy;
