@@ -1,5 +1,5 @@
 # sensornet_messages: the application-side topic types (no DDS).
-add_library(sensornet_messages STATIC src/messages/messages.cpp)
+add_library(sensornet_messages STATIC src/messages/messages.cpp src/messages/cdr.cpp)
 target_include_directories(sensornet_messages PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/generated)
 target_compile_features(sensornet_messages PUBLIC cxx_std_20)

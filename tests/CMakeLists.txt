@@ -25,6 +25,16 @@ endfunction()
 sensornet_test(dds_api_test dds/dds_api_test.cpp)
 sensornet_test(dds_roundtrip_test dds/dds_roundtrip_test.cpp)
 sensornet_test(dds_interop_test dds/dds_interop_test.cpp)
+# The wire codec against both vendors' serializers (reaches into the backends' private headers).
+foreach(vendor fastdds cyclone)
+  add_library(vendor_bytes_${vendor} STATIC dds/vendor_bytes_${vendor}.cpp
+    ${PROJECT_SOURCE_DIR}/common/src/dds/${vendor}/convert.cpp)
+  target_include_directories(vendor_bytes_${vendor} PRIVATE ${PROJECT_SOURCE_DIR}/common/src/dds)
+  target_link_libraries(vendor_bytes_${vendor} PUBLIC sensornet_messages sensornet_idl_${vendor})
+  sensornet_warnings(vendor_bytes_${vendor})
+endforeach()
+sensornet_test(cdr_test dds/cdr_test.cpp)
+target_link_libraries(cdr_test PRIVATE vendor_bytes_fastdds vendor_bytes_cyclone)
 target_compile_definitions(dds_interop_test PRIVATE SENSORNET_DDS_PEER="$<TARGET_FILE:dds_peer>")
 add_dependencies(dds_interop_test dds_peer)
 
