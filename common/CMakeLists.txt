@@ -17,15 +17,19 @@ add_library(sensornet_dds_cyclone STATIC
 target_link_libraries(sensornet_dds_cyclone PUBLIC sensornet_messages PRIVATE sensornet_idl_cyclone)
 sensornet_warnings(sensornet_dds_cyclone)
 
+# sensornet_dds_tables: the topic types' ids and the QoS of each kind. No vendor headers,
+# no DDS library: recordings and offline runs use them too.
+add_library(sensornet_dds_tables STATIC src/dds/qos.cpp src/dds/type_id.cpp)
+target_link_libraries(sensornet_dds_tables PUBLIC sensornet_messages)
+sensornet_warnings(sensornet_dds_tables)
+
 # sensornet_dds: the vendor-neutral DDS API with both backends built in.
 add_library(sensornet_dds STATIC
   src/dds/vendor.cpp
-  src/dds/qos.cpp
-  src/dds/type_id.cpp
   src/dds/dispatcher.cpp
   src/dds/participant.cpp)
 target_link_libraries(sensornet_dds
-  PUBLIC sensornet_messages Threads::Threads
+  PUBLIC sensornet_messages sensornet_dds_tables Threads::Threads
   PRIVATE sensornet_dds_fastdds sensornet_dds_cyclone)
 sensornet_warnings(sensornet_dds)
 

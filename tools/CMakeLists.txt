@@ -14,3 +14,4 @@ target_link_libraries(sensornet-world PRIVATE sensornet_worlds sensornet_scenari
 sensornet_warnings(sensornet-world)
 add_subdirectory(eval)
 add_subdirectory(mcap)
+add_subdirectory(record)
