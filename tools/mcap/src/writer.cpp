@@ -317,8 +317,10 @@ SplitWriter::SplitWriter(std::filesystem::path base, WriterOptions options, Spli
 
 void SplitWriter::open_next() {
   if (writer_) writer_->close();
+  // With no limit there is one file, named as asked.
+  const bool splits = split_.max_bytes > 0 || split_.max_duration_ns > 0;
   std::filesystem::path next = stem_;
-  next += "_" + std::to_string(files_.size()) + ".mcap";
+  next += splits ? "_" + std::to_string(files_.size()) + ".mcap" : std::string(".mcap");
   writer_ = std::make_unique<Writer>(next, options_);
   files_.push_back(next);
   for (const Schema& s : schemas_) writer_->add_schema(s.name, s.encoding, s.data);

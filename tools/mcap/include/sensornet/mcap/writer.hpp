@@ -99,7 +99,8 @@ struct SplitOptions {
   std::uint64_t max_duration_ns = 0;
 };
 
-// Writes base_0.mcap, base_1.mcap, ... ("base.mcap" or "base" give the same names). Every file
+// Writes base_0.mcap, base_1.mcap, ... ("base.mcap" or "base" give the same names); with
+// neither limit set, the one file base.mcap. Every file
 // carries all schemas and channels (same ids), so each one is readable on its own.
 class SplitWriter {
  public:
