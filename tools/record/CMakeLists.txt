@@ -21,3 +21,14 @@ target_include_directories(sensornet_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(sensornet_recording PUBLIC sensornet_messages sensornet_dds_tables
   sensornet_mcap)
 sensornet_warnings(sensornet_recording)
+
+# The DDS tools.
+add_executable(sensornet-record record_main.cpp recorder.cpp)
+target_link_libraries(sensornet-record PRIVATE sensornet_recording sensornet_dds sensornet_app
+  CLI11::CLI11)
+sensornet_warnings(sensornet-record)
+
+add_executable(sensornet-replay replay_main.cpp replayer.cpp)
+target_link_libraries(sensornet-replay PRIVATE sensornet_recording sensornet_dds sensornet_app
+  CLI11::CLI11)
+sensornet_warnings(sensornet-replay)

@@ -33,15 +33,27 @@ class Participant {
         backend_->create_writer(TypeTraits<T>::kId, topic.name, qos_settings(topic.qos)));
   }
 
+  // A topic by name with explicit QoS: tools that republish what they recorded (a topic
+  // renamed, the QoS the recording says).
+  template <class T>
+  Writer<T> create_writer(std::string_view topic, const QosSettings& qos) {
+    return Writer<T>(backend_->create_writer(TypeTraits<T>::kId, topic, qos));
+  }
+
   template <class T>
   Reader<T> create_reader(const Topic<T>& topic, const ReaderOptions& options = {}) {
+    return create_reader<T>(topic.name, qos_settings(topic.qos), options);
+  }
+
+  template <class T>
+  Reader<T> create_reader(std::string_view topic, const QosSettings& qos,
+                          const ReaderOptions& options = {}) {
     auto queue = std::make_shared<detail::SampleQueue<T>>(options.queue_capacity, dispatcher_);
     dispatcher_->add(queue);
     auto sink = [weak = std::weak_ptr(queue)](void* sample, const SampleInfo& info) {
       if (auto q = weak.lock()) q->push(std::move(*static_cast<T*>(sample)), info);
     };
-    auto backend =
-        backend_->create_reader(TypeTraits<T>::kId, topic.name, qos_settings(topic.qos), sink);
+    auto backend = backend_->create_reader(TypeTraits<T>::kId, topic, qos, sink);
     return Reader<T>(std::move(queue), std::move(backend));
   }
 
