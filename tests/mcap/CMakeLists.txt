@@ -12,8 +12,8 @@ add_test(NAME mcap_npm_setup
   COMMAND ${PROJECT_SOURCE_DIR}/deploy/install-npm-deps.sh --optional ${SENSORNET_NPM_DIR})
 set_tests_properties(mcap_npm_setup PROPERTIES FIXTURES_SETUP mcap_npm TIMEOUT 600)
 add_executable(mcap_node_reader_test node_reader_test.cpp)
-target_link_libraries(mcap_node_reader_test PRIVATE sensornet_mcap nlohmann_json::nlohmann_json
-  GTest::gtest_main)
+target_link_libraries(mcap_node_reader_test PRIVATE sensornet_mcap sensornet_record_dds
+  sensornet_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(mcap_node_reader_test PRIVATE
   SENSORNET_NPM_DIR="${SENSORNET_NPM_DIR}"
   SENSORNET_MCAP_JS="${PROJECT_SOURCE_DIR}/tools/mcap/js/read_mcap.cjs"

@@ -13,7 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "fixtures.hpp"
 #include "mcap_test_util.hpp"
+#include "recorder.hpp"
+#include "sensornet/messages/cdr.hpp"
+#include "test_domain.hpp"
 
 namespace sensornet::mcap {
 namespace {
@@ -204,6 +208,89 @@ INSTANTIATE_TEST_SUITE_P(All, McapNodeReader,
                                                   ? "none"
                                                   : compression_name(param_info.param));
                          });
+
+// What sensornet-record wrote from live DDS traffic (Fast DDS publisher, Cyclone recorder),
+// as @mcap/core reads it: the topics, counts, first/last log times and payloads recorded.
+TEST(McapNodeReaderRecording, AgreesWithWhatTheRecorderRecorded) {
+  std::string why;
+  if (!node_ready(why)) GTEST_SKIP() << why;
+  const test::ScratchDir dir("node-recording");
+  const testing::DomainLease domain;
+  auto on = [&](dds::Vendor v) {
+    dds::ParticipantOptions o;
+    o.vendor = v;
+    o.domain_id = domain.id();
+    o.transport = dds::TransportOptions::loopback();
+    return o;
+  };
+  std::map<std::string, std::uint32_t> hashes;  // of the samples published, by topic
+  std::map<std::string, std::uint64_t> published;
+  {
+    dds::Participant pub(on(dds::Vendor::kFastDds));
+    dds::Participant rec(on(dds::Vendor::kCycloneDds));
+    record::RecorderOptions ro;
+    ro.output = dir / "recorded.mcap";
+    ro.topics = {"sensornet/robot/odom", "sensornet/sensor/*"};
+    ro.exclude = {"*/scan"};
+    ro.mcap.chunk_size = 16 * 1024;
+    record::Recorder recorder(rec, ro);
+    auto odometry = pub.create_writer(topics::kRobotOdometry);
+    auto maps = pub.create_writer(topics::kSensorMap);
+    auto motion = pub.create_writer(topics::kSensorMotion);
+    ASSERT_TRUE(odometry.wait_for_matched(1, std::chrono::seconds(20)));
+    ASSERT_TRUE(maps.wait_for_matched(1, std::chrono::seconds(20)));
+    ASSERT_TRUE(motion.wait_for_matched(1, std::chrono::seconds(20)));
+    for (int i = 0; i < 40; ++i) {
+      auto o = testing::make_fixture<Odometry>("robot");
+      o.pose.pose.x = i;
+      odometry.write(o);
+      hashes["sensornet/robot/odom"] += fnv1a(cdr::encode(o));
+      ++published["sensornet/robot/odom"];
+      if (i % 10 == 0) {
+        auto m = testing::make_fixture<OccupancyGrid>("s" + std::to_string(i),
+                                                      {.grid_width = 120, .grid_height = 90});
+        maps.write(m);
+        hashes["sensornet/sensor/local_map"] += fnv1a(cdr::encode(m));
+        ++published["sensornet/sensor/local_map"];
+        auto e = testing::make_fixture<MotionEvent>("s" + std::to_string(i));
+        motion.write(e);
+        hashes["sensornet/sensor/motion"] += fnv1a(cdr::encode(e));
+        ++published["sensornet/sensor/motion"];
+      }
+    }
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (recorder.messages() < 48 && std::chrono::steady_clock::now() < deadline)
+      recorder.spin_once(std::chrono::milliseconds(50));
+    ASSERT_EQ(recorder.messages(), 48U);
+    recorder.close();
+  }
+  const Reader ours(dir / "recorded.mcap");
+  std::map<std::string, std::pair<Timestamp, Timestamp>> span;
+  for (const Message& m : Reader(dir / "recorded.mcap").read_messages()) {
+    auto& s = span.try_emplace(ours.channels().at(m.channel_id).topic, ~Timestamp{0}, 0)
+                  .first->second;
+    s.first = std::min(s.first, m.log_time);
+    s.second = std::max(s.second, m.log_time);
+  }
+  const std::string out = run_node(SENSORNET_MCAP_JS, {(dir / "recorded.mcap").string()}, why);
+  ASSERT_FALSE(out.empty()) << why;
+  const nlohmann::json got = nlohmann::json::parse(out);
+  for (const char* view : {"indexed", "stream"}) {
+    SCOPED_TRACE(view);
+    const nlohmann::json& v = got.at(view);
+    ASSERT_EQ(v.at("topics").size(), published.size());
+    for (const auto& [topic, count] : published) {
+      SCOPED_TRACE(topic);
+      const nlohmann::json& t = v.at("topics").at(topic);
+      EXPECT_EQ(t.at("count").get<std::uint64_t>(), count);
+      EXPECT_EQ(t.at("hash").get<std::uint32_t>(), hashes.at(topic));
+      EXPECT_EQ(t.at("message_encoding").get<std::string>(), "cdr");
+      EXPECT_EQ(t.at("first_log_time").get<std::string>(), std::to_string(span.at(topic).first));
+      EXPECT_EQ(t.at("last_log_time").get<std::string>(), std::to_string(span.at(topic).second));
+      EXPECT_EQ(t.at("metadata").at("reliability").get<std::string>(), "reliable");
+    }
+  }
+}
 
 }  // namespace
 }  // namespace sensornet::mcap

@@ -22,13 +22,16 @@ target_link_libraries(sensornet_recording PUBLIC sensornet_messages sensornet_dd
   sensornet_mcap)
 sensornet_warnings(sensornet_recording)
 
-# The DDS tools.
-add_executable(sensornet-record record_main.cpp recorder.cpp)
-target_link_libraries(sensornet-record PRIVATE sensornet_recording sensornet_dds sensornet_app
-  CLI11::CLI11)
+# The DDS side: recorder and replayer (their mains are thin; tests drive them in-process).
+add_library(sensornet_record_dds STATIC recorder.cpp replayer.cpp)
+target_include_directories(sensornet_record_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sensornet_record_dds PUBLIC sensornet_recording sensornet_dds spdlog::spdlog)
+sensornet_warnings(sensornet_record_dds)
+
+add_executable(sensornet-record record_main.cpp)
+target_link_libraries(sensornet-record PRIVATE sensornet_record_dds sensornet_app CLI11::CLI11)
 sensornet_warnings(sensornet-record)
 
-add_executable(sensornet-replay replay_main.cpp replayer.cpp)
-target_link_libraries(sensornet-replay PRIVATE sensornet_recording sensornet_dds sensornet_app
-  CLI11::CLI11)
+add_executable(sensornet-replay replay_main.cpp)
+target_link_libraries(sensornet-replay PRIVATE sensornet_record_dds sensornet_app CLI11::CLI11)
 sensornet_warnings(sensornet-replay)

@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   cli.add_option("--end", o.end_s, "s into the recording to end at");
   cli.add_option("-t,--topic", o.topics, "topic or glob to replay (repeatable; default: all)");
+  cli.add_option("-x,--exclude", o.exclude, "topic or glob to leave out (repeatable)");
   cli.add_option("--remap", remaps, "FROM:=TO: publish a recorded topic under another name");
   cli.add_option("--wait-for-readers", o.wait_for_readers,
                  "wait until this many readers match (all topics together) before playing")

@@ -77,6 +77,7 @@ Replayer::Replayer(dds::Participant& participant, ReplayOptions options)
   }
   for (const RecordedChannel& ch : reader_.channels()) {
     if (!topic_matches_any(options_.topics, ch.topic)) continue;
+    if (!options_.exclude.empty() && topic_matches_any(options_.exclude, ch.topic)) continue;
     const auto r = options_.remap.find(ch.topic);
     const std::string name = r == options_.remap.end() ? ch.topic : r->second;
     auto pub = dds::visit_type(ch.type, [&]<class T>() {

@@ -28,6 +28,7 @@ struct ReplayOptions {
   double start_s = 0.0;  // from the recording's first message
   double end_s = std::numeric_limits<double>::infinity();
   std::vector<std::string> topics;            // globs; empty: all
+  std::vector<std::string> exclude;           // globs taken out of the selection
   std::map<std::string, std::string> remap;   // recorded topic -> published topic
   int32_t wait_for_readers = 0;               // per topic... total readers matched first
   double wait_timeout_s = 10.0;

@@ -1,0 +1,223 @@
+// Record a demo run, replay it into a fresh robot_node and fusion_server at 10x, as fast as
+// possible and at 1x: every replay must lock every sensor where the live run did.
+//
+// The live run is deploy/demo.sh itself (with sensornet-record in it), shortened: the first
+// SENSORNET_DEMO_PATH_M of the Intel path and its first three sensors. The replays publish
+// only what the live robot_node and fusion_server received (odometry, the robot's scans,
+// the sensors' scans, maps and motion); robot_node's FastSLAM runs on the recorded stamps,
+// so its map, and the estimates on it, depend on the samples, not on the pace.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+
+#include "child_process.hpp"
+#include "sensornet/dds/participant.hpp"
+#include "sensornet/fusion/fusion_state_store.hpp"
+#include "sensornet/mcap/reader.hpp"
+#include "test_domain.hpp"
+
+namespace sensornet {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+constexpr double kDeg = M_PI / 180.0;
+constexpr int kSensors = 3;
+const char* kPathMetres = "150";
+// The first three sensors of deploy/demo.sh's list, as it places them.
+const std::map<std::string, Pose2D> kTruth = {{"s-corridor", {5.22, -18.23, -2.53}},
+                                              {"w-room-m", {-9.18, -12.97, -1.75}},
+                                              {"n-room-e", {4.62, 5.48, -1.68}}};
+// Between a replay's estimates and the live run's: the same samples give the same robot
+// map up to the few a replay loses; measured <= 1 mm / 0.01 deg at 10x (3 runs).
+constexpr double kReplayTolerance = 0.05;          // m
+constexpr double kReplayHeadingTolerance = 1.0 * kDeg;
+// The live run against the truth (the demo's spread: 25-194 mm, docs/benchmarks.md).
+constexpr double kLiveTolerance = 0.30;
+
+double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+std::map<std::string, fusion::FusionCore::Persisted> estimates(const fs::path& state) {
+  std::map<std::string, fusion::FusionCore::Persisted> out;
+  for (auto& p : fusion::load_state(state)) out[p.id] = p;
+  return out;
+}
+
+std::string dds_line(const std::string& vendor, uint32_t domain) {
+  return "dds: {vendor: " + vendor + ", domain: " + std::to_string(domain) + ", loopback: true}\n";
+}
+
+std::map<std::string, uint64_t> counters(const NodeStatus& s) {
+  std::map<std::string, uint64_t> c;
+  for (const auto& kv : s.counters) c[kv.name] = kv.value;
+  return c;
+}
+
+class DemoReplay : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::temp_directory_path() /
+                        ("sensornet-demo-replay-" + std::to_string(live_domain_->id())));
+    fs::remove_all(*dir_);
+    testing::ChildProcess demo(
+        {"/usr/bin/env", "SENSORNET_DOMAIN=" + std::to_string(live_domain_->id()),
+         "SENSORNET_DEMO_SENSORS=" + std::to_string(kSensors),
+         std::string("SENSORNET_DEMO_PATH_M=") + kPathMetres,
+         "SENSORNET_DEMO_OUT=" + (*dir_ / "live").string(), SENSORNET_DEMO_SH,
+         SENSORNET_BUILD_DIR});
+    *demo_output_ = demo.read_all();
+    demo_status_ = demo.wait();
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+  }
+
+  // Replays the live recording into a fresh robot_node (Cyclone) and fusion_server (Fast
+  // DDS) at `speed_args`; returns fusion_server's final state.
+  std::map<std::string, fusion::FusionCore::Persisted> replay(const std::string& name,
+                                                              std::vector<std::string> speed) {
+    const testing::DomainLease domain;
+    const fs::path d = *dir_ / name;
+    fs::create_directories(d);
+    std::ofstream(d / "fusion.yaml") << "log_level: info\nserver: {robot_id: robot, state_dir: "
+                                     << (d / "state").string() << "}\n"
+                                     << dds_line("fastdds", domain.id());
+    std::ofstream(d / "robot.yaml") << "log_level: warn\n" << dds_line("cyclonedds", domain.id());
+    dds::ParticipantOptions po;
+    po.domain_id = domain.id();
+    po.transport = dds::TransportOptions::loopback();
+    dds::Participant participant(po);
+    auto status = participant.create_reader(topics::kStatus, {.queue_capacity = 1000});
+
+    testing::ChildProcess fusion(
+        {SENSORNET_FUSION_SERVER, "--config", (d / "fusion.yaml").string()});
+    testing::ChildProcess robot({SENSORNET_ROBOT_NODE, "--config", (d / "robot.yaml").string()});
+    std::vector<std::string> argv = {SENSORNET_REPLAY,
+                                     (*dir_ / "live" / "recording.mcap").string(),
+                                     "--dds",
+                                     "cyclonedds",
+                                     "--domain",
+                                     std::to_string(domain.id()),
+                                     "--loopback",
+                                     "-t",
+                                     "sensornet/robot/odom",
+                                     "-t",
+                                     "sensornet/robot/scan",
+                                     "-t",
+                                     "sensornet/sensor/*",
+                                     // odom, robot scan, sensor scan, local map, motion
+                                     "--wait-for-readers",
+                                     "5",
+                                     "--wait-timeout",
+                                     "60",
+                                     "--quiet"};
+    argv.insert(argv.end(), speed.begin(), speed.end());
+    testing::ChildProcess replayer(argv);
+    const std::string replay_out = replayer.read_all();
+    EXPECT_EQ(replayer.wait(), 0) << replay_out;
+    robot.terminate();  // publishes its last map on the way out
+    EXPECT_EQ(robot.wait(), 0);
+
+    // fusion_server has taken in every map robot_node published once its status says so.
+    uint64_t robot_maps = 0, fusion_maps = 0;
+    bool robot_final = false;
+    const auto deadline = std::chrono::steady_clock::now() + 120s;
+    while (!(robot_final && fusion_maps >= robot_maps) &&
+           std::chrono::steady_clock::now() < deadline) {
+      status.wait(1s);
+      for (const auto& s : status.take()) {
+        const auto c = counters(s.data);
+        if (s.data.role == "robot" && c.count("maps_published")) {
+          robot_maps = std::max(robot_maps, c.at("maps_published"));
+          robot_final = robot_final || c.at("scans") > 0;
+        }
+        if (s.data.role == "fusion" && c.count("robot_maps"))
+          fusion_maps = std::max(fusion_maps, c.at("robot_maps"));
+      }
+    }
+    EXPECT_GE(fusion_maps, robot_maps) << "fusion_server never saw robot_node's last map";
+    // The core registers on map growth: give it its triggers before the final step.
+    uint64_t locked = 0;
+    while (locked < kTruth.size() && std::chrono::steady_clock::now() < deadline) {
+      status.wait(1s);
+      for (const auto& s : status.take())
+        if (s.data.role == "fusion") locked = counters(s.data)["locked"];
+    }
+    fusion.terminate();
+    EXPECT_EQ(fusion.wait(), 0);
+    return estimates(d / "state");
+  }
+
+  void expect_like_live(const std::map<std::string, fusion::FusionCore::Persisted>& got,
+                        const std::string& what) {
+    const auto live = estimates(*dir_ / "live" / "state");
+    for (const auto& [id, truth] : kTruth) {
+      ASSERT_TRUE(got.count(id)) << what << ": no estimate of " << id;
+      const auto& g = got.at(id);
+      const auto& l = live.at(id);
+      EXPECT_EQ(g.state, RegistrationState::kLocked) << what << ": " << id;
+      const double d = std::hypot(g.estimate.pose.x - l.estimate.pose.x,
+                                  g.estimate.pose.y - l.estimate.pose.y);
+      EXPECT_LE(d, kReplayTolerance) << what << ": " << id << " is " << 1e3 * d
+                                     << " mm from the live run's estimate";
+      EXPECT_LE(std::abs(wrap(g.estimate.pose.theta - l.estimate.pose.theta)),
+                kReplayHeadingTolerance)
+          << what << ": " << id;
+      std::printf("%s: %s %.1f mm from live, %.3f deg\n", what.c_str(), id.c_str(), 1e3 * d,
+                  std::abs(wrap(g.estimate.pose.theta - l.estimate.pose.theta)) / kDeg);
+    }
+  }
+
+  static inline testing::DomainLease* live_domain_ = new testing::DomainLease();
+  static inline fs::path* dir_ = nullptr;
+  static inline std::string* demo_output_ = new std::string();
+  static inline int demo_status_ = -1;
+};
+
+TEST_F(DemoReplay, TheLiveDemoLocksEverySensorAndRecordsEveryTopic) {
+  ASSERT_EQ(demo_status_, 0) << *demo_output_;
+  EXPECT_NE(demo_output_->find("recording: " + (*dir_ / "live" / "recording.mcap").string()),
+            std::string::npos)
+      << *demo_output_;
+  const auto live = estimates(*dir_ / "live" / "state");
+  for (const auto& [id, truth] : kTruth) {
+    ASSERT_TRUE(live.count(id)) << id;
+    EXPECT_EQ(live.at(id).state, RegistrationState::kLocked) << id;
+    const auto& p = live.at(id).estimate.pose;
+    EXPECT_LE(std::hypot(p.x - truth.x, p.y - truth.y), kLiveTolerance) << id;
+  }
+  // Every topic the system has, but the global map only when fusion_server made one, is in
+  // the recording, with its QoS.
+  mcap::Reader reader(*dir_ / "live" / "recording.mcap");
+  std::map<std::string, uint64_t> counts;
+  for (const auto& [id, ch] : reader.channels()) {
+    counts[ch.topic] = reader.statistics().channel_message_counts.count(id)
+                           ? reader.statistics().channel_message_counts.at(id)
+                           : 0;
+    EXPECT_TRUE(ch.metadata.count("reliability")) << ch.topic;
+  }
+  for (const char* t : {"sensornet/robot/odom", "sensornet/robot/scan", "sensornet/sensor/scan",
+                        "sensornet/sensor/local_map", "sensornet/robot/map",
+                        "sensornet/fusion/sensor_pose", "sensornet/status"}) {
+    EXPECT_GT(counts[t], 0U) << t;
+  }
+}
+
+TEST_F(DemoReplay, ReplaysAtTenTimesAsFastAsPossibleAndOnceGiveTheLiveEstimates) {
+  ASSERT_EQ(demo_status_, 0) << *demo_output_;
+  const auto fast = replay("replay-10x", {"--speed", "10"});
+  expect_like_live(fast, "10x");
+  const auto max = replay("replay-max", {"--max"});
+  expect_like_live(max, "max");
+  const auto once = replay("replay-1x", {"--speed", "1"});
+  expect_like_live(once, "1x");
+}
+
+}  // namespace
+}  // namespace sensornet

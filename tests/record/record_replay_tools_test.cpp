@@ -1,0 +1,243 @@
+// sensornet-record and sensornet-replay over DDS, driven in-process on both vendors: what is
+// recorded are the wire bytes with the topic's QoS; what is replayed arrives with the
+// recorded content, latched samples before the start first, under remapped names.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "fixtures.hpp"
+#include "recorder.hpp"
+#include "replayer.hpp"
+#include "sensornet/mcap/reader.hpp"
+#include "sensornet/messages/cdr.hpp"
+#include "sensornet/record/recording_format.hpp"
+#include "sensornet/record/recording_reader.hpp"
+#include "sensornet/record/recording_writer.hpp"
+#include "test_domain.hpp"
+
+namespace sensornet {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+fs::path temp_dir(const std::string& name) {
+  const auto d = fs::temp_directory_path() / ("sensornet-record-" + name + "-" +
+                                               std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+dds::ParticipantOptions on(dds::Vendor v, uint32_t domain) {
+  dds::ParticipantOptions o;
+  o.vendor = v;
+  o.domain_id = domain;
+  o.transport = dds::TransportOptions::loopback();
+  return o;
+}
+
+Odometry odom(int i) {
+  auto o = testing::make_fixture<Odometry>("robot");
+  o.header.stamp = Time::from_seconds(100.0 + 0.1 * i);
+  o.pose.pose.x = i;
+  return o;
+}
+
+TEST(RecordingFormat, SchemasAreSelfContainedIdlAndQosRoundTrips) {
+  for (const auto& t : record::system_topics()) {
+    const std::string text = record::schema_text(t.type);
+    EXPECT_EQ(text.find("#include"), std::string::npos) << t.name;
+    EXPECT_NE(text.find("struct Header"), std::string::npos) << t.name;
+    const std::string name = record::schema_name(t.type);
+    EXPECT_NE(text.find("struct " + name.substr(name.rfind(':') + 1)), std::string::npos);
+    EXPECT_EQ(record::type_from_schema_name(name), t.type);
+    EXPECT_EQ(record::qos_from_metadata(record::qos_metadata(t.profile)),
+              dds::qos_settings(t.profile))
+        << t.name;
+  }
+  EXPECT_FALSE(record::type_from_schema_name("geometry_msgs::msg::Pose"));
+  auto m = record::qos_metadata(dds::QosProfile::kStatus);
+  m["durability"] = "persistent";
+  try {
+    (void)record::qos_from_metadata(m);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'durability': 'persistent'"), std::string::npos)
+        << e.what();
+  }
+  m.erase("durability");
+  EXPECT_THROW((void)record::qos_from_metadata(m), std::invalid_argument);
+}
+
+TEST(RecordingFormat, TopicGlobs) {
+  EXPECT_TRUE(record::topic_matches("sensornet/sensor/*", "sensornet/sensor/scan"));
+  EXPECT_TRUE(record::topic_matches("*/scan", "sensornet/robot/scan"));
+  EXPECT_TRUE(record::topic_matches("sensornet/*/sc?n", "sensornet/robot/scan"));
+  EXPECT_FALSE(record::topic_matches("sensornet/sensor/*", "sensornet/robot/scan"));
+  EXPECT_FALSE(record::topic_matches("*/map", "sensornet/robot/map_old"));
+  EXPECT_TRUE(record::topic_matches("*", "anything/at/all"));
+  const auto sel = record::select_topics({"sensornet/robot/*"}, {"*/pose", "*/trajectory"});
+  std::vector<std::string> names;
+  for (const auto& t : sel) names.push_back(t.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"sensornet/robot/odom", "sensornet/robot/scan",
+                                             "sensornet/robot/map"}));
+  EXPECT_THROW((void)record::select_topics({"sensornet/robto/*"}, {}), std::invalid_argument);
+}
+
+TEST(RecordingReader, MergesFilesInLogTimeOrderAndNamesWhatItCannotDecode) {
+  const auto dir = temp_dir("merge");
+  {
+    record::RecordingWriter a(dir / "a.mcap");
+    record::RecordingWriter b(dir / "b.mcap");
+    for (int i = 0; i < 10; ++i) {
+      (i % 2 ? a : b).write("sensornet/robot/odom", odom(i), 1000 + 10 * static_cast<uint64_t>(i));
+    }
+    // A payload cut short: counted and named, the rest still plays.
+    auto bytes = cdr::encode(odom(99));
+    bytes.resize(20);
+    a.write_payload("sensornet/robot/odom", dds::TypeId::kOdometry,
+                    dds::QosProfile::kReliableStream, bytes, 1005, 0);
+  }
+  record::RecordingReader reader({dir / "a.mcap", dir / "b.mcap"});
+  std::vector<double> xs;
+  const auto stats = reader.play({}, [&](const record::RecordedMessage& m) {
+    xs.push_back(std::get<Odometry>(m.message).pose.pose.x);
+    return true;
+  });
+  EXPECT_EQ(xs, (std::vector<double>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  EXPECT_EQ(stats.undecodable, 1U);
+  EXPECT_NE(stats.first_error.find("a.mcap: sensornet/robot/odom at log time 1005 ns: Odometry."),
+            std::string::npos)
+      << stats.first_error;
+  EXPECT_EQ(reader.start_time_ns(), 1000U);
+  EXPECT_EQ(reader.end_time_ns(), 1090U);
+}
+
+class RecordReplay : public ::testing::TestWithParam<dds::Vendor> {};
+
+TEST_P(RecordReplay, RecordsWireBytesAndReplaysThemWithTheirQos) {
+  const testing::DomainLease domain;
+  const auto dir = temp_dir(std::string("rr-") + std::string(dds::to_string(GetParam())));
+  const dds::Vendor other = dds::other(GetParam());
+  constexpr int kOdometry = 50;
+  const auto map1 = testing::make_fixture<OccupancyGrid>("s1", {.grid_width = 300, .grid_height = 200});
+  auto map2 = map1;
+  map2.data[0] = OccupancyGrid::kOccupied;
+  map2.header.stamp = Time::from_seconds(200.0);
+  const auto fixture_status = testing::make_fixture<NodeStatus>("s1");
+  {
+    // The publisher on one vendor, the recorder on the other.
+    dds::Participant pub(on(GetParam(), domain.id()));
+    dds::Participant rec(on(other, domain.id()));
+    record::RecorderOptions ro;
+    ro.output = dir / "run.mcap";
+    ro.topics = {"sensornet/robot/odom", "sensornet/sensor/local_map"};
+    ro.mcap.compression = mcap::Compression::kLz4;
+    record::Recorder recorder(rec, ro);
+    auto odometry = pub.create_writer(topics::kRobotOdometry);
+    auto maps = pub.create_writer(topics::kSensorMap);
+    auto status = pub.create_writer(topics::kStatus);  // not selected: never recorded
+    ASSERT_TRUE(odometry.wait_for_matched(1, 20s));
+    ASSERT_TRUE(maps.wait_for_matched(1, 20s));
+    maps.write(map1);
+    for (int i = 0; i < kOdometry; ++i) odometry.write(odom(i));
+    maps.write(map2);
+    status.write(fixture_status);
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    while (recorder.messages() < kOdometry + 2 && std::chrono::steady_clock::now() < deadline)
+      recorder.spin_once(50ms);
+    EXPECT_EQ(recorder.messages(), kOdometry + 2U);
+    EXPECT_EQ(recorder.dropped(), 0U);
+    recorder.close();
+  }
+  // The file: lz4 chunks, two channels with their QoS, and each payload the exact CDR bytes.
+  {
+    mcap::Reader file(dir / "run.mcap");
+    EXPECT_TRUE(file.indexed());
+    ASSERT_EQ(file.channels().size(), 2U);
+    for (const auto& ci : file.chunk_indexes()) EXPECT_EQ(ci.compression, "lz4");
+    for (const auto& [id, ch] : file.channels()) {
+      EXPECT_EQ(ch.message_encoding, "cdr");
+      EXPECT_EQ(file.schemas().at(ch.schema_id).encoding, "omgidl");
+      const auto* t = record::find_system_topic(ch.topic);
+      ASSERT_NE(t, nullptr);
+      EXPECT_EQ(ch.metadata, record::qos_metadata(t->profile));
+    }
+    int i = 0;
+    for (const auto& m : file.read_messages({.topics = {"sensornet/robot/odom"}})) {
+      EXPECT_EQ(m.data, cdr::encode(odom(i))) << "odometry " << i;
+      EXPECT_EQ(m.sequence, static_cast<uint32_t>(i));
+      EXPECT_GE(m.log_time, m.publish_time - 1'000'000'000ULL);
+      ++i;
+    }
+    EXPECT_EQ(i, kOdometry);
+    const auto ms = file.read_messages({.topics = {"sensornet/sensor/local_map"}});
+    ASSERT_EQ(ms.size(), 2U);
+    EXPECT_EQ(ms[1].data, cdr::encode(map2));
+  }
+  // Replay from after the first map: a reader joining late still gets the map the recording
+  // held then (map1, latched), then the rest, under the remapped odometry name.
+  {
+    const testing::DomainLease replay_domain;
+    dds::Participant player(on(other, replay_domain.id()));
+    dds::Participant sub(on(GetParam(), replay_domain.id()));
+    record::ReplayOptions po;
+    po.files = {dir / "run.mcap"};
+    po.speed = 0.0;
+    po.progress_s = 0.0;
+    po.remap = {{"sensornet/robot/odom", "replayed/odom"}};
+    // Start just after the 25th odometry sample was received.
+    mcap::Reader file(dir / "run.mcap");
+    const auto odoms = file.read_messages({.topics = {"sensornet/robot/odom"}});
+    po.start_s = static_cast<double>(odoms[25].log_time - file.statistics().message_start_time) * 1e-9;
+    auto odo_reader = sub.create_reader<Odometry>(
+        "replayed/odom", dds::qos_settings(dds::QosProfile::kReliableStream), {.queue_capacity = 1000});
+    record::Replayer replayer(player, po);
+    const std::atomic<bool> stop{false};
+    // The late joiner: the map reader exists only once the replay has started... here it is
+    // created before run() but after the writers, and gets the latched sample either way.
+    auto map_reader = sub.create_reader(topics::kSensorMap);
+    ASSERT_TRUE(odo_reader.wait_for_matched(1, 20s));
+    ASSERT_TRUE(map_reader.wait_for_matched(1, 20s));
+    const auto stats = replayer.run(stop);
+    EXPECT_TRUE(replayer.wait_for_acks(10.0));
+    EXPECT_EQ(stats.latched_at_start, 1U);
+    std::vector<Odometry> got;
+    const auto deadline = std::chrono::steady_clock::now() + 20s;
+    while (got.size() < 25 && std::chrono::steady_clock::now() < deadline) {
+      odo_reader.wait(200ms);
+      for (auto& s : odo_reader.take()) got.push_back(s.data);
+    }
+    // The 25th sample may sit at exactly the start time; the ones after it must all arrive.
+    ASSERT_GE(got.size(), 24U);
+    EXPECT_EQ(got.back(), odom(kOdometry - 1));
+    for (std::size_t k = 1; k < got.size(); ++k)
+      EXPECT_EQ(got[k].pose.pose.x, got[k - 1].pose.pose.x + 1.0);
+    std::vector<OccupancyGrid> grids;
+    while (grids.size() < 2 && std::chrono::steady_clock::now() < deadline) {
+      map_reader.wait(200ms);
+      for (auto& s : map_reader.take()) grids.push_back(s.data);
+    }
+    ASSERT_GE(grids.size(), 1U);
+    EXPECT_EQ(grids.front(), map1);
+    EXPECT_EQ(grids.back(), map2);
+  }
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, RecordReplay,
+                         ::testing::Values(dds::Vendor::kFastDds, dds::Vendor::kCycloneDds),
+                         [](const auto& p) { return std::string(dds::to_string(p.param)); });
+
+TEST(ReplayOptions, RemapRulesAndBadRanges) {
+  EXPECT_EQ(record::parse_remap("a/b:=c/d"), (std::pair<std::string, std::string>{"a/b", "c/d"}));
+  EXPECT_EQ(record::parse_remap("a=c"), (std::pair<std::string, std::string>{"a", "c"}));
+  EXPECT_THROW((void)record::parse_remap("nothing"), std::invalid_argument);
+  EXPECT_THROW((void)record::parse_remap(":=x"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sensornet
