@@ -59,6 +59,7 @@ lidar: {scan_every: 4, distortion: true}
 realtime: true
 realtime_factor: $FACTOR
 wait_for_reader: 30
+wait_for_readers: 2   # robot_node and the recorder: the recording starts with the first scan
 progress_interval: 0
 $(dds fastdds)
 YAML

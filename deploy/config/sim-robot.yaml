@@ -60,6 +60,7 @@ stamps: wall                 # wall: the path starts now (trajectory stamps shif
 wait_for_reader: 10.0        # s to wait for readers of sensornet/robot/scan and /odom, then for the
                              # first odometry sample's acknowledgement, before driving (then it
                              # starts anyway, with a warning); 0 = do not wait
+wait_for_readers: 1          # how many readers of each (robot_node; + 1 for a recorder)
 status_rate_hz: 1.0          # NodeStatus (role robot-sim) on sensornet/status
 progress_interval: 5.0       # s between progress lines in the log (0 = none)
 

@@ -120,7 +120,7 @@ bool SimRobotNode::run(const std::atomic<bool>& stop) {
         next_status = Clock::now() + status_period;
         publish_status(HealthLevel::kWarn, "waiting for a scan reader");
       }
-      if (scan_writer_.wait_for_matched(1, 100ms)) {
+      if (scan_writer_.wait_for_matched(options_.wait_for_readers, 100ms)) {
         matched = true;
         break;
       }
@@ -130,7 +130,7 @@ bool SimRobotNode::run(const std::atomic<bool>& stop) {
       // The SLAM consumer reads odometry too; the first odometry sample is then
       // held until it is acknowledged (below).
       reader_ready = odom_writer_.wait_for_matched(
-          1, std::max(Clock::duration::zero(), deadline - Clock::now()));
+          options_.wait_for_readers, std::max(Clock::duration::zero(), deadline - Clock::now()));
     } else {
       spdlog::warn("{}: no scan reader after {} s, starting anyway", options_.robot_id,
                    options_.wait_for_reader);

@@ -47,6 +47,7 @@ struct SimRobotNodeOptions {
   double realtime_factor = 1.0;
   bool wall_stamps = true;        // stamps: wall (shifted to start now) | path
   double wait_for_reader = 10.0;  // s; 0 = do not wait
+  int32_t wait_for_readers = 1;   // readers of scan and odometry each (a recorder is one more)
   double status_rate_hz = 1.0;
   double progress_interval = 5.0;  // s between progress lines; 0 = none
 

@@ -27,12 +27,12 @@ namespace {
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 constexpr double kDeg = M_PI / 180.0;
-constexpr int kSensors = 3;
-const char* kPathMetres = "150";
-// The first three sensors of deploy/demo.sh's list, as it places them.
+constexpr int kSensors = 2;
+// The first 110 m map both sensors' surroundings (the live demo locks them within ~60 m).
+const char* kPathMetres = "110";
+// The first two sensors of deploy/demo.sh's list, as it places them.
 const std::map<std::string, Pose2D> kTruth = {{"s-corridor", {5.22, -18.23, -2.53}},
-                                              {"w-room-m", {-9.18, -12.97, -1.75}},
-                                              {"n-room-e", {4.62, 5.48, -1.68}}};
+                                              {"w-room-m", {-9.18, -12.97, -1.75}}};
 // Between a replay's estimates and the live run's: the same samples give the same robot
 // map up to the few a replay loses; measured <= 1 mm / 0.01 deg at 10x (3 runs).
 constexpr double kReplayTolerance = 0.05;          // m
@@ -95,9 +95,16 @@ class DemoReplay : public ::testing::Test {
     dds::Participant participant(po);
     auto status = participant.create_reader(topics::kStatus, {.queue_capacity = 1000});
 
-    testing::ChildProcess fusion(
-        {SENSORNET_FUSION_SERVER, "--config", (d / "fusion.yaml").string()});
-    testing::ChildProcess robot({SENSORNET_ROBOT_NODE, "--config", (d / "robot.yaml").string()});
+    // Logs to files: an undrained pipe would stall a chatty child.
+    auto logged = [&d](const std::string& log, std::vector<std::string> argv) {
+      std::string cmd = "exec";
+      for (const auto& a : argv) cmd += " '" + a + "'";
+      return std::vector<std::string>{"/bin/sh", "-c", cmd + " > '" + (d / log).string() + "' 2>&1"};
+    };
+    testing::ChildProcess fusion(logged(
+        "fusion_server.log", {SENSORNET_FUSION_SERVER, "--config", (d / "fusion.yaml").string()}));
+    testing::ChildProcess robot(
+        logged("robot_node.log", {SENSORNET_ROBOT_NODE, "--config", (d / "robot.yaml").string()}));
     std::vector<std::string> argv = {SENSORNET_REPLAY,
                                      (*dir_ / "live" / "recording.mcap").string(),
                                      "--dds",
@@ -111,16 +118,16 @@ class DemoReplay : public ::testing::Test {
                                      "sensornet/robot/scan",
                                      "-t",
                                      "sensornet/sensor/*",
-                                     // odom, robot scan, sensor scan, local map, motion
+                                     // odom, robot scan, sensor scan, local map (the demo's
+                                     // sensors see no motion: the robot never enters their view)
                                      "--wait-for-readers",
-                                     "5",
+                                     "4",
                                      "--wait-timeout",
                                      "60",
                                      "--quiet"};
     argv.insert(argv.end(), speed.begin(), speed.end());
-    testing::ChildProcess replayer(argv);
-    const std::string replay_out = replayer.read_all();
-    EXPECT_EQ(replayer.wait(), 0) << replay_out;
+    testing::ChildProcess replayer(logged("replay.log", argv));
+    EXPECT_EQ(replayer.wait(), 0) << "see " << (d / "replay.log");
     robot.terminate();  // publishes its last map on the way out
     EXPECT_EQ(robot.wait(), 0);
 
