@@ -15,7 +15,7 @@ string(APPEND _idl_body "}  // namespace sensornet::record::idl\n")
 file(GENERATE OUTPUT ${_idl_header} CONTENT "${_idl_body}")
 
 add_library(sensornet_recording STATIC src/recording_format.cpp src/recording_reader.cpp
-  src/recording_writer.cpp)
+  src/recording_writer.cpp src/topic_types.cpp)
 target_include_directories(sensornet_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(sensornet_recording PUBLIC sensornet_messages sensornet_dds_tables
