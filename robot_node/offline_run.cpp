@@ -1,35 +1,16 @@
 #include "offline_run.hpp"
 
-#include <sys/resource.h>
-
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <fstream>
-#include <iomanip>
 #include <nlohmann/json.hpp>
 
+#include "process_usage.hpp"
 #include "sensornet/logs/carmen_reader.hpp"
-#include "sensornet/mapping/map_io.hpp"
-#include "sensornet/mapping/map_render.hpp"
 #include "sensornet/version.hpp"
+#include "slam_outputs.hpp"
 
 namespace sensornet::robot_node {
-namespace {
-
-double cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
-}
-
-double peak_rss_mb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;  // kB on Linux
-}
-
-}  // namespace
 
 OfflineResult run_offline(const std::filesystem::path& log, const std::filesystem::path& out_dir,
                           const slam::FastSlamOptions& options,
@@ -55,20 +36,7 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
   }
   if (progress) progress(1.0, slam.stats());
 
-  std::filesystem::create_directories(out_dir);
-  {
-    std::ofstream traj(out_dir / "trajectory.txt");
-    traj << std::setprecision(9);
-    for (const auto& p : slam.trajectory()) {
-      traj << p.stamp.seconds() << ' ' << p.pose.x << ' ' << p.pose.y << ' ' << p.pose.theta
-           << '\n';
-    }
-  }
-  OccupancyGrid map = slam.map();
-  map.map_id = "robot";
-  map.header.frame_id = "map";
-  mapping::save_map(map, out_dir / "map.yaml");
-  mapping::render_map_png(map, out_dir / "map.png");
+  write_slam_outputs(out_dir, slam, "robot");
 
   OfflineResult r;
   r.stats = slam.stats();
