@@ -1,15 +1,22 @@
 // fusion_server: finds every fixed sensor's pose in the robot's map (global search, then
 // ICP, then a quality gate), joins all maps into one global map, publishes both.
 //   fusion_server --config FILE [--state-dir DIR] [--out DIR] [--dds VENDOR] [--domain N]
+//   fusion_server --input REC.mcap [--input MORE.mcap ...] --out DIR [--config FILE]
+//                 [--state-dir DIR]   (the live node's logic over recordings, on log time)
 
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "fusion_node.hpp"
 #include "fusion_server_options.hpp"
+#include "recording_run.hpp"
 #include "sensornet/app/logging.hpp"
 #include "sensornet/app/shutdown.hpp"
 #include "sensornet/config/config_node.hpp"
@@ -26,6 +33,8 @@ int main(int argc, char** argv) {
   std::string log_level;
   std::optional<uint32_t> domain;
   std::string dds_override;
+  std::vector<std::filesystem::path> inputs;
+  bool quiet = false;
   cli.add_option("--config", config_file, "YAML configuration (see deploy/config/fusion.yaml)")
       ->check(CLI::ExistingFile);
   cli.add_option("--state-dir", state_dir,
@@ -35,7 +44,13 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   cli.add_option("--domain", domain, "DDS domain (overrides dds.domain)")
       ->check(CLI::Range(0, 232));
+  cli.add_option("--input", inputs,
+                 "run offline over this MCAP recording, as the live node would (repeatable: "
+                 "files are merged in log-time order; no DDS). State in OUT/state unless "
+                 "--state-dir")
+      ->check(CLI::ExistingFile);
   cli.add_option("--log-level", log_level, "trace, debug, info, warn, error");
+  cli.add_flag("--quiet", quiet, "no progress line (offline)");
   CLI11_PARSE(cli, argc, argv);
 
   fusion_server::FusionServerOptions options;
@@ -44,6 +59,36 @@ int main(int argc, char** argv) {
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "fusion_server: %s\n", e.what());
     return 2;
+  }
+  if (!inputs.empty()) {
+    // An offline run writes where it is told, never into the live server's state.
+    if (out.empty()) {
+      std::fprintf(stderr, "fusion_server: --input needs --out DIR\n");
+      return 2;
+    }
+    options.server.state_dir = state_dir.empty() ? out / "state" : state_dir;
+    options.server.output_dir = out;
+    bool progress_shown = false;
+    try {
+      app::setup_logging("fusion_server", log_level.empty() ? options.log_level : log_level);
+      auto progress = [&](double f, const std::string& line) {
+        if (quiet) return;
+        progress_shown = true;
+        std::fprintf(stderr, "\r%5.1f %%  %s   ", 100.0 * f, line.c_str());
+      };
+      const auto r = fusion_server::run_recording(inputs, options, progress);
+      if (progress_shown) std::fprintf(stderr, "\n");
+      spdlog::info(
+          "{} messages ({} undecodable, {} rejected); {} of {} sensors locked, {} "
+          "registrations; {:.2f} s wall; wrote {}",
+          r.playback.messages, r.playback.undecodable, r.rejected_inputs, r.locked, r.sensors,
+          r.registrations, r.wall_time_s, out.string());
+      return 0;
+    } catch (const std::exception& e) {
+      if (progress_shown) std::fprintf(stderr, "\n");
+      spdlog::critical("{}", e.what());
+      return 1;
+    }
   }
   if (!state_dir.empty()) options.server.state_dir = state_dir;
   if (!out.empty()) options.server.output_dir = out;
