@@ -15,13 +15,15 @@ target_link_libraries(sensornet_scenario_spec
 sensornet_warnings(sensornet_scenario_spec)
 
 # sensornet_scenario: the runner (the robot with FastSLAM, sensors with their mappers,
-# fusion's core), and the sensornet-scenario binary.
+# fusion's core) with its optional recording of what the robot and sensors would publish,
+# and the sensornet-scenario binary.
 find_package(nlohmann_json REQUIRED)
-add_library(sensornet_scenario STATIC src/scenario_runner.cpp)
+add_library(sensornet_scenario STATIC src/scenario_runner.cpp src/scenario_recorder.cpp)
 target_include_directories(sensornet_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sensornet_scenario
   PUBLIC sensornet_scenario_spec sensornet_fusion
-  PRIVATE sensornet_slam sensornet_sensor_core sensornet_eval sensornet_mapio nlohmann_json::nlohmann_json)
+  PRIVATE sensornet_slam sensornet_sensor_core sensornet_eval sensornet_mapio sensornet_recording
+          nlohmann_json::nlohmann_json)
 sensornet_warnings(sensornet_scenario)
 
 add_executable(sensornet-scenario scenario_main.cpp)

@@ -1,6 +1,6 @@
 // sensornet-scenario: a whole scenario (world, robot with FastSLAM, fixed sensors with their
 // local maps, fusion_server's registration and joining) in one process, deterministically.
-//   sensornet-scenario FILE.yaml --out DIR
+//   sensornet-scenario FILE.yaml --out DIR [--record FILE.mcap]
 
 #include <spdlog/spdlog.h>
 
@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   bool quiet = false;
   std::optional<double> end_time;
   bool against_world = false;
+  std::filesystem::path record;
   cli.add_option("scenario", file, "scenario YAML")->required()->check(CLI::ExistingFile);
   cli.add_option("--out", out,
                  "output directory (sensors.csv, global.*, trajectory.txt, summary.json)");
@@ -33,6 +34,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   cli.add_flag("--against-world", against_world,
                "register against the true world, not the robot's map (run.register_against_world)");
+  cli.add_option("--record", record,
+                 "also write what the simulated robot and sensors would publish, on the "
+                 "simulated clock, to this MCAP file (the same scenario gives the same bytes)");
   CLI11_PARSE(cli, argc, argv);
   app::setup_logging("sensornet-scenario", log_level);
 
@@ -47,6 +51,7 @@ int main(int argc, char** argv) {
   }
   try {
     scenario::RunnerOptions options;
+    options.record = record;
     if (!quiet) {
       options.progress = [](double f, const std::string& line) {
         std::fprintf(stderr, "\r%5.1f %%  %s   ", 100.0 * f, line.c_str());
@@ -77,6 +82,10 @@ int main(int argc, char** argv) {
     }
     std::printf("wrote %s (%.1f s simulated in %.1f s)\n", out.string().c_str(), r.simulated_s,
                 r.wall_s);
+    if (!record.empty()) {
+      std::printf("recorded %llu messages to %s\n",
+                  static_cast<unsigned long long>(r.recorded_messages), record.string().c_str());
+    }
     return 0;
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "sensornet-scenario: %s\n", e.what());

@@ -13,6 +13,8 @@
 
 #include "fastslam.hpp"
 #include "local_mapper.hpp"
+#include "scenario_recorder.hpp"
+#include "sensornet/config/config_node.hpp"
 #include "sensornet/eval/metrics.hpp"
 #include "sensornet/fusion/map_outputs.hpp"
 #include "sensornet/geometry/pose2d.hpp"
@@ -122,6 +124,17 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
 
   ScenarioResult result;
   const double start = robot.start_time().seconds();
+  std::optional<ScenarioRecorder> recorder;
+  if (!options.record.empty()) {
+    if (spec.run.max_wall_time_s) {
+      throw config::ConfigError(spec.source.string() +
+                                ": run.max_wall_time_s: a recording must not depend on the wall "
+                                "clock; drop it (or use run.end_time_s)");
+    }
+    std::vector<std::string> ids;
+    for (const FixedSensor& f : sensors) ids.push_back(f.spec.id);
+    recorder.emplace(options.record, std::move(ids), start);
+  }
   const double end =
       spec.run.end_time_s ? start + *spec.run.end_time_s : robot.end_time().seconds();
   double next_sensor_scan = start;
@@ -171,10 +184,12 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
 
   auto scan_sensors = [&](double t, const Pose2D& robot_pose) {
     const auto t0 = Clock::now();
-    for (FixedSensor& f : sensors) {
+    for (std::size_t i = 0; i < sensors.size(); ++i) {
+      FixedSensor& f = sensors[i];
       LaserScan scan = f.lidar.scan_at(f.spec.pose, Time::from_seconds(t));
       add_robot(scan, f.spec.pose, {robot_pose.x, robot_pose.y});
       const sensor_node::ScanResult r = f.mapper.process(scan);
+      if (recorder) recorder->sensor_scan(i, t, scan, r, f.mapper);
       ++result.sensor_scans;
       const auto tf = Clock::now();
       if (r.motion) {
@@ -190,6 +205,7 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
   while (auto step = robot.next()) {
     const double t = step->stamp.seconds();
     if (t > end) break;
+    if (recorder) recorder->robot_step(*step, robot);
     if (step->kind == robot_sim::StepKind::kScan) {
       pending_scans.push_back(std::move(*step));
     } else {
@@ -219,6 +235,7 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
       register_now(t);
       next_registration = t + spec.run.registration_period_s;
     }
+    if (recorder) recorder->flush();
     if (options.progress && robot.progress() >= next_progress) {
       next_progress = robot.progress() + 0.01;
       std::size_t locked = 0;
@@ -232,6 +249,12 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
     if (spec.run.max_wall_time_s && since(wall_start) > *spec.run.max_wall_time_s) break;
   }
   result.simulated_s = (last_odom ? last_odom->stamp.seconds() : start) - start;
+  if (recorder) {
+    std::vector<sensor_node::LocalMapper*> mappers;
+    for (FixedSensor& f : sensors) mappers.push_back(&f.mapper);
+    recorder->finish(start + result.simulated_s, mappers, robot);
+    result.recorded_messages = recorder->messages();
+  }
   // The final map: one last round, then the locked sensors refined against it.
   register_now(start + result.simulated_s + spec.run.registration_period_s);
 

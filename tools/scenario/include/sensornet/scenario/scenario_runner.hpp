@@ -58,14 +58,20 @@ struct ScenarioResult {
   uint64_t robot_scans = 0;
   uint64_t sensor_scans = 0;
   uint64_t motion_events = 0;
+  uint64_t recorded_messages = 0;  // into RunnerOptions::record
 };
 
 struct RunnerOptions {
   // Called now and then with the fraction of the path done and a one-line status.
   std::function<void(double, const std::string&)> progress;
+  // When set: an MCAP recording of what the simulated robot and sensors would publish
+  // (robot/odom, robot/scan, sensor/scan, sensor/local_map, sensor/motion, status) on the
+  // simulated clock; the same scenario gives the same bytes (src/scenario_recorder.hpp).
+  std::filesystem::path record;
 };
 
-// Throws config::ConfigError for an invalid scenario (naming the sensor or key).
+// Throws config::ConfigError for an invalid scenario (naming the sensor or key), and for a
+// recording asked of a run that stops on wall time (run.max_wall_time_s: not reproducible).
 ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& options = {});
 
 // DIR/sensors.csv, DIR/global.{pgm,yaml,png}, DIR/trajectory.txt, DIR/summary.json.
