@@ -11,6 +11,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
+constexpr std::size_t kScansPerPass = 4;
 
 }  // namespace
 
@@ -56,8 +57,10 @@ void LiveNode::run(const std::atomic<bool>& stop) {
                options_.slam.particles, dds::to_string(participant_.vendor()),
                options_.live.dds.domain);
   while (!stop.load()) {
-    participant_.spin_once(50ms);
-    publish(core_.tick(now(), Time::now()));
+    // With a backlog, only a glance at the queues between passes.
+    participant_.spin_once(core_.pending_scans() > 0 ? 1ms : 50ms);
+    // A few scans per pass, then back to the DDS queues (FastSLAM costs ms per scan).
+    publish(core_.tick(now(), Time::now(), kScansPerPass));
   }
   publish(core_.finish(now(), Time::now()));
   // Latched topics: late readers get them from this writer only while it lives.

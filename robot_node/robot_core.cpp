@@ -13,6 +13,9 @@ namespace {
 
 // Scans older than this with no odometry to place them are given up.
 constexpr double kMaxScanWait = 1.0;
+// Odometry held to place scans: a node behind a fast replay (or a slow machine) places its
+// backlog of scans for up to this long instead of dropping them (60 Hz: ~2 MB).
+constexpr double kOdometryKept = 600.0;
 // Rebuilding the sensor evidence costs a pass over every sensor map.
 constexpr double kEvidencePeriod = 5.0;
 
@@ -22,6 +25,7 @@ RobotCore::RobotCore(const RobotNodeOptions& options, std::string vendor, double
     : options_(options),
       vendor_(std::move(vendor)),
       slam_(options.slam),
+      odometry_(kOdometryKept),
       started_(now),
       next_evidence_(now),
       next_map_(now),
@@ -48,8 +52,8 @@ void RobotCore::on_sensor_map(const OccupancyGrid& map) {
   evidence_dirty_ = true;
 }
 
-void RobotCore::process_ready_scans() {
-  while (!pending_.empty()) {
+void RobotCore::process_ready_scans(std::size_t max_scans) {
+  for (std::size_t done = 0; !pending_.empty() && done < max_scans; ++done) {
     const LaserScan& scan = pending_.front();
     const double t0 = scan.header.stamp.seconds();
     const double t1 = t0 + static_cast<double>(scan.ranges.size()) * double{scan.time_increment};
@@ -87,13 +91,13 @@ void RobotCore::rebuild_sensor_evidence() {
                placed.size());
 }
 
-RobotOutputs RobotCore::tick(double now, const Time& stamp) {
+RobotOutputs RobotCore::tick(double now, const Time& stamp, std::size_t max_scans) {
   if (evidence_dirty_ && now >= next_evidence_) {
     evidence_dirty_ = false;
     next_evidence_ = now + kEvidencePeriod;
     rebuild_sensor_evidence();
   }
-  process_ready_scans();
+  process_ready_scans(max_scans);
   return due(now, stamp, false);
 }
 

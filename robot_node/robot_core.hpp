@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -42,11 +43,15 @@ class RobotCore {
   void on_sensor_estimate(const SensorPoseEstimate& estimate);
   void on_sensor_map(const OccupancyGrid& map);
 
-  // Rebuilds the sensor evidence when due, feeds FastSLAM every scan odometry now covers,
-  // and returns what is due for publishing, stamped `stamp`.
-  RobotOutputs tick(double now, const Time& stamp);
+  // Rebuilds the sensor evidence when due, feeds FastSLAM the scans odometry now covers (at
+  // most `max_scans`: the live node returns to its DDS queues in between, so a burst it
+  // cannot keep up with waits here rather than overflowing them), and returns what is due
+  // for publishing, stamped `stamp`.
+  RobotOutputs tick(double now, const Time& stamp,
+                    std::size_t max_scans = std::numeric_limits<std::size_t>::max());
   // Everything, due or not (at the end of a run).
   RobotOutputs finish(double now, const Time& stamp);
+  std::size_t pending_scans() const { return pending_.size(); }
 
   const slam::FastSlam& slam() const { return slam_; }
   uint64_t scans_dropped() const { return scans_dropped_; }
@@ -55,7 +60,7 @@ class RobotCore {
   const RobotNodeOptions& options() const { return options_; }
 
  private:
-  void process_ready_scans();
+  void process_ready_scans(std::size_t max_scans);
   void rebuild_sensor_evidence();
   RobotOutputs due(double now, const Time& stamp, bool force);
 
