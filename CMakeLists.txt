@@ -21,6 +21,10 @@ endif()
 option(SENSORNET_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(SENSORNET_BUILD_TESTS "Build the tests" ON)
 option(SENSORNET_BUILD_BENCH "Build the benchmarks" ON)
+# Only sensor_node and the libraries it links: no robot_node, fusion_server, tools, tests
+# or benchmarks, so neither PCL nor OpenCV is looked for (the aarch64 cross build,
+# deploy/cross/build-aarch64.sh).
+option(SENSORNET_SENSOR_ONLY "Configure only sensor_node and what it links" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(SensornetWarnings)
@@ -39,9 +43,11 @@ configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sensor
 add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(sensor_node)
-add_subdirectory(robot_node)
-add_subdirectory(fusion_server)
-add_subdirectory(tools)
+if(NOT SENSORNET_SENSOR_ONLY)
+  add_subdirectory(robot_node)
+  add_subdirectory(fusion_server)
+  add_subdirectory(tools)
+endif()
 
 # Install layout (docs/deploy.md): the node binaries in bin/ (each folder's install(TARGETS)),
 # the entrypoint of the container image, the configs in etc/sensornet/, the systemd units in
@@ -64,10 +70,10 @@ install(CODE [[
   endforeach()
 ]])
 
-if(SENSORNET_BUILD_TESTS)
+if(SENSORNET_BUILD_TESTS AND NOT SENSORNET_SENSOR_ONLY)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(SENSORNET_BUILD_BENCH)
+if(SENSORNET_BUILD_BENCH AND NOT SENSORNET_SENSOR_ONLY)
   add_subdirectory(bench)
 endif()

@@ -12,15 +12,17 @@ sensornet_warnings(sensornet_mapping)
 
 # sensornet_mapio: map files (ROS map_server PGM/PNG + YAML) and PNG rendering. Kept apart
 # because it pulls in OpenCV and yaml-cpp, which the sensor nodes do not need.
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-add_library(sensornet_mapio STATIC
-  src/map_io.cpp
-  src/map_render.cpp)
-target_link_libraries(sensornet_mapio
-  PUBLIC sensornet_mapping sensornet_messages
-  PRIVATE yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs)
-target_compile_definitions(sensornet_mapio PRIVATE SENSORNET_MAPIO_OPENCV)
-sensornet_warnings(sensornet_mapio)
+if(NOT SENSORNET_SENSOR_ONLY)  # sensor_node never links it
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+  add_library(sensornet_mapio STATIC
+    src/map_io.cpp
+    src/map_render.cpp)
+  target_link_libraries(sensornet_mapio
+    PUBLIC sensornet_mapping sensornet_messages
+    PRIVATE yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs)
+  target_compile_definitions(sensornet_mapio PRIVATE SENSORNET_MAPIO_OPENCV)
+  sensornet_warnings(sensornet_mapio)
+endif()
 
 # sensornet_mapfiles: the same map_server files, PGM only, without OpenCV (sensor nodes).
 add_library(sensornet_mapfiles STATIC src/map_io.cpp)
