@@ -15,3 +15,16 @@ set_tests_properties(deploy.install_layout deploy.compose_config deploy.runtime_
   PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS deploy)
 # deploy.install_layout runs `cmake --install` of this build tree: every installed target
 # must be built (as in `make test`).
+
+# deploy.aarch64_sensor_node: deploy/cross/build-aarch64.sh cross-builds sensor_node for
+# aarch64 in BUILD/cross-aarch64 (its arm64 sysroot downloaded once per build tree), checks
+# the binary is aarch64, runs `--version` and a 30-scan simulated run on each vendor under
+# qemu-user, and this build's sensornet-demo-subscriber must receive the arm64 node's scans
+# and map. 77 = skipped (the cross tools or the arm64 packages cannot be had). COST: ctest
+# starts it first, so its one-job build overlaps the other tests.
+add_test(NAME deploy.aarch64_sensor_node
+  COMMAND ${SENSORNET_BASH} ${CMAKE_SOURCE_DIR}/deploy/cross/build-aarch64.sh
+          ${CMAKE_BINARY_DIR}/cross-aarch64 --reader $<TARGET_FILE:sensornet-demo-subscriber>)
+set_tests_properties(deploy.aarch64_sensor_node PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 1800 LABELS "deploy;cross" COST 100000
+  ENVIRONMENT SENSORNET_CROSS_JOBS=1)
