@@ -87,7 +87,7 @@ PACKAGES=(
   libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev zlib1g-dev
 )
 STAMP=$SYSROOT/.sensornet-sysroot
-WANT="arm64 ${PACKAGES[*]} v2"
+WANT="arm64 ${PACKAGES[*]} v3"
 
 make_sysroot() {
   rm -rf "$SYSROOT" "$APT_DIR"
@@ -95,14 +95,25 @@ make_sysroot() {
   : > "$APT_DIR/status"
   # The machine's sources and apt.conf.d (mirror, proxy) as they are; a private state,
   # cache and an empty dpkg status, so apt resolves the whole dependency closure and
-  # downloads it without touching the system's package database.
-  local apt_opts=(
-    -o "APT::Architecture=arm64" -o "APT::Architectures::=arm64"
-    -o "Dir::State::Lists=$APT_DIR/lists" -o "Dir::State::status=$APT_DIR/status"
-    -o "Dir::State::extended_states=$APT_DIR/extended_states"
-    -o "Dir::Cache=$APT_DIR/cache" -o "Dir::Cache::archives=$APT_DIR/cache/archives"
-    -o "Debug::NoLocking=1" -o "Acquire::Languages=none" -o "APT::Install-Recommends=0"
-  )
+  # downloads it without touching the system's package database; none of the system's
+  # update hooks (they clean or refresh the system's caches).
+  cat > "$APT_DIR/apt.conf" << EOF
+APT::Architecture "arm64";
+#clear APT::Architectures;
+APT::Architectures { "arm64"; };
+Dir::State::Lists "$APT_DIR/lists";
+Dir::State::status "$APT_DIR/status";
+Dir::State::extended_states "$APT_DIR/extended_states";
+Dir::Cache "$APT_DIR/cache";
+Dir::Cache::archives "$APT_DIR/cache/archives";
+Debug::NoLocking "true";
+Acquire::Languages "none";
+APT::Install-Recommends "false";
+#clear APT::Update::Post-Invoke;
+#clear APT::Update::Post-Invoke-Success;
+#clear DPkg::Post-Invoke;
+EOF
+  local apt_opts=(-c "$APT_DIR/apt.conf")
   say "sysroot: arm64 package lists"
   apt-get -q "${apt_opts[@]}" update > "$APT_DIR/update.log" 2>&1 \
     || { cat "$APT_DIR/update.log" >&2; skip "apt-get update for arm64 failed (archive unreachable?)"; }
