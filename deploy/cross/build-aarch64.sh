@@ -59,7 +59,10 @@ fail() { echo "build-aarch64: FAILED: $*" >&2; exit 1; }
 elapsed() { echo "$(( $(date +%s) - START )) s"; }
 
 # --- 1. the cross tools -------------------------------------------------------------------
-command -v dpkg-query > /dev/null && command -v apt-get > /dev/null || skip "not a Debian system (no dpkg/apt)"
+if ! command -v dpkg-query > /dev/null || ! command -v apt-get > /dev/null; then
+  skip "not a Debian system (no dpkg/apt)"
+fi
+# shellcheck source=../lib/apt.sh
 . "$SOURCE/deploy/lib/apt.sh"
 TOOLS=(crossbuild-essential-arm64 qemu-user file)
 if ! apt_install_missing cross-aarch64 "${TOOLS[@]}" > "$BUILD_DIR/tools.log" 2>&1; then
@@ -143,6 +146,7 @@ EOF
   done
   n=0
   while IFS= read -r -d '' f; do
+    # shellcheck disable=SC2016 # a literal ${CMAKE_SYSROOT}, expanded by CMake
     sed -i 's|\([";]\)/usr\([/"]\)|\1${CMAKE_SYSROOT}/usr\2|g' "$f"
     n=$((n + 1))
   done < <(grep -rlZ --include='*.cmake' -E '[";]/usr[/"]' "${cmake_dirs[@]}")
