@@ -62,7 +62,7 @@ elapsed() { echo "$(( $(date +%s) - START )) s"; }
 if ! command -v dpkg-query > /dev/null || ! command -v apt-get > /dev/null; then
   skip "not a Debian system (no dpkg/apt)"
 fi
-# shellcheck source=../lib/apt.sh
+# shellcheck source=deploy/lib/apt.sh
 . "$SOURCE/deploy/lib/apt.sh"
 TOOLS=(crossbuild-essential-arm64 qemu-user file)
 if ! apt_install_missing cross-aarch64 "${TOOLS[@]}" > "$BUILD_DIR/tools.log" 2>&1; then
