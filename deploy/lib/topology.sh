@@ -1,0 +1,117 @@
+# shellcheck shell=bash
+# Sourced by deploy/netns/run.sh: the demo topology (the same sensors, path and configs as
+# deploy/demo.sh) as functions, so that a run in network namespaces needs only its own
+# `dds:` lines and process handling. demo.sh keeps its inline copy for now (another change
+# is adding a process there); it can source this file in one small step later.
+# Every function writes to the files it is given; none starts a process.
+
+# Eight of intel-20's sensors along the first part of the path: id x y theta vendor seed.
+# In path order, vendors alternating, so the first N of them are half on each vendor.
+SN_SENSORS_ALL="s-corridor 5.22 -18.23 -2.53 fastdds 1
+w-room-m -9.18 -12.97 -1.75 cyclonedds 2
+n-room-e 4.62 5.48 -1.68 fastdds 3
+inner-ne 5.82 -1.42 -0.09 cyclonedds 4
+ne-hall 10.02 0.38 1.02 fastdds 5
+e-corridor 14.07 -8.18 0.09 cyclonedds 6
+e-room-n 17.68 -5.62 1.73 fastdds 7
+e-room-s 18.13 -12.67 -2.05 cyclonedds 8"
+
+# sn_find_data ROOT: the Intel log (the world every simulated node sees), as demo.sh finds it.
+sn_find_data() {
+  local data="$1/../shared/data/carmen/intel-corrected.log.gz"
+  [ -f "$data" ] || data=/work/shared/data/carmen/intel-corrected.log.gz
+  [ -f "$data" ] || { echo "the Intel log is missing (../shared/data/carmen)" >&2; return 1; }
+  echo "$data"
+}
+
+# sn_sensors N: the first N sensor lines of SN_SENSORS_ALL.
+sn_sensors() { head -n "$1" <<< "$SN_SENSORS_ALL"; }
+
+# sn_write_sim_robot FILE DATA FACTOR DDS_LINE: the simulated robot driving the log's poses
+# as waypoints (like a differential drive), up to 250 m of path, at FACTOR x real time.
+sn_write_sim_robot() {
+  local file=$1 data=$2 factor=$3 dds_line=$4 waypoints first_theta
+  # (awk reads to the end: an early exit would kill zcat with SIGPIPE under pipefail.)
+  waypoints=$(zcat "$data" | awk '/^FLASER/ && !done { n = $2; x = $(n + 3); y = $(n + 4);
+      if (have) { d = sqrt((x - px)^2 + (y - py)^2); if (d < 0.05) next; len += d }
+      if (len > 250) { done = 1; next }
+      printf "%s[%.3f, %.3f]", (have ? ", " : ""), x, y; px = x; py = y; have = 1 }')
+  first_theta=$(zcat "$data" | awk '/^FLASER/ && !done { n = $2; print $(n + 5); done = 1 }')
+  cat > "$file" <<YAML
+robot_id: robot
+log_level: warn
+world: {carmen: $data}
+path:
+  waypoints: [$waypoints]
+  initial_heading: $first_theta
+  speed: 0.5
+# The lidar spins like a real one (each beam cast at its own time); robot_node corrects the
+# motion distortion.
+lidar: {scan_every: 4, distortion: true}
+realtime: true
+realtime_factor: $factor
+wait_for_reader: 30
+progress_interval: 0
+$dds_line
+YAML
+}
+
+# sn_write_robot FILE DDS_LINE: robot_node, live FastSLAM.
+sn_write_robot() {
+  printf 'log_level: warn\n%s\n' "$2" > "$1"
+}
+
+# sn_write_fusion FILE STATE_DIR MAP_DIR DDS_LINE: fusion_server, state saved every 5 s.
+sn_write_fusion() {
+  cat > "$1" <<YAML
+log_level: info
+server: {robot_id: robot, state_dir: $2, output_dir: $3, save_period_s: 5.0}
+$4
+YAML
+}
+
+# sn_write_sensor FILE ID X Y THETA SEED DATA DDS_LINE [LOG_LEVEL]: a simulated URG-04LX.
+sn_write_sensor() {
+  cat > "$1" <<YAML
+node_id: $2
+log_level: ${9:-warn}
+$8
+source:
+  type: sim
+  sim:
+    world: {carmen: $7}
+    pose: [$3, $4, $5]
+    seed: $6
+    realtime: true
+YAML
+}
+
+# sn_pose_table STATE_YAML SENSOR_LINES CSV: prints fusion_server's estimate of each sensor
+# against its true pose (as demo.sh does) and writes the same as CSV
+# (id,state,true_x,true_y,true_theta,est_x,est_y,est_theta,error_m,heading_error_deg).
+sn_pose_table() {
+  local state=$1 sensors=$2 csv=$3
+  [ -f "$state" ] || state=/dev/null  # no state written: every sensor shows as unknown
+  echo "id,state,true_x,true_y,true_theta,est_x,est_y,est_theta,error_m,heading_error_deg" > "$csv"
+  printf '%-12s %-10s %22s %22s %9s %9s\n' sensor state "true (x, y, deg)" "estimate (x, y, deg)" "error_mm" "head_deg"
+  local id x y t _vendor _seed
+  while read -r id x y t _vendor _seed; do
+    awk -v id="$id" -v tx="$x" -v ty="$y" -v tt="$t" -v csv="$csv" '
+      function wrap(a) { while (a > 180) a -= 360; while (a <= -180) a += 360; return a }
+      function abs(a) { return a < 0 ? -a : a }
+      /^  - / { cur = "" } / id: / { cur = $NF } cur == id && / state: / { state = $NF }
+      cur == id && / pose: / { gsub(/[\[\],]/, " "); ex = $2; ey = $3; et = $4 }
+      END {
+        if (state == "") state = "unknown";
+        if (ex == "") {
+          printf "%-12s %-10s (%6.2f, %6.2f, %6.1f) %22s %9s %9s\n", id, state, tx, ty, tt * 57.2958, "-", "-", "-"
+          printf "%s,%s,%s,%s,%s,,,,,\n", id, state, tx, ty, tt >> csv
+          exit
+        }
+        err = sqrt((ex - tx)^2 + (ey - ty)^2); head = abs(wrap((et - tt) * 57.2958))
+        printf "%-12s %-10s (%6.2f, %6.2f, %6.1f) (%6.2f, %6.2f, %6.1f) %9.1f %9.2f\n", id, state,
+          tx, ty, tt * 57.2958, ex, ey, et * 57.2958, 1000 * err, head
+        printf "%s,%s,%s,%s,%s,%.4f,%.4f,%.4f,%.4f,%.3f\n", id, state, tx, ty, tt, ex, ey, et, err, head >> csv
+      }' "$state"
+  done <<< "$sensors"
+}
