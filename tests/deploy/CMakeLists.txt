@@ -15,3 +15,12 @@ set_tests_properties(deploy.install_layout deploy.compose_config deploy.runtime_
   PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS deploy)
 # deploy.install_layout runs `cmake --install` of this build tree: every installed target
 # must be built (as in `make test`).
+
+# deploy.netns: deploy/netns/run.sh (the demo topology, one network namespace per node, on
+# one bridge) with every fault on; ~2.5 min. Skipped (77) where `ip netns add` fails (not
+# root). Its own namespaces and a leased DDS domain: safe beside other tests (ctest -j2).
+add_test(NAME deploy.netns
+  COMMAND ${SENSORNET_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/netns_run.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(deploy.netns PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 240 LABELS deploy
+  REQUIRED_FILES "$<TARGET_FILE:sensor_node>;$<TARGET_FILE:robot_node>;$<TARGET_FILE:fusion_server>;$<TARGET_FILE:sensornet-sim-robot>")
