@@ -15,8 +15,8 @@
 #     --kill-sensor[=ID]    SIGKILL a sensor once fusion_server has locked it, restart it 5 s
 #                           later (default ID: the first sensor)
 #     --kill-fusion         SIGKILL fusion_server once its state lists half the sensors
-#                           locked; restart it 2 s later on the same --state-dir
-#     --loss[=PCT]          PCT % packet loss (netem, default 10) on one sensor's link, in
+#                           locked (after the sensor fault); restart it 2 s later on the same state dir
+#     --loss[=PCT]          PCT % packet loss (default 10; netem, else htb + BPF) on one sensor's link, in
 #                           both directions (--loss-sensor ID; default: the second sensor)
 #     --faults              all three: --kill-sensor --kill-fusion --loss=10
 #     --discovery MODE      multicast (default: SPDP multicast on the bridge) or unicast
@@ -319,7 +319,7 @@ start() {
   PIDS+=("$LAST_PID")
   NAME_OF[$LAST_PID]=$name
 }
-# stop_faulted PID: SIGKILL (a crash, a pulled plug) and reap.
+# kill_faulted PID: SIGKILL (a crash, a pulled plug) and reap; its status is expected.
 kill_faulted() {
   FAULTED[$1]=1
   kill -KILL "$1" 2> /dev/null || true
@@ -399,8 +399,8 @@ while kill -0 "$SIM" 2> /dev/null; do
   fi
   if [ $KILL_FUSION -eq 1 ] && { [ -z "$KILL_SENSOR" ] || [ $SENSOR_FAULT -eq 2 ]; }; then
     case $FUSION_FAULT in
-      0) if [ "$(locked_in_state)" -ge $HALF ]; then
-           FUSION_STATE_LOCKED=$(locked_in_state)
+      0) FUSION_STATE_LOCKED=$(locked_in_state)
+         if [ "$FUSION_STATE_LOCKED" -ge $HALF ]; then
            kill_faulted "$FUSION"
            FUSION_DOWN=$now
            FUSION_FAULT=1
