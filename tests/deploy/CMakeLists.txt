@@ -28,3 +28,13 @@ add_test(NAME deploy.aarch64_sensor_node
 set_tests_properties(deploy.aarch64_sensor_node PROPERTIES
   SKIP_RETURN_CODE 77 TIMEOUT 1800 LABELS "deploy;cross" COST 100000
   ENVIRONMENT SENSORNET_CROSS_JOBS=1)
+
+# deploy.netns: deploy/netns/run.sh (the demo topology, one network namespace per node, on
+# one bridge) with every fault on; ~2.5 min. Skipped (77) where `ip netns add` fails (not
+# root). Its own namespaces and a leased DDS domain, so no crosstalk; it runs alone all the
+# same: ten nodes at 6x real time need both cores, and a starved run proves nothing.
+add_test(NAME deploy.netns
+  COMMAND ${SENSORNET_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/netns_run.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(deploy.netns PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 420 LABELS deploy RUN_SERIAL TRUE
+  REQUIRED_FILES "$<TARGET_FILE:sensor_node>;$<TARGET_FILE:robot_node>;$<TARGET_FILE:fusion_server>;$<TARGET_FILE:sensornet-sim-robot>")
