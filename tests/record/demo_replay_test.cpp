@@ -128,26 +128,32 @@ class DemoReplay : public ::testing::Test {
     argv.insert(argv.end(), speed.begin(), speed.end());
     testing::ChildProcess replayer(logged("replay.log", argv));
     EXPECT_EQ(replayer.wait(), 0) << "see " << (d / "replay.log");
-    robot.terminate();  // publishes its last map on the way out
-    EXPECT_EQ(robot.wait(), 0);
-
-    // fusion_server has taken in every map robot_node published once its status says so.
-    uint64_t robot_maps = 0, fusion_maps = 0;
-    bool robot_final = false;
-    const auto deadline = std::chrono::steady_clock::now() + 120s;
-    while (!(robot_final && fusion_maps >= robot_maps) &&
-           std::chrono::steady_clock::now() < deadline) {
+    // robot_node may lag a fast replay (it holds the backlog, losing nothing): it is done when
+    // its status has counted every recorded scan, processed or given up.
+    const uint64_t robot_scans = recorded_count("sensornet/robot/scan");
+    uint64_t robot_maps = 0, fusion_maps = 0, robot_seen = 0, dropped = 0;
+    const auto deadline = std::chrono::steady_clock::now() + 300s;
+    auto take_status = [&] {
       status.wait(1s);
       for (const auto& s : status.take()) {
-        const auto c = counters(s.data);
-        if (s.data.role == "robot" && c.count("maps_published")) {
-          robot_maps = std::max(robot_maps, c.at("maps_published"));
-          robot_final = robot_final || c.at("scans") > 0;
+        auto c = counters(s.data);
+        if (s.data.role == "robot") {
+          robot_maps = std::max(robot_maps, c["maps_published"]);
+          robot_seen = std::max(robot_seen, c["scans"] + c["scans_dropped"]);
+          dropped = std::max(dropped, c["scans_dropped"]);
         }
-        if (s.data.role == "fusion" && c.count("robot_maps"))
-          fusion_maps = std::max(fusion_maps, c.at("robot_maps"));
+        if (s.data.role == "fusion") fusion_maps = std::max(fusion_maps, c["robot_maps"]);
       }
-    }
+    };
+    while (robot_seen < robot_scans && std::chrono::steady_clock::now() < deadline) take_status();
+    EXPECT_EQ(robot_seen, robot_scans) << "robot_node did not get every recorded scan";
+    EXPECT_EQ(dropped, 0U) << "robot_node gave up scans";
+    robot.terminate();  // publishes its last map on the way out
+    EXPECT_EQ(robot.wait(), 0);
+    // fusion_server has taken in robot_node's last map once its robot_maps count says so (the
+    // robot's final status, sent on the way out, has the final count).
+    take_status();
+    while (fusion_maps < robot_maps && std::chrono::steady_clock::now() < deadline) take_status();
     EXPECT_GE(fusion_maps, robot_maps) << "fusion_server never saw robot_node's last map";
     // The core registers on map growth: give it its triggers before the final step.
     uint64_t locked = 0;
@@ -156,9 +162,21 @@ class DemoReplay : public ::testing::Test {
       for (const auto& s : status.take())
         if (s.data.role == "fusion") locked = counters(s.data)["locked"];
     }
+    std::printf("%s: robot_node %llu scans, %llu maps; fusion_server %llu robot maps\n",
+                name.c_str(), static_cast<unsigned long long>(robot_seen),
+                static_cast<unsigned long long>(robot_maps),
+                static_cast<unsigned long long>(fusion_maps));
     fusion.terminate();
     EXPECT_EQ(fusion.wait(), 0);
     return estimates(d / "state");
+  }
+
+  static uint64_t recorded_count(const std::string& topic) {
+    const mcap::Reader reader(*dir_ / "live" / "recording.mcap");
+    for (const auto& [id, ch] : reader.channels())
+      if (ch.topic == topic && reader.statistics().channel_message_counts.count(id))
+        return reader.statistics().channel_message_counts.at(id);
+    return 0;
   }
 
   void expect_like_live(const std::map<std::string, fusion::FusionCore::Persisted>& got,
