@@ -211,6 +211,7 @@ FusionOutputs FusionDriver::tick(double now, const Time& stamp) {
 
 FusionOutputs FusionDriver::finish(double now, const Time& stamp) {
   FusionOutputs out;
+  core_.refine_locked(now);
   step(now, stamp, out);
   global_map(now, stamp, out);
   status(now, stamp, out);

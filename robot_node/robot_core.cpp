@@ -146,6 +146,7 @@ RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
                    {"resamplings", s.resamplings},
                    {"match_failures", s.match_failures},
                    {"scans_dropped", scans_dropped_},
+                   {"scans_pending", pending_.size()},
                    {"odometry_out_of_order", odometry_.dropped()},
                    {"maps_published", maps_published_}};
   }

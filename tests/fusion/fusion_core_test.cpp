@@ -81,6 +81,39 @@ TEST(FusionCore, SensorsLockAgainstTheRobotMapAndAreReportedOnce) {
   EXPECT_EQ(core.registrations(), 4U);
 }
 
+TEST(FusionCore, AtTheEndLockedSensorsAreRefinedOnTheFinalRobotMap) {
+  FusionOptions o;
+  o.refine_period = 0.0;  // no periodic refinement: only refine_locked() follows the map
+  FusionCore core(o);
+  const auto sensors = four_sensors();
+  feed_maps(core, sensors, 0.0);
+  core.on_robot_map(intel(), 1.0);
+  core.step(2.0);
+  // The robot's map moves (a loop closure shifts its frame by 8 cm, 4 cm).
+  OccupancyGrid moved = intel();
+  moved.origin.x += 0.08;
+  moved.origin.y -= 0.04;
+  core.on_robot_map(moved, 3.0);
+  EXPECT_TRUE(core.step(4.0).empty());  // no trigger fires for a locked sensor
+  const uint64_t before = core.registrations();
+  core.refine_locked(5.0);
+  const auto changed = core.step(5.0);
+  int refined = 0;
+  for (const Placed& s : sensors) {
+    const SensorRecord& r = core.sensors().at(s.id);
+    if (r.state != RegistrationState::kLocked) continue;
+    ++refined;
+    const Pose2D shifted{s.truth.x + 0.08, s.truth.y - 0.04, s.truth.theta};
+    EXPECT_LE(position_error(r.estimate.pose, shifted), 0.03) << s.id;
+  }
+  EXPECT_GE(refined, 2);
+  EXPECT_EQ(core.registrations() - before, static_cast<uint64_t>(refined));
+  EXPECT_EQ(changed.size(), static_cast<std::size_t>(refined));
+  // Already on the current map: nothing to do.
+  core.refine_locked(6.0);
+  EXPECT_EQ(core.registrations() - before, static_cast<uint64_t>(refined));
+}
+
 TEST(FusionCore, TriggersFireOnMotionOnGrowthAndPeriodically) {
   FusionOptions o;
   o.retry_period = 100.0;

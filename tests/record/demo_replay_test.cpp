@@ -74,7 +74,8 @@ class DemoReplay : public ::testing::Test {
     demo_status_ = demo.wait();
   }
   static void TearDownTestSuite() {
-    fs::remove_all(*dir_);
+    // Kept when something failed: the logs and the recording say why.
+    if (!::testing::UnitTest::GetInstance()->Failed()) fs::remove_all(*dir_);
     delete dir_;
   }
 
@@ -129,9 +130,10 @@ class DemoReplay : public ::testing::Test {
     testing::ChildProcess replayer(logged("replay.log", argv));
     EXPECT_EQ(replayer.wait(), 0) << "see " << (d / "replay.log");
     // robot_node may lag a fast replay (it holds the backlog, losing nothing): it is done when
-    // its status has counted every recorded scan, processed or given up.
+    // its status accounts for every recorded scan (processed, given up or pending) and no more
+    // than the last is pending (no odometry will come to cover it).
     const uint64_t robot_scans = recorded_count("sensornet/robot/scan");
-    uint64_t robot_maps = 0, fusion_maps = 0, robot_seen = 0, dropped = 0;
+    uint64_t robot_maps = 0, fusion_maps = 0, robot_seen = 0, dropped = 0, pending = 0;
     const auto deadline = std::chrono::steady_clock::now() + 300s;
     auto take_status = [&] {
       status.wait(1s);
@@ -140,13 +142,17 @@ class DemoReplay : public ::testing::Test {
         if (s.data.role == "robot") {
           robot_maps = std::max(robot_maps, c["maps_published"]);
           robot_seen = std::max(robot_seen, c["scans"] + c["scans_dropped"]);
+          pending = c["scans_pending"];
           dropped = std::max(dropped, c["scans_dropped"]);
         }
         if (s.data.role == "fusion") fusion_maps = std::max(fusion_maps, c["robot_maps"]);
       }
     };
-    while (robot_seen < robot_scans && std::chrono::steady_clock::now() < deadline) take_status();
-    EXPECT_EQ(robot_seen, robot_scans) << "robot_node did not get every recorded scan";
+    while (!(robot_seen + pending == robot_scans && pending <= 1) &&
+           std::chrono::steady_clock::now() < deadline)
+      take_status();
+    EXPECT_EQ(robot_seen + pending, robot_scans) << "robot_node did not get every recorded scan";
+    EXPECT_LE(pending, 1U);
     EXPECT_EQ(dropped, 0U) << "robot_node gave up scans";
     robot.terminate();  // publishes its last map on the way out
     EXPECT_EQ(robot.wait(), 0);

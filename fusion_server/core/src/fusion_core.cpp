@@ -268,6 +268,15 @@ void FusionCore::attempt(SensorRecord& s, Trigger trigger, double t) {
   }
 }
 
+void FusionCore::refine_locked(double t) {
+  if (!robot_map_) return;
+  for (auto& [id, s] : sensors_) {
+    if (s.state != RegistrationState::kLocked || s.map_for_use() == nullptr) continue;
+    if (s.attempt_robot_version == robot_version_) continue;
+    attempt(s, Trigger::kRefine, t);
+  }
+}
+
 std::vector<SensorPoseEstimate> FusionCore::step(double t) {
   for (auto& [id, s] : sensors_) {
     const Trigger trigger = due(s, t);

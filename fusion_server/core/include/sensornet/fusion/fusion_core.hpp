@@ -137,6 +137,11 @@ class FusionCore {
   // Runs the registrations that are due; returns the estimates whose state or pose
   // changed (to publish), stamped t.
   std::vector<SensorPoseEstimate> step(double t);
+  // Refines every locked sensor whose last registration predates the current robot map, now
+  // (at the end of a run): the estimates saved with the final global map were made on it,
+  // not on whichever map the last periodic refinement happened to see. The next step()
+  // returns the estimates that changed.
+  void refine_locked(double t);
 
   // The robot map joined with every locked sensor's map; nullopt before a robot map.
   std::optional<OccupancyGrid> global_map(double t) const;
