@@ -2,7 +2,8 @@
 // rooms, guesses up to 0.51 m and 10 deg off), run end to end: every sensor locks, within
 // the targets with a margin for the run-to-run spread of other seeds (measured on
 // seed 1: 30-39 mm, <= 0.11 deg; the original system: 358 mm mean, 872 mm worst), and the
-// same scenario gives bit-identical outputs. The binary writes the files of the contract.
+// same scenario gives bit-identical outputs, with or without a recording of it. The binary
+// writes the files of the contract.
 
 #include "sensornet/scenario/scenario_runner.hpp"
 
@@ -51,7 +52,15 @@ TEST(ScenarioRunner, RoomsLoopLocksEverySensorWithinTheTargets) {
 }
 
 TEST(ScenarioRunner, TheSameScenarioGivesBitIdenticalResults) {
-  const ScenarioResult again = run_scenario(load_scenario(kRooms));
+  // The second run also records what its robot and sensors publish: recording only observes.
+  const fs::path record =
+      fs::temp_directory_path() / ("sensornet-scenario-" + std::to_string(::getpid()) + ".mcap");
+  RunnerOptions options;
+  options.record = record;
+  const ScenarioResult again = run_scenario(load_scenario(kRooms), options);
+  EXPECT_GT(again.recorded_messages, 4000U);
+  EXPECT_GT(fs::file_size(record), 1'000'000U);
+  fs::remove(record);
   const ScenarioResult& first = rooms_run();
   ASSERT_EQ(again.sensors.size(), first.sensors.size());
   for (std::size_t i = 0; i < again.sensors.size(); ++i) {
@@ -89,6 +98,20 @@ TEST(ScenarioRunner, TheBinaryWritesTheContractFiles) {
   EXPECT_GE(g.origin.x + g.width * g.resolution, 8.4);
   fs::remove_all(out);
   fs::remove(out.string() + ".log");
+}
+
+TEST(ScenarioRunner, ARecordingOfARunBoundByTheWallClockIsRefused) {
+  ScenarioSpec spec = load_scenario(kRooms);
+  spec.run.max_wall_time_s = 600.0;
+  RunnerOptions options;
+  options.record = fs::temp_directory_path() / "sensornet-scenario-refused.mcap";
+  try {
+    run_scenario(spec, options);
+    FAIL() << "a wall-clock bound run was recorded";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("run.max_wall_time_s"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(options.record));
 }
 
 TEST(ScenarioRunner, AnImpossibleSensorPoseIsAnErrorNamingIt) {
