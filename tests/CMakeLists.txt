@@ -14,13 +14,31 @@ add_executable(dds_peer dds/dds_peer.cpp)
 target_link_libraries(dds_peer PRIVATE sensornet_test_support)
 sensornet_warnings(dds_peer)
 
-# sensornet_test(name sources...): a GoogleTest binary, each test case its own ctest.
+# sensornet_test(name sources... [FIXTURES fixture]): a GoogleTest binary, each test case its
+# own ctest (each requiring the ctest fixture, when given).
 function(sensornet_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "FIXTURES" "")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE sensornet_test_support GTest::gtest_main)
   sensornet_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 180)
+  if(arg_FIXTURES)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30
+      PROPERTIES TIMEOUT 180 FIXTURES_REQUIRED ${arg_FIXTURES})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 180)
+  endif()
 endfunction()
+
+# The offline determinism chain (issue 6): a scenario recording (scenario.record_rooms_loop,
+# fixture offline_recording), robot_node over it (robot_node.offline_runs, offline_robot) and
+# fusion_server over both (fusion_server.offline_runs, offline_fusion), each run twice into
+# this directory; the tests in robot_node/ and fusion_server/ compare what they wrote.
+set(SENSORNET_OFFLINE_DIR ${CMAKE_CURRENT_BINARY_DIR}/offline)
+# LD_PRELOAD shim aborting any process that opens an IP socket: offline runs make no DDS
+# participant.
+add_library(sensornet_no_network MODULE support/no_network.cpp)
+target_link_libraries(sensornet_no_network PRIVATE ${CMAKE_DL_LIBS})
+sensornet_warnings(sensornet_no_network)
 
 sensornet_test(dds_api_test dds/dds_api_test.cpp)
 sensornet_test(dds_roundtrip_test dds/dds_roundtrip_test.cpp)

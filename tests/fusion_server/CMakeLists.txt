@@ -18,3 +18,23 @@ target_compile_definitions(fusion_server_live_test PRIVATE
 add_dependencies(fusion_server_live_test fusion_server robot_node sensornet-sim-robot sensor_node)
 
 sensornet_cli_tests(fusion_server)
+
+# Over recordings (issue 6): fusion_server.offline_runs runs `fusion_server --input` twice over
+# the scenario recording and robot_node's robot.mcap (fixtures offline_recording and
+# offline_robot); the test cases compare the runs with each other, the estimates with the
+# truth, fusion.mcap with what the live node publishes, every output with
+# tests/golden/offline_rooms_loop.txt, and feed bad inputs.
+add_test(NAME fusion_server.offline_runs
+  COMMAND sh -c "rm -rf '${SENSORNET_OFFLINE_DIR}/fusion_a' '${SENSORNET_OFFLINE_DIR}/fusion_b' && for run in a b; do '$<TARGET_FILE:fusion_server>' --input '${SENSORNET_OFFLINE_DIR}/rooms.mcap' --input '${SENSORNET_OFFLINE_DIR}/robot_a/robot.mcap' --out '${SENSORNET_OFFLINE_DIR}/fusion_'$run --quiet --log-level warn || exit 1; done")
+set_tests_properties(fusion_server.offline_runs PROPERTIES
+  FIXTURES_SETUP offline_fusion FIXTURES_REQUIRED "offline_recording;offline_robot" TIMEOUT 300)
+sensornet_test(fusion_server_offline_test fusion_server_offline_test.cpp FIXTURES offline_fusion)
+target_link_libraries(fusion_server_offline_test PRIVATE sensornet_recording sensornet_mcap
+  sensornet_scenario_spec)
+target_compile_definitions(fusion_server_offline_test PRIVATE
+  SENSORNET_OFFLINE_DIR="${SENSORNET_OFFLINE_DIR}"
+  SENSORNET_FUSION_SERVER="$<TARGET_FILE:fusion_server>"
+  SENSORNET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios"
+  SENSORNET_GOLDEN_FILE="${PROJECT_SOURCE_DIR}/tests/golden/offline_rooms_loop.txt"
+  SENSORNET_NO_NETWORK="$<TARGET_FILE:sensornet_no_network>")
+add_dependencies(fusion_server_offline_test fusion_server sensornet_no_network)

@@ -24,3 +24,11 @@ add_test(NAME scenario.intel20_first_500s
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/intel20-500s
           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_intel20.cmake)
 set_tests_properties(scenario.intel20_first_500s PROPERTIES TIMEOUT 300)
+
+# The deterministic input of the offline chain (issue 6): the rooms loop recorded twice with
+# --record must be the same bytes (fixture offline_recording for robot_node's and
+# fusion_server's offline tests).
+add_test(NAME scenario.record_rooms_loop
+  COMMAND sh -c "rm -rf '${SENSORNET_OFFLINE_DIR}' && mkdir -p '${SENSORNET_OFFLINE_DIR}' && for f in rooms rooms_again; do '$<TARGET_FILE:sensornet-scenario>' '${PROJECT_SOURCE_DIR}/deploy/scenarios/rooms-loop.yaml' --quiet --out '${SENSORNET_OFFLINE_DIR}/scenario_'$f --record '${SENSORNET_OFFLINE_DIR}/'$f.mcap > /dev/null || exit 1; done && cmp '${SENSORNET_OFFLINE_DIR}/rooms.mcap' '${SENSORNET_OFFLINE_DIR}/rooms_again.mcap'")
+set_tests_properties(scenario.record_rooms_loop PROPERTIES FIXTURES_SETUP offline_recording
+  TIMEOUT 300)

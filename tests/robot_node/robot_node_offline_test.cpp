@@ -1,0 +1,261 @@
+// robot_node over a recording (issue 6). The ctest fixtures (the chain is described in
+// tests/CMakeLists.txt) record the rooms loop with sensornet-scenario --record (no DDS: the
+// same bytes on every run) and run `robot_node --input` over it twice, into robot_a and
+// robot_b. Here: both runs wrote the same bytes, and so do runs with other thread counts; the
+// path is the robot's true path within what FastSLAM manages (measured 38.5 mm RMS, 73.5 mm
+// worst, as in the scenario runner); robot.mcap holds what the live node would have
+// published, on the recording's clock and at the live rates; no DDS participant is made;
+// damaged inputs are errors naming the file and the offset, undecodable payloads are counted
+// and named, a topic of the wrong type is an error naming it.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "offline_files.hpp"
+#include "recording_edit.hpp"
+#include "sensornet/record/recording_reader.hpp"
+#include "sensornet/robot_sim/simulated_robot.hpp"
+#include "sensornet/scenario/scenario_spec.hpp"
+#include "sensornet/topics.hpp"
+
+namespace sensornet {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::run;
+
+const fs::path kDir = SENSORNET_OFFLINE_DIR;
+const fs::path kRecording = kDir / "rooms.mcap";
+const std::string kRobotNode = SENSORNET_ROBOT_NODE;
+const fs::path kRooms = fs::path(SENSORNET_SCENARIO_DIR) / "rooms-loop.yaml";
+
+// A scratch directory of this test, emptied first.
+fs::path scratch(const std::string& name) {
+  const fs::path d = kDir / "robot_node_test" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string robot_node(const std::vector<fs::path>& inputs, const fs::path& out,
+                       const std::string& extra = "") {
+  std::string cmd = "'" + kRobotNode + "'";
+  for (const auto& i : inputs) cmd += " --input '" + i.string() + "'";
+  return cmd + " --out '" + out.string() + "' --quiet " + extra;
+}
+
+// The first file that differs (or is missing on one side); empty when the trees are equal.
+std::string first_difference(const fs::path& a, const fs::path& b) {
+  const auto fa = testing::files_under(a);
+  const auto fb = testing::files_under(b);
+  if (fa != fb) return "the file lists differ";
+  for (const std::string& f : fa) {
+    if (testing::read_bytes(a / f) != testing::read_bytes(b / f)) return f;
+  }
+  return "";
+}
+
+nlohmann::json stats_of(const fs::path& dir) {
+  return nlohmann::json::parse(testing::read_bytes(dir / "stats.json"));
+}
+
+TEST(RobotNodeOffline, TwoRunsWriteTheSameBytes) {
+  const auto files = testing::files_under(kDir / "robot_a");
+  EXPECT_EQ(files, (std::vector<std::string>{"map.pgm", "map.png", "map.yaml", "robot.mcap",
+                                             "stats.json", "trajectory.txt"}));
+  EXPECT_EQ(first_difference(kDir / "robot_a", kDir / "robot_b"), "");
+}
+
+TEST(RobotNodeOffline, TheThreadCountDoesNotChangeABit) {
+  // FastSLAM updates each particle on whichever worker is free, from its own random stream
+  // (seed, step, particle): the result must not depend on how many workers there are.
+  for (const char* threads : {"1", "3"}) {
+    const fs::path out = scratch(std::string("threads") + threads);
+    const auto r =
+        run(robot_node({kRecording}, out, std::string("--threads ") + threads), out / "stderr.txt");
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    fs::remove(out / "stderr.txt");
+    EXPECT_EQ(first_difference(kDir / "robot_a", out), "") << threads << " threads";
+  }
+}
+
+TEST(RobotNodeOffline, FollowsTheTruePath) {
+  // The world frame is the map frame: the simulated odometry starts at the true pose.
+  const scenario::ScenarioSpec spec = scenario::load_scenario(kRooms);
+  const robot_sim::SimulatedRobot truth(scenario::robot_options(spec, scenario::build_world(spec)));
+  std::ifstream traj(kDir / "robot_a" / "trajectory.txt");
+  double t = 0.0, x = 0.0, y = 0.0, theta = 0.0, sum2 = 0.0, worst = 0.0;
+  std::size_t n = 0;
+  while (traj >> t >> x >> y >> theta) {
+    const Pose2D p = truth.true_pose_at(Time::from_seconds(t));
+    const double e = std::hypot(x - p.x, y - p.y);
+    sum2 += e * e;
+    worst = std::max(worst, e);
+    ++n;
+  }
+  const double rms = std::sqrt(sum2 / static_cast<double>(n));
+  std::printf("%zu poses, position error %.1f mm RMS, %.1f mm worst\n", n, 1e3 * rms, 1e3 * worst);
+  // One pose per scan: 10 Hz over the 61.45 s of the loop, every one placed.
+  EXPECT_EQ(n, 615U);
+  EXPECT_EQ(stats_of(kDir / "robot_a")["scans"], 615);
+  EXPECT_EQ(stats_of(kDir / "robot_a")["scans_dropped"], 0);
+  EXPECT_LE(rms, 0.05);
+  EXPECT_LE(worst, 0.1);
+}
+
+TEST(RobotNodeOffline, PublishesWhatTheLiveNodeWouldOnTheRecordingClock) {
+  record::RecordingReader reader({kDir / "robot_a" / "robot.mcap"});
+  record::RecordingReader input({kRecording});
+  std::map<std::string, std::vector<uint64_t>> times;
+  std::optional<Trajectory> last_path;
+  std::optional<NodeStatus> last_status;
+  bool stamps_are_log_times = true;
+  reader.play({}, [&](const record::RecordedMessage& m) {
+    times[m.channel->topic].push_back(m.log_time_ns);
+    std::visit(
+        [&](const auto& msg) {
+          stamps_are_log_times &=
+              msg.header.stamp.nanoseconds() == static_cast<int64_t>(m.log_time_ns);
+        },
+        m.message);
+    if (const auto* p = std::get_if<Trajectory>(&m.message)) last_path = *p;
+    if (const auto* s = std::get_if<NodeStatus>(&m.message)) last_status = *s;
+    return true;
+  });
+  EXPECT_TRUE(stamps_are_log_times);
+  ASSERT_EQ(times.size(), 4U);
+  // The live periods (deploy/config/robot.yaml defaults), in recording time; the last
+  // message of each topic is the one forced out at the end.
+  const std::map<std::string, double> period = {{std::string(topics::kRobotPose.name), 0.1},
+                                                {std::string(topics::kRobotTrajectory.name), 1.0},
+                                                {std::string(topics::kRobotMap.name), 1.0},
+                                                {std::string(topics::kStatus.name), 1.0}};
+  for (const auto& [topic, t] : times) {
+    ASSERT_GT(t.size(), 10U) << topic;
+    EXPECT_GE(t.front(), input.start_time_ns()) << topic;
+    EXPECT_EQ(t.back(), input.end_time_ns()) << topic;
+    uint64_t shortest = UINT64_MAX;
+    for (std::size_t i = 1; i + 1 < t.size(); ++i) shortest = std::min(shortest, t[i] - t[i - 1]);
+    EXPECT_GE(static_cast<double>(shortest) * 1e-9, period.at(topic) - 1e-9) << topic;
+    // ... and not much longer: odometry comes at 50 Hz, so something is due within 20 ms.
+    EXPECT_NEAR(
+        static_cast<double>(t.back() - t.front()) * 1e-9 / static_cast<double>(t.size() - 1),
+        period.at(topic), 0.1 * period.at(topic) + 0.02)
+        << topic;
+  }
+  // The last path is the trajectory file's, pose for pose.
+  ASSERT_TRUE(last_path.has_value());
+  std::ifstream traj(kDir / "robot_a" / "trajectory.txt");
+  std::string line;
+  std::size_t k = 0;
+  while (std::getline(traj, line)) {
+    ASSERT_LT(k, last_path->poses.size());
+    const TimedPose2D& p = last_path->poses[k++];
+    char expect[128];
+    std::snprintf(expect, sizeof expect, "%.9g %.9g %.9g %.9g", p.stamp.seconds(), p.pose.x,
+                  p.pose.y, p.pose.theta);
+    EXPECT_EQ(line, expect) << "pose " << k;
+  }
+  EXPECT_EQ(k, last_path->poses.size());
+  ASSERT_TRUE(last_status.has_value());
+  EXPECT_EQ(last_status->node_id, "robot_node/robot");
+  EXPECT_EQ(last_status->vendor, "offline");
+  std::map<std::string, uint64_t> counters;
+  for (const Counter& c : last_status->counters) counters[c.name] = c.value;
+  EXPECT_EQ(counters["scans"], 615U);
+  EXPECT_EQ(counters["maps_published"], times[std::string(topics::kRobotMap.name)].size());
+}
+
+TEST(RobotNodeOffline, MakesNoDdsParticipant) {
+  // Under the shim an IP socket (every DDS participant opens some) aborts the process.
+  const fs::path dir = scratch("no_network");
+  const std::string preload = "LD_PRELOAD='" + std::string(SENSORNET_NO_NETWORK) + "' ";
+  const auto offline = run(preload + robot_node({kRecording}, dir / "out"), dir / "offline.txt");
+  EXPECT_EQ(offline.exit_code, 0) << offline.stderr_text;
+  EXPECT_EQ(first_difference(kDir / "robot_a", dir / "out"), "");
+  // The shim does catch a participant: it stops the live node at once.
+  std::ofstream(dir / "live.yaml") << "log_level: warn\ndds: {domain: 231, loopback: true}\n";
+  const auto live = run(
+      preload + "timeout 30 '" + kRobotNode + "' --config '" + (dir / "live.yaml").string() + "'",
+      dir / "live.txt");
+  EXPECT_NE(live.exit_code, 0);
+  EXPECT_NE(live.stderr_text.find("no_network: an IP socket"), std::string::npos)
+      << live.stderr_text;
+}
+
+TEST(RobotNodeOffline, ATruncatedRecordingIsAnErrorNamingTheFileAndTheOffset) {
+  const fs::path dir = scratch("truncated");
+  const std::string bytes = testing::read_bytes(kRecording);
+  std::ofstream(dir / "cut.mcap", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  const auto r = run(robot_node({dir / "cut.mcap"}, dir / "out"), dir / "stderr.txt");
+  EXPECT_NE(r.exit_code, 0);
+  const std::string where = "cut.mcap: offset " + std::to_string(bytes.size() / 2);
+  EXPECT_NE(r.stderr_text.find(where), std::string::npos) << r.stderr_text;
+}
+
+TEST(RobotNodeOffline, ADamagedChunkIsAnErrorNamingTheFileAndTheOffset) {
+  const fs::path dir = scratch("damaged");
+  std::string bytes = testing::read_bytes(kRecording);
+  for (std::size_t i = 0; i < 4; ++i) bytes[bytes.size() / 3 + i] ^= '\x5a';
+  std::ofstream(dir / "bad.mcap", std::ios::binary) << bytes;
+  const auto r = run(robot_node({dir / "bad.mcap"}, dir / "out"), dir / "stderr.txt");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.stderr_text.find("bad.mcap: offset "), std::string::npos) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("Chunk"), std::string::npos) << r.stderr_text;
+}
+
+TEST(RobotNodeOffline, AnUndecodablePayloadIsCountedAndNamedNotFatal) {
+  const fs::path dir = scratch("undecodable");
+  uint64_t odometry = 0;
+  testing::copy_recording(
+      kRecording, dir / "garbled.mcap",
+      [&](record::RecordingWriter& w, const mcap::Message& m, const std::string& topic) {
+        if (topic != topics::kRobotOdometry.name || ++odometry != 100) return;
+        const std::vector<uint8_t> junk = {0x00, 0x01, 0x00, 0x00, 0xde, 0xad};
+        w.write_payload(topic, dds::TypeId::kOdometry, topics::kRobotOdometry.qos, junk, m.log_time,
+                        m.publish_time);
+      });
+  const auto r = run(robot_node({dir / "garbled.mcap"}, dir / "out"), dir / "stderr.txt");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("1 undecodable message(s) skipped"), std::string::npos)
+      << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("garbled.mcap: sensornet/robot/odom at log time"), std::string::npos)
+      << r.stderr_text;
+  const nlohmann::json stats = stats_of(dir / "out");
+  EXPECT_EQ(stats["undecodable_messages"], 1);
+  EXPECT_EQ(stats["messages"], stats_of(kDir / "robot_a")["messages"]);
+  EXPECT_EQ(stats["scans"], 615);
+}
+
+TEST(RobotNodeOffline, ATopicOfTheWrongTypeIsAnErrorNamingIt) {
+  const fs::path dir = scratch("wrong_type");
+  {
+    record::RecordingWriter w(dir / "odd.mcap");
+    LaserScan scan;
+    scan.sensor_id = "robot";
+    scan.ranges = {1.0F};
+    const auto bytes = cdr::encode(scan);
+    w.write_payload(topics::kRobotOdometry.name, dds::TypeId::kLaserScan,
+                    topics::kRobotOdometry.qos, bytes, 1000, 1000);
+    w.close();
+  }
+  const auto r = run(robot_node({dir / "odd.mcap"}, dir / "out"), dir / "stderr.txt");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.stderr_text.find("odd.mcap: topic 'sensornet/robot/odom' is recorded as "
+                               "sensornet::msg::LaserScan; sensornet sends "
+                               "sensornet::msg::Odometry on it"),
+            std::string::npos)
+      << r.stderr_text;
+}
+
+}  // namespace
+}  // namespace sensornet
