@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -207,6 +208,11 @@ FusionOutputs FusionDriver::tick(double now, const Time& stamp) {
     status(now, stamp, out);
   }
   return out;
+}
+
+double FusionDriver::next_due() const {
+  const double due = std::min({next_step_, next_map_, next_status_});
+  return setup_.save_periodically ? std::min(due, next_save_) : due;
 }
 
 FusionOutputs FusionDriver::finish(double now, const Time& stamp) {

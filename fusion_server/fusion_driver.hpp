@@ -49,6 +49,9 @@ class FusionDriver {
   FusionOutputs tick(double now, const Time& stamp);
   // One last step, the global map if it changed, the status, the files (at the end of a run).
   FusionOutputs finish(double now, const Time& stamp);
+  // When tick() next has something to do: a clock driven by events (a recording's log time)
+  // ticks there too, as the live loop would between messages.
+  double next_due() const;
 
   const fusion::FusionCore& core() const { return core_; }
   uint64_t rejected_inputs() const { return rejected_inputs_; }

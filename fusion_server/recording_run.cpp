@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -71,6 +72,12 @@ RecordingRunResult run_recording(const std::vector<std::filesystem::path>& input
     started = true;
     last = m.log_time_ns;
     const double now = static_cast<double>(m.log_time_ns - t0) * 1e-9;
+    // What fell due since the last message, at its own time (the live loop ticks between
+    // messages too).
+    for (double due = driver.next_due(); due < now; due = driver.next_due()) {
+      const uint64_t at = t0 + static_cast<uint64_t>(std::llround(due * 1e9));
+      write(driver.tick(due, Time::from_nanoseconds(static_cast<int64_t>(at))), at);
+    }
     const std::string& topic = m.channel->topic;
     if (topic == topics::kSensorMap.name) {
       driver.on_local_map(std::get<OccupancyGrid>(m.message), now);

@@ -3,8 +3,9 @@
 // status and the robot's map (server.robot_id) from one or more files in log-time order
 // through FusionDriver, the live node's logic, clocked by log time (s since the first
 // message): registrations stepped at server.step_rate_hz and the global map at its rate in
-// recording time. What the live node would have published goes into DIR/fusion.mcap,
-// stamped and logged at the log time of the message after which it was due.
+// recording time, between messages too (as the live loop ticks while nothing arrives). What
+// the live node would have published goes into DIR/fusion.mcap, stamped and logged at the
+// recording time it fell due, or at the log time of the message that changed it.
 //
 // Same input, same bytes: no output depends on the wall clock or on threads (the global
 // search's partitions are fixed, not per thread).
