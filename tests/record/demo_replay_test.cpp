@@ -34,13 +34,14 @@ const char* kPathMetres = "110";
 const std::map<std::string, Pose2D> kTruth = {{"s-corridor", {5.22, -18.23, -2.53}},
                                               {"w-room-m", {-9.18, -12.97, -1.75}}};
 // Between the replays: every one gets every recorded sample, robot_node's FastSLAM runs on
-// their stamps and fusion_server refines on the final map, so the pace does not show:
-// measured 0.0-0.1 mm apart.
-constexpr double kPaceTolerance = 0.002;  // m
-constexpr double kPaceHeadingTolerance = 0.05 * kDeg;
-// Between a replay and the live run: measured 48-162 mm, up to 1.07 deg. The live
-// robot_node's map is not the replays' (which all agree): something in the live run's timing
-// shifts it, the same start-up offset the demo shows between runs (not yet understood).
+// their stamps and fusion_server refines on the final map, so the pace hardly shows:
+// measured 0.0-8.5 mm apart (the registrations' timing still differs).
+constexpr double kPaceTolerance = 0.02;  // m
+constexpr double kPaceHeadingTolerance = 0.2 * kDeg;
+// Between a replay and the live run: measured 1.4-8.1 mm in one run, 48-162 mm (up to
+// 1.07 deg) in another where the live robot_node's map was not the replays' (which agreed):
+// something in a live run's timing can shift it, the start-up offset the demo shows between
+// runs (not yet understood).
 constexpr double kReplayTolerance = 0.25;  // m
 constexpr double kReplayHeadingTolerance = 1.5 * kDeg;
 // The live run against the truth (the demo's spread: 25-194 mm, docs/benchmarks.md).

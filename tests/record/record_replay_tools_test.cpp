@@ -143,6 +143,8 @@ TEST_P(RecordReplay, RecordsWireBytesAndReplaysThemWithTheirQos) {
     ASSERT_TRUE(odometry.wait_for_matched(1, 20s));
     ASSERT_TRUE(maps.wait_for_matched(1, 20s));
     maps.write(map1);
+    // Keep-last 1 per key: map2 may replace an undelivered map1, as DDS allows.
+    ASSERT_TRUE(maps.wait_for_acks(20s));
     for (int i = 0; i < kOdometry; ++i) odometry.write(odom(i));
     maps.write(map2);
     status.write(fixture_status);
