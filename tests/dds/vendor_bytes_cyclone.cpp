@@ -40,8 +40,7 @@ std::vector<uint8_t> cyclone_bytes(const T& sample, uint32_t domain) {
   return bytes;
 }
 
-#define SENSORNET_INSTANTIATE(T) \
-  template std::vector<uint8_t> cyclone_bytes<T>(const T&, uint32_t);
+#define SENSORNET_INSTANTIATE(T) template std::vector<uint8_t> cyclone_bytes<T>(const T&, uint32_t);
 SENSORNET_INSTANTIATE(LaserScan)
 SENSORNET_INSTANTIATE(OccupancyGrid)
 SENSORNET_INSTANTIATE(Odometry)

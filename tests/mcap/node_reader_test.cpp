@@ -267,8 +267,8 @@ TEST(McapNodeReaderRecording, AgreesWithWhatTheRecorderRecorded) {
   const Reader ours(dir / "recorded.mcap");
   std::map<std::string, std::pair<Timestamp, Timestamp>> span;
   for (const Message& m : Reader(dir / "recorded.mcap").read_messages()) {
-    auto& s = span.try_emplace(ours.channels().at(m.channel_id).topic, ~Timestamp{0}, 0)
-                  .first->second;
+    auto& s =
+        span.try_emplace(ours.channels().at(m.channel_id).topic, ~Timestamp{0}, 0).first->second;
     s.first = std::min(s.first, m.log_time);
     s.second = std::max(s.second, m.log_time);
   }

@@ -71,12 +71,12 @@ class DemoReplay : public ::testing::Test {
     dir_ = new fs::path(fs::temp_directory_path() /
                         ("sensornet-demo-replay-" + std::to_string(live_domain_->id())));
     fs::remove_all(*dir_);
-    testing::ChildProcess demo(
-        {"/usr/bin/env", "SENSORNET_DOMAIN=" + std::to_string(live_domain_->id()),
-         "SENSORNET_DEMO_SENSORS=" + std::to_string(kSensors),
-         std::string("SENSORNET_DEMO_PATH_M=") + kPathMetres,
-         "SENSORNET_DEMO_OUT=" + (*dir_ / "live").string(), SENSORNET_DEMO_SH,
-         SENSORNET_BUILD_DIR});
+    testing::ChildProcess demo({"/usr/bin/env",
+                                "SENSORNET_DOMAIN=" + std::to_string(live_domain_->id()),
+                                "SENSORNET_DEMO_SENSORS=" + std::to_string(kSensors),
+                                std::string("SENSORNET_DEMO_PATH_M=") + kPathMetres,
+                                "SENSORNET_DEMO_OUT=" + (*dir_ / "live").string(),
+                                SENSORNET_DEMO_SH, SENSORNET_BUILD_DIR});
     *demo_output_ = demo.read_all();
     demo_status_ = demo.wait();
   }
@@ -93,9 +93,10 @@ class DemoReplay : public ::testing::Test {
     const testing::DomainLease domain;
     const fs::path d = *dir_ / name;
     fs::create_directories(d);
-    std::ofstream(d / "fusion.yaml") << "log_level: info\nserver: {robot_id: robot, state_dir: "
-                                     << (d / "state").string() << "}\n"
-                                     << dds_line("fastdds", domain.id());
+    std::ofstream(d / "fusion.yaml")
+        << "log_level: info\nserver: {robot_id: robot, state_dir: " << (d / "state").string()
+        << "}\n"
+        << dds_line("fastdds", domain.id());
     std::ofstream(d / "robot.yaml") << "log_level: warn\n" << dds_line("cyclonedds", domain.id());
     dds::ParticipantOptions po;
     po.domain_id = domain.id();
@@ -107,32 +108,20 @@ class DemoReplay : public ::testing::Test {
     auto logged = [&d](const std::string& log, std::vector<std::string> argv) {
       std::string cmd = "exec";
       for (const auto& a : argv) cmd += " '" + a + "'";
-      return std::vector<std::string>{"/bin/sh", "-c", cmd + " > '" + (d / log).string() + "' 2>&1"};
+      return std::vector<std::string>{"/bin/sh", "-c",
+                                      cmd + " > '" + (d / log).string() + "' 2>&1"};
     };
     testing::ChildProcess fusion(logged(
         "fusion_server.log", {SENSORNET_FUSION_SERVER, "--config", (d / "fusion.yaml").string()}));
     testing::ChildProcess robot(
         logged("robot_node.log", {SENSORNET_ROBOT_NODE, "--config", (d / "robot.yaml").string()}));
-    std::vector<std::string> argv = {SENSORNET_REPLAY,
-                                     (*dir_ / "live" / "recording.mcap").string(),
-                                     "--dds",
-                                     "cyclonedds",
-                                     "--domain",
-                                     std::to_string(domain.id()),
-                                     "--loopback",
-                                     "-t",
-                                     "sensornet/robot/odom",
-                                     "-t",
-                                     "sensornet/robot/scan",
-                                     "-t",
-                                     "sensornet/sensor/*",
+    std::vector<std::string> argv = {SENSORNET_REPLAY, (*dir_ / "live" / "recording.mcap").string(),
+                                     "--dds", "cyclonedds", "--domain", std::to_string(domain.id()),
+                                     "--loopback", "-t", "sensornet/robot/odom", "-t",
+                                     "sensornet/robot/scan", "-t", "sensornet/sensor/*",
                                      // odom, robot scan, sensor scan, local map (the demo's
                                      // sensors see no motion: the robot never enters their view)
-                                     "--wait-for-readers",
-                                     "4",
-                                     "--wait-timeout",
-                                     "60",
-                                     "--quiet"};
+                                     "--wait-for-readers", "4", "--wait-timeout", "60", "--quiet"};
     argv.insert(argv.end(), speed.begin(), speed.end());
     testing::ChildProcess replayer(logged("replay.log", argv));
     EXPECT_EQ(replayer.wait(), 0) << "see " << (d / "replay.log");
@@ -200,10 +189,10 @@ class DemoReplay : public ::testing::Test {
       const auto& g = got.at(id);
       const auto& l = live.at(id);
       EXPECT_EQ(g.state, RegistrationState::kLocked) << what << ": " << id;
-      const double d = std::hypot(g.estimate.pose.x - l.estimate.pose.x,
-                                  g.estimate.pose.y - l.estimate.pose.y);
-      EXPECT_LE(d, kReplayTolerance) << what << ": " << id << " is " << 1e3 * d
-                                     << " mm from the live run's estimate";
+      const double d =
+          std::hypot(g.estimate.pose.x - l.estimate.pose.x, g.estimate.pose.y - l.estimate.pose.y);
+      EXPECT_LE(d, kReplayTolerance)
+          << what << ": " << id << " is " << 1e3 * d << " mm from the live run's estimate";
       EXPECT_LE(std::abs(wrap(g.estimate.pose.theta - l.estimate.pose.theta)),
                 kReplayHeadingTolerance)
           << what << ": " << id;

@@ -24,8 +24,8 @@ using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
 fs::path temp_dir(const std::string& name) {
-  const auto d = fs::temp_directory_path() / ("sensornet-record-" + name + "-" +
-                                               std::to_string(::getpid()));
+  const auto d =
+      fs::temp_directory_path() / ("sensornet-record-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -123,7 +123,8 @@ TEST_P(RecordReplay, RecordsWireBytesAndReplaysThemWithTheirQos) {
   const auto dir = temp_dir(std::string("rr-") + std::string(dds::to_string(GetParam())));
   const dds::Vendor other = dds::other(GetParam());
   constexpr int kOdometry = 50;
-  const auto map1 = testing::make_fixture<OccupancyGrid>("s1", {.grid_width = 300, .grid_height = 200});
+  const auto map1 =
+      testing::make_fixture<OccupancyGrid>("s1", {.grid_width = 300, .grid_height = 200});
   auto map2 = map1;
   map2.data[0] = OccupancyGrid::kOccupied;
   map2.header.stamp = Time::from_seconds(200.0);
@@ -194,9 +195,11 @@ TEST_P(RecordReplay, RecordsWireBytesAndReplaysThemWithTheirQos) {
     // Start just after the 25th odometry sample was received.
     mcap::Reader file(dir / "run.mcap");
     const auto odoms = file.read_messages({.topics = {"sensornet/robot/odom"}});
-    po.start_s = static_cast<double>(odoms[25].log_time - file.statistics().message_start_time) * 1e-9;
+    po.start_s =
+        static_cast<double>(odoms[25].log_time - file.statistics().message_start_time) * 1e-9;
     auto odo_reader = sub.create_reader<Odometry>(
-        "replayed/odom", dds::qos_settings(dds::QosProfile::kReliableStream), {.queue_capacity = 1000});
+        "replayed/odom", dds::qos_settings(dds::QosProfile::kReliableStream),
+        {.queue_capacity = 1000});
     record::Replayer replayer(player, po);
     const std::atomic<bool> stop{false};
     // The late joiner: the map reader exists only once the replay has started... here it is

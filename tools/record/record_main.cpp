@@ -90,10 +90,8 @@ int main(int argc, char** argv) {
       }
     }
     recorder.close();
-    for (const auto& [topic, n] : recorder.counts())
-      spdlog::info("  {:<32} {:>8}", topic, n);
-    for (const auto& f : recorder.files())
-      std::printf("recording: %s\n", f.string().c_str());
+    for (const auto& [topic, n] : recorder.counts()) spdlog::info("  {:<32} {:>8}", topic, n);
+    for (const auto& f : recorder.files()) std::printf("recording: %s\n", f.string().c_str());
     std::printf("recorded %llu messages on %zu topics (%llu dropped)\n",
                 static_cast<unsigned long long>(recorder.messages()), recorder.counts().size(),
                 static_cast<unsigned long long>(recorder.dropped()));

@@ -48,9 +48,10 @@ Recorder::Recorder(dds::Participant& participant, RecorderOptions options)
                                                   {.queue_capacity = options_.queue_capacity});
       reader.on_sample([this, &t](const dds::Sample<T>& s) {
         const auto bytes = cdr::encode(s.data);
-        writer_.write_payload(t.name, t.type, t.profile, bytes,
-                              static_cast<uint64_t>(std::max<int64_t>(0, s.info.reception_timestamp_ns)),
-                              static_cast<uint64_t>(std::max<int64_t>(0, s.info.source_timestamp_ns)));
+        writer_.write_payload(
+            t.name, t.type, t.profile, bytes,
+            static_cast<uint64_t>(std::max<int64_t>(0, s.info.reception_timestamp_ns)),
+            static_cast<uint64_t>(std::max<int64_t>(0, s.info.source_timestamp_ns)));
       });
       return std::unique_ptr<Subscription>(
           std::make_unique<TypedSubscription<T>>(std::move(reader)));

@@ -22,8 +22,7 @@ int main(int argc, char** argv) {
   app::Shutdown shutdown;
   std::atomic<bool> stop{false};
   shutdown.on_request([&stop] { stop = true; });
-  CLI::App cli{"sensornet-replay: publish a sensornet MCAP recording onto DDS",
-               "sensornet-replay"};
+  CLI::App cli{"sensornet-replay: publish a sensornet MCAP recording onto DDS", "sensornet-replay"};
   cli.set_version_flag("--version", std::string("sensornet ") + kVersion);
   record::ReplayOptions o;
   std::vector<std::string> files, remaps;

@@ -21,8 +21,8 @@ struct TypedPublisher final : Replayer::Publisher {
   void write(const AnyMessage& m) override { writer.write(std::get<T>(m)); }
   int32_t matched_readers() const override { return writer.matched_readers(); }
   bool wait_for_acks(double timeout_s) override {
-    return writer.wait_for_acks(std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(timeout_s)));
+    return writer.wait_for_acks(
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s)));
   }
   dds::Writer<T> writer;
 };
@@ -140,8 +140,9 @@ bool Replayer::play_once(uint64_t start_ns, uint64_t end_ns, const std::atomic<b
         }
         const double t = static_cast<double>(m.log_time_ns - first_log) * 1e-9;
         if (options_.speed > 0.0) {
-          std::this_thread::sleep_until(wall0 + std::chrono::duration_cast<Clock::duration>(
-                                                    std::chrono::duration<double>(t / options_.speed)));
+          std::this_thread::sleep_until(wall0 +
+                                        std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>(t / options_.speed)));
         } else if (options_.max_rate > 0.0) {
           // As fast as possible, yet no faster than readers take samples in: a burst of
           // best-effort samples overwrites itself in a reader's keep-last history (on
@@ -163,8 +164,9 @@ bool Replayer::play_once(uint64_t start_ns, uint64_t end_ns, const std::atomic<b
         return true;
       });
   stats.undecodable += played.undecodable;
-  if (played.undecodable > 0) spdlog::warn("skipped {} undecodable messages; first: {}",
-                                           played.undecodable, played.first_error);
+  if (played.undecodable > 0)
+    spdlog::warn("skipped {} undecodable messages; first: {}", played.undecodable,
+                 played.first_error);
   return !stop.load();
 }
 
@@ -176,8 +178,9 @@ ReplayStats Replayer::run(const std::atomic<bool>& stop) {
   const uint64_t end_ns =
       end_rel == std::numeric_limits<uint64_t>::max() ? end_rel : base + end_rel;
   if (options_.wait_for_readers > 0) {
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                             std::chrono::duration<double>(options_.wait_timeout_s));
+    const auto deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(options_.wait_timeout_s));
     auto matched = [&] {
       int32_t n = 0;
       for (const auto& [t, p] : publishers_) n += p->matched_readers();

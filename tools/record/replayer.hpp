@@ -22,17 +22,17 @@ namespace sensornet::record {
 
 struct ReplayOptions {
   std::vector<std::filesystem::path> files;
-  double speed = 1.0;  // 0: as fast as possible
+  double speed = 1.0;        // 0: as fast as possible
   double max_rate = 1000.0;  // messages/s ceiling when speed is 0 (0: none)
   bool loop = false;
   double start_s = 0.0;  // from the recording's first message
   double end_s = std::numeric_limits<double>::infinity();
-  std::vector<std::string> topics;            // globs; empty: all
-  std::vector<std::string> exclude;           // globs taken out of the selection
-  std::map<std::string, std::string> remap;   // recorded topic -> published topic
-  int32_t wait_for_readers = 0;               // per topic... total readers matched first
+  std::vector<std::string> topics;           // globs; empty: all
+  std::vector<std::string> exclude;          // globs taken out of the selection
+  std::map<std::string, std::string> remap;  // recorded topic -> published topic
+  int32_t wait_for_readers = 0;              // per topic... total readers matched first
   double wait_timeout_s = 10.0;
-  double progress_s = 5.0;                    // 0: silent
+  double progress_s = 5.0;  // 0: silent
 };
 
 struct ReplayStats {

@@ -38,12 +38,10 @@ template <class T>
 concept Primitive = std::is_arithmetic_v<T>;
 
 // The members of each struct in IDL order; one list serves the encoder and the decoder.
-#define SENSORNET_CDR_FIELDS(T, ...)                         \
-  template <class IO, class M>                               \
-    requires std::same_as<std::remove_const_t<M>, T>         \
-  void fields(IO& io, M& m) {                                \
-    __VA_ARGS__                                              \
-  }                                                          \
+#define SENSORNET_CDR_FIELDS(T, ...)               \
+  template <class IO, class M>                     \
+  requires std::same_as<std::remove_const_t<M>, T> \
+  void fields(IO& io, M& m) { __VA_ARGS__ }        \
   constexpr std::string_view type_label(const T*) { return #T; }
 
 SENSORNET_CDR_FIELDS(Time, io("sec", m.sec); io("nanosec", m.nanosec);)
@@ -59,8 +57,8 @@ SENSORNET_CDR_FIELDS(LaserScan, io("header", m.header); io("sensor_id", m.sensor
                      io("range_min", m.range_min); io("range_max", m.range_max);
                      io("ranges", m.ranges); io("intensities", m.intensities);)
 SENSORNET_CDR_FIELDS(OccupancyGrid, io("header", m.header); io("map_id", m.map_id);
-                     io("resolution", m.resolution); io("width", m.width);
-                     io("height", m.height); io("origin", m.origin); io("data", m.data);)
+                     io("resolution", m.resolution); io("width", m.width); io("height", m.height);
+                     io("origin", m.origin); io("data", m.data);)
 SENSORNET_CDR_FIELDS(Odometry, io("header", m.header); io("robot_id", m.robot_id);
                      io("pose", m.pose); io("twist", m.twist);)
 SENSORNET_CDR_FIELDS(RobotPose, io("header", m.header); io("robot_id", m.robot_id);
@@ -68,13 +66,13 @@ SENSORNET_CDR_FIELDS(RobotPose, io("header", m.header); io("robot_id", m.robot_i
 SENSORNET_CDR_FIELDS(Trajectory, io("header", m.header); io("robot_id", m.robot_id);
                      io("poses", m.poses);)
 SENSORNET_CDR_FIELDS(SensorPoseEstimate, io("header", m.header); io("sensor_id", m.sensor_id);
-                     io("pose", m.pose); io("fit_score", m.fit_score);
-                     io("overlap", m.overlap); io("state", m.state);)
+                     io("pose", m.pose); io("fit_score", m.fit_score); io("overlap", m.overlap);
+                     io("state", m.state);)
 SENSORNET_CDR_FIELDS(Counter, io("name", m.name); io("value", m.value);)
 SENSORNET_CDR_FIELDS(NodeStatus, io("header", m.header); io("node_id", m.node_id);
                      io("role", m.role); io("version", m.version); io("vendor", m.vendor);
-                     io("uptime_s", m.uptime_s); io("health", m.health);
-                     io("counters", m.counters); io("last_error", m.last_error);)
+                     io("uptime_s", m.uptime_s); io("health", m.health); io("counters", m.counters);
+                     io("last_error", m.last_error);)
 SENSORNET_CDR_FIELDS(MotionEvent, io("header", m.header); io("sensor_id", m.sensor_id);
                      io("point_count", m.point_count); io("region_min", m.region_min);
                      io("region_max", m.region_max); io("centroid", m.centroid);
@@ -272,8 +270,8 @@ T decode(std::span<const uint8_t> payload) {
   return m;
 }
 
-#define SENSORNET_CDR_TYPE(T)                                           \
-  std::vector<uint8_t> encode(const T& m) { return encode_any(m); }     \
+#define SENSORNET_CDR_TYPE(T)                                       \
+  std::vector<uint8_t> encode(const T& m) { return encode_any(m); } \
   template T decode<T>(std::span<const uint8_t> payload);
 
 SENSORNET_CDR_TYPE(LaserScan)

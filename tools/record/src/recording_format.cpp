@@ -62,10 +62,10 @@ N parse_number(const std::map<std::string, std::string>& m, const std::string& k
 
 const std::vector<TopicEntry>& system_topics() {
   static const std::vector<TopicEntry> all = {
-      entry(topics::kSensorScan),   entry(topics::kSensorMap),     entry(topics::kSensorMotion),
-      entry(topics::kRobotOdometry), entry(topics::kRobotScan),    entry(topics::kRobotPose),
-      entry(topics::kRobotTrajectory), entry(topics::kRobotMap),   entry(topics::kSensorPose),
-      entry(topics::kGlobalMap),    entry(topics::kStatus)};
+      entry(topics::kSensorScan),      entry(topics::kSensorMap), entry(topics::kSensorMotion),
+      entry(topics::kRobotOdometry),   entry(topics::kRobotScan), entry(topics::kRobotPose),
+      entry(topics::kRobotTrajectory), entry(topics::kRobotMap),  entry(topics::kSensorPose),
+      entry(topics::kGlobalMap),       entry(topics::kStatus)};
   return all;
 }
 

@@ -66,8 +66,9 @@ PlaybackStats RecordingReader::play(const PlaybackOptions& options,
     mcap::Reader reader(files_[i]);
     for (const auto& [id, ch] : reader.channels()) {
       if (!topic_matches_any(options.topics, ch.topic)) continue;
-      const auto known = std::find_if(channels_.begin(), channels_.end(),
-                                      [&](const RecordedChannel& c) { return c.topic == ch.topic; });
+      const auto known =
+          std::find_if(channels_.begin(), channels_.end(),
+                       [&](const RecordedChannel& c) { return c.topic == ch.topic; });
       const auto schema = reader.schemas().find(ch.schema_id);
       // A topic recorded under another type in a later file is not this channel.
       if (known == channels_.end() || schema == reader.schemas().end() ||

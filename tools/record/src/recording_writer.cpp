@@ -24,10 +24,11 @@ void RecordingWriter::write_payload(std::string_view topic, dds::TypeId type,
   if (ch == channels_.end()) {
     auto schema = schemas_.find(type);
     if (schema == schemas_.end()) {
-      schema = schemas_
-                   .emplace(type, writer_.add_schema(schema_name(type), std::string(kSchemaEncoding),
-                                                     schema_text(type)))
-                   .first;
+      schema =
+          schemas_
+              .emplace(type, writer_.add_schema(schema_name(type), std::string(kSchemaEncoding),
+                                                schema_text(type)))
+              .first;
     }
     const uint16_t id = writer_.add_channel(schema->second, std::string(topic),
                                             std::string(kMessageEncoding), qos_metadata(profile));
