@@ -4,6 +4,7 @@
 # it runs alone, since a starved live run would lose samples and prove nothing.
 add_executable(demo_replay_test demo_replay_test.cpp)
 target_link_libraries(demo_replay_test PRIVATE sensornet_test_support sensornet_fusion sensornet_mcap
+  sensornet_mapio
   GTest::gtest_main)
 sensornet_warnings(demo_replay_test)
 target_compile_definitions(demo_replay_test PRIVATE

@@ -18,6 +18,7 @@
 #include "child_process.hpp"
 #include "sensornet/dds/participant.hpp"
 #include "sensornet/fusion/fusion_state_store.hpp"
+#include "sensornet/mapping/map_io.hpp"
 #include "sensornet/mcap/reader.hpp"
 #include "test_domain.hpp"
 
@@ -44,6 +45,10 @@ constexpr double kPaceHeadingTolerance = 0.2 * kDeg;
 // runs (not yet understood).
 constexpr double kReplayTolerance = 0.25;  // m
 constexpr double kReplayHeadingTolerance = 1.5 * kDeg;
+// The global maps, cell by cell (free or occupied where both know the cell), and the known
+// areas' ratio.
+constexpr double kMapAgreement = 0.97;
+constexpr double kKnownAreaTolerance = 0.05;
 // The live run against the truth (the demo's spread: 25-194 mm, docs/benchmarks.md).
 constexpr double kLiveTolerance = 0.30;
 
@@ -173,6 +178,38 @@ class DemoReplay : public ::testing::Test {
     return estimates(d / "state");
   }
 
+  // The share of the cells both global maps know (free or occupied) on which they agree,
+  // and the ratio of their known areas. Cells are matched by world position.
+  struct MapAgreement {
+    double agree = 0.0;
+    double known_ratio = 0.0;
+  };
+  static MapAgreement compare_global_maps(const fs::path& a_yaml, const fs::path& b_yaml) {
+    const OccupancyGrid a = mapping::load_map(a_yaml);
+    const OccupancyGrid b = mapping::load_map(b_yaml);
+    auto occupied = [](int8_t v) { return v >= 65; };
+    uint64_t both = 0, same = 0, known_a = 0, known_b = 0;
+    for (int8_t v : b.data) known_b += v >= 0;
+    for (uint32_t y = 0; y < a.height; ++y) {
+      for (uint32_t x = 0; x < a.width; ++x) {
+        const int8_t va = a.data[std::size_t{y} * a.width + x];
+        if (va < 0) continue;
+        ++known_a;
+        const double wx = a.origin.x + (x + 0.5) * a.resolution;
+        const double wy = a.origin.y + (y + 0.5) * a.resolution;
+        const auto bx = static_cast<int64_t>(std::floor((wx - b.origin.x) / b.resolution));
+        const auto by = static_cast<int64_t>(std::floor((wy - b.origin.y) / b.resolution));
+        if (bx < 0 || by < 0 || bx >= b.width || by >= b.height) continue;
+        const int8_t vb = b.data[static_cast<std::size_t>(by) * b.width + static_cast<std::size_t>(bx)];
+        if (vb < 0) continue;
+        ++both;
+        same += occupied(va) == occupied(vb);
+      }
+    }
+    return {both ? static_cast<double>(same) / static_cast<double>(both) : 0.0,
+            known_a ? static_cast<double>(known_b) / static_cast<double>(known_a) : 0.0};
+  }
+
   static uint64_t recorded_count(const std::string& topic) {
     const mcap::Reader reader(*dir_ / "live" / "recording.mcap");
     for (const auto& [id, ch] : reader.channels())
@@ -199,6 +236,14 @@ class DemoReplay : public ::testing::Test {
       std::printf("%s: %s %.1f mm from live, %.3f deg\n", what.c_str(), id.c_str(), 1e3 * d,
                   std::abs(wrap(g.estimate.pose.theta - l.estimate.pose.theta)) / kDeg);
     }
+    // The global map: the replay's against the live run's, cell by cell.
+    const auto m = compare_global_maps(*dir_ / "live" / "map" / "global.yaml",
+                                       *dir_ / ("replay-" + what) / "map" / "global.yaml");
+    std::printf("%s: global map agrees with live on %.2f %% of the cells both know; known "
+                "area %.3f of live's\n",
+                what.c_str(), 100.0 * m.agree, m.known_ratio);
+    EXPECT_GE(m.agree, kMapAgreement) << what;
+    EXPECT_NEAR(m.known_ratio, 1.0, kKnownAreaTolerance) << what;
   }
 
   static inline testing::DomainLease* live_domain_ = new testing::DomainLease();
