@@ -1,6 +1,7 @@
 #include "sensornet/record/recording_reader.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -9,6 +10,12 @@
 #include "sensornet/record/recording_format.hpp"
 
 namespace sensornet::record {
+namespace {
+
+// Log time merged per pass of play(): a few seconds of a live system's maps and scans.
+constexpr uint64_t kPlayWindowNs = 10'000'000'000ULL;
+
+}  // namespace
 
 AnyMessage decode_message(dds::TypeId type, std::span<const uint8_t> payload) {
   return dds::visit_type(type, [&]<class T>() { return AnyMessage(cdr::decode<T>(payload)); });
@@ -46,67 +53,85 @@ RecordingReader::RecordingReader(std::vector<std::filesystem::path> files)
 
 PlaybackStats RecordingReader::play(const PlaybackOptions& options,
                                     const std::function<bool(const RecordedMessage&)>& callback) {
-  // Each file's messages come in log-time order; several files are merged by holding their
-  // messages in memory (a recording plus a node's outputs, or a split recording).
+  // Each file's messages come in log-time order; several files are merged window by window
+  // of log time, so memory holds one window's messages, not a whole hour of maps and scans.
   struct Pending {
     uint64_t log_time;
     std::size_t file;
     std::size_t index;
   };
-  struct FileMessages {
-    std::vector<mcap::Message> messages;
+  struct FileState {
+    std::unique_ptr<mcap::Reader> reader;
     std::map<uint16_t, const RecordedChannel*> channels;  // channel id -> known channel
+    std::vector<std::string> topics;
+    std::vector<mcap::Message> messages;  // of the current window
   };
   PlaybackStats stats;
-  std::vector<FileMessages> per_file(files_.size());
-  mcap::ReadOptions read;
-  read.start = options.start_ns;
-  read.end = options.end_ns;
+  std::vector<FileState> files(files_.size());
+  bool indexed = true;
   for (std::size_t i = 0; i < files_.size(); ++i) {
-    mcap::Reader reader(files_[i]);
-    for (const auto& [id, ch] : reader.channels()) {
+    FileState& f = files[i];
+    f.reader = std::make_unique<mcap::Reader>(files_[i]);
+    indexed = indexed && f.reader->indexed();
+    for (const auto& [id, ch] : f.reader->channels()) {
       if (!topic_matches_any(options.topics, ch.topic)) continue;
-      const auto known = std::find_if(channels_.begin(), channels_.end(),
-                                      [&](const RecordedChannel& c) { return c.topic == ch.topic; });
-      const auto schema = reader.schemas().find(ch.schema_id);
+      const auto known =
+          std::find_if(channels_.begin(), channels_.end(),
+                       [&](const RecordedChannel& c) { return c.topic == ch.topic; });
+      const auto schema = f.reader->schemas().find(ch.schema_id);
       // A topic recorded under another type in a later file is not this channel.
-      if (known == channels_.end() || schema == reader.schemas().end() ||
+      if (known == channels_.end() || schema == f.reader->schemas().end() ||
           type_from_schema_name(schema->second.name) != known->type) {
         ++stats.unknown_channels;
         continue;
       }
-      per_file[i].channels[id] = &*known;
-      read.topics.push_back(ch.topic);
+      f.channels[id] = &*known;
+      f.topics.push_back(ch.topic);
     }
-    if (per_file[i].channels.empty()) continue;
-    per_file[i].messages = reader.read_messages(read);
-    read.topics.clear();
   }
-  std::vector<Pending> order;
-  for (std::size_t f = 0; f < per_file.size(); ++f)
-    for (std::size_t k = 0; k < per_file[f].messages.size(); ++k)
-      order.push_back({per_file[f].messages[k].log_time, f, k});
-  std::stable_sort(order.begin(), order.end(),
-                   [](const Pending& a, const Pending& b) { return a.log_time < b.log_time; });
+  const uint64_t first_ns = std::max(options.start_ns, start_ns_);
+  const uint64_t last_ns = std::min(options.end_ns, end_ns_);
+  // A file without a summary is scanned whole for every query: read it in one window.
+  const uint64_t window = indexed ? kPlayWindowNs : std::numeric_limits<uint64_t>::max();
   bool first = true;
-  for (const Pending& p : order) {
-    const mcap::Message& m = per_file[p.file].messages[p.index];
-    const auto ch = per_file[p.file].channels.find(m.channel_id);
-    if (ch == per_file[p.file].channels.end()) continue;
-    RecordedMessage out{ch->second, m.log_time, m.publish_time, &m.data, {}};
-    try {
-      out.message = decode_message(ch->second->type, m.data);
-    } catch (const std::exception& e) {
-      if (stats.undecodable++ == 0)
-        stats.first_error = files_[p.file].string() + ": " + ch->second->topic + " at log time " +
-                            std::to_string(m.log_time) + " ns: " + e.what();
-      continue;
+  for (uint64_t w0 = first_ns; w0 <= last_ns;) {
+    const uint64_t w1 = last_ns - w0 < window ? last_ns : w0 + window - 1;
+    std::vector<Pending> order;
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      FileState& f = files[i];
+      f.messages.clear();
+      if (f.channels.empty()) continue;
+      mcap::ReadOptions read;
+      read.topics = f.topics;
+      read.start = w0;
+      read.end = w1;
+      f.messages = f.reader->read_messages(read);
+      for (std::size_t k = 0; k < f.messages.size(); ++k)
+        order.push_back({f.messages[k].log_time, i, k});
     }
-    if (first) stats.first_log_time_ns = m.log_time;
-    first = false;
-    stats.last_log_time_ns = m.log_time;
-    ++stats.messages;
-    if (!callback(out)) break;
+    std::stable_sort(order.begin(), order.end(),
+                     [](const Pending& a, const Pending& b) { return a.log_time < b.log_time; });
+    for (const Pending& p : order) {
+      const mcap::Message& m = files[p.file].messages[p.index];
+      const auto ch = files[p.file].channels.find(m.channel_id);
+      if (ch == files[p.file].channels.end()) continue;
+      RecordedMessage out{ch->second, m.log_time, m.publish_time, &m.data, {}};
+      try {
+        out.message = decode_message(ch->second->type, m.data);
+      } catch (const std::exception& e) {
+        if (stats.undecodable++ == 0)
+          stats.first_error = files_[p.file].string() + ": " + ch->second->topic + " at log time " +
+                              std::to_string(m.log_time) + " ns: " + e.what();
+        continue;
+      }
+      if (first) stats.first_log_time_ns = m.log_time;
+      first = false;
+      stats.last_log_time_ns = m.log_time;
+      ++stats.messages;
+      if (!callback(out)) return stats;
+    }
+    if (w1 == last_ns) break;
+    w0 = w1 + 1;
   }
   return stats;
 }
