@@ -234,8 +234,9 @@ void FusionDriver::save(double now) {
       }
     }
     state_dirty_ = false;
+    save_error_.clear();
   } catch (const std::exception& e) {
-    last_error_ = e.what();
+    last_error_ = save_error_ = e.what();
     spdlog::error("saving: {}", e.what());
   }
 }

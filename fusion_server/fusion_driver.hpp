@@ -55,6 +55,9 @@ class FusionDriver {
 
   const fusion::FusionCore& core() const { return core_; }
   uint64_t rejected_inputs() const { return rejected_inputs_; }
+  // Why the last save failed; empty when it succeeded (a live node carries on and says so in
+  // its status, an offline run has failed).
+  const std::string& save_error() const { return save_error_; }
 
  private:
   void step(double now, const Time& stamp, FusionOutputs& out);
@@ -72,6 +75,7 @@ class FusionDriver {
   uint64_t map_version_published_ = 0;
   bool state_dirty_ = false;
   std::string last_error_;
+  std::string save_error_;
 };
 
 }  // namespace sensornet::fusion_server

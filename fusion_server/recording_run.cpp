@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <stdexcept>
 
 #include "fusion_driver.hpp"
 #include "sensornet/record/recording_writer.hpp"
@@ -114,7 +115,11 @@ RecordingRunResult run_recording(const std::vector<std::filesystem::path>& input
                       Time::from_nanoseconds(static_cast<int64_t>(last))),
         last);
   writer.close();
-  std::ofstream(out_dir / "estimates.csv") << estimates_csv(driver.core());
+  if (!driver.save_error().empty()) throw std::runtime_error(driver.save_error());
+  std::ofstream csv(out_dir / "estimates.csv");
+  csv << estimates_csv(driver.core());
+  if (!csv.flush())
+    throw std::runtime_error((out_dir / "estimates.csv").string() + ": cannot write");
 
   RecordingRunResult r;
   r.playback = playback;
