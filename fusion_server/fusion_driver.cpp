@@ -217,6 +217,7 @@ double FusionDriver::next_due() const {
 
 FusionOutputs FusionDriver::finish(double now, const Time& stamp) {
   FusionOutputs out;
+  core_.refine_locked(now);
   step(now, stamp, out);
   global_map(now, stamp, out);
   status(now, stamp, out);
