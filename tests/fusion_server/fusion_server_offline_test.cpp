@@ -2,7 +2,7 @@
 // the rooms loop with sensornet-scenario --record, run robot_node --input over it (robot_a,
 // robot_b) and `fusion_server --input rooms.mcap --input robot_a/robot.mcap` twice (fusion_a,
 // fusion_b). Here: both runs wrote the same bytes; every sensor is locked at its true pose
-// (measured 16-30 mm, <= 0.3 deg; the test allows 60 mm and 0.5 deg, the scenario runner's
+// (measured 27-31 mm, <= 0.08 deg; the test allows 60 mm and 0.5 deg, the scenario runner's
 // bounds); fusion.mcap holds what the live node would have published, on the recording's
 // clock; no DDS participant is made; the live shell's input checks apply; undecodable
 // payloads are counted and named; and every output file of the chain is the golden one
