@@ -192,6 +192,10 @@ TEST_P(RecordReplay, RecordsWireBytesAndReplaysThemWithTheirQos) {
     po.speed = 0.0;
     po.progress_s = 0.0;
     po.remap = {{"sensornet/robot/odom", "replayed/odom"}};
+    // The replayer's writers must see the readers too (discovery is not symmetric in time):
+    // a volatile sample written before that is lost to them.
+    po.wait_for_readers = 2;
+    po.wait_timeout_s = 20.0;
     // Start just after the 25th odometry sample was received.
     mcap::Reader file(dir / "run.mcap");
     const auto odoms = file.read_messages({.topics = {"sensornet/robot/odom"}});
