@@ -1,8 +1,7 @@
 # shellcheck shell=bash
-# Sourced by deploy/netns/run.sh: the demo topology (the same sensors, path and configs as
-# deploy/demo.sh) as functions, so that a run in network namespaces needs only its own
-# `dds:` lines and process handling. demo.sh keeps its inline copy for now (another change
-# is adding a process there); it can source this file in one small step later.
+# Sourced by deploy/demo.sh and deploy/netns/run.sh: the demo topology (sensors, path,
+# configs, the pose table) as functions, so that each run needs only its own `dds:` lines and
+# process handling.
 # Every function writes to the files it is given; none starts a process.
 
 # Eight of intel-20's sensors along the first part of the path: id x y theta vendor seed.
@@ -27,14 +26,16 @@ sn_find_data() {
 # sn_sensors N: the first N sensor lines of SN_SENSORS_ALL.
 sn_sensors() { head -n "$1" <<< "$SN_SENSORS_ALL"; }
 
-# sn_write_sim_robot FILE DATA FACTOR DDS_LINE: the simulated robot driving the log's poses
-# as waypoints (like a differential drive), up to 250 m of path, at FACTOR x real time.
+# sn_write_sim_robot FILE DATA FACTOR DDS_LINE [PATH_M [READERS]]: the simulated robot
+# driving the log's poses as waypoints (like a differential drive), up to PATH_M (250) m of
+# path, at FACTOR x real time, once READERS (1) readers of its scans and odometry matched
+# (robot_node; a recorder is one more: the recording then starts with the first scan).
 sn_write_sim_robot() {
-  local file=$1 data=$2 factor=$3 dds_line=$4 waypoints first_theta
+  local file=$1 data=$2 factor=$3 dds_line=$4 path_m=${5:-250} readers=${6:-1} waypoints first_theta
   # (awk reads to the end: an early exit would kill zcat with SIGPIPE under pipefail.)
-  waypoints=$(zcat "$data" | awk '/^FLASER/ && !done { n = $2; x = $(n + 3); y = $(n + 4);
+  waypoints=$(zcat "$data" | awk -v max="$path_m" '/^FLASER/ && !done { n = $2; x = $(n + 3); y = $(n + 4);
       if (have) { d = sqrt((x - px)^2 + (y - py)^2); if (d < 0.05) next; len += d }
-      if (len > 250) { done = 1; next }
+      if (len > max) { done = 1; next }
       printf "%s[%.3f, %.3f]", (have ? ", " : ""), x, y; px = x; py = y; have = 1 }')
   first_theta=$(zcat "$data" | awk '/^FLASER/ && !done { n = $2; print $(n + 5); done = 1 }')
   cat > "$file" <<YAML
@@ -51,6 +52,7 @@ lidar: {scan_every: 4, distortion: true}
 realtime: true
 realtime_factor: $factor
 wait_for_reader: 30
+wait_for_readers: $readers
 progress_interval: 0
 $dds_line
 YAML

@@ -31,7 +31,7 @@ constexpr double kDeg = M_PI / 180.0;
 constexpr int kSensors = 2;
 // The first 110 m map both sensors' surroundings (the live demo locks them within ~60 m).
 const char* kPathMetres = "110";
-// The first two sensors of deploy/demo.sh's list, as it places them.
+// The first two sensors of the demo's list (deploy/lib/topology.sh), as it places them.
 const std::map<std::string, Pose2D> kTruth = {{"s-corridor", {5.22, -18.23, -2.53}},
                                               {"w-room-m", {-9.18, -12.97, -1.75}}};
 // Between the replays: every one gets every recorded sample, robot_node's FastSLAM runs on
