@@ -61,6 +61,8 @@ wait_for_reader: 10.0        # s to wait for readers of sensornet/robot/scan and
                              # first odometry sample's acknowledgement, before driving (then it
                              # starts anyway, with a warning); 0 = do not wait
 wait_for_readers: 1          # how many readers of each (robot_node; + 1 for a recorder)
+discovery_grace_s: 1.0       # s from those matches to the first odometry sample: a reader may
+                             # not have discovered this writer yet (and would miss the sample)
 status_rate_hz: 1.0          # NodeStatus (role robot-sim) on sensornet/status
 progress_interval: 5.0       # s between progress lines in the log (0 = none)
 
