@@ -240,6 +240,12 @@ TEST(McapNodeReaderRecording, AgreesWithWhatTheRecorderRecorded) {
     ASSERT_TRUE(odometry.wait_for_matched(1, std::chrono::seconds(20)));
     ASSERT_TRUE(maps.wait_for_matched(1, std::chrono::seconds(20)));
     ASSERT_TRUE(motion.wait_for_matched(1, std::chrono::seconds(20)));
+    // Matched on the writers' side is not discovered on the reader's: a volatile sample sent
+    // before the recorder knows its writer is lost to it.
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (recorder.matched_writers() < 3 && std::chrono::steady_clock::now() < until)
+      recorder.spin_once(std::chrono::milliseconds(20));
+    ASSERT_EQ(recorder.matched_writers(), 3);
     for (int i = 0; i < 40; ++i) {
       auto o = testing::make_fixture<Odometry>("robot");
       o.pose.pose.x = i;

@@ -143,6 +143,12 @@ TEST_P(RecordReplay, RecordsWireBytesAndReplaysThemWithTheirQos) {
     auto status = pub.create_writer(topics::kStatus);  // not selected: never recorded
     ASSERT_TRUE(odometry.wait_for_matched(1, 20s));
     ASSERT_TRUE(maps.wait_for_matched(1, 20s));
+    // Matched on the writers' side is not discovered on the reader's: a volatile sample sent
+    // before the recorder knows its writer is lost to it.
+    const auto until = std::chrono::steady_clock::now() + 20s;
+    while (recorder.matched_writers() < 2 && std::chrono::steady_clock::now() < until)
+      recorder.spin_once(20ms);
+    ASSERT_EQ(recorder.matched_writers(), 2);
     maps.write(map1);
     // Keep-last 1 per key: map2 may replace an undelivered map1, as DDS allows.
     ASSERT_TRUE(maps.wait_for_acks(20s));
@@ -196,6 +202,7 @@ TEST_P(RecordReplay, RecordsWireBytesAndReplaysThemWithTheirQos) {
     // a volatile sample written before that is lost to them.
     po.wait_for_readers = 2;
     po.wait_timeout_s = 20.0;
+    po.discovery_grace_s = 0.0;  // the readers' side is awaited below, before run()
     // Start just after the 25th odometry sample was received.
     mcap::Reader file(dir / "run.mcap");
     const auto odoms = file.read_messages({.topics = {"sensornet/robot/odom"}});

@@ -191,6 +191,7 @@ ReplayStats Replayer::run(const std::atomic<bool>& stop) {
     if (matched() < options_.wait_for_readers)
       spdlog::warn("only {} of {} readers matched after {} s; replaying anyway", matched(),
                    options_.wait_for_readers, options_.wait_timeout_s);
+    std::this_thread::sleep_for(std::chrono::duration<double>(options_.discovery_grace_s));
   }
   do {
     stats.latched_at_start += publish_latched_before(start_ns, stop);
