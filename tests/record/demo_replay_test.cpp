@@ -39,17 +39,16 @@ const std::map<std::string, Pose2D> kTruth = {{"s-corridor", {5.22, -18.23, -2.5
 // measured 0.0-8.5 mm apart (the registrations' timing still differs).
 constexpr double kPaceTolerance = 0.02;  // m
 constexpr double kPaceHeadingTolerance = 0.2 * kDeg;
-// Between a replay and the live run: measured 1.4-8.1 mm in one run, 48-162 mm (up to
-// 1.07 deg) in another where the live robot_node's map was not the replays' (which agreed):
-// something in a live run's timing can shift it, the start-up offset the demo shows between
-// runs (not yet understood).
-constexpr double kReplayTolerance = 0.25;  // m
-constexpr double kReplayHeadingTolerance = 1.5 * kDeg;
+// Between a replay and the live run: measured 0.0-13.2 mm, <= 0.05 deg over four runs
+// (before the simulated robot's discovery grace, a live robot_node could miss the first
+// odometry and end 48-169 mm away; the replays, which had it, agreed with each other).
+constexpr double kReplayTolerance = 0.05;  // m
+constexpr double kReplayHeadingTolerance = 0.5 * kDeg;
 // The global maps, cell by cell (free or occupied where both know the cell), and the known
-// areas' ratio: measured 96.0 % and 0.999 in a run whose live robot map was the shifted one
-// (estimates 48-162 mm apart).
-constexpr double kMapAgreement = 0.95;
-constexpr double kKnownAreaTolerance = 0.05;
+// areas' ratio: measured 99.84-99.91 % and 0.999-1.001 over four runs (96.0 % against a live
+// map that had missed the first odometry).
+constexpr double kMapAgreement = 0.99;
+constexpr double kKnownAreaTolerance = 0.02;
 // The live run against the truth (the demo's spread: 25-194 mm, docs/benchmarks.md).
 constexpr double kLiveTolerance = 0.30;
 
