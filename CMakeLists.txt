@@ -7,13 +7,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-# The real laser data tests and benchmarks read (../shared/data/README.md): laid beside the
-# repository (as CI does), else the machine's shared copy.
-if(EXISTS "${PROJECT_SOURCE_DIR}/../shared/data")
-  set(SENSORNET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "shared laser data")
-else()
-  set(SENSORNET_SHARED_DATA "/work/shared/data" CACHE PATH "shared laser data")
-endif()
+# The real laser data the tests, scenarios and benchmarks read: the repository's own data/
+# (data/README.md gives its provenance).
+set(SENSORNET_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()

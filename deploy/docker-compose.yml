@@ -7,8 +7,8 @@
 #
 # Configs: deploy/config/ mounted read-only over the image's /opt/sensornet/etc/sensornet;
 # the compose ones are in deploy/config/compose/ (loopback: false, vendor per node).
-# World data: ../../shared/data (the repository's sibling shared/data), or $SENSORNET_DATA,
-# mounted read-only at /data.
+# World data: the repository's data/ (data/README.md), or $SENSORNET_DATA, mounted
+# read-only at /data.
 #
 # DDS between containers: every node has its own network namespace on the bridge network
 # below, with a fixed address (real UDP, loopback: false). Discovery is unicast to the
@@ -36,7 +36,7 @@ x-node: &node
   networks: [sensornet]
   volumes:
     - ./config:/opt/sensornet/etc/sensornet:ro
-    - ${SENSORNET_DATA:-../../shared/data}:/data:ro
+    - ${SENSORNET_DATA:-../data}:/data:ro
 
 x-health: &health
   interval: 10s

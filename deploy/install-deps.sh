@@ -16,8 +16,8 @@ PACKAGES=(
   libpcl-dev
   # map files (tools only; sensor_node does not link it)
   libopencv-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks (clang-format: the format check, ctest repo.format)
+  libgtest-dev libgmock-dev libbenchmark-dev clang-format
   # network tests
   iproute2
   # validating deploy/docker-compose.yml (`docker-compose config`, ctest deploy.compose_config)

@@ -5,7 +5,7 @@ target_link_libraries(sensornet-global-search-bench PRIVATE sensornet_global_sea
                       sensornet_sensor_core sensornet_sim sensornet_worlds sensornet_logs
                       CLI11::CLI11)
 target_compile_definitions(sensornet-global-search-bench
-                           PRIVATE SENSORNET_SHARED_DATA="${SENSORNET_SHARED_DATA}")
+                           PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}")
 sensornet_warnings(sensornet-global-search-bench)
 if(SENSORNET_BUILD_TESTS)
   add_test(NAME bench.global_search_quick COMMAND sensornet-global-search-bench --quick)
@@ -19,7 +19,7 @@ target_link_libraries(sensornet-registration-bench PRIVATE sensornet_fusion
                       sensornet_sensor_core sensornet_sim sensornet_worlds sensornet_logs
                       CLI11::CLI11)
 target_compile_definitions(sensornet-registration-bench
-                           PRIVATE SENSORNET_SHARED_DATA="${SENSORNET_SHARED_DATA}")
+                           PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}")
 sensornet_warnings(sensornet-registration-bench)
 if(SENSORNET_BUILD_TESTS)
   add_test(NAME bench.registration_quick COMMAND sensornet-registration-bench --quick)
@@ -39,7 +39,7 @@ add_executable(sensornet-icp-bench icp_bench.cpp)
 target_include_directories(sensornet-icp-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/registration/support)
 target_link_libraries(sensornet-icp-bench PRIVATE sensornet_icp_pcl sensornet_icp sensornet_logs
                       CLI11::CLI11)
-target_compile_definitions(sensornet-icp-bench PRIVATE SENSORNET_SHARED_DATA="${SENSORNET_SHARED_DATA}")
+target_compile_definitions(sensornet-icp-bench PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}")
 sensornet_warnings(sensornet-icp-bench)
 if(SENSORNET_BUILD_TESTS)
   add_test(NAME bench.icp_quick COMMAND sensornet-icp-bench --quick)

@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
   CLI::App app{"global search with no guess: ms per search, speed-up, accuracy"};
   int rounds = 5;
   bool quick = false;
-  std::string data = SENSORNET_SHARED_DATA;
+  std::string data = SENSORNET_DATA_DIR;
   app.add_option("--rounds", rounds, "rounds over the 20 poses (median over all searches)");
   app.add_flag("--quick", quick, "2 poses, 1 round (keeps the bench building and running)");
   app.add_option("--data", data, "shared data directory");

@@ -81,7 +81,7 @@ double mean(const std::vector<double>& v) {
 int main(int argc, char** argv) {
   CLI::App cli{"sensornet ICP benchmark: ours vs PCL ICP / GICP on the csm protocol"};
   cli.set_version_flag("--version", std::string("sensornet ") + kVersion);
-  std::string data = SENSORNET_SHARED_DATA;
+  std::string data = SENSORNET_DATA_DIR;
   std::size_t stride = 1;
   int trials = 10;
   std::size_t max_scans = 0;

@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
   int rounds = 3;
   uint64_t seed = 41;
   bool quick = false;
-  std::string data = SENSORNET_SHARED_DATA;
+  std::string data = SENSORNET_DATA_DIR;
   app.add_option("--sensors", sensors, "simulated sensors at Intel trajectory poses")
       ->check(CLI::PositiveNumber);
   app.add_option("--rounds", rounds, "rounds over the sensors (median per sensor)")

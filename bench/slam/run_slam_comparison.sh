@@ -21,7 +21,7 @@
 #   --robot-config  passed to robot_node as --config
 #   --robot-args    more robot_node options, word-split (e.g. "--threads 1 --quiet"); the
 #               contract is only --carmen --out --particles --config
-#   --data DIR  the CARMEN folder (default: ../shared/data/carmen beside the repository)
+#   --data DIR  the CARMEN folder (default: the repository's data/carmen)
 #
 # Tools: rbpf-slam from PATH (Debian mrpt-apps), its shipped configs from
 # /usr/share/mrpt/config_files/rbpf-slam (Debian mrpt-common); robot_node and
@@ -61,7 +61,7 @@ WORK=""
 PARTICLES=30
 ROBOT_CONFIG=""
 ROBOT_ARGS=""
-DATA="$REPO/../shared/data/carmen"
+DATA="$REPO/data/carmen"
 while [ $# -gt 0 ]; do
   case "$1" in
     --runs) RUNS=$2; shift 2 ;;

@@ -7,7 +7,7 @@ dds:
 source:
   type: carmen
   carmen:
-    file: ../../../shared/data/icp/laserazosSM3.log.gz
+    file: ../../data/icp/laserazosSM3.log.gz
     rate: 1.0                # 1 = as recorded, 0 = as fast as possible
 map:
   range_cutoff: 5.0

@@ -15,7 +15,7 @@ source:
   type: sim                  # sim | hokuyo | carmen
   sim:
     world:                   # ground truth: a corrected CARMEN log mapped at its poses ...
-      carmen: ../../../shared/data/carmen/intel-corrected.log.gz
+      carmen: ../../data/carmen/intel-corrected.log.gz
       resolution: 0.05       # m per cell of the world map
       # yaml: world.yaml     # ... or a map_server map (PGM/PNG + YAML) instead of carmen
     model: urg04lx           # urg04lx | utm30lx

@@ -9,7 +9,7 @@ robot_id: robot              # the robot's id: Odometry.robot_id, NodeStatus.nod
 log_level: info              # trace, debug, info, warn, error, critical, off
 
 world:                       # ground truth the lidar sees
-  carmen: ../../../shared/data/carmen/intel-corrected.log.gz   # required: a corrected CARMEN log mapped at its poses
+  carmen: ../../data/carmen/intel-corrected.log.gz   # required: a corrected CARMEN log mapped at its poses
   resolution: 0.05           # m per cell of the world map (0.01..1)
   # yaml: map.yaml           # a map_server map: not supported yet (an error naming world.yaml)
 

@@ -17,9 +17,8 @@ e-room-s 18.13 -12.67 -2.05 cyclonedds 8"
 
 # sn_find_data ROOT: the Intel log (the world every simulated node sees), as demo.sh finds it.
 sn_find_data() {
-  local data="$1/../shared/data/carmen/intel-corrected.log.gz"
-  [ -f "$data" ] || data=/work/shared/data/carmen/intel-corrected.log.gz
-  [ -f "$data" ] || { echo "the Intel log is missing (../shared/data/carmen)" >&2; return 1; }
+  local data="$1/data/carmen/intel-corrected.log.gz"
+  [ -f "$data" ] || { echo "the Intel log is missing ($data)" >&2; return 1; }
   echo "$data"
 }
 

@@ -5,12 +5,12 @@
 # trajectory (~500 m), which passes within 3 m of every sensor.
 #
 # Keys as in rooms-loop.yaml (which documents each one). Paths are relative to this file:
-# the repository sits beside /work/shared, so ../../../shared/data is the shared data.
+# ../../data is the repository's data/ (data/README.md).
 
 name: intel-20
 
 world:
-  carmen: ../../../shared/data/carmen/intel-corrected.log.gz   # mapped at its reference poses
+  carmen: ../../data/carmen/intel-corrected.log.gz   # mapped at its reference poses
   resolution: 0.05
 
 robot:

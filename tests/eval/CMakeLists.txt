@@ -1,12 +1,12 @@
 # Trajectory evaluation tests. Suites are named Eval* (`ctest -R ^Eval`); the real-data
-# tests read SENSORNET_SHARED_DATA/carmen and skip when it is absent.
+# tests read SENSORNET_DATA_DIR/carmen.
 sensornet_test(eval_test
   trajectory_io_test.cpp
   association_test.cpp
   metrics_test.cpp
   real_data_test.cpp)
 target_link_libraries(eval_test PRIVATE sensornet_eval)
-target_compile_definitions(eval_test PRIVATE SENSORNET_SHARED_DATA="${SENSORNET_SHARED_DATA}")
+target_compile_definitions(eval_test PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}")
 
 sensornet_test(eval_cli_test cli_test.cpp)
 target_link_libraries(eval_cli_test PRIVATE sensornet_eval)  # headers, nlohmann_json

@@ -1,5 +1,4 @@
-// The reference trajectories of /work/shared/data/carmen (see its README). Skipped when the
-// shared data is absent.
+// The reference trajectories of data/carmen (data/README.md).
 
 #include <gtest/gtest.h>
 
@@ -13,12 +12,12 @@ namespace sensornet::eval {
 namespace {
 
 std::filesystem::path ref_file(const std::string& building) {
-  return std::filesystem::path(SENSORNET_SHARED_DATA) / "carmen" / (building + "-noisy.ref.txt");
+  return std::filesystem::path(SENSORNET_DATA_DIR) / "carmen" / (building + "-noisy.ref.txt");
 }
 
 #define REQUIRE_DATA(path)                                                        \
   do {                                                                            \
-    if (!std::filesystem::exists(path)) GTEST_SKIP() << "no " << (path).string(); \
+    ASSERT_TRUE(std::filesystem::exists(path)) << "missing " << (path).string(); \
   } while (0)
 
 TEST(EvalRealData, IntelAgainstItselfIsZero) {

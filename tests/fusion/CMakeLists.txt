@@ -2,5 +2,5 @@ foreach(t registration_pipeline_test map_joiner_test fusion_core_test)
   sensornet_test(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE sensornet_fusion sensornet_sensor_core sensornet_sim
                         sensornet_worlds sensornet_logs)
-  target_compile_definitions(${t} PRIVATE SENSORNET_SHARED_DATA="${SENSORNET_SHARED_DATA}")
+  target_compile_definitions(${t} PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}")
 endforeach()

@@ -10,7 +10,7 @@ target_compile_definitions(fusion_server_options_test PRIVATE
 sensornet_test(fusion_server_live_test fusion_server_live_test.cpp)
 target_link_libraries(fusion_server_live_test PRIVATE sensornet_sim_robot)
 target_compile_definitions(fusion_server_live_test PRIVATE
-  SENSORNET_SHARED_DATA="${SENSORNET_SHARED_DATA}"
+  SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}"
   SENSORNET_FUSION_SERVER="$<TARGET_FILE:fusion_server>"
   SENSORNET_ROBOT_NODE="$<TARGET_FILE:robot_node>"
   SENSORNET_SIM_ROBOT="$<TARGET_FILE:sensornet-sim-robot>"

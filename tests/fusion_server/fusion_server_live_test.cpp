@@ -33,7 +33,7 @@ namespace {
 
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-const std::string kIntel = SENSORNET_SHARED_DATA "/carmen/intel-corrected.log.gz";
+const std::string kIntel = SENSORNET_DATA_DIR "/carmen/intel-corrected.log.gz";
 constexpr double kDeg = M_PI / 180.0;
 
 struct TrueSensor {

@@ -400,7 +400,7 @@ class LogsRealData : public ::testing::TestWithParam<RealLog> {};
 TEST_P(LogsRealData, CountsBeamsAndTimestamps) {
   const RealLog& expect = GetParam();
   const auto path = carmen_dir() / expect.file;
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no " << path;
+  ASSERT_TRUE(std::filesystem::exists(path)) << "missing " << path;
   const ScanLog log = read_log(path);
   EXPECT_EQ(log.scans.size(), expect.scans);
   EXPECT_EQ(log.odometry.size(), expect.odometry);
@@ -439,7 +439,7 @@ TEST(LogsRealData, NoReturnReadingsAreOutOfRange) {
   const auto intel = carmen_dir() / "intel-corrected.log.gz";
   const auto orebro = carmen_dir() / "orebro-corrected.log.gz";
   const auto freiburg = carmen_dir() / "freiburg-101-corrected.log.gz";
-  if (!std::filesystem::exists(intel)) GTEST_SKIP() << "no data";
+  ASSERT_TRUE(std::filesystem::exists(intel)) << "missing " << intel;
   const auto count = [](const std::filesystem::path& path, std::size_t& invalid,
                         std::size_t& valid_over_30) {
     invalid = valid_over_30 = 0;
@@ -468,7 +468,7 @@ TEST(LogsRealData, NoReturnReadingsAreOutOfRange) {
 TEST(LogsRealData, NoisyLogMatchesReferenceTimestamps) {
   const auto log_path = carmen_dir() / "intel-noisy.log.gz";
   const auto ref_path = carmen_dir() / "intel-noisy.ref.txt";
-  if (!std::filesystem::exists(log_path)) GTEST_SKIP() << "no data";
+  ASSERT_TRUE(std::filesystem::exists(log_path)) << "missing " << log_path;
   std::ifstream ref(ref_path);
   CarmenReader reader(log_path);
   std::string line;

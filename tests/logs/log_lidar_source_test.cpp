@@ -60,7 +60,7 @@ TEST(LogsLidarSource, EmptyLogIsFinishedAtOnce) {
 
 TEST(LogsLidarSource, IntelLog) {
   const auto path = carmen_dir() / "intel-corrected.log.gz";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no data";
+  ASSERT_TRUE(std::filesystem::exists(path)) << "missing " << path;
   LogLidarSource source(path);
   EXPECT_EQ(source.info().beams, 180U);
   uint64_t n = 0;

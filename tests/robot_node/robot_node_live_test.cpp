@@ -20,7 +20,7 @@ namespace sensornet {
 namespace {
 
 using namespace std::chrono_literals;
-const std::string kIntel = SENSORNET_SHARED_DATA "/carmen/intel-corrected.log.gz";
+const std::string kIntel = SENSORNET_DATA_DIR "/carmen/intel-corrected.log.gz";
 
 class RobotNodeLive : public ::testing::TestWithParam<dds::Vendor> {};
 

@@ -1,7 +1,7 @@
 
 sensornet_test(sensor_local_mapper_test local_mapper_test.cpp)
 target_link_libraries(sensor_local_mapper_test PRIVATE sensornet_sensor_core sensornet_sim sensornet_worlds)
-target_compile_definitions(sensor_local_mapper_test PRIVATE SENSORNET_SHARED_DATA="${SENSORNET_SHARED_DATA}")
+target_compile_definitions(sensor_local_mapper_test PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}")
 
 sensornet_test(sensor_node_options_test options_test.cpp)
 target_link_libraries(sensor_node_options_test PRIVATE sensornet_sensor_core)
@@ -9,7 +9,7 @@ target_compile_definitions(sensor_node_options_test PRIVATE SENSORNET_CONFIG_DIR
 
 sensornet_test(sensor_node_dds_test sensor_node_dds_test.cpp)
 target_link_libraries(sensor_node_dds_test PRIVATE sensornet_worlds)
-target_compile_definitions(sensor_node_dds_test PRIVATE SENSORNET_SHARED_DATA="${SENSORNET_SHARED_DATA}"
+target_compile_definitions(sensor_node_dds_test PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}"
   SENSORNET_SENSOR_NODE="$<TARGET_FILE:sensor_node>")
 add_dependencies(sensor_node_dds_test sensor_node)
 

@@ -14,7 +14,7 @@
 namespace sensornet::sensor_node {
 namespace {
 
-const char* kIntel = SENSORNET_SHARED_DATA "/carmen/intel-corrected.log.gz";
+const char* kIntel = SENSORNET_DATA_DIR "/carmen/intel-corrected.log.gz";
 
 struct IntelWorld {
   IntelWorld() : grid(worlds::map_carmen_log(kIntel)) {}

@@ -34,7 +34,7 @@ std::filesystem::path write_config(const std::string& vendor, uint32_t domain, i
                          "source:\n"
                          "  type: sim\n"
                          "  sim:\n"
-                         "    world: {carmen: " SENSORNET_SHARED_DATA
+                         "    world: {carmen: " SENSORNET_DATA_DIR
                          "/carmen/intel-corrected.log.gz}\n"
                          "    pose: [0.6, 0.0, 0.0]\n"
                          "    realtime: true\n"
@@ -85,7 +85,7 @@ TEST_P(SensorNodeDds, SubscriberReceivesScansTheLocalMapAndStatus) {
   EXPECT_EQ(last_map->map_id, "s7");
   EXPECT_EQ(last_map->width, 240U);  // 12 m at 50 mm
   const OccupancyGrid world =
-      worlds::map_carmen_log(SENSORNET_SHARED_DATA "/carmen/intel-corrected.log.gz");
+      worlds::map_carmen_log(SENSORNET_DATA_DIR "/carmen/intel-corrected.log.gz");
   const auto agreement = testing::map_agreement(*last_map, {0.6, 0.0, 0.0}, world);
   EXPECT_GT(agreement.compared, 2000U);
   EXPECT_GE(agreement.fraction(), 0.95);

@@ -13,8 +13,8 @@
 namespace sensornet::robot_sim {
 namespace {
 
-const std::string kIntel = SENSORNET_SHARED_DATA "/carmen/intel-corrected.log.gz";
-const std::string kOrebro = SENSORNET_SHARED_DATA "/carmen/orebro-corrected.log.gz";
+const std::string kIntel = SENSORNET_DATA_DIR "/carmen/intel-corrected.log.gz";
+const std::string kOrebro = SENSORNET_DATA_DIR "/carmen/orebro-corrected.log.gz";
 
 TEST(CarmenTrajectory, HoldsEveryFlaserPoseAndTimestamp) {
   CarmenTrajectoryStats stats;

@@ -100,7 +100,7 @@ TEST(SimRobotNodeOptions, WaypointsAndRelativePaths) {
 }
 
 TEST(SimRobotNodeOptions, WallStampsShiftTheTrajectoryToNow) {
-  auto o = parse("world: {carmen: " SENSORNET_SHARED_DATA
+  auto o = parse("world: {carmen: " SENSORNET_DATA_DIR
                  "/carmen/intel-corrected.log.gz}\npath: {trajectory: carmen}\n");
   const auto r = robot_options(o, nullptr, Time{1000, 0});
   ASSERT_EQ(r.trajectory.size(), 906U);

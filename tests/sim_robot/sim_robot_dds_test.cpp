@@ -29,7 +29,7 @@ std::filesystem::path write_config(const std::string& vendor, uint32_t domain) {
   const auto path = dir / "sim-robot.yaml";
   // 1 m at 1 m/s, paced at 2x: 0.5 s of messages, 51 odometry and 41 scans (UTM-30LX).
   std::ofstream(path) << "robot_id: r9\n"
-                         "world: {carmen: " SENSORNET_SHARED_DATA
+                         "world: {carmen: " SENSORNET_DATA_DIR
                          "/carmen/intel-corrected.log.gz}\n"
                          "path: {waypoints: [[0.6, 0.0], [1.6, 0.0]], speed: 1.0}\n"
                          "lidar: {sensor_id: r9-lidar}\n"

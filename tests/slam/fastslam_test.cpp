@@ -30,7 +30,7 @@ std::vector<eval::StampedPose> stamped(const std::vector<TimedPose2D>& poses) {
 TEST(FastSlam, IntelLabAteFarBelowOdometry) {
   logs::ReaderOptions ro;
   ro.read_odometry = false;
-  logs::CarmenReader reader(SENSORNET_SHARED_DATA "/carmen/intel-noisy.log.gz", ro);
+  logs::CarmenReader reader(SENSORNET_DATA_DIR "/carmen/intel-noisy.log.gz", ro);
   FastSlamOptions options;
   options.seed = 1;
   FastSlam slam(options);
@@ -39,7 +39,7 @@ TEST(FastSlam, IntelLabAteFarBelowOdometry) {
     slam.add_scan(rec->scan, rec->odom_pose);
     odometry.push_back({rec->scan.header.stamp, rec->odom_pose});
   }
-  const auto ref = eval::read_trajectory(SENSORNET_SHARED_DATA "/carmen/intel-noisy.ref.txt");
+  const auto ref = eval::read_trajectory(SENSORNET_DATA_DIR "/carmen/intel-noisy.ref.txt");
   const auto est = slam.trajectory();
   ASSERT_EQ(est.size(), ref.poses.size());
   const auto ate = eval::compute_ate(stamped(est), ref.poses);
@@ -56,7 +56,7 @@ TEST(FastSlam, SameSeedSameResultOnOneThreadOrTwo) {
   auto run = [](unsigned threads) {
     logs::ReaderOptions ro;
     ro.read_odometry = false;
-    logs::CarmenReader reader(SENSORNET_SHARED_DATA "/carmen/intel-noisy.log.gz", ro);
+    logs::CarmenReader reader(SENSORNET_DATA_DIR "/carmen/intel-noisy.log.gz", ro);
     FastSlamOptions options;
     options.threads = threads;
     options.particles = 10;
@@ -74,12 +74,12 @@ TEST(FastSlam, SameSeedSameResultOnOneThreadOrTwo) {
 // odometry; SLAM against the exact true path and the world map.
 TEST(FastSlam, SimulatedRobotTracksTheTruePathAndMapsTheWorld) {
   const OccupancyGrid world_grid =
-      worlds::map_carmen_log(SENSORNET_SHARED_DATA "/carmen/intel-corrected.log.gz");
+      worlds::map_carmen_log(SENSORNET_DATA_DIR "/carmen/intel-corrected.log.gz");
   auto world = std::make_shared<sim::World>(world_grid);
   // Waypoints along the first part of the log's path (about a quarter of the
   // building), driven like a differential drive: turn on the spot, then straight.
   auto path =
-      robot_sim::load_carmen_trajectory(SENSORNET_SHARED_DATA "/carmen/intel-corrected.log.gz");
+      robot_sim::load_carmen_trajectory(SENSORNET_DATA_DIR "/carmen/intel-corrected.log.gz");
   path.resize(120);
   robot_sim::SimRobotOptions ro;
   ro.world = world;

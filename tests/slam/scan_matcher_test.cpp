@@ -16,7 +16,7 @@
 namespace sensornet::slam {
 namespace {
 
-const char* kIntel = SENSORNET_SHARED_DATA "/carmen/intel-corrected.log.gz";
+const char* kIntel = SENSORNET_DATA_DIR "/carmen/intel-corrected.log.gz";
 
 std::shared_ptr<sim::World> intel() {
   static auto w = worlds::world_from_carmen(kIntel);

@@ -45,7 +45,7 @@ Pose2D pose_at(const robot_sim::SimulatedRobot& robot, double t) {
 }
 
 TEST(ScanPreprocess, MotionCorrectionPutsEveryBeamWhereItReallyHit) {
-  auto world = worlds::world_from_carmen(SENSORNET_SHARED_DATA "/carmen/intel-corrected.log.gz");
+  auto world = worlds::world_from_carmen(SENSORNET_DATA_DIR "/carmen/intel-corrected.log.gz");
   robot_sim::SimRobotOptions ro;
   ro.world = world;
   // A turn on the spot at the first waypoint (1 rad/s), then a straight run.

@@ -14,7 +14,7 @@ namespace sensornet::slam {
 namespace {
 
 TEST(SensorEvidence, ScoresTheTruePoseAboveAWrongOne) {
-  auto world = worlds::world_from_carmen(SENSORNET_SHARED_DATA "/carmen/intel-corrected.log.gz");
+  auto world = worlds::world_from_carmen(SENSORNET_DATA_DIR "/carmen/intel-corrected.log.gz");
   // A fixed URG-04LX in the corridor, mapped by the sensor's own pipeline.
   const Pose2D sensor{0.6, 0.0, 0.0};
   sim::SimulatedLidar urg(world, sim::DeviceModel::urg_04lx_ug01(), 2, {});

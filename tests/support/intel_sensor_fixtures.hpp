@@ -12,7 +12,7 @@
 
 namespace sensornet::fusion::testing {
 
-inline const char* kIntel = SENSORNET_SHARED_DATA "/carmen/intel-corrected.log.gz";
+inline const char* kIntel = SENSORNET_DATA_DIR "/carmen/intel-corrected.log.gz";
 
 inline const OccupancyGrid& intel() {
   static const OccupancyGrid g = worlds::map_carmen_log(kIntel);

@@ -6,7 +6,7 @@ source:
   type: sim
   sim:
     world:
-      carmen: /data/carmen/intel-corrected.log.gz   # ../../shared/data mounted at /data
+      carmen: /data/carmen/intel-corrected.log.gz   # the repository's data/ mounted at /data
       resolution: 0.05
     model: urg04lx
     pose: [-0.32, -2.17, -0.09]   # true pose (deploy/scenarios/intel-20.yaml's inner-nw)

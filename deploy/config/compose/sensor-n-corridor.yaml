@@ -6,7 +6,7 @@ source:
   type: sim
   sim:
     world:
-      carmen: /data/carmen/intel-corrected.log.gz   # ../../shared/data mounted at /data
+      carmen: /data/carmen/intel-corrected.log.gz   # the repository's data/ mounted at /data
       resolution: 0.05
     model: urg04lx
     pose: [1.32, 1.58, 2.98]   # true pose (deploy/scenarios/intel-20.yaml's n-corridor)

@@ -3,7 +3,7 @@
 robot_id: robot
 log_level: info
 world:
-  carmen: /data/carmen/intel-corrected.log.gz   # ../../shared/data mounted at /data
+  carmen: /data/carmen/intel-corrected.log.gz   # the repository's data/ mounted at /data
   resolution: 0.05
 path:
   trajectory: carmen

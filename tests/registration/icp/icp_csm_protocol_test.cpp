@@ -34,7 +34,7 @@ namespace sensornet::registration {
 namespace {
 
 const std::filesystem::path kLog =
-    std::filesystem::path(SENSORNET_SHARED_DATA) / "icp" / "laserazosSM3.log.gz";
+    std::filesystem::path(SENSORNET_DATA_DIR) / "icp" / "laserazosSM3.log.gz";
 
 std::vector<Point2D> scan_points(const LaserScan& scan) {
   std::vector<Point2D> pts;
@@ -150,7 +150,7 @@ double run_protocol(const IcpOptions& options, const char* label) {
 // direction, degeneracy 0.057), mean 6.74 iterations, 3.98 ICP runs, 4.9 ms per
 // registration. The csm reference (GPM then ICP): 99.99 %, mostly 2-4 iterations.
 TEST(IcpCsmProtocol, SelfMatchingWithRandomOffsets) {
-  if (!std::filesystem::exists(kLog)) GTEST_SKIP() << "no " << kLog;
+  ASSERT_TRUE(std::filesystem::exists(kLog)) << "missing " << kLog;
   IcpOptions options;
   options.rotation_search.enabled = true;
   options.trim_fraction = 1.0;
@@ -160,7 +160,7 @@ TEST(IcpCsmProtocol, SelfMatchingWithRandomOffsets) {
 // The library defaults (90 % trimming in the coarse phase) plus the rotation search.
 // Measured on the reduced run: 99.87 % (779/780; scan 550, a corridor-like scan).
 TEST(IcpCsmProtocol, SelfMatchingWithDefaultTrimming) {
-  if (!std::filesystem::exists(kLog)) GTEST_SKIP() << "no " << kLog;
+  ASSERT_TRUE(std::filesystem::exists(kLog)) << "missing " << kLog;
   IcpOptions options;
   options.rotation_search.enabled = true;
   EXPECT_GE(run_protocol(options, "default trimming"), 99.0);

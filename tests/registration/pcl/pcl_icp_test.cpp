@@ -153,7 +153,7 @@ TEST(PclIcpOptions, VariantNames) {
 class PclCsmSubset : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const auto log = csm::log_path(SENSORNET_SHARED_DATA);
+    const auto log = csm::log_path(SENSORNET_DATA_DIR);
     if (!std::filesystem::exists(log)) return;
     scans_ = new std::vector<std::vector<Point2D>>(csm::read_scans(log));
   }
@@ -162,7 +162,7 @@ class PclCsmSubset : public ::testing::Test {
     scans_ = nullptr;
   }
   void SetUp() override {
-    if (scans_ == nullptr) GTEST_SKIP() << "no " << csm::log_path(SENSORNET_SHARED_DATA);
+    ASSERT_NE(scans_, nullptr) << "missing " << csm::log_path(SENSORNET_DATA_DIR);
     ASSERT_EQ(scans_->size(), 778U);
   }
 

@@ -1,7 +1,7 @@
 #pragma once
 // Trajectory files for scoring: one pose per line, `timestamp x y theta` (metres, radians;
 // extra trailing columns are ignored, `#` starts a comment, blank lines are skipped).
-// This is the format of /work/shared/data/carmen/*-noisy.ref.txt.
+// This is the format of data/carmen/*-noisy.ref.txt.
 
 #include <cstddef>
 #include <filesystem>
