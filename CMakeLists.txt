@@ -24,6 +24,7 @@ option(SENSORNET_SENSOR_ONLY "Configure only sensor_node and what it links" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(SensornetWarnings)
+include(SensornetLayers)
 
 find_package(Threads REQUIRED)
 find_package(fastcdr REQUIRED)
@@ -73,3 +74,6 @@ endif()
 if(SENSORNET_BUILD_BENCH AND NOT SENSORNET_SENSOR_ONLY)
   add_subdirectory(bench)
 endif()
+
+# No target under common/ or a node folder links one under tools/, tests/ or bench/.
+sensornet_check_layers()

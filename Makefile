@@ -3,8 +3,10 @@
 BUILD ?= build
 BUILD_TYPE ?= RelWithDebInfo
 CTEST_JOBS ?= 2
+# ccache, where installed, for rebuilds (not required).
+LAUNCHER := $(if $(shell command -v ccache 2>/dev/null),-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache,)
 
-.PHONY: all deps configure build test demo bench format clean
+.PHONY: all deps configure build test demo bench format check clean
 
 all: build
 
@@ -12,7 +14,7 @@ deps:
 	@./deploy/install-deps.sh
 
 configure: deps
-	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DSENSORNET_WERROR=ON > $(BUILD).configure.log 2>&1 \
+	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DSENSORNET_WERROR=ON $(LAUNCHER) > $(BUILD).configure.log 2>&1 \
 	  || (cat $(BUILD).configure.log; exit 1)
 
 build: configure
@@ -28,7 +30,13 @@ bench: build
 	@./bench/run-all.sh $(BUILD)
 
 format:
-	@git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
+	@git ls-files -z '*.cpp' '*.hpp' | xargs -0 clang-format -i
+
+# The repository checks CI runs before building (also ctests repo.*): no tracked file names
+# a path outside the repository; every C++ source is formatted.
+check: deps
+	@./tests/repo/check_paths.sh
+	@./tests/repo/check_format.sh
 
 clean:
 	rm -rf $(BUILD) $(BUILD).configure.log

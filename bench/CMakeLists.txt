@@ -2,11 +2,8 @@
 # and running). Each prints its figures as ratios against a baseline measured in
 # the same run; docs/benchmarks.md records them with the command.
 
-if(NOT TARGET sensornet_test_support)
-  message(FATAL_ERROR "the benchmarks use the test support library: keep SENSORNET_BUILD_TESTS on")
-endif()
 add_executable(sensornet-dds-bench dds/dds_bench.cpp)
-target_link_libraries(sensornet-dds-bench PRIVATE sensornet_test_support CLI11::CLI11)
+target_link_libraries(sensornet-dds-bench PRIVATE sensornet_testing CLI11::CLI11)
 sensornet_warnings(sensornet-dds-bench)
 if(SENSORNET_BUILD_TESTS)
   add_test(NAME bench.dds_quick COMMAND sensornet-dds-bench --quick)

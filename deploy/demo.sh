@@ -51,7 +51,7 @@ while read -r id x y t vendor seed; do
   SENSOR_PIDS+=($!); PIDS+=($!)
 done <<< "$SENSORS"
 echo "demo: sensornet-record, fusion_server (fastdds), robot_node (cyclonedds), $NSENSORS sensor_nodes (fastdds and cyclonedds) started"
-"$BUILD/robot_node/sim/sensornet-sim-robot" --config "$OUT/sim-robot.yaml" > "$OUT/logs/sim-robot.log" 2>&1 &
+"$BUILD/tools/sim_robot/sensornet-sim-robot" --config "$OUT/sim-robot.yaml" > "$OUT/logs/sim-robot.log" 2>&1 &
 SIM=$!; PIDS+=("$SIM")
 START=$(date +%s)
 # Sensors fusion_server has logged as locked at least once (refinements log again).
@@ -85,6 +85,6 @@ echo
 echo "global map: $OUT/map/global.png (and global.pgm + global.yaml, map_server)"
 echo "state (resumable): $OUT/state; logs: $OUT/logs"
 echo "recording: $OUT/recording.mcap ($(grep -o 'recorded [0-9]* messages on [0-9]* topics' "$OUT/logs/record.log" || echo 'see logs/record.log'))"
-echo "  inspect: $BUILD/tools/mcap/sensornet-info $OUT/recording.mcap"
+echo "  inspect: $BUILD/tools/info/sensornet-info $OUT/recording.mcap"
 echo "  replay:  $BUILD/tools/record/sensornet-replay $OUT/recording.mcap --dds fastdds --domain $DOMAIN --loopback"
 exit $status

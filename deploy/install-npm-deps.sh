@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the npm packages of the independent MCAP reader check (tools/mcap/js: @mcap/core and
+# Installs the npm packages of the independent MCAP reader check (tests/mcap/js: @mcap/core and
 # its zstd/lz4 decompressors) into DEST (default: build/npm) with `npm ci` from the committed
 # package-lock.json. Idempotent: does nothing when DEST already holds that lock's packages.
 #   deploy/install-npm-deps.sh [--optional] [DEST]
@@ -14,7 +14,7 @@ if [[ "${1:-}" == "--optional" ]]; then
   shift
 fi
 here="$(cd "$(dirname "$0")" && pwd)"
-src="$here/../tools/mcap/js"
+src="$here/../tests/mcap/js"
 dest="${1:-$here/../build/npm}"
 
 give_up() {

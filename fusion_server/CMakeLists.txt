@@ -1,16 +1,19 @@
-# Registration (no DDS): global search, then ICP refinement.
-add_subdirectory(registration/icp)
-add_subdirectory(registration/global)
-# PCL's ICP / GICP as an alternate backend (only when PCL is installed).
-add_subdirectory(registration/pcl)
-# The core (no DDS): quality gate, registry, triggers, joining, persisted state.
-add_subdirectory(core)
+# Registration (no DDS): global search, then ICP refinement; PCL's as an alternate backend.
+add_subdirectory(registration)
+# sensornet_fusion (no DDS): quality gate, registry, triggers, joining, persisted state.
+add_subdirectory(fusion)
 
-# The binary: a thin DDS shell (fusion_node) and the run over recordings (recording_run),
-# both over the driver (input checks, what is due when) and the core.
-add_executable(fusion_server main.cpp fusion_node.cpp fusion_driver.cpp fusion_server_options.cpp
-  recording_run.cpp)
-target_link_libraries(fusion_server PRIVATE sensornet_fusion sensornet_config sensornet_dds
+# sensornet_fusion_server: the node's logic without DDS (options, the driver: input checks,
+# what is due when), shared by the live node, the run over recordings and the tests.
+add_library(sensornet_fusion_server STATIC src/fusion_driver.cpp src/fusion_server_options.cpp)
+target_include_directories(sensornet_fusion_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sensornet_fusion_server PUBLIC sensornet_fusion sensornet_config
+  sensornet_messages PRIVATE spdlog::spdlog)
+sensornet_warnings(sensornet_fusion_server)
+
+# The binary (node/): a thin DDS shell (fusion_node) and the run over recordings.
+add_executable(fusion_server node/main.cpp node/fusion_node.cpp node/recording_run.cpp)
+target_link_libraries(fusion_server PRIVATE sensornet_fusion_server sensornet_dds
   sensornet_recording sensornet_app CLI11::CLI11)
 sensornet_warnings(fusion_server)
 install(TARGETS fusion_server RUNTIME DESTINATION bin)

@@ -1,14 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(sensornet_test_support STATIC
-  support/test_domain.cpp
-  support/child_process.cpp
-  support/fixtures.cpp
-  support/exchange.cpp)
-target_include_directories(sensornet_test_support PUBLIC support)
-target_link_libraries(sensornet_test_support PUBLIC sensornet_dds)
-sensornet_warnings(sensornet_test_support)
+# The tests' own helpers (support/, headers only) over the harness they share with the
+# benchmarks (tools/testing).
+add_library(sensornet_test_support INTERFACE)
+target_include_directories(sensornet_test_support INTERFACE support)
+target_link_libraries(sensornet_test_support INTERFACE sensornet_testing)
 
 add_executable(dds_peer dds/dds_peer.cpp)
 target_link_libraries(dds_peer PRIVATE sensornet_test_support)
@@ -29,7 +26,7 @@ function(sensornet_test name)
   endif()
 endfunction()
 
-# The offline determinism chain (issue 6): a scenario recording (scenario.record_rooms_loop,
+# The offline determinism chain: a scenario recording (scenario.record_rooms_loop,
 # fixture offline_recording), robot_node over it (robot_node.offline_runs, offline_robot) and
 # fusion_server over both (fusion_server.offline_runs, offline_fusion), each run twice into
 # this directory; the tests in robot_node/ and fusion_server/ compare what they wrote.
@@ -46,9 +43,9 @@ sensornet_test(dds_interop_test dds/dds_interop_test.cpp)
 # The wire codec against both vendors' serializers (reaches into the backends' private headers).
 foreach(vendor fastdds cyclone)
   add_library(vendor_bytes_${vendor} STATIC dds/vendor_bytes_${vendor}.cpp
-    ${PROJECT_SOURCE_DIR}/common/src/dds/${vendor}/convert.cpp)
-  target_include_directories(vendor_bytes_${vendor} PRIVATE ${PROJECT_SOURCE_DIR}/common/src/dds)
-  target_link_libraries(vendor_bytes_${vendor} PUBLIC sensornet_messages sensornet_idl_${vendor})
+    ${PROJECT_SOURCE_DIR}/common/dds/src/${vendor}/convert.cpp)
+  target_include_directories(vendor_bytes_${vendor} PRIVATE ${PROJECT_SOURCE_DIR}/common/dds/src)
+  target_link_libraries(vendor_bytes_${vendor} PUBLIC sensornet_dds_tables sensornet_idl_${vendor})
   sensornet_warnings(vendor_bytes_${vendor})
 endforeach()
 sensornet_test(cdr_test dds/cdr_test.cpp)
@@ -75,21 +72,23 @@ sensornet_cli_tests(sensornet-demo-publisher sensornet-demo-subscriber sensornet
 
 sensornet_test(config_node_test config/config_node_test.cpp)
 target_link_libraries(config_node_test PRIVATE sensornet_config)
+sensornet_test(config_helpers_test config/config_helpers_test.cpp)
+target_link_libraries(config_helpers_test PRIVATE sensornet_config)
 add_subdirectory(mapping)
 add_subdirectory(lidar)
 add_subdirectory(logs)
 add_subdirectory(sim)
 add_subdirectory(sensor_node)
 add_subdirectory(eval)
+add_subdirectory(parallel)
 add_subdirectory(slam)
+add_subdirectory(robot_sim)
 add_subdirectory(sim_robot)
 add_subdirectory(robot_node)
 add_subdirectory(fusion_server)
 add_subdirectory(fusion)
-add_subdirectory(registration/icp)
-add_subdirectory(registration/global)
+add_subdirectory(registration)
 add_subdirectory(scenario)
-add_subdirectory(registration/pcl)
 add_subdirectory(mcap)
 add_subdirectory(deploy)
 add_subdirectory(record)

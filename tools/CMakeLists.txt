@@ -1,4 +1,8 @@
-# Smoke demo (issue 2): a publisher and a subscriber, one on each vendor.
+# Tools: binaries over the libraries of common/ and the nodes, and the harness the tests and
+# benchmarks share. Nothing in common/ or in a node's folder links a target defined here.
+add_subdirectory(testing)
+
+# Smoke demo: a publisher and a subscriber, one on each vendor.
 foreach(name demo_publisher demo_subscriber)
   string(REPLACE "_" "-" binary "sensornet-${name}")
   add_executable(${binary} demo/${name}.cpp)
@@ -6,12 +10,13 @@ foreach(name demo_publisher demo_subscriber)
   sensornet_warnings(${binary})
 endforeach()
 
+add_subdirectory(sim_robot)
+add_subdirectory(eval)
 add_subdirectory(scenario)
+add_subdirectory(record)
+add_subdirectory(info)
 
 add_executable(sensornet-world world/world_main.cpp)
-target_link_libraries(sensornet-world PRIVATE sensornet_worlds sensornet_scenario_worlds sensornet_mapio
-  sensornet_app CLI11::CLI11)
+target_link_libraries(sensornet-world PRIVATE sensornet_worlds sensornet_mapio sensornet_app
+  CLI11::CLI11)
 sensornet_warnings(sensornet-world)
-add_subdirectory(eval)
-add_subdirectory(mcap)
-add_subdirectory(record)

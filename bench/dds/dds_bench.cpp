@@ -23,11 +23,11 @@
 #include <string>
 #include <vector>
 
-#include "child_process.hpp"
-#include "fixtures.hpp"
-#include "sensornet/version.hpp"
 #include "sensornet/dds/participant.hpp"
-#include "test_domain.hpp"
+#include "sensornet/testing/child_process.hpp"
+#include "sensornet/testing/fixtures.hpp"
+#include "sensornet/testing/test_domain.hpp"
+#include "sensornet/version.hpp"
 
 namespace sensornet::bench {
 namespace {
@@ -56,11 +56,7 @@ bool stdin_closed_or_line(std::chrono::milliseconds timeout) {
 }
 
 dds::ParticipantOptions options(dds::Vendor vendor, uint32_t domain, const char* name) {
-  dds::ParticipantOptions o;
-  o.vendor = vendor;
-  o.domain_id = domain;
-  o.name = name;
-  o.transport = dds::TransportOptions::loopback();
+  dds::ParticipantOptions o = testing::loopback_options(vendor, domain, name);
   return o;
 }
 

@@ -1,8 +1,8 @@
-# Global search with no initial guess (issue 5): ms per search, speed-up against the
+# Global search with no initial guess: ms per search, speed-up against the
 # previous path in the same run, accuracy. Not a ctest except the --quick run.
 add_executable(sensornet-global-search-bench global_search_bench.cpp)
-target_link_libraries(sensornet-global-search-bench PRIVATE sensornet_global_search
-                      sensornet_sensor_core sensornet_sim sensornet_worlds sensornet_logs
+target_link_libraries(sensornet-global-search-bench PRIVATE sensornet_registration
+                      sensornet_sensor_node sensornet_sim sensornet_worlds sensornet_logs
                       CLI11::CLI11)
 target_compile_definitions(sensornet-global-search-bench
                            PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}")
@@ -16,7 +16,7 @@ endif()
 # refinement + gate) against the issue's 20 ms target, for each available ICP backend.
 add_executable(sensornet-registration-bench registration_bench.cpp)
 target_link_libraries(sensornet-registration-bench PRIVATE sensornet_fusion
-                      sensornet_sensor_core sensornet_sim sensornet_worlds sensornet_logs
+                      sensornet_sensor_node sensornet_sim sensornet_worlds sensornet_logs
                       CLI11::CLI11)
 target_compile_definitions(sensornet-registration-bench
                            PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}")
@@ -30,14 +30,13 @@ if(SENSORNET_BUILD_TESTS)
 endif()
 
 # sensornet-icp-bench: our ICP against PCL's ICP / point-to-plane ICP / GICP on the csm
-# protocol (laserazosSM3, shared data). Built only when sensornet_icp_pcl is (PCL found).
-if(NOT TARGET sensornet_icp_pcl)
-  message(STATUS "sensornet_icp_pcl not built: sensornet-icp-bench (ICP vs PCL) is disabled")
+# protocol (laserazosSM3, shared data). Built only when sensornet_registration_pcl is (PCL found).
+if(NOT TARGET sensornet_registration_pcl)
+  message(STATUS "sensornet_registration_pcl not built: sensornet-icp-bench (ICP vs PCL) is disabled")
   return()
 endif()
 add_executable(sensornet-icp-bench icp_bench.cpp)
-target_include_directories(sensornet-icp-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/registration/support)
-target_link_libraries(sensornet-icp-bench PRIVATE sensornet_icp_pcl sensornet_icp sensornet_logs
+target_link_libraries(sensornet-icp-bench PRIVATE sensornet_registration_pcl sensornet_testing
                       CLI11::CLI11)
 target_compile_definitions(sensornet-icp-bench PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}")
 sensornet_warnings(sensornet-icp-bench)

@@ -33,10 +33,10 @@
 #include <vector>
 
 #include "bench_stats.hpp"
-#include "local_mapper.hpp"
 #include "sensornet/geometry/pose2d.hpp"
 #include "sensornet/logs/carmen_reader.hpp"
 #include "sensornet/registration/global_search.hpp"
+#include "sensornet/sensor_node/local_mapper.hpp"
 #include "sensornet/sim/simulated_lidar.hpp"
 #include "sensornet/worlds/carmen_world.hpp"
 
@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
   const OccupancyGrid corridor_map = local_map(corridor, {17.5, 3.0, 0.0}, 5);
 
   std::vector<Variant> variants;
-  GlobalSearchOptions previous;  // one partition, one thread: the answers of the former path
+  GlobalSearchOptions previous;  // the baseline: one partition, one thread
   previous.partitions = 1;
   previous.threads = 1;
   GlobalSearchOptions one = {};

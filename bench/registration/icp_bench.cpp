@@ -2,7 +2,7 @@
 // (tests/registration/support/csm_protocol.hpp): laserazosSM3's 778 scans, each matched
 // against itself displaced by a random offset up to [0.2 m, 0.2 m, 45 deg], success
 // within 1 mm and 0.001 rad. Every backend runs on the same trials (same generator and
-// seed as tests/registration/icp/icp_csm_protocol_test.cpp), interleaved trial by trial
+// seed as tests/registration/icp_csm_protocol_test.cpp), interleaved trial by trial
 // so that a load change on the machine hits them alike; one thread.
 //
 // Backends:
@@ -11,7 +11,7 @@
 //   pcl-icp           PCL IterativeClosestPoint, 2D solver (TransformationEstimation2D)
 //   pcl-icp-plane     PCL IterativeClosestPointWithNormals, point-to-plane LM over x, y, yaw
 //   pcl-gicp          PCL GeneralizedIterativeClosestPoint, plane-to-plane covariances
-// (see fusion_server/registration/pcl/include/sensornet/registration/pcl_icp.hpp).
+// (see fusion_server/registration/include/sensornet/registration/pcl_icp.hpp).
 //
 // Default: every scan x 10 trials (7,780 trials per backend; all four backends take
 // about 50 ms per trial together, so the full protocol, --trials 100 = 77,800 trials, is
@@ -35,9 +35,9 @@
 #include <string>
 #include <vector>
 
-#include "csm_protocol.hpp"
 #include "sensornet/registration/icp.hpp"
 #include "sensornet/registration/pcl_icp.hpp"
+#include "sensornet/testing/csm_protocol.hpp"
 #include "sensornet/version.hpp"
 
 namespace {
@@ -137,14 +137,14 @@ int main(int argc, char** argv) {
     backends.push_back(std::move(b));
   }
 
-  const auto log = registration::csm::log_path(data);
+  const auto log = testing::csm::log_path(data);
   if (!std::filesystem::exists(log)) {
     std::fprintf(stderr, "no %s\n", log.c_str());
     return 1;
   }
-  const auto scans = registration::csm::read_scans(log);
+  const auto scans = testing::csm::read_scans(log);
   const std::size_t n_scans = max_scans > 0 ? std::min(max_scans, scans.size()) : scans.size();
-  const auto plan = registration::csm::make_trials(n_scans, stride, trials);
+  const auto plan = testing::csm::make_trials(n_scans, stride, trials);
   std::printf("csm protocol on %s: %zu scans, every %zu-th x %d trials = %zu trials per backend\n",
               log.filename().c_str(), n_scans, stride, trials, plan.size());
   std::fflush(stdout);
@@ -155,14 +155,14 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < plan.size(); ++i) {
     const auto& trial = plan[i];
     const auto& target = scans[trial.scan];
-    const auto source = registration::csm::displaced(target, trial.truth);
+    const auto source = testing::csm::displaced(target, trial.truth);
     for (auto& b : backends) {
       const double c0 = cpu_now();
       const auto t0 = Clock::now();
       const IcpResult r = b.match(source, target);
       b.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
       b.cpu_seconds += cpu_now() - c0;
-      const auto e = registration::csm::error(r.pose, trial.truth);
+      const auto e = testing::csm::error(r.pose, trial.truth);
       b.translation_errors.push_back(e.translation);
       b.rotation_errors.push_back(e.rotation);
       if (e.success()) ++b.successes;

@@ -1,4 +1,4 @@
-// Whole registration of one sensor (the target: global search + ICP <= 20 ms on
+// Whole registration of one sensor (the target: global search + ICP <= 20 ms on
 // the 2-core target machine): fusion::Registrar::register_map_in(local_map, nullopt,
 // &median) exactly as FusionCore calls it for a sensor with no guess.
 //
@@ -41,13 +41,13 @@
 #include <vector>
 
 #include "bench_stats.hpp"
-#include "local_mapper.hpp"
 #include "sensornet/fusion/field_refinement.hpp"
 #include "sensornet/fusion/registration_pipeline.hpp"
 #include "sensornet/fusion/scan_median.hpp"
 #include "sensornet/geometry/pose2d.hpp"
 #include "sensornet/logs/carmen_reader.hpp"
 #include "sensornet/registration/global_search.hpp"
+#include "sensornet/sensor_node/local_mapper.hpp"
 #include "sensornet/sim/simulated_lidar.hpp"
 #include "sensornet/version.hpp"
 #include "sensornet/worlds/carmen_world.hpp"

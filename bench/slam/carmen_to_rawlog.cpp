@@ -110,13 +110,14 @@ int run(const Options& opt) {
       std::cerr << "sensornet-carmen2rawlog: cannot write " << opt.odometry << "\n";
       return 1;
     }
-    odom_out << "# timestamp x y theta (raw odometry: FLASER odom fields of " << opt.carmen.filename().string()
-             << ")\n";
+    odom_out << "# timestamp x y theta (raw odometry: FLASER odom fields of "
+             << opt.carmen.filename().string() << ")\n";
   }
 
   mrpt::obs::CActionRobotMovement2D::TMotionModelOptions motion;
-  motion.modelSelection = opt.motion_model == "thrun" ? mrpt::obs::CActionRobotMovement2D::mmThrun
-                                                      : mrpt::obs::CActionRobotMovement2D::mmGaussian;
+  motion.modelSelection = opt.motion_model == "thrun"
+                              ? mrpt::obs::CActionRobotMovement2D::mmThrun
+                              : mrpt::obs::CActionRobotMovement2D::mmGaussian;
 
   std::optional<mrpt::poses::CPose2D> previous;
   std::size_t scans = 0;
@@ -166,12 +167,15 @@ int run(const Options& opt) {
     std::cerr << "sensornet-carmen2rawlog: no FLASER scan in " << opt.carmen << "\n";
     return 1;
   }
-  std::cout << "sensornet-carmen2rawlog: " << scans << " scans (" << first_beams << " beams in the first), "
-            << invalid << " of " << beams_total << " readings no return (maxRange down to "
-            << min_threshold << " m), " << stats.malformed << " malformed lines skipped"
-            << (reader.timestamps_increasing() ? "" : "; timestamps not increasing (kept as in the log)")
+  std::cout << "sensornet-carmen2rawlog: " << scans << " scans (" << first_beams
+            << " beams in the first), " << invalid << " of " << beams_total
+            << " readings no return (maxRange down to " << min_threshold << " m), "
+            << stats.malformed << " malformed lines skipped"
+            << (reader.timestamps_increasing() ? ""
+                                               : "; timestamps not increasing (kept as in the log)")
             << " -> " << opt.out.string() << "\n";
-  if (!stats.first_error.empty()) std::cout << "  first malformed line: " << stats.first_error << "\n";
+  if (!stats.first_error.empty())
+    std::cout << "  first malformed line: " << stats.first_error << "\n";
   return 0;
 }
 
@@ -180,10 +184,14 @@ int run(const Options& opt) {
 int main(int argc, char** argv) {
   Options opt;
   CLI::App app{"CARMEN log to MRPT rawlog (actions-observations) for rbpf-slam"};
-  app.add_option("--carmen", opt.carmen, "CARMEN log (plain or .gz)")->required()->check(CLI::ExistingFile);
+  app.add_option("--carmen", opt.carmen, "CARMEN log (plain or .gz)")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--out", opt.out, "output rawlog (gzip-compressed)")->required();
-  app.add_option("--odometry", opt.odometry, "also write the raw odometry as `timestamp x y theta` per scan");
-  app.add_option("--max-range", opt.max_range, "readings >= this mean no return (default: automatic, SICK codes)");
+  app.add_option("--odometry", opt.odometry,
+                 "also write the raw odometry as `timestamp x y theta` per scan");
+  app.add_option("--max-range", opt.max_range,
+                 "readings >= this mean no return (default: automatic, SICK codes)");
   app.add_option("--motion-model", opt.motion_model, "odometry motion model stored in the actions")
       ->check(CLI::IsMember({"gaussian", "thrun"}));
   CLI11_PARSE(app, argc, argv);

@@ -73,7 +73,8 @@ std::vector<Stamped> read_trajectory(const std::filesystem::path& file) {
     if (line.empty() || line[0] == '#') continue;
     std::istringstream ss(line);
     Stamped s;
-    if (!(ss >> s.t >> s.x >> s.y >> s.theta)) throw std::runtime_error(file.string() + ": bad line: " + line);
+    if (!(ss >> s.t >> s.x >> s.y >> s.theta))
+      throw std::runtime_error(file.string() + ": bad line: " + line);
     out.push_back(s);
   }
   return out;
@@ -104,7 +105,8 @@ int run(const Options& opt) {
 
   // Replay: increments and filter steps.
   mrpt::io::CFileGZInputStream raw_file;
-  if (!raw_file.open(opt.rawlog.string())) throw std::runtime_error("cannot read " + opt.rawlog.string());
+  if (!raw_file.open(opt.rawlog.string()))
+    throw std::runtime_error("cannot read " + opt.rawlog.string());
   auto archive = mrpt::serialization::archiveFrom(raw_file);
   std::vector<mrpt::poses::CPose3D> increments;
   std::vector<bool> is_step;
@@ -122,10 +124,12 @@ int run(const Options& opt) {
     increments.push_back(inc);
     since_localization += inc;
     since_map_update += inc;
-    const bool map_update = first || since_map_update.norm() > static_cast<double>(rbpf.insertionLinDistance) ||
-                            std::abs(since_map_update.yaw()) > static_cast<double>(rbpf.insertionAngDistance);
-    const bool localization = map_update || since_localization.norm() > static_cast<double>(rbpf.localizeLinDistance) ||
-                              std::abs(since_localization.yaw()) > static_cast<double>(rbpf.localizeAngDistance);
+    const bool map_update =
+        first || since_map_update.norm() > static_cast<double>(rbpf.insertionLinDistance) ||
+        std::abs(since_map_update.yaw()) > static_cast<double>(rbpf.insertionAngDistance);
+    const bool localization =
+        map_update || since_localization.norm() > static_cast<double>(rbpf.localizeLinDistance) ||
+        std::abs(since_localization.yaw()) > static_cast<double>(rbpf.localizeAngDistance);
     if (localization) since_localization = mrpt::poses::CPose3D();
     if (map_update) since_map_update = mrpt::poses::CPose3D();
     is_step.push_back(localization);
@@ -142,9 +146,10 @@ int run(const Options& opt) {
   } else if (path.size() != steps) {
     std::cerr << "sensornet-mrpt-trajectory: " << opt.path.string() << " has " << path.size()
               << " poses, the replay of " << scans << " scans with localize/insert thresholds "
-              << rbpf.localizeLinDistance << " m/" << mrpt::RAD2DEG(rbpf.localizeAngDistance) << " deg, "
-              << rbpf.insertionLinDistance << " m/" << mrpt::RAD2DEG(rbpf.insertionAngDistance)
-              << " deg gives " << steps << " filter steps\n";
+              << rbpf.localizeLinDistance << " m/" << mrpt::RAD2DEG(rbpf.localizeAngDistance)
+              << " deg, " << rbpf.insertionLinDistance << " m/"
+              << mrpt::RAD2DEG(rbpf.insertionAngDistance) << " deg gives " << steps
+              << " filter steps\n";
     return 1;
   }
 
@@ -159,7 +164,8 @@ int run(const Options& opt) {
       throw std::runtime_error(opt.ref.string() + " has " + std::to_string(stamps_from.size()) +
                                " poses, the rawlog " + std::to_string(scans) + " scans");
   }
-  const mrpt::poses::CPose3D origin(odometry.front().x, odometry.front().y, 0.0, odometry.front().theta, 0.0, 0.0);
+  const mrpt::poses::CPose3D origin(odometry.front().x, odometry.front().y, 0.0,
+                                    odometry.front().theta, 0.0, 0.0);
 
   std::ofstream out(opt.out);
   if (!out) throw std::runtime_error("cannot write " + opt.out.string());
@@ -180,7 +186,8 @@ int run(const Options& opt) {
     }
     const mrpt::poses::CPose3D pose = origin + (step_pose + since_step);
     char line[160];
-    std::snprintf(line, sizeof line, "%.6f %.6f %.6f %.6f\n", stamps_from[j].t, pose.x(), pose.y(), pose.yaw());
+    std::snprintf(line, sizeof line, "%.6f %.6f %.6f %.6f\n", stamps_from[j].t, pose.x(), pose.y(),
+                  pose.yaw());
     out << line;
   }
   std::cout << "sensornet-mrpt-trajectory: " << scans << " poses (" << steps << " filter steps, "
@@ -193,10 +200,17 @@ int run(const Options& opt) {
 int main(int argc, char** argv) {
   Options opt;
   CLI::App app{"MRPT rbpf-slam most likely path to one `timestamp x y theta` pose per scan"};
-  app.add_option("--rawlog", opt.rawlog, "the rawlog rbpf-slam ran on")->required()->check(CLI::ExistingFile);
-  app.add_option("--ini", opt.ini, "the .ini rbpf-slam ran with")->required()->check(CLI::ExistingFile);
-  app.add_option("--path", opt.path, "rbpf-slam's most_likely_path.txt")->required()->check(CLI::ExistingFile);
-  app.add_option("--odometry", opt.odometry, "raw odometry per scan (sensornet-carmen2rawlog --odometry)")
+  app.add_option("--rawlog", opt.rawlog, "the rawlog rbpf-slam ran on")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--ini", opt.ini, "the .ini rbpf-slam ran with")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--path", opt.path, "rbpf-slam's most_likely_path.txt")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--odometry", opt.odometry,
+                 "raw odometry per scan (sensornet-carmen2rawlog --odometry)")
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--ref", opt.ref, "reference trajectory: its timestamps are used, by order")

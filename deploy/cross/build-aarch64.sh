@@ -194,7 +194,7 @@ echo "qemu-aarch64 sensor_node --version: $version"
 expected=$(sed -n 's/^project(sensornet VERSION \([0-9.]*\).*/\1/p' "$SOURCE/CMakeLists.txt")
 [ "$version" = "sensornet $expected" ] || fail "--version said '$version', expected 'sensornet $expected'"
 
-# A DDS domain no other test holds (the same lock files as tests/support/test_domain.cpp).
+# A DDS domain no other test holds (the same lock files as tools/testing/src/test_domain.cpp).
 LOCKS=/tmp/sensornet-test-domains
 mkdir -p "$LOCKS"
 DOMAIN=

@@ -75,7 +75,7 @@ BUILD=$(cd "${BUILD:-build}" && pwd)
 [[ $NSENSORS =~ ^[2-8]$ ]] || { echo "netns: --sensors must be 2..8" >&2; exit 2; }
 [[ $LOSS =~ ^[0-9]+(\.[0-9]+)?$ ]] || { echo "netns: --loss takes a percentage" >&2; exit 2; }
 [[ $DISCOVERY == multicast || $DISCOVERY == unicast ]] || { echo "netns: --discovery multicast|unicast" >&2; exit 2; }
-for b in fusion_server/fusion_server robot_node/robot_node sensor_node/sensor_node robot_node/sim/sensornet-sim-robot; do
+for b in fusion_server/fusion_server robot_node/robot_node sensor_node/sensor_node tools/sim_robot/sensornet-sim-robot; do
   [ -x "$BUILD/$b" ] || { echo "netns: $BUILD/$b is not built" >&2; exit 2; }
 done
 [ "$(id -u)" -eq 0 ] || { echo "netns: needs root (ip netns, veth pairs, a bridge, tc)" >&2; exit 2; }
@@ -354,7 +354,7 @@ start_fusion fusion_server.log
 start robot_node robot "$OUT/logs/robot_node.log" "$BUILD/robot_node/robot_node" --config "$C/robot.yaml"
 ROBOT=$LAST_PID
 for id in $IDS; do start_sensor "$id" "$id.log"; done
-start sim-robot robot "$OUT/logs/sim-robot.log" "$BUILD/robot_node/sim/sensornet-sim-robot" --config "$C/sim-robot.yaml"
+start sim-robot robot "$OUT/logs/sim-robot.log" "$BUILD/tools/sim_robot/sensornet-sim-robot" --config "$C/sim-robot.yaml"
 SIM=$LAST_PID
 event "started: fusion_server, robot_node, $NSENSORS sensor_nodes, sim robot"
 

@@ -8,8 +8,8 @@
 #include <cstring>
 #include <string>
 
-#include "fixtures.hpp"
-#include "test_domain.hpp"
+#include "sensornet/testing/fixtures.hpp"
+#include "sensornet/testing/test_domain.hpp"
 #include "vendor_bytes.hpp"
 
 namespace sensornet {

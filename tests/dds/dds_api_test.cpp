@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "sensornet/dds/participant.hpp"
-#include "test_domain.hpp"
+#include "sensornet/testing/test_domain.hpp"
 #include "vendor_param.hpp"
 
 namespace sensornet {
@@ -78,10 +78,7 @@ class Dispatch : public ::testing::TestWithParam<dds::Vendor> {};
 // Callbacks run on the thread that calls spin_once(), never on a vendor thread.
 TEST_P(Dispatch, CallbacksRunOnTheSpinningThread) {
   testing::DomainLease domain;
-  dds::ParticipantOptions o;
-  o.vendor = GetParam();
-  o.domain_id = domain.id();
-  o.transport = dds::TransportOptions::loopback();
+  dds::ParticipantOptions o = testing::loopback_options(GetParam(), domain.id());
   dds::Participant participant(o);
   auto writer = participant.create_writer(topics::kSensorPose);
   auto reader = participant.create_reader(topics::kSensorPose);
@@ -106,10 +103,7 @@ TEST_P(Dispatch, CallbacksRunOnTheSpinningThread) {
 // Entities may be destroyed in any order relative to their participant.
 TEST_P(Dispatch, WritersAndReadersOutliveTheirParticipantSafely) {
   testing::DomainLease domain;
-  dds::ParticipantOptions o;
-  o.vendor = GetParam();
-  o.domain_id = domain.id();
-  o.transport = dds::TransportOptions::loopback();
+  dds::ParticipantOptions o = testing::loopback_options(GetParam(), domain.id());
   auto participant = std::make_unique<dds::Participant>(o);
   auto writer = participant->create_writer(topics::kStatus);
   auto reader = participant->create_reader(topics::kStatus);

@@ -5,9 +5,9 @@
 
 #include <string>
 
-#include "child_process.hpp"
-#include "exchange.hpp"
-#include "test_domain.hpp"
+#include "sensornet/testing/child_process.hpp"
+#include "sensornet/testing/exchange.hpp"
+#include "sensornet/testing/test_domain.hpp"
 
 namespace sensornet {
 namespace {
@@ -26,11 +26,8 @@ std::vector<std::string> peer(const char* role, dds::Vendor vendor, uint32_t dom
 void peer_writes(dds::Vendor peer_vendor) {
   testing::DomainLease domain;
   testing::ChildProcess child(peer("write", peer_vendor, domain.id()));
-  dds::ParticipantOptions o;
-  o.vendor = dds::other(peer_vendor);
-  o.domain_id = domain.id();
-  o.name = "interop_reader";
-  o.transport = dds::TransportOptions::loopback();
+  dds::ParticipantOptions o =
+      testing::loopback_options(dds::other(peer_vendor), domain.id(), "interop_reader");
   dds::Participant participant(o);
   EXPECT_EQ(testing::run_reader(participant, {}, child.stdin_fd()), "ok");
   EXPECT_EQ(child.wait(), 0);
@@ -40,11 +37,8 @@ void peer_writes(dds::Vendor peer_vendor) {
 void peer_reads(dds::Vendor peer_vendor) {
   testing::DomainLease domain;
   testing::ChildProcess child(peer("read", peer_vendor, domain.id()));
-  dds::ParticipantOptions o;
-  o.vendor = dds::other(peer_vendor);
-  o.domain_id = domain.id();
-  o.name = "interop_writer";
-  o.transport = dds::TransportOptions::loopback();
+  dds::ParticipantOptions o =
+      testing::loopback_options(dds::other(peer_vendor), domain.id(), "interop_writer");
   dds::Participant participant(o);
   // The peer's report line on its stdout is also the writer's signal to stop.
   std::string report;

@@ -11,7 +11,8 @@
 #include <exception>
 #include <string>
 
-#include "exchange.hpp"
+#include "sensornet/testing/exchange.hpp"
+#include "sensornet/testing/test_domain.hpp"
 
 int main(int argc, char** argv) {
   using namespace sensornet;
@@ -28,11 +29,8 @@ int main(int argc, char** argv) {
       domain = static_cast<uint32_t>(std::stoul(argv[i + 1]));
   }
   try {
-    dds::ParticipantOptions options;
-    options.vendor = dds::parse_vendor(vendor);
-    options.domain_id = domain;
-    options.name = "dds_peer_" + role;
-    options.transport = dds::TransportOptions::loopback();
+    dds::ParticipantOptions options =
+        testing::loopback_options(dds::parse_vendor(vendor), domain, "dds_peer_" + role);
     dds::Participant participant(options);
     testing::ExchangeOptions exchange;
     if (role == "write") {

@@ -7,8 +7,8 @@
 #include <future>
 #include <thread>
 
-#include "exchange.hpp"
-#include "test_domain.hpp"
+#include "sensornet/testing/exchange.hpp"
+#include "sensornet/testing/test_domain.hpp"
 #include "vendor_param.hpp"
 
 namespace sensornet {
@@ -17,11 +17,7 @@ namespace {
 using namespace std::chrono_literals;
 
 dds::ParticipantOptions options_for(dds::Vendor vendor, uint32_t domain, const char* name) {
-  dds::ParticipantOptions o;
-  o.vendor = vendor;
-  o.domain_id = domain;
-  o.name = name;
-  o.transport = dds::TransportOptions::loopback();
+  dds::ParticipantOptions o = testing::loopback_options(vendor, domain, name);
   return o;
 }
 

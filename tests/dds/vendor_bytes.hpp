@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "sensornet/messages.hpp"
+#include "sensornet/messages/messages.hpp"
 
 namespace sensornet::testing {
 

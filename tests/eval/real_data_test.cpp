@@ -15,8 +15,8 @@ std::filesystem::path ref_file(const std::string& building) {
   return std::filesystem::path(SENSORNET_DATA_DIR) / "carmen" / (building + "-noisy.ref.txt");
 }
 
-#define REQUIRE_DATA(path)                                                        \
-  do {                                                                            \
+#define REQUIRE_DATA(path)                                                       \
+  do {                                                                           \
     ASSERT_TRUE(std::filesystem::exists(path)) << "missing " << (path).string(); \
   } while (0)
 

@@ -1,14 +1,11 @@
 
-# The options parser is part of the binary, not a library: compiled in here.
-sensornet_test(fusion_server_options_test options_test.cpp
-  ${PROJECT_SOURCE_DIR}/fusion_server/fusion_server_options.cpp)
-target_include_directories(fusion_server_options_test PRIVATE ${PROJECT_SOURCE_DIR}/fusion_server)
-target_link_libraries(fusion_server_options_test PRIVATE sensornet_fusion sensornet_config)
+sensornet_test(fusion_server_options_test options_test.cpp)
+target_link_libraries(fusion_server_options_test PRIVATE sensornet_fusion_server)
 target_compile_definitions(fusion_server_options_test PRIVATE
   SENSORNET_CONFIG_DIR="${PROJECT_SOURCE_DIR}/deploy/config")
 
 sensornet_test(fusion_server_live_test fusion_server_live_test.cpp)
-target_link_libraries(fusion_server_live_test PRIVATE sensornet_sim_robot)
+target_link_libraries(fusion_server_live_test PRIVATE sensornet_robot_sim)
 target_compile_definitions(fusion_server_live_test PRIVATE
   SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}"
   SENSORNET_FUSION_SERVER="$<TARGET_FILE:fusion_server>"
@@ -19,7 +16,7 @@ add_dependencies(fusion_server_live_test fusion_server robot_node sensornet-sim-
 
 sensornet_cli_tests(fusion_server)
 
-# Over recordings (issue 6): fusion_server.offline_runs runs `fusion_server --input` twice over
+# Over recordings: fusion_server.offline_runs runs `fusion_server --input` twice over
 # the scenario recording and robot_node's robot.mcap (fixtures offline_recording and
 # offline_robot); the test cases compare the runs with each other, the estimates with the
 # truth, fusion.mcap with what the live node publishes, every output with
@@ -38,3 +35,6 @@ target_compile_definitions(fusion_server_offline_test PRIVATE
   SENSORNET_GOLDEN_FILE="${PROJECT_SOURCE_DIR}/tests/golden/offline_rooms_loop.txt"
   SENSORNET_NO_NETWORK="$<TARGET_FILE:sensornet_no_network>")
 add_dependencies(fusion_server_offline_test fusion_server sensornet_no_network)
+
+sensornet_test(fusion_driver_test fusion_driver_test.cpp)
+target_link_libraries(fusion_driver_test PRIVATE sensornet_fusion_server)

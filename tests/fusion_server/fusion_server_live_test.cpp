@@ -22,10 +22,10 @@
 #include <map>
 #include <optional>
 
-#include "child_process.hpp"
 #include "sensornet/dds/participant.hpp"
 #include "sensornet/robot_sim/simulated_robot.hpp"
-#include "test_domain.hpp"
+#include "sensornet/testing/child_process.hpp"
+#include "sensornet/testing/test_domain.hpp"
 #include "vendor_param.hpp"
 
 namespace sensornet {

@@ -1,4 +1,4 @@
-// fusion_server over recordings (issue 6). The ctest fixtures (tests/CMakeLists.txt) record
+// fusion_server over recordings. The ctest fixtures (tests/CMakeLists.txt) record
 // the rooms loop with sensornet-scenario --record, run robot_node --input over it (robot_a,
 // robot_b) and `fusion_server --input rooms.mcap --input robot_a/robot.mcap` twice (fusion_a,
 // fusion_b). Here: both runs wrote the same bytes; every sensor is locked at its true pose
@@ -24,9 +24,9 @@
 
 #include "offline_files.hpp"
 #include "recording_edit.hpp"
-#include "sensornet/record/recording_reader.hpp"
+#include "sensornet/dds/topics.hpp"
+#include "sensornet/recording/recording_reader.hpp"
 #include "sensornet/scenario/scenario_spec.hpp"
-#include "sensornet/topics.hpp"
 #include "sensornet/version.hpp"
 
 namespace sensornet {
@@ -122,13 +122,13 @@ TEST(FusionServerOffline, LocksEverySensorAtItsTruePose) {
 }
 
 TEST(FusionServerOffline, PublishesWhatTheLiveNodeWouldOnTheRecordingClock) {
-  record::RecordingReader reader({kDir / "fusion_a" / "fusion.mcap"});
+  recording::RecordingReader reader({kDir / "fusion_a" / "fusion.mcap"});
   std::map<std::string, SensorPoseEstimate> last;
   std::vector<uint64_t> map_times;
   std::optional<NodeStatus> status;
   std::optional<OccupancyGrid> global;
   bool stamps_are_log_times = true;
-  reader.play({}, [&](const record::RecordedMessage& m) {
+  reader.play({}, [&](const recording::RecordedMessage& m) {
     std::visit(
         [&](const auto& msg) {
           stamps_are_log_times &=
@@ -189,7 +189,7 @@ TEST(FusionServerOffline, AMalformedMapIsRejectedAndCountedAsLive) {
   bool added = false;
   testing::copy_recording(
       kRecording, dir / "odd.mcap",
-      [&](record::RecordingWriter& w, const mcap::Message& m, const std::string& topic) {
+      [&](recording::RecordingWriter& w, const mcap::Message& m, const std::string& topic) {
         if (added || topic != topics::kSensorMap.name) return;
         added = true;
         OccupancyGrid g;
@@ -214,8 +214,8 @@ TEST(FusionServerOffline, AMalformedMapIsRejectedAndCountedAsLive) {
   EXPECT_EQ(rows.count("s9"), 0U);
   EXPECT_EQ(rows.size(), 4U);
   std::optional<NodeStatus> status;
-  record::RecordingReader({dir / "out" / "fusion.mcap"})
-      .play({{std::string(topics::kStatus.name)}}, [&](const record::RecordedMessage& m) {
+  recording::RecordingReader({dir / "out" / "fusion.mcap"})
+      .play({{std::string(topics::kStatus.name)}}, [&](const recording::RecordedMessage& m) {
         status = std::get<NodeStatus>(m.message);
         return true;
       });
@@ -231,7 +231,7 @@ TEST(FusionServerOffline, AnUndecodablePayloadIsCountedAndNamedNotFatal) {
   uint64_t scans = 0;
   testing::copy_recording(
       kRecording, dir / "garbled.mcap",
-      [&](record::RecordingWriter& w, const mcap::Message& m, const std::string& topic) {
+      [&](recording::RecordingWriter& w, const mcap::Message& m, const std::string& topic) {
         if (topic != topics::kSensorScan.name || ++scans != 40) return;
         const std::vector<uint8_t> junk = {0x00, 0x01, 0x00, 0x00, 0x07};
         w.write_payload(topic, dds::TypeId::kLaserScan, topics::kSensorScan.qos, junk, m.log_time,

@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include "fusion_server_options.hpp"
 #include "sensornet/config/config_node.hpp"
+#include "sensornet/fusion_server/fusion_server_options.hpp"
 
 namespace sensornet::fusion_server {
 namespace {

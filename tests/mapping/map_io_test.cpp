@@ -1,4 +1,5 @@
 #include "sensornet/mapping/map_io.hpp"
+#include "sensornet/mapping/map_png.hpp"
 
 #include <gtest/gtest.h>
 
@@ -46,7 +47,7 @@ class MappingMapIo : public ::testing::Test {
   }
   std::string error_of(const fs::path& yaml) const {
     try {
-      (void)load_map(dir_ / yaml);
+      (void)load_map(dir_ / yaml, &opencv_image_codec());
     } catch (const MapFileError& e) {
       return e.what();
     }
@@ -101,9 +102,29 @@ TEST_F(MappingMapIo, SaveLoadPgmIsIdentical) {
 
 TEST_F(MappingMapIo, SaveLoadPngIsIdentical) {
   const OccupancyGrid g = every_value_plus_random(40, 31);
-  save_map(g, dir_ / "office.yaml", {MapImageFormat::kPng});
+  save_map(g, dir_ / "office.yaml", {MapImageFormat::kPng, &opencv_image_codec()});
   ASSERT_TRUE(fs::exists(dir_ / "office.png"));
-  EXPECT_EQ(load_map(dir_ / "office.yaml"), g);
+  EXPECT_EQ(load_map(dir_ / "office.yaml", &opencv_image_codec()), g);
+}
+
+// Without a codec (the sensor node's build): PGM only, and the error says so.
+TEST_F(MappingMapIo, WithoutCodecPngIsRefusedWithTheFileNamed) {
+  const OccupancyGrid g = every_value_plus_random(8, 5);
+  try {
+    save_map(g, dir_ / "p.yaml", {MapImageFormat::kPng});
+    FAIL() << "PNG written without a codec";
+  } catch (const MapFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("p.png"), std::string::npos) << e.what();
+  }
+  save_map(g, dir_ / "q.yaml", {MapImageFormat::kPng, &opencv_image_codec()});
+  try {
+    (void)load_map(dir_ / "q.yaml");
+    FAIL() << "PNG read without a codec";
+  } catch (const MapFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("q.png"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("binary PGM"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(load_map(dir_ / "q.yaml", &opencv_image_codec()), g);
 }
 
 TEST_F(MappingMapIo, SavedFilesFollowMapServerLayout) {

@@ -1,4 +1,4 @@
-# MCAP format layer (tools/mcap): suites are named Mcap* (`ctest -R Mcap`).
+# MCAP format layer (common/mcap): suites are named Mcap* (`ctest -R Mcap`).
 sensornet_test(mcap_test mcap_test.cpp)
 target_link_libraries(mcap_test PRIVATE sensornet_mcap)
 
@@ -12,12 +12,12 @@ add_test(NAME mcap_npm_setup
   COMMAND ${PROJECT_SOURCE_DIR}/deploy/install-npm-deps.sh --optional ${SENSORNET_NPM_DIR})
 set_tests_properties(mcap_npm_setup PROPERTIES FIXTURES_SETUP mcap_npm TIMEOUT 600)
 add_executable(mcap_node_reader_test node_reader_test.cpp)
-target_link_libraries(mcap_node_reader_test PRIVATE sensornet_mcap sensornet_record_dds
+target_link_libraries(mcap_node_reader_test PRIVATE sensornet_mcap sensornet_record
   sensornet_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(mcap_node_reader_test PRIVATE
   SENSORNET_NPM_DIR="${SENSORNET_NPM_DIR}"
-  SENSORNET_MCAP_JS="${PROJECT_SOURCE_DIR}/tools/mcap/js/read_mcap.cjs"
-  SENSORNET_MCAP_WRITE_JS="${PROJECT_SOURCE_DIR}/tools/mcap/js/write_mcap.cjs")
+  SENSORNET_MCAP_JS="${PROJECT_SOURCE_DIR}/tests/mcap/js/read_mcap.cjs"
+  SENSORNET_MCAP_WRITE_JS="${PROJECT_SOURCE_DIR}/tests/mcap/js/write_mcap.cjs")
 sensornet_warnings(mcap_node_reader_test)
 gtest_discover_tests(mcap_node_reader_test DISCOVERY_TIMEOUT 30
   PROPERTIES FIXTURES_REQUIRED mcap_npm TIMEOUT 180)

@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "fixtures.hpp"
 #include "mcap_test_util.hpp"
-#include "recorder.hpp"
 #include "sensornet/messages/cdr.hpp"
-#include "test_domain.hpp"
+#include "sensornet/record/recorder.hpp"
+#include "sensornet/testing/fixtures.hpp"
+#include "sensornet/testing/test_domain.hpp"
 
 namespace sensornet::mcap {
 namespace {
@@ -217,10 +217,7 @@ TEST(McapNodeReaderRecording, AgreesWithWhatTheRecorderRecorded) {
   const test::ScratchDir dir("node-recording");
   const testing::DomainLease domain;
   auto on = [&](dds::Vendor v) {
-    dds::ParticipantOptions o;
-    o.vendor = v;
-    o.domain_id = domain.id();
-    o.transport = dds::TransportOptions::loopback();
+    dds::ParticipantOptions o = testing::loopback_options(v, domain.id());
     return o;
   };
   std::map<std::string, std::uint32_t> hashes;  // of the samples published, by topic

@@ -21,4 +21,4 @@ set_tests_properties(record.demo_replay PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE L
 sensornet_cli_tests(sensornet-record sensornet-replay)
 
 sensornet_test(record_replay_tools_test record_replay_tools_test.cpp)
-target_link_libraries(record_replay_tools_test PRIVATE sensornet_record_dds)
+target_link_libraries(record_replay_tools_test PRIVATE sensornet_record)

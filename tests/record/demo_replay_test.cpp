@@ -15,12 +15,12 @@
 #include <map>
 #include <string>
 
-#include "child_process.hpp"
 #include "sensornet/dds/participant.hpp"
 #include "sensornet/fusion/fusion_state_store.hpp"
 #include "sensornet/mapping/map_io.hpp"
 #include "sensornet/mcap/reader.hpp"
-#include "test_domain.hpp"
+#include "sensornet/testing/child_process.hpp"
+#include "sensornet/testing/test_domain.hpp"
 
 namespace sensornet {
 namespace {
@@ -200,7 +200,8 @@ class DemoReplay : public ::testing::Test {
         const auto bx = static_cast<int64_t>(std::floor((wx - b.origin.x) / b.resolution));
         const auto by = static_cast<int64_t>(std::floor((wy - b.origin.y) / b.resolution));
         if (bx < 0 || by < 0 || bx >= b.width || by >= b.height) continue;
-        const int8_t vb = b.data[static_cast<std::size_t>(by) * b.width + static_cast<std::size_t>(bx)];
+        const int8_t vb =
+            b.data[static_cast<std::size_t>(by) * b.width + static_cast<std::size_t>(bx)];
         if (vb < 0) continue;
         ++both;
         same += occupied(va) == occupied(vb);
@@ -239,9 +240,10 @@ class DemoReplay : public ::testing::Test {
     // The global map: the replay's against the live run's, cell by cell.
     const auto m = compare_global_maps(*dir_ / "live" / "map" / "global.yaml",
                                        *dir_ / ("replay-" + what) / "map" / "global.yaml");
-    std::printf("%s: global map agrees with live on %.2f %% of the cells both know; known "
-                "area %.3f of live's\n",
-                what.c_str(), 100.0 * m.agree, m.known_ratio);
+    std::printf(
+        "%s: global map agrees with live on %.2f %% of the cells both know; known "
+        "area %.3f of live's\n",
+        what.c_str(), 100.0 * m.agree, m.known_ratio);
     EXPECT_GE(m.agree, kMapAgreement) << what;
     EXPECT_NEAR(m.known_ratio, 1.0, kKnownAreaTolerance) << what;
   }

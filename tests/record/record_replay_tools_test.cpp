@@ -7,15 +7,15 @@
 #include <chrono>
 #include <filesystem>
 
-#include "fixtures.hpp"
-#include "recorder.hpp"
-#include "replayer.hpp"
 #include "sensornet/mcap/reader.hpp"
 #include "sensornet/messages/cdr.hpp"
-#include "sensornet/record/recording_format.hpp"
-#include "sensornet/record/recording_reader.hpp"
-#include "sensornet/record/recording_writer.hpp"
-#include "test_domain.hpp"
+#include "sensornet/record/recorder.hpp"
+#include "sensornet/record/replayer.hpp"
+#include "sensornet/recording/recording_format.hpp"
+#include "sensornet/recording/recording_reader.hpp"
+#include "sensornet/recording/recording_writer.hpp"
+#include "sensornet/testing/fixtures.hpp"
+#include "sensornet/testing/test_domain.hpp"
 
 namespace sensornet {
 namespace {
@@ -32,10 +32,7 @@ fs::path temp_dir(const std::string& name) {
 }
 
 dds::ParticipantOptions on(dds::Vendor v, uint32_t domain) {
-  dds::ParticipantOptions o;
-  o.vendor = v;
-  o.domain_id = domain;
-  o.transport = dds::TransportOptions::loopback();
+  dds::ParticipantOptions o = testing::loopback_options(v, domain);
   return o;
 }
 
@@ -47,38 +44,38 @@ Odometry odom(int i) {
 }
 
 TEST(RecordingFormat, SchemasAreSelfContainedIdlAndQosRoundTrips) {
-  for (const auto& t : record::system_topics()) {
-    const std::string text = record::schema_text(t.type);
+  for (const auto& t : recording::system_topics()) {
+    const std::string text = recording::schema_text(t.type);
     EXPECT_EQ(text.find("#include"), std::string::npos) << t.name;
     EXPECT_NE(text.find("struct Header"), std::string::npos) << t.name;
-    const std::string name = record::schema_name(t.type);
+    const std::string name = recording::schema_name(t.type);
     EXPECT_NE(text.find("struct " + name.substr(name.rfind(':') + 1)), std::string::npos);
-    EXPECT_EQ(record::type_from_schema_name(name), t.type);
-    EXPECT_EQ(record::qos_from_metadata(record::qos_metadata(t.profile)),
+    EXPECT_EQ(recording::type_from_schema_name(name), t.type);
+    EXPECT_EQ(recording::qos_from_metadata(recording::qos_metadata(t.profile)),
               dds::qos_settings(t.profile))
         << t.name;
   }
-  EXPECT_FALSE(record::type_from_schema_name("geometry_msgs::msg::Pose"));
-  auto m = record::qos_metadata(dds::QosProfile::kStatus);
+  EXPECT_FALSE(recording::type_from_schema_name("geometry_msgs::msg::Pose"));
+  auto m = recording::qos_metadata(dds::QosProfile::kStatus);
   m["durability"] = "persistent";
   try {
-    (void)record::qos_from_metadata(m);
+    (void)recording::qos_from_metadata(m);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("'durability': 'persistent'"), std::string::npos)
         << e.what();
   }
   m.erase("durability");
-  EXPECT_THROW((void)record::qos_from_metadata(m), std::invalid_argument);
+  EXPECT_THROW((void)recording::qos_from_metadata(m), std::invalid_argument);
 }
 
 TEST(RecordingFormat, TopicGlobs) {
-  EXPECT_TRUE(record::topic_matches("sensornet/sensor/*", "sensornet/sensor/scan"));
-  EXPECT_TRUE(record::topic_matches("*/scan", "sensornet/robot/scan"));
-  EXPECT_TRUE(record::topic_matches("sensornet/*/sc?n", "sensornet/robot/scan"));
-  EXPECT_FALSE(record::topic_matches("sensornet/sensor/*", "sensornet/robot/scan"));
-  EXPECT_FALSE(record::topic_matches("*/map", "sensornet/robot/map_old"));
-  EXPECT_TRUE(record::topic_matches("*", "anything/at/all"));
+  EXPECT_TRUE(recording::topic_matches("sensornet/sensor/*", "sensornet/sensor/scan"));
+  EXPECT_TRUE(recording::topic_matches("*/scan", "sensornet/robot/scan"));
+  EXPECT_TRUE(recording::topic_matches("sensornet/*/sc?n", "sensornet/robot/scan"));
+  EXPECT_FALSE(recording::topic_matches("sensornet/sensor/*", "sensornet/robot/scan"));
+  EXPECT_FALSE(recording::topic_matches("*/map", "sensornet/robot/map_old"));
+  EXPECT_TRUE(recording::topic_matches("*", "anything/at/all"));
   const auto sel = record::select_topics({"sensornet/robot/*"}, {"*/pose", "*/trajectory"});
   std::vector<std::string> names;
   for (const auto& t : sel) names.push_back(t.name);
@@ -90,8 +87,8 @@ TEST(RecordingFormat, TopicGlobs) {
 TEST(RecordingReader, MergesFilesInLogTimeOrderAndNamesWhatItCannotDecode) {
   const auto dir = temp_dir("merge");
   {
-    record::RecordingWriter a(dir / "a.mcap");
-    record::RecordingWriter b(dir / "b.mcap");
+    recording::RecordingWriter a(dir / "a.mcap");
+    recording::RecordingWriter b(dir / "b.mcap");
     for (int i = 0; i < 10; ++i) {
       (i % 2 ? a : b).write("sensornet/robot/odom", odom(i), 1000 + 10 * static_cast<uint64_t>(i));
     }
@@ -101,9 +98,9 @@ TEST(RecordingReader, MergesFilesInLogTimeOrderAndNamesWhatItCannotDecode) {
     a.write_payload("sensornet/robot/odom", dds::TypeId::kOdometry,
                     dds::QosProfile::kReliableStream, bytes, 1005, 0);
   }
-  record::RecordingReader reader({dir / "a.mcap", dir / "b.mcap"});
+  recording::RecordingReader reader({dir / "a.mcap", dir / "b.mcap"});
   std::vector<double> xs;
-  const auto stats = reader.play({}, [&](const record::RecordedMessage& m) {
+  const auto stats = reader.play({}, [&](const recording::RecordedMessage& m) {
     xs.push_back(std::get<Odometry>(m.message).pose.pose.x);
     return true;
   });
@@ -171,9 +168,9 @@ TEST_P(RecordReplay, RecordsWireBytesAndReplaysThemWithTheirQos) {
     for (const auto& [id, ch] : file.channels()) {
       EXPECT_EQ(ch.message_encoding, "cdr");
       EXPECT_EQ(file.schemas().at(ch.schema_id).encoding, "omgidl");
-      const auto* t = record::find_system_topic(ch.topic);
+      const auto* t = recording::find_system_topic(ch.topic);
       ASSERT_NE(t, nullptr);
-      EXPECT_EQ(ch.metadata, record::qos_metadata(t->profile));
+      EXPECT_EQ(ch.metadata, recording::qos_metadata(t->profile));
     }
     int i = 0;
     for (const auto& m : file.read_messages({.topics = {"sensornet/robot/odom"}})) {

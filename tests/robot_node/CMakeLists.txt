@@ -1,6 +1,6 @@
 
 sensornet_test(robot_node_live_test robot_node_live_test.cpp)
-target_link_libraries(robot_node_live_test PRIVATE sensornet_sim_robot)
+target_link_libraries(robot_node_live_test PRIVATE sensornet_robot_sim)
 target_compile_definitions(robot_node_live_test PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}"
   SENSORNET_ROBOT_NODE="$<TARGET_FILE:robot_node>" SENSORNET_SIM_ROBOT="$<TARGET_FILE:sensornet-sim-robot>")
 add_dependencies(robot_node_live_test robot_node sensornet-sim-robot)
@@ -13,9 +13,9 @@ add_test(NAME robot_node.offline_outputs
 
 # The logic the live node and the run over recordings share.
 sensornet_test(robot_core_test robot_core_test.cpp)
-target_link_libraries(robot_core_test PRIVATE sensornet_robot_core)
+target_link_libraries(robot_core_test PRIVATE sensornet_robot_node)
 
-# Over a recording (issue 6): robot_node.offline_runs runs `robot_node --input` twice over the
+# Over a recording: robot_node.offline_runs runs `robot_node --input` twice over the
 # scenario recording (fixture offline_recording, tests/scenario); the test cases compare the
 # runs, the path with the truth, robot.mcap with what the live node publishes, and feed
 # damaged inputs.
@@ -26,10 +26,13 @@ set_tests_properties(robot_node.offline_runs PROPERTIES
 find_package(nlohmann_json REQUIRED)
 sensornet_test(robot_node_offline_test robot_node_offline_test.cpp FIXTURES offline_robot)
 target_link_libraries(robot_node_offline_test PRIVATE sensornet_recording sensornet_mcap
-  sensornet_scenario_spec sensornet_sim_robot nlohmann_json::nlohmann_json)
+  sensornet_scenario_spec sensornet_robot_sim nlohmann_json::nlohmann_json)
 target_compile_definitions(robot_node_offline_test PRIVATE
   SENSORNET_OFFLINE_DIR="${SENSORNET_OFFLINE_DIR}"
   SENSORNET_ROBOT_NODE="$<TARGET_FILE:robot_node>"
   SENSORNET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios"
   SENSORNET_NO_NETWORK="$<TARGET_FILE:sensornet_no_network>")
 add_dependencies(robot_node_offline_test robot_node sensornet_no_network)
+
+sensornet_test(odometry_buffer_test odometry_buffer_test.cpp)
+target_link_libraries(odometry_buffer_test PRIVATE sensornet_robot_node)

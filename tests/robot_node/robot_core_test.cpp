@@ -3,7 +3,7 @@
 // counted, odometry of another robot is ignored, and the outputs come at the live rates of
 // the caller's clock.
 
-#include "robot_core.hpp"
+#include "sensornet/robot_node/robot_core.hpp"
 
 #include <gtest/gtest.h>
 

@@ -10,10 +10,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "child_process.hpp"
 #include "sensornet/dds/participant.hpp"
 #include "sensornet/robot_sim/simulated_robot.hpp"
-#include "test_domain.hpp"
+#include "sensornet/testing/child_process.hpp"
+#include "sensornet/testing/test_domain.hpp"
 #include "vendor_param.hpp"
 
 namespace sensornet {
@@ -52,10 +52,7 @@ TEST_P(RobotNodeLive, MapsTheRunOfTheSimulatedRobotOverDds) {
       << "log_level: warn\nslam: {particles: 10}\n"
       << "dds: {vendor: " << robot_vendor << ", domain: " << domain.id() << ", loopback: true}\n";
 
-  dds::ParticipantOptions po;
-  po.vendor = GetParam();
-  po.domain_id = domain.id();
-  po.transport = dds::TransportOptions::loopback();
+  dds::ParticipantOptions po = testing::loopback_options(GetParam(), domain.id());
   dds::Participant participant(po);
   auto poses = participant.create_reader(topics::kRobotPose);
   auto trajectories = participant.create_reader(topics::kRobotTrajectory);

@@ -1,4 +1,4 @@
-// robot_node over a recording (issue 6). The ctest fixtures (the chain is described in
+// robot_node over a recording. The ctest fixtures (the chain is described in
 // tests/CMakeLists.txt) record the rooms loop with sensornet-scenario --record (no DDS: the
 // same bytes on every run) and run `robot_node --input` over it twice, into robot_a and
 // robot_b. Here: both runs wrote the same bytes, and so do runs with other thread counts; the
@@ -22,10 +22,10 @@
 
 #include "offline_files.hpp"
 #include "recording_edit.hpp"
-#include "sensornet/record/recording_reader.hpp"
+#include "sensornet/dds/topics.hpp"
+#include "sensornet/recording/recording_reader.hpp"
 #include "sensornet/robot_sim/simulated_robot.hpp"
 #include "sensornet/scenario/scenario_spec.hpp"
-#include "sensornet/topics.hpp"
 
 namespace sensornet {
 namespace {
@@ -113,13 +113,13 @@ TEST(RobotNodeOffline, FollowsTheTruePath) {
 }
 
 TEST(RobotNodeOffline, PublishesWhatTheLiveNodeWouldOnTheRecordingClock) {
-  record::RecordingReader reader({kDir / "robot_a" / "robot.mcap"});
-  record::RecordingReader input({kRecording});
+  recording::RecordingReader reader({kDir / "robot_a" / "robot.mcap"});
+  recording::RecordingReader input({kRecording});
   std::map<std::string, std::vector<uint64_t>> times;
   std::optional<Trajectory> last_path;
   std::optional<NodeStatus> last_status;
   bool stamps_are_log_times = true;
-  reader.play({}, [&](const record::RecordedMessage& m) {
+  reader.play({}, [&](const recording::RecordedMessage& m) {
     times[m.channel->topic].push_back(m.log_time_ns);
     std::visit(
         [&](const auto& msg) {
@@ -218,7 +218,7 @@ TEST(RobotNodeOffline, AnUndecodablePayloadIsCountedAndNamedNotFatal) {
   uint64_t odometry = 0;
   testing::copy_recording(
       kRecording, dir / "garbled.mcap",
-      [&](record::RecordingWriter& w, const mcap::Message& m, const std::string& topic) {
+      [&](recording::RecordingWriter& w, const mcap::Message& m, const std::string& topic) {
         if (topic != topics::kRobotOdometry.name || ++odometry != 100) return;
         const std::vector<uint8_t> junk = {0x00, 0x01, 0x00, 0x00, 0xde, 0xad};
         w.write_payload(topic, dds::TypeId::kOdometry, topics::kRobotOdometry.qos, junk, m.log_time,
@@ -239,7 +239,7 @@ TEST(RobotNodeOffline, AnUndecodablePayloadIsCountedAndNamedNotFatal) {
 TEST(RobotNodeOffline, ATopicOfTheWrongTypeIsAnErrorNamingIt) {
   const fs::path dir = scratch("wrong_type");
   {
-    record::RecordingWriter w(dir / "odd.mcap");
+    recording::RecordingWriter w(dir / "odd.mcap");
     LaserScan scan;
     scan.sensor_id = "robot";
     scan.ranges = {1.0F};

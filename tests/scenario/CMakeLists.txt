@@ -25,7 +25,7 @@ add_test(NAME scenario.intel20_first_500s
           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_intel20.cmake)
 set_tests_properties(scenario.intel20_first_500s PROPERTIES TIMEOUT 300)
 
-# The deterministic input of the offline chain (issue 6): the rooms loop recorded twice with
+# The deterministic input of the offline chain: the rooms loop recorded twice with
 # --record must be the same bytes (fixture offline_recording for robot_node's and
 # fusion_server's offline tests).
 add_test(NAME scenario.record_rooms_loop

@@ -1,6 +1,6 @@
 // Scenario (i), the original experiment's layout (four URG-04LX sensors around a loop of
 // rooms, guesses up to 0.51 m and 10 deg off), run end to end: every sensor locks, within
-// the targets with a margin for the run-to-run spread of other seeds (measured on
+// the targets (30 mm mean) with a margin for the run-to-run spread of other seeds (measured on
 // seed 1: 30-39 mm, <= 0.11 deg; the original system: 358 mm mean, 872 mm worst), and the
 // same scenario gives bit-identical outputs, with or without a recording of it. The binary
 // writes the files of the contract.
@@ -44,7 +44,7 @@ TEST(ScenarioRunner, RoomsLoopLocksEverySensorWithinTheTargets) {
     sum += s.position_error;
     worst = std::max(worst, s.position_error);
   }
-  // The target is a 30 mm mean; this run measures ~34 mm, limited by the robot's
+  // The target is a 30 mm mean; this run measures ~34 mm, limited by the robot's
   // own map (FastSLAM's path is ~38 mm off the truth, unaligned): see docs/benchmarks.md.
   EXPECT_LE(sum / 4.0, 0.045);
   EXPECT_GT(r.motion_events, 0U);  // the sensors saw the robot pass

@@ -15,9 +15,9 @@
 #include <unistd.h>
 
 #include "sensornet/mapping/map_io.hpp"
-#include "sensornet/scenario/rooms_loop_world.hpp"
 #include "sensornet/scenario/scenario_spec.hpp"
 #include "sensornet/sim/simulated_lidar.hpp"
+#include "sensornet/worlds/rooms_loop_world.hpp"
 
 namespace sensornet::scenario {
 namespace {
@@ -157,7 +157,7 @@ TEST(ScenarioSpec, Intel20LoadsAndValidates) {
 TEST(ScenarioSpec, RoomsLoopWorldRegeneratesByteIdentically) {
   const fs::path out = fs::temp_directory_path() / ("scenario_rooms_" + std::to_string(::getpid()));
   fs::create_directories(out);
-  mapping::save_map(rooms_loop_grid(), out / "rooms-loop.yaml");
+  mapping::save_map(worlds::rooms_loop_grid(), out / "rooms-loop.yaml");
   const auto bytes = [](const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     return std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -171,7 +171,7 @@ TEST(ScenarioSpec, RoomsLoopWorldRegeneratesByteIdentically) {
   }
   fs::remove_all(out);
   // What it is: 10 m x 9 m of 5 cm cells, walls, free space and unknown.
-  const auto grid = rooms_loop_grid();
+  const auto grid = worlds::rooms_loop_grid();
   EXPECT_EQ(grid.width, 200U);
   EXPECT_EQ(grid.height, 180U);
   const sim::World world(grid);

@@ -1,7 +1,7 @@
 // The sensor pipeline (LocalMapper) in a simulated Intel lab: map quality against
 // ground truth, and motion detection with and without a person walking by.
 
-#include "local_mapper.hpp"
+#include "sensornet/sensor_node/local_mapper.hpp"
 
 #include <gtest/gtest.h>
 

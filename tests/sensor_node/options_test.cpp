@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include "sensor_node_options.hpp"
 #include "sensornet/config/config_node.hpp"
+#include "sensornet/sensor_node/sensor_node_options.hpp"
 
 namespace sensornet::sensor_node {
 namespace {

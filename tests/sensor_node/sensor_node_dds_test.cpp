@@ -8,11 +8,11 @@
 #include <fstream>
 #include <map>
 
-#include "child_process.hpp"
 #include "map_agreement.hpp"
 #include "sensornet/dds/participant.hpp"
+#include "sensornet/testing/child_process.hpp"
+#include "sensornet/testing/test_domain.hpp"
 #include "sensornet/worlds/carmen_world.hpp"
-#include "test_domain.hpp"
 #include "vendor_param.hpp"
 
 namespace sensornet {
@@ -49,10 +49,7 @@ TEST_P(SensorNodeDds, SubscriberReceivesScansTheLocalMapAndStatus) {
   testing::DomainLease domain;
   const std::string vendor(dds::to_string(GetParam()));
   // The subscriber runs on the other vendor: the node must interoperate too.
-  dds::ParticipantOptions po;
-  po.vendor = dds::other(GetParam());
-  po.domain_id = domain.id();
-  po.transport = dds::TransportOptions::loopback();
+  dds::ParticipantOptions po = testing::loopback_options(dds::other(GetParam()), domain.id());
   dds::Participant participant(po);
   auto scans = participant.create_reader(topics::kSensorScan);
   auto maps = participant.create_reader(topics::kSensorMap);
@@ -102,10 +99,7 @@ TEST_P(SensorNodeDds, SubscriberReceivesScansTheLocalMapAndStatus) {
 TEST_P(SensorNodeDds, StopsCleanlyOnSigtermAndPublishesItsLastMap) {
   testing::DomainLease domain;
   const std::string vendor(dds::to_string(GetParam()));
-  dds::ParticipantOptions po;
-  po.vendor = GetParam();
-  po.domain_id = domain.id();
-  po.transport = dds::TransportOptions::loopback();
+  dds::ParticipantOptions po = testing::loopback_options(GetParam(), domain.id());
   dds::Participant participant(po);
   auto scans = participant.create_reader(topics::kSensorScan);
   auto maps = participant.create_reader(topics::kSensorMap);

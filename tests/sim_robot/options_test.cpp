@@ -5,11 +5,15 @@
 #include <string>
 
 #include "sensornet/config/config_node.hpp"
-#include "sim_robot_node.hpp"
-#include "sim_robot_options.hpp"
+#include "sensornet/sim_robot/sim_robot_node.hpp"
+#include "sensornet/sim_robot/sim_robot_options.hpp"
 
-namespace sensornet::robot_sim {
+namespace sensornet::sim_robot {
 namespace {
+
+using robot_sim::OdometryNoise;
+using robot_sim::ScanTiming;
+using robot_sim::UnorderedStamps;
 
 SimRobotNodeOptions parse(const std::string& yaml) {
   return parse_sim_robot_options(yaml, "test.yaml", "/base");
@@ -136,4 +140,4 @@ TEST(SimRobotNodeOptions, ErrorsNameTheKey) {
 }
 
 }  // namespace
-}  // namespace sensornet::robot_sim
+}  // namespace sensornet::sim_robot

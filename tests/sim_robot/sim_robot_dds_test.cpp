@@ -10,9 +10,9 @@
 #include <fstream>
 #include <optional>
 
-#include "child_process.hpp"
 #include "sensornet/dds/participant.hpp"
-#include "test_domain.hpp"
+#include "sensornet/testing/child_process.hpp"
+#include "sensornet/testing/test_domain.hpp"
 #include "vendor_param.hpp"
 
 namespace sensornet {
@@ -44,10 +44,7 @@ std::filesystem::path write_config(const std::string& vendor, uint32_t domain) {
 TEST_P(SimRobotDds, SubscriberReceivesOdometryScansAndStatus) {
   testing::DomainLease domain;
   const std::string vendor(dds::to_string(GetParam()));
-  dds::ParticipantOptions po;
-  po.vendor = dds::other(GetParam());
-  po.domain_id = domain.id();
-  po.transport = dds::TransportOptions::loopback();
+  dds::ParticipantOptions po = testing::loopback_options(dds::other(GetParam()), domain.id());
   dds::Participant participant(po);
   auto odometry = participant.create_reader(topics::kRobotOdometry);
   auto scans = participant.create_reader(topics::kRobotScan);

@@ -5,11 +5,11 @@
 #include <map>
 #include <random>
 
-#include "cow_tiles.hpp"
-#include "motion_model.hpp"
-#include "particle_map.hpp"
-#include "resampling.hpp"
 #include "sensornet/geometry/pose2d.hpp"
+#include "sensornet/slam/cow_tiles.hpp"
+#include "sensornet/slam/motion_model.hpp"
+#include "sensornet/slam/particle_map.hpp"
+#include "sensornet/slam/resampling.hpp"
 
 namespace sensornet::slam {
 namespace {

@@ -1,7 +1,7 @@
 // FastSLAM end to end: on the real Intel lab log (noisy odometry, reference poses
 // beside it), and in simulation with exact ground truth.
 
-#include "fastslam.hpp"
+#include "sensornet/slam/fastslam.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,16 +1,16 @@
 // The scan matcher against a particle map built in a simulated Intel lab: from
 // perturbed starts it must return to the true pose.
 
-#include "scan_matcher.hpp"
+#include "sensornet/slam/scan_matcher.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <random>
 
-#include "scan_preprocess.hpp"
 #include "sensornet/geometry/pose2d.hpp"
 #include "sensornet/sim/simulated_lidar.hpp"
+#include "sensornet/slam/scan_preprocess.hpp"
 #include "sensornet/worlds/carmen_world.hpp"
 
 namespace sensornet::slam {

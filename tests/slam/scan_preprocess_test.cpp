@@ -1,7 +1,7 @@
 // Scan pre-processing: cutoff, invalid beams, decimation, and motion-distortion
 // correction of a spinning lidar on a turning robot.
 
-#include "scan_preprocess.hpp"
+#include "sensornet/slam/scan_preprocess.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,13 +1,13 @@
 // Placed sensor maps as extra evidence: a scan agrees with them at the true pose
 // and not at a wrong one; ground no sensor covers counts for nothing.
 
-#include "sensor_evidence.hpp"
+#include "sensornet/slam/sensor_evidence.hpp"
 
 #include <gtest/gtest.h>
 
-#include "local_mapper.hpp"
-#include "scan_preprocess.hpp"
+#include "sensornet/sensor_node/local_mapper.hpp"
 #include "sensornet/sim/simulated_lidar.hpp"
+#include "sensornet/slam/scan_preprocess.hpp"
 #include "sensornet/worlds/carmen_world.hpp"
 
 namespace sensornet::slam {

@@ -1,12 +1,12 @@
 #pragma once
-// Shared by the fusion and registration tests: the Intel lab world, poses a sensor could stand at, and a
-// simulated URG-04LX local map built by sensor_node's own mapper.
+// Shared by the fusion and registration tests: the Intel lab world, poses a sensor could stand at,
+// and a simulated URG-04LX local map built by sensor_node's own mapper.
 
 #include <memory>
 #include <vector>
 
-#include "local_mapper.hpp"
 #include "sensornet/logs/carmen_reader.hpp"
+#include "sensornet/sensor_node/local_mapper.hpp"
 #include "sensornet/sim/simulated_lidar.hpp"
 #include "sensornet/worlds/carmen_world.hpp"
 

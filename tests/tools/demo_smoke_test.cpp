@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "child_process.hpp"
-#include "test_domain.hpp"
+#include "sensornet/testing/child_process.hpp"
+#include "sensornet/testing/test_domain.hpp"
 #include "vendor_param.hpp"
 
 namespace sensornet {

@@ -9,7 +9,8 @@ add_library(sensornet_eval STATIC
   src/evaluate.cpp)
 target_include_directories(sensornet_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(sensornet_eval PUBLIC cxx_std_20)
-target_link_libraries(sensornet_eval PUBLIC nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+target_link_libraries(sensornet_eval PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE sensornet_messages fmt::fmt)  # messages: Pose2D for sensornet/geometry
 sensornet_warnings(sensornet_eval)
 
 add_executable(sensornet-eval eval_main.cpp)

@@ -11,10 +11,10 @@
 #include <chrono>
 #include <cstdio>
 
-#include "recorder.hpp"
 #include "sensornet/app/dds_cli.hpp"
 #include "sensornet/app/logging.hpp"
 #include "sensornet/app/shutdown.hpp"
+#include "sensornet/record/recorder.hpp"
 #include "sensornet/version.hpp"
 
 int main(int argc, char** argv) {
@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   try {
     if (list) {
       for (const auto& t : record::select_topics(o.topics, o.exclude))
-        std::printf("%s  %s  %s\n", t.name.c_str(), record::schema_name(t.type).c_str(),
+        std::printf("%s  %s  %s\n", t.name.c_str(), recording::schema_name(t.type).c_str(),
                     std::string(dds::to_string(t.profile)).c_str());
       return 0;
     }

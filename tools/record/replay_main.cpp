@@ -11,10 +11,10 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
-#include "replayer.hpp"
 #include "sensornet/app/dds_cli.hpp"
 #include "sensornet/app/logging.hpp"
 #include "sensornet/app/shutdown.hpp"
+#include "sensornet/record/replayer.hpp"
 #include "sensornet/version.hpp"
 
 int main(int argc, char** argv) {

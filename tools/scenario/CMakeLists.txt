@@ -1,17 +1,10 @@
-# sensornet_scenario_worlds: generated worlds (plain grids, no I/O), for sensornet-world and
-# the scenario library.
-add_library(sensornet_scenario_worlds STATIC src/rooms_loop_world.cpp)
-target_include_directories(sensornet_scenario_worlds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sensornet_scenario_worlds PUBLIC sensornet_messages)
-sensornet_warnings(sensornet_scenario_worlds)
-
 # sensornet_scenario_spec: a scenario file (world, robot, sensors, run knobs), read and checked,
-# and the world it names. Map files through sensornet_mapfiles (no OpenCV).
+# and the world it names (map_server worlds in any format OpenCV reads).
 add_library(sensornet_scenario_spec STATIC src/scenario_spec.cpp)
 target_include_directories(sensornet_scenario_spec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sensornet_scenario_spec
-  PUBLIC sensornet_scenario_worlds sensornet_config sensornet_sim sensornet_sim_robot
-  PRIVATE sensornet_worlds sensornet_mapio yaml-cpp)
+  PUBLIC sensornet_worlds sensornet_config sensornet_sim sensornet_robot_sim
+  PRIVATE sensornet_mapio yaml-cpp)
 sensornet_warnings(sensornet_scenario_spec)
 
 # sensornet_scenario: the runner (the robot with FastSLAM, sensors with their mappers,
@@ -22,7 +15,7 @@ add_library(sensornet_scenario STATIC src/scenario_runner.cpp src/scenario_recor
 target_include_directories(sensornet_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sensornet_scenario
   PUBLIC sensornet_scenario_spec sensornet_fusion
-  PRIVATE sensornet_slam sensornet_sensor_core sensornet_eval sensornet_mapio sensornet_recording
+  PRIVATE sensornet_slam sensornet_sensor_node sensornet_eval sensornet_mapio sensornet_recording
           nlohmann_json::nlohmann_json)
 sensornet_warnings(sensornet_scenario)
 

@@ -13,9 +13,9 @@
 #include "sensornet/app/logging.hpp"
 #include "sensornet/mapping/map_io.hpp"
 #include "sensornet/mapping/map_render.hpp"
-#include "sensornet/scenario/rooms_loop_world.hpp"
 #include "sensornet/version.hpp"
 #include "sensornet/worlds/carmen_world.hpp"
+#include "sensornet/worlds/rooms_loop_world.hpp"
 
 int main(int argc, char** argv) {
   using namespace sensornet;
@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
     }
     OccupancyGrid map;
     if (rooms_loop) {
-      map = scenario::rooms_loop_grid();
+      map = worlds::rooms_loop_grid();
     } else {
       options.progress = [](double f) { std::fprintf(stderr, "\rmapping %5.1f %%", 100.0 * f); };
       map = worlds::map_carmen_log(log, options);

@@ -14,13 +14,6 @@
 #include <system_error>
 #include <vector>
 
-// Compiled twice: with OpenCV into sensornet_mapio (PGM and PNG), without it into
-// sensornet_mapfiles (PGM only), which the sensor node links: a Pi needs no OpenCV.
-#ifdef SENSORNET_MAPIO_OPENCV
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#endif
-
 namespace sensornet::mapping {
 namespace {
 
@@ -61,14 +54,6 @@ void check_grid(const OccupancyGrid& grid, const fs::path& file) {
     }
   }
 }
-
-// Image as 8-bit rows top-down, grey (mean of colour channels) plus alpha (255 if none).
-struct GreyImage {
-  int width = 0;
-  int height = 0;
-  std::vector<uint8_t> grey;
-  std::vector<uint8_t> alpha;
-};
 
 // Binary PGM read by hand rather than through OpenCV so that a truncated or otherwise
 // inconsistent file is reported as exactly that, with the sizes (OpenCV 4.6's imread just
@@ -118,7 +103,7 @@ GreyImage read_binary_pgm(const fs::path& file) {
   return img;
 }
 
-GreyImage read_image(const fs::path& file) {
+GreyImage read_image(const fs::path& file, const ImageCodec* codec) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) fail(file, "image file missing");
   {
@@ -127,38 +112,10 @@ GreyImage read_image(const fs::path& file) {
     in.read(magic.data(), 2);
     if (in && magic[0] == 'P' && magic[1] == '5') return read_binary_pgm(file);
   }
-#ifdef SENSORNET_MAPIO_OPENCV
-  const cv::Mat mat = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
-  if (mat.empty()) fail(file, "cannot decode image");
-  if (mat.depth() != CV_8U) fail(file, "image is not 8 bits per channel");
-  const int channels = mat.channels();
-  if (channels != 1 && channels != 3 && channels != 4) {
-    fail(file, "image has " + std::to_string(channels) + " channels (expected 1, 3 or 4)");
+  if (codec == nullptr) {
+    fail(file, "not a binary PGM (P5), and no image codec was given to read other formats");
   }
-  GreyImage img;
-  img.width = mat.cols;
-  img.height = mat.rows;
-  const auto n = static_cast<std::size_t>(mat.cols) * static_cast<std::size_t>(mat.rows);
-  img.grey.resize(n);
-  img.alpha.assign(n, 255);
-  std::size_t k = 0;
-  for (int r = 0; r < mat.rows; ++r) {
-    const uint8_t* row = mat.ptr<uint8_t>(r);
-    for (int c = 0; c < mat.cols; ++c, ++k) {
-      const uint8_t* px = row + static_cast<std::ptrdiff_t>(c) * channels;
-      if (channels == 1) {
-        img.grey[k] = px[0];
-      } else {
-        const int sum = px[0] + px[1] + px[2];
-        img.grey[k] = static_cast<uint8_t>((sum + 1) / 3);  // rounded mean
-        if (channels == 4) img.alpha[k] = px[3];
-      }
-    }
-  }
-  return img;
-#else
-  fail(file, "not a binary PGM (P5), and this build reads no other image format (no OpenCV)");
-#endif
+  return codec->read(file);
 }
 
 void write_binary_pgm(const fs::path& file, int width, int height,
@@ -219,18 +176,8 @@ void save_map(const OccupancyGrid& grid, const fs::path& yaml_path, const MapSav
     }
   }
   if (png) {
-#ifdef SENSORNET_MAPIO_OPENCV
-    const cv::Mat mat(h, w, CV_8UC1, pixels.data());
-    bool ok = false;
-    try {
-      ok = cv::imwrite(image_path.string(), mat);
-    } catch (const cv::Exception& e) {
-      fail(image_path, std::string("cannot write PNG: ") + e.what());
-    }
-    if (!ok) fail(image_path, "cannot write PNG");
-#else
-    fail(image_path, "this build writes PGM only (no OpenCV)");
-#endif
+    if (options.codec == nullptr) fail(image_path, "no image codec was given to write PNG");
+    options.codec->write_png(image_path, w, h, pixels);
   } else {
     write_binary_pgm(image_path, w, h, pixels);
   }
@@ -249,7 +196,7 @@ void save_map(const OccupancyGrid& grid, const fs::path& yaml_path, const MapSav
   if (!out) fail(yaml_path, "write failed");
 }
 
-OccupancyGrid load_map(const fs::path& yaml_path) {
+OccupancyGrid load_map(const fs::path& yaml_path, const ImageCodec* codec) {
   YAML::Node loaded;
   try {
     loaded = YAML::LoadFile(yaml_path.string());
@@ -324,7 +271,7 @@ OccupancyGrid load_map(const fs::path& yaml_path) {
   fs::path image_path = image_name;
   if (image_path.is_relative()) image_path = yaml_path.parent_path() / image_path;
 
-  const GreyImage img = read_image(image_path);
+  const GreyImage img = read_image(image_path, codec);
   grid.width = static_cast<uint32_t>(img.width);
   grid.height = static_cast<uint32_t>(img.height);
   grid.data.resize(img.grey.size());

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace sensornet::sim {
@@ -24,18 +25,24 @@ double SimulatedLidar::gaussian() {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
-LaserScan SimulatedLidar::scan_at(const Pose2D& sensor_pose, Time stamp) {
+LaserScan empty_scan(const DeviceModel& model, Time stamp, const std::string& frame_id,
+                     const std::string& sensor_id) {
   LaserScan scan;
   scan.header.stamp = stamp;
-  scan.header.frame_id = options_.frame_id;
-  scan.sensor_id = options_.sensor_id;
-  scan.angle_min = model_.angle_min;
-  scan.angle_increment = model_.angle_increment;
-  scan.time_increment = model_.time_increment;
-  scan.scan_time = model_.scan_time;
-  scan.range_min = model_.range_min;
-  scan.range_max = model_.range_max;
-  scan.ranges.resize(model_.beams);
+  scan.header.frame_id = frame_id;
+  scan.sensor_id = sensor_id;
+  scan.angle_min = model.angle_min;
+  scan.angle_increment = model.angle_increment;
+  scan.time_increment = model.time_increment;
+  scan.scan_time = model.scan_time;
+  scan.range_min = model.range_min;
+  scan.range_max = model.range_max;
+  scan.ranges.resize(model.beams);
+  return scan;
+}
+
+LaserScan SimulatedLidar::scan_at(const Pose2D& sensor_pose, Time stamp) {
+  LaserScan scan = empty_scan(model_, stamp, options_.frame_id, options_.sensor_id);
 
   const double t = stamp.seconds();
   const double range_min = model_.range_min;

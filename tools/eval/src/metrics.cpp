@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "sensornet/geometry/pose2d.hpp"
+
 namespace sensornet::eval {
 namespace {
 
@@ -50,28 +52,15 @@ double median_of(std::vector<double> v) {
   return 0.5 * (lower + upper);
 }
 
-// Relative motion of b seen from a: a^-1 * b.
-struct Motion {
-  double x, y, theta;
-};
-Motion between(const StampedPose& a, const StampedPose& b) {
-  const double c = std::cos(a.theta);
-  const double s = std::sin(a.theta);
-  const double dx = b.x - a.x;
-  const double dy = b.y - a.y;
-  return {c * dx + s * dy, -s * dx + c * dy, b.theta - a.theta};
-}
+Pose2D pose_of(const StampedPose& p) { return {p.x, p.y, p.theta}; }
 
 }  // namespace
 
-double wrap_angle(double radians) noexcept {
-  return std::remainder(radians, 2.0 * std::numbers::pi);
-}
+double wrap_angle(double radians) noexcept { return geometry::wrap_angle(radians); }
 
 StampedPose Rigid2::apply(const StampedPose& p) const noexcept {
-  const double c = std::cos(theta);
-  const double s = std::sin(theta);
-  return {p.t, c * p.x - s * p.y + tx, s * p.x + c * p.y + ty, p.theta + theta};
+  const Point2D q = geometry::rotate(theta, {p.x, p.y});
+  return {p.t, q.x + tx, q.y + ty, p.theta + theta};
 }
 
 Rigid2 align_rigid_2d(std::span<const StampedPose> est, std::span<const StampedPose> ref) {
@@ -103,10 +92,9 @@ Rigid2 align_rigid_2d(std::span<const StampedPose> est, std::span<const StampedP
   }
   Rigid2 t;
   t.theta = (dot == 0.0 && cross == 0.0) ? 0.0 : std::atan2(cross, dot);
-  const double c = std::cos(t.theta);
-  const double s = std::sin(t.theta);
-  t.tx = rx - (c * ex - s * ey);
-  t.ty = ry - (s * ex + c * ey);
+  const Point2D e = geometry::rotate(t.theta, {ex, ey});
+  t.tx = rx - e.x;
+  t.ty = ry - e.y;
   return t;
 }
 
@@ -153,11 +141,14 @@ RpeResult compute_rpe(std::span<const StampedPose> est, std::span<const StampedP
   trans.reserve(est.size() - k);
   rot.reserve(est.size() - k);
   for (std::size_t i = 0; i + k < est.size(); ++i) {
-    const Motion de = between(est[i], est[i + k]);
-    const Motion dr = between(ref[i], ref[i + k]);
+    const Pose2D de = geometry::between(pose_of(est[i]), pose_of(est[i + k]));
+    const Pose2D dr = geometry::between(pose_of(ref[i]), pose_of(ref[i + k]));
     // e = dr^-1 * de: its translation is R(-dr.theta) (de.t - dr.t), whose norm is |de.t - dr.t|.
     trans.push_back(std::hypot(de.x - dr.x, de.y - dr.y));
-    rot.push_back(std::abs(wrap_angle(de.theta - dr.theta)) * kDeg);
+    // Its rotation from the unwrapped heading changes, wrapped once.
+    const double turn_est = est[i + k].theta - est[i].theta;
+    const double turn_ref = ref[i + k].theta - ref[i].theta;
+    rot.push_back(std::abs(wrap_angle(turn_est - turn_ref)) * kDeg);
   }
   r.pairs = trans.size();
   const Stats t = stats_of(trans);

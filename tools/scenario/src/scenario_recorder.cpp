@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "sensornet/topics.hpp"
+#include "sensornet/dds/topics.hpp"
 #include "sensornet/version.hpp"
 
 namespace sensornet::scenario {
@@ -26,7 +26,8 @@ ScenarioRecorder::ScenarioRecorder(const std::filesystem::path& file,
       sensors_(ids_.size(), SensorState{start + kMapPeriod, start}),
       next_robot_status_(start) {}
 
-void ScenarioRecorder::add(std::string_view topic, record::AnyMessage message, const Time& stamp) {
+void ScenarioRecorder::add(std::string_view topic, recording::AnyMessage message,
+                           const Time& stamp) {
   pending_.push_back({static_cast<uint64_t>(std::max<int64_t>(0, stamp.nanoseconds())), topic,
                       std::move(message)});
 }

@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "local_mapper.hpp"
-#include "sensornet/record/recording_reader.hpp"
-#include "sensornet/record/recording_writer.hpp"
+#include "sensornet/recording/recording_reader.hpp"
+#include "sensornet/recording/recording_writer.hpp"
 #include "sensornet/robot_sim/simulated_robot.hpp"
+#include "sensornet/sensor_node/local_mapper.hpp"
 
 namespace sensornet::scenario {
 
@@ -45,7 +45,7 @@ class ScenarioRecorder {
   struct Pending {
     uint64_t log_time;
     std::string_view topic;
-    record::AnyMessage message;
+    recording::AnyMessage message;
   };
   struct SensorState {
     double next_map = 0.0;
@@ -54,11 +54,11 @@ class ScenarioRecorder {
     uint64_t invalid_beams = 0;
     uint64_t no_return_beams = 0;
   };
-  void add(std::string_view topic, record::AnyMessage message, const Time& stamp);
+  void add(std::string_view topic, recording::AnyMessage message, const Time& stamp);
   void sensor_status(std::size_t index, double t, const sensor_node::LocalMapper& mapper);
   void robot_status(double t, const robot_sim::SimulatedRobot& robot);
 
-  record::RecordingWriter writer_;
+  recording::RecordingWriter writer_;
   std::vector<std::string> ids_;
   double start_;
   uint64_t last_log_time_ = 0;

@@ -11,8 +11,6 @@
 #include <memory>
 #include <sstream>
 
-#include "fastslam.hpp"
-#include "local_mapper.hpp"
 #include "scenario_recorder.hpp"
 #include "sensornet/config/config_node.hpp"
 #include "sensornet/eval/metrics.hpp"
@@ -21,7 +19,9 @@
 #include "sensornet/registration/global_search.hpp"
 #include "sensornet/registration/icp.hpp"
 #include "sensornet/robot_sim/simulated_robot.hpp"
+#include "sensornet/sensor_node/local_mapper.hpp"
 #include "sensornet/sim/simulated_lidar.hpp"
+#include "sensornet/slam/fastslam.hpp"
 
 namespace sensornet::scenario {
 namespace {

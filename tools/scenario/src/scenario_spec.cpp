@@ -9,8 +9,10 @@
 #include <system_error>
 #include <utility>
 
+#include "sensornet/config/checks.hpp"
 #include "sensornet/config/dds_section.hpp"  // read_config_text
 #include "sensornet/mapping/map_io.hpp"
+#include "sensornet/mapping/map_png.hpp"
 #include "sensornet/worlds/carmen_world.hpp"
 
 namespace sensornet::scenario {
@@ -19,17 +21,13 @@ namespace {
 using config::Check;
 using config::ConfigError;
 using config::ConfigNode;
+using config::not_empty;
+using config::resolve;
 
 const Check<double> kPositive = config::positive;
 const Check<double> kNonNegative = config::non_negative;
 
-const Check<double> kFinite = [](const double& v) {
-  return std::isfinite(v) ? std::string() : std::string("must be finite");
-};
-
-std::string not_empty(const std::string& v) {
-  return v.empty() ? std::string("must not be empty") : std::string();
-}
+const Check<double> kFinite = config::finite;
 
 std::string fmt(double v) {
   char buf[32];
@@ -37,22 +35,8 @@ std::string fmt(double v) {
   return buf;
 }
 
-std::filesystem::path resolve(const std::string& text, const std::filesystem::path& base) {
-  const std::filesystem::path p(text);
-  return p.is_absolute() ? p : (base / p).lexically_normal();
-}
-
 bool finite(const Pose2D& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
-}
-
-// [x, y, theta]; `prefix` goes before the complaint (names the sensor).
-Pose2D read_pose(const ConfigNode& node, const std::string& key, const std::string& prefix) {
-  const auto v = node.require<std::vector<double>>(key);
-  if (v.size() != 3) throw node.error(key, prefix + "expected [x, y, theta] (three numbers)");
-  const Pose2D p{v[0], v[1], v[2]};
-  if (!finite(p)) throw node.error(key, prefix + "expected three finite numbers");
-  return p;
 }
 
 WorldSpec read_world(const ConfigNode& root, const std::filesystem::path& base) {
@@ -155,13 +139,13 @@ std::vector<SensorSpec> read_sensors(const ConfigNode& root) {
     s.id = node.require<std::string>("id", not_empty);
     const std::string who = "sensor '" + s.id + "': ";
     if (!ids.insert(s.id).second) throw node.error("id", who + "duplicate id");
-    s.pose = read_pose(node, "pose", who);
+    s.pose = config::require_pose(node, "pose", who);
     s.model = node.get("model", s.model, Check<std::string>([&who](const std::string& v) {
                          return known_model(v)
                                     ? std::string()
                                     : who + "unknown model '" + v + "' (urg04lx, utm30lx)";
                        }));
-    if (node.has("guess")) s.guess = read_pose(node, "guess", who);
+    if (node.has("guess")) s.guess = config::require_pose(node, "guess", who);
     try {
       node.reject_unknown();
     } catch (const ConfigError& e) {
@@ -271,7 +255,7 @@ OccupancyGrid world_grid(const ScenarioSpec& spec) {
                         ")");
     }
   }
-  return mapping::load_map(w.yaml);
+  return mapping::load_map(w.yaml, &mapping::opencv_image_codec());
 }
 
 void validate_sensor_poses(const ScenarioSpec& spec, const sim::World& world) {

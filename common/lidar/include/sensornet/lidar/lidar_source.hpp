@@ -26,11 +26,11 @@ struct LidarInfo {
 // Running counters, published in NodeStatus.
 struct LidarStats {
   uint64_t scans = 0;
-  uint64_t bad_frames = 0;       // malformed, truncated or failed checksum
-  uint64_t resyncs = 0;          // garbage skipped to find the next frame
-  uint64_t reopens = 0;          // device vanished and was opened again
-  uint64_t timeouts = 0;         // no scan within the timeout
-  std::string last_error;        // empty when none
+  uint64_t bad_frames = 0;  // malformed, truncated or failed checksum
+  uint64_t resyncs = 0;     // garbage skipped to find the next frame
+  uint64_t reopens = 0;     // device vanished and was opened again
+  uint64_t timeouts = 0;    // no scan within the timeout
+  std::string last_error;   // empty when none
 };
 
 class LidarSource {

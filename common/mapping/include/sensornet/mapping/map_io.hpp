@@ -38,6 +38,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <stdexcept>
+#include <vector>
 
 #include "sensornet/messages/occupancy_grid.hpp"
 
@@ -50,8 +51,30 @@ class MapFileError : public std::runtime_error {
 
 enum class MapImageFormat : uint8_t { kPgm, kPng };
 
+// An image as 8-bit rows top-down: grey (the mean of the colour channels) plus alpha (255
+// where the image has none).
+struct GreyImage {
+  int width = 0;
+  int height = 0;
+  std::vector<uint8_t> grey;
+  std::vector<uint8_t> alpha;
+};
+
+// Images other than binary PGM. map_io reads and writes binary PGM itself, so the sensor
+// node needs no image library; sensornet_mapio's opencv_image_codec() (map_png.hpp) reads
+// PNG and whatever else OpenCV decodes, and writes PNG. Both throw MapFileError.
+class ImageCodec {
+ public:
+  virtual ~ImageCodec() = default;
+  virtual GreyImage read(const std::filesystem::path& file) const = 0;
+  // `pixels`: width * height grey values, rows top-down.
+  virtual void write_png(const std::filesystem::path& file, int width, int height,
+                         const std::vector<uint8_t>& pixels) const = 0;
+};
+
 struct MapSaveOptions {
   MapImageFormat format = MapImageFormat::kPgm;  // binary PGM (P5), or 8-bit grey PNG
+  const ImageCodec* codec = nullptr;             // required for kPng
 };
 
 // The exact pixel code above. occupancy_to_pixel requires v in -1..100 (others: 205).
@@ -64,8 +87,9 @@ int8_t pixel_to_occupancy(uint8_t pixel);
 void save_map(const OccupancyGrid& grid, const std::filesystem::path& yaml_path,
               const MapSaveOptions& options = {});
 
-// Reads a map_server YAML and its image (PGM, PNG or anything OpenCV decodes). The result
-// has resolution, width, height, origin (with yaw) and data set; header and map_id empty.
-OccupancyGrid load_map(const std::filesystem::path& yaml_path);
+// Reads a map_server YAML and its image: binary PGM, or anything `codec` decodes (none
+// given: PGM only). The result has resolution, width, height, origin (with yaw) and data
+// set; header and map_id empty.
+OccupancyGrid load_map(const std::filesystem::path& yaml_path, const ImageCodec* codec = nullptr);
 
 }  // namespace sensornet::mapping

@@ -30,6 +30,11 @@ struct SimulatedLidarOptions {
   bool noise = true;  // false: exact distances (still rounded/clamped)
 };
 
+// A scan of `model` without readings: header (stamp, frame_id), sensor_id, the device's
+// angles, timing (time_increment, scan_time) and range limits, and model.beams ranges of 0.
+LaserScan empty_scan(const DeviceModel& model, Time stamp, const std::string& frame_id,
+                     const std::string& sensor_id);
+
 class SimulatedLidar {
  public:
   // Throws std::invalid_argument for a null world or an invalid model.

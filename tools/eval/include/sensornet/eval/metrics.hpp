@@ -20,7 +20,7 @@
 
 namespace sensornet::eval {
 
-// Wraps an angle to [-pi, pi].
+// Wraps an angle to (-pi, pi] (geometry::wrap_angle).
 double wrap_angle(double radians) noexcept;
 
 // p' = R(theta) p + (tx, ty); a pose's heading becomes heading + theta.

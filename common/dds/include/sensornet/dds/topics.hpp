@@ -1,0 +1,51 @@
+#pragma once
+// Every topic of the system, with its type and QoS kind: the one place they are
+// named. The README's topic table mirrors this file.
+
+#include <string_view>
+
+#include "sensornet/dds/qos.hpp"
+#include "sensornet/messages/messages.hpp"
+
+namespace sensornet {
+
+template <class T>
+struct Topic {
+  using Type = T;
+  std::string_view name;
+  dds::QosProfile qos;
+};
+
+namespace topics {
+
+using dds::QosProfile;
+
+// sensor_node (keyed by sensor_id: one topic for all sensors)
+inline constexpr Topic<LaserScan> kSensorScan{"sensornet/sensor/scan", QosProfile::kSensorData};
+inline constexpr Topic<OccupancyGrid> kSensorMap{"sensornet/sensor/local_map",
+                                                 QosProfile::kLatchedState};
+inline constexpr Topic<MotionEvent> kSensorMotion{"sensornet/sensor/motion",
+                                                  QosProfile::kReliableStream};
+
+// robot driver / simulator -> robot_node
+inline constexpr Topic<Odometry> kRobotOdometry{"sensornet/robot/odom",
+                                                QosProfile::kReliableStream};
+inline constexpr Topic<LaserScan> kRobotScan{"sensornet/robot/scan", QosProfile::kSensorData};
+
+// robot_node
+inline constexpr Topic<RobotPose> kRobotPose{"sensornet/robot/pose", QosProfile::kSensorData};
+inline constexpr Topic<Trajectory> kRobotTrajectory{"sensornet/robot/trajectory",
+                                                    QosProfile::kLatchedState};
+inline constexpr Topic<OccupancyGrid> kRobotMap{"sensornet/robot/map", QosProfile::kLatchedState};
+
+// fusion_server
+inline constexpr Topic<SensorPoseEstimate> kSensorPose{"sensornet/fusion/sensor_pose",
+                                                       QosProfile::kLatchedState};
+inline constexpr Topic<OccupancyGrid> kGlobalMap{"sensornet/fusion/global_map",
+                                                 QosProfile::kLatchedState};
+
+// every node
+inline constexpr Topic<NodeStatus> kStatus{"sensornet/status", QosProfile::kStatus};
+
+}  // namespace topics
+}  // namespace sensornet

@@ -1,0 +1,82 @@
+#pragma once
+// Reads sensornet recordings back as application messages: one or more MCAP files (a split
+// recording, or a recording plus another node's outputs) merged in log-time order, each
+// payload decoded with the CDR codec. No DDS: fusion_server's and robot_node's offline runs
+// and the replay tool share it.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <span>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "sensornet/dds/qos.hpp"
+#include "sensornet/dds/type_id.hpp"
+#include "sensornet/messages/messages.hpp"
+
+namespace sensornet::recording {
+
+using AnyMessage = std::variant<LaserScan, OccupancyGrid, Odometry, RobotPose, Trajectory,
+                                SensorPoseEstimate, NodeStatus, MotionEvent>;
+
+struct RecordedChannel {
+  std::string file;  // where it was first seen
+  std::string topic;
+  dds::TypeId type;
+  dds::QosSettings qos;
+};
+
+struct RecordedMessage {
+  const RecordedChannel* channel = nullptr;
+  uint64_t log_time_ns = 0;
+  uint64_t publish_time_ns = 0;
+  const std::vector<uint8_t>* payload = nullptr;  // the CDR bytes, valid during the callback
+  AnyMessage message;
+};
+
+struct PlaybackOptions {
+  std::vector<std::string> topics;  // glob patterns; empty: every topic
+  uint64_t start_ns = 0;            // log_time >= start
+  uint64_t end_ns = std::numeric_limits<uint64_t>::max();
+};
+
+// What a pass over the files saw. A payload that does not decode is skipped, counted and
+// its first error kept (file, topic, log time, the codec's field and byte).
+struct PlaybackStats {
+  uint64_t messages = 0;
+  uint64_t undecodable = 0;
+  uint64_t unknown_channels = 0;  // channels whose schema sensornet does not know (skipped)
+  uint64_t first_log_time_ns = 0;
+  uint64_t last_log_time_ns = 0;
+  std::string first_error;
+};
+
+class RecordingReader {
+ public:
+  // Opens every file and reads its summary; throws mcap::Error naming the file and offset.
+  explicit RecordingReader(std::vector<std::filesystem::path> files);
+
+  // Channels of every file that sensornet knows (by topic; the first file's QoS wins).
+  const std::vector<RecordedChannel>& channels() const { return channels_; }
+  uint64_t start_time_ns() const { return start_ns_; }  // earliest log_time of any file
+  uint64_t end_time_ns() const { return end_ns_; }
+
+  // Messages of all files in log-time order (ties: file order, then file position).
+  // Return false from the callback to stop.
+  PlaybackStats play(const PlaybackOptions& options,
+                     const std::function<bool(const RecordedMessage&)>& callback);
+
+ private:
+  std::vector<std::filesystem::path> files_;
+  std::vector<RecordedChannel> channels_;
+  uint64_t start_ns_ = 0;
+  uint64_t end_ns_ = 0;
+};
+
+// Decodes one payload of a known type into the variant; throws cdr::DecodeError.
+AnyMessage decode_message(dds::TypeId type, std::span<const uint8_t> payload);
+
+}  // namespace sensornet::recording

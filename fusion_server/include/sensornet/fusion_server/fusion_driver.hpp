@@ -1,0 +1,81 @@
+#pragma once
+// fusion_server's logic around FusionCore, without DDS: every input checked (a malformed
+// one is counted in rejected_inputs and logged, never passed on), registrations stepped at
+// server.step_rate_hz, the global map at most at server.global_map_rate_hz and the status
+// at server.status_rate_hz, all on the caller's clock. The live node (DDS, the steady
+// clock) and the run over recordings (MCAP, log time) both drive this one class, so the
+// two cannot drift apart.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sensornet/fusion/fusion_core.hpp"
+#include "sensornet/fusion_server/fusion_server_options.hpp"
+
+namespace sensornet::fusion_server {
+
+// What is due for publishing.
+struct FusionOutputs {
+  std::vector<SensorPoseEstimate> estimates;  // those whose state or pose changed
+  std::optional<OccupancyGrid> global_map;
+  std::optional<NodeStatus> status;
+};
+
+struct DriverSetup {
+  std::string vendor;  // what the status names as the transport
+  // Restore a state found in server.state_dir (a damaged one is reported and set aside,
+  // never silently half-used).
+  bool resume = true;
+  // The state (server.state_dir) and the map files (server.output_dir) at most every
+  // server.save_period_s while running, when something changed; always at finish().
+  bool save_periodically = true;
+};
+
+class FusionDriver {
+ public:
+  // `now`: the caller's clock (s) at start.
+  FusionDriver(const FusionServerOptions& options, DriverSetup setup, double now);
+
+  void on_local_map(const OccupancyGrid& map, double now);
+  void on_scan(const LaserScan& scan, double now);
+  void on_motion(const MotionEvent& event, double now);
+  void on_status(const NodeStatus& status, double now);     // sensors' only
+  void on_robot_map(const OccupancyGrid& map, double now);  // server.robot_id's only
+
+  // Steps, the global map, the files and the status when due, stamped `stamp`.
+  FusionOutputs tick(double now, const Time& stamp);
+  // One last step, the global map if it changed, the status, the files (at the end of a run).
+  FusionOutputs finish(double now, const Time& stamp);
+  // When tick() next has something to do: a clock driven by events (a recording's log time)
+  // ticks there too, as the live loop would between messages.
+  double next_due() const;
+
+  const fusion::FusionCore& core() const { return core_; }
+  uint64_t rejected_inputs() const { return rejected_inputs_; }
+  // Why the last save failed; empty when it succeeded (a live node carries on and says so in
+  // its status, an offline run has failed).
+  const std::string& save_error() const { return save_error_; }
+
+ private:
+  void step(double now, const Time& stamp, FusionOutputs& out);
+  void global_map(double now, const Time& stamp, FusionOutputs& out);
+  void status(double now, const Time& stamp, FusionOutputs& out);
+  void save(double now);
+  void guarded(const char* what, const std::string& from, const std::function<void()>& f);
+
+  FusionServerOptions options_;
+  DriverSetup setup_;
+  fusion::FusionCore core_;
+  double started_;
+  double next_step_, next_map_, next_status_, next_save_;
+  uint64_t robot_maps_ = 0, global_maps_ = 0, estimates_published_ = 0, rejected_inputs_ = 0;
+  uint64_t map_version_published_ = 0;
+  bool state_dirty_ = false;
+  std::string last_error_;
+  std::string save_error_;
+};
+
+}  // namespace sensornet::fusion_server

@@ -1,0 +1,38 @@
+#pragma once
+// fusion_server's DDS shell: sensor maps, scans, motion and status plus the robot's map
+// in; sensor pose estimates, the global map and status out. The logic is FusionDriver's
+// (shared with the run over recordings), the brain fusion::FusionCore.
+
+#include <atomic>
+#include <chrono>
+
+#include "sensornet/dds/participant.hpp"
+#include "sensornet/fusion_server/fusion_driver.hpp"
+#include "sensornet/fusion_server/fusion_server_options.hpp"
+
+namespace sensornet::fusion_server {
+
+class FusionNode {
+ public:
+  explicit FusionNode(const FusionServerOptions& options);
+  void run(const std::atomic<bool>& stop);
+
+ private:
+  double now() const;  // s since start (the core's clock)
+  void publish(const FusionOutputs& out);
+
+  FusionServerOptions options_;
+  dds::Participant participant_;
+  std::chrono::steady_clock::time_point started_;
+  FusionDriver driver_;
+  dds::Reader<OccupancyGrid> sensor_map_reader_;
+  dds::Reader<LaserScan> scan_reader_;
+  dds::Reader<MotionEvent> motion_reader_;
+  dds::Reader<NodeStatus> status_reader_;
+  dds::Reader<OccupancyGrid> robot_map_reader_;
+  dds::Writer<SensorPoseEstimate> estimate_writer_;
+  dds::Writer<OccupancyGrid> global_map_writer_;
+  dds::Writer<NodeStatus> status_writer_;
+};
+
+}  // namespace sensornet::fusion_server

@@ -1,0 +1,257 @@
+#include "sensornet/fusion_server/fusion_driver.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "sensornet/fusion/fusion_state_store.hpp"
+#include "sensornet/fusion/map_outputs.hpp"
+#include "sensornet/version.hpp"
+
+namespace sensornet::fusion_server {
+namespace {
+
+constexpr double kDeg = 180.0 / M_PI;
+
+bool finite(const Pose2D& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
+}
+
+// The checks of what peers send (the core assumes well-formed messages): a malformed
+// message throws, is counted in rejected_inputs and costs that message only.
+void check_local_map(const OccupancyGrid& m) {
+  if (m.map_id.empty()) throw std::invalid_argument("no map id");
+  // Bounds from the physics rather than from any one building: no lidar resolves below a
+  // millimetre, a cell above 10 m maps nothing of a building, and an origin a thousand
+  // kilometres out is no building's either (beyond it, cell arithmetic loses its metres).
+  constexpr double kMinResolution = 1e-3;
+  constexpr double kMaxResolution = 10.0;
+  constexpr double kMaxOrigin = 1e6;
+  if (!(std::isfinite(m.resolution) && m.resolution >= kMinResolution &&
+        m.resolution <= kMaxResolution))
+    throw std::invalid_argument("resolution " + std::to_string(m.resolution) +
+                                " m outside [0.001, 10]");
+  if (!finite(m.origin) || std::abs(m.origin.x) > kMaxOrigin || std::abs(m.origin.y) > kMaxOrigin)
+    throw std::invalid_argument("origin (" + std::to_string(m.origin.x) + ", " +
+                                std::to_string(m.origin.y) + ", " + std::to_string(m.origin.theta) +
+                                ") not finite or beyond 1000 km");
+  if (m.width == 0 || m.height == 0 || m.data.size() != std::size_t{m.width} * m.height)
+    throw std::invalid_argument("empty or inconsistent grid (" + std::to_string(m.data.size()) +
+                                " cells for " + std::to_string(m.width) + " x " +
+                                std::to_string(m.height) + ")");
+}
+
+// Sources write +-inf for no return / too close; NaN is never a reading.
+void check_scan(const LaserScan& s) {
+  if (s.sensor_id.empty()) throw std::invalid_argument("no sensor id");
+  if (s.ranges.empty()) throw std::invalid_argument("no ranges");
+  if (!std::isfinite(s.angle_min) || !std::isfinite(s.angle_increment) ||
+      !(s.angle_increment != 0.0F))
+    throw std::invalid_argument("angle_min or angle_increment not finite and non-zero");
+  if (!s.intensities.empty() && s.intensities.size() != s.ranges.size())
+    throw std::invalid_argument("intensities and ranges differ in size");
+  std::size_t nan = 0;
+  for (const float r : s.ranges) nan += std::isnan(r) ? 1U : 0U;
+  if (nan > 0) throw std::invalid_argument(std::to_string(nan) + " NaN ranges");
+}
+
+}  // namespace
+
+FusionDriver::FusionDriver(const FusionServerOptions& options, DriverSetup setup, double now)
+    : options_(options),
+      setup_(std::move(setup)),
+      core_(options.fusion),
+      started_(now),
+      next_step_(now),
+      next_map_(now),
+      next_status_(now),
+      next_save_(now) {
+  for (const auto& [id, guess] : options_.server.guesses) core_.set_guess(id, guess);
+  if (setup_.resume && !options_.server.state_dir.empty()) {
+    try {
+      const auto restored = fusion::load_state(options_.server.state_dir);
+      core_.restore(restored, now);
+      if (!restored.empty()) {
+        spdlog::info("resumed {} sensors from {}", restored.size(),
+                     options_.server.state_dir.string());
+      }
+    } catch (const std::exception& e) {
+      last_error_ = e.what();
+      spdlog::error("state not resumed: {}", e.what());
+    }
+  }
+}
+
+void FusionDriver::guarded(const char* what, const std::string& from,
+                           const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    ++rejected_inputs_;
+    last_error_ = std::string(what) + " from '" + from + "': " + e.what();
+    spdlog::warn("rejected {}", last_error_);
+  }
+}
+
+void FusionDriver::on_local_map(const OccupancyGrid& map, double now) {
+  guarded("local map", map.map_id, [&] {
+    check_local_map(map);
+    core_.on_local_map(map, now);
+  });
+}
+
+void FusionDriver::on_scan(const LaserScan& scan, double now) {
+  guarded("scan", scan.sensor_id, [&] {
+    check_scan(scan);
+    core_.on_scan(scan, now);
+  });
+}
+
+void FusionDriver::on_motion(const MotionEvent& event, double now) {
+  guarded("motion", event.sensor_id, [&] {
+    if (event.sensor_id.empty()) throw std::invalid_argument("no sensor id");
+    core_.on_motion(event, now);
+  });
+}
+
+void FusionDriver::on_status(const NodeStatus& status, double now) {
+  if (status.role != "sensor") return;
+  guarded("status", status.node_id, [&] {
+    if (status.node_id.empty()) throw std::invalid_argument("no node id");
+    core_.on_status(status, now);
+  });
+}
+
+void FusionDriver::on_robot_map(const OccupancyGrid& map, double now) {
+  if (map.map_id != options_.server.robot_id) return;
+  guarded("robot map", map.map_id, [&] {
+    check_local_map(map);  // the same checks
+    core_.on_robot_map(map, now);
+    ++robot_maps_;
+  });
+}
+
+void FusionDriver::step(double now, const Time& stamp, FusionOutputs& out) {
+  for (SensorPoseEstimate& e : core_.step(now)) {
+    e.header.stamp = stamp;  // the core stamps its own clock (s since start)
+    ++estimates_published_;
+    state_dirty_ = true;
+    const fusion::SensorRecord& r = core_.sensors().at(e.sensor_id);
+    if (e.state == RegistrationState::kLocked && r.attempts == 0) {
+      spdlog::info(
+          "{}: locked at ({:.3f}, {:.3f}, {:.2f} deg) score {:.2f} overlap {:.2f} "
+          "[resumed from the state]",
+          e.sensor_id, e.pose.pose.x, e.pose.pose.y, e.pose.pose.theta * kDeg, e.fit_score,
+          e.overlap);
+    } else if (e.state == RegistrationState::kLocked) {
+      spdlog::info(
+          "{}: locked at ({:.3f}, {:.3f}, {:.2f} deg) score {:.2f} overlap {:.2f} "
+          "[{}; search {:.1f} ms, icp {:.1f} ms]",
+          e.sensor_id, e.pose.pose.x, e.pose.pose.y, e.pose.pose.theta * kDeg, e.fit_score,
+          e.overlap, to_string(r.last_trigger), 1e3 * r.last_result.search_seconds,
+          1e3 * r.last_result.icp_seconds);
+    } else {
+      spdlog::info("{}: {}{}", e.sensor_id, to_string(e.state),
+                   r.attempts > 0 ? " (last try: " + r.last_result.detail + ")" : std::string());
+    }
+    out.estimates.push_back(std::move(e));
+  }
+}
+
+void FusionDriver::global_map(double now, const Time& stamp, FusionOutputs& out) {
+  // A new robot map or a new estimate changes the joined map; nothing else does.
+  const uint64_t version = core_.robot_map_version() * 1000003ULL + estimates_published_;
+  if (version == map_version_published_) return;
+  auto g = core_.global_map(now);
+  if (!g) return;
+  g->header.stamp = stamp;
+  out.global_map = std::move(g);
+  ++global_maps_;
+  map_version_published_ = version;
+  state_dirty_ = true;
+}
+
+void FusionDriver::status(double now, const Time& stamp, FusionOutputs& out) {
+  uint64_t locked = 0, searching = 0, displaced = 0;
+  for (const auto& [id, r] : core_.sensors()) {
+    locked += r.state == RegistrationState::kLocked;
+    searching += r.state == RegistrationState::kSearching;
+    displaced += r.state == RegistrationState::kDisplaced;
+  }
+  NodeStatus& st = out.status.emplace();
+  st.header = {stamp, ""};
+  st.node_id = "fusion_server";
+  st.role = "fusion";
+  st.version = kVersion;
+  st.vendor = setup_.vendor;
+  st.uptime_s = now - started_;
+  st.health = last_error_.empty() ? HealthLevel::kOk : HealthLevel::kWarn;
+  st.last_error = last_error_;
+  st.counters = {{"sensors", core_.sensors().size()},
+                 {"locked", locked},
+                 {"searching", searching},
+                 {"displaced", displaced},
+                 {"registrations", core_.registrations()},
+                 {"robot_maps", robot_maps_},
+                 {"global_maps", global_maps_},
+                 {"estimates_published", estimates_published_},
+                 {"rejected_inputs", rejected_inputs_}};
+}
+
+FusionOutputs FusionDriver::tick(double now, const Time& stamp) {
+  FusionOutputs out;
+  if (now >= next_step_) {
+    next_step_ = now + 1.0 / options_.server.step_rate_hz;
+    step(now, stamp, out);
+  }
+  if (now >= next_map_) {
+    next_map_ = now + 1.0 / options_.server.global_map_rate_hz;
+    global_map(now, stamp, out);
+  }
+  if (setup_.save_periodically && now >= next_save_) {
+    next_save_ = now + options_.server.save_period_s;
+    if (state_dirty_) save(now);
+  }
+  if (now >= next_status_) {
+    next_status_ = now + 1.0 / options_.server.status_rate_hz;
+    status(now, stamp, out);
+  }
+  return out;
+}
+
+double FusionDriver::next_due() const {
+  const double due = std::min({next_step_, next_map_, next_status_});
+  return setup_.save_periodically ? std::min(due, next_save_) : due;
+}
+
+FusionOutputs FusionDriver::finish(double now, const Time& stamp) {
+  FusionOutputs out;
+  core_.refine_locked(now);
+  step(now, stamp, out);
+  global_map(now, stamp, out);
+  status(now, stamp, out);
+  save(now);
+  return out;
+}
+
+void FusionDriver::save(double now) {
+  try {
+    if (!options_.server.state_dir.empty())
+      fusion::save_state(options_.server.state_dir, core_.snapshot());
+    if (!options_.server.output_dir.empty()) {
+      if (auto g = core_.global_map(now)) {
+        fusion::write_global_map_files(options_.server.output_dir, *g, core_.sensors());
+      }
+    }
+    state_dirty_ = false;
+    save_error_.clear();
+  } catch (const std::exception& e) {
+    last_error_ = save_error_ = e.what();
+    spdlog::error("saving: {}", e.what());
+  }
+}
+
+}  // namespace sensornet::fusion_server

@@ -1,0 +1,86 @@
+#pragma once
+// robot_node's logic without DDS: odometry and scans in, FastSLAM, and what to publish when.
+// The live node (DDS, the steady clock) and the run over a recording (MCAP, log time) both
+// drive this one class, so the two cannot drift apart.
+//
+// Scans are held until odometry covers their last beam (odometry is reliable, scans best
+// effort: a scan may come before the odometry that brackets it), then placed by
+// interpolated odometry, motion-corrected beam by beam, and fed to FastSLAM. Publication
+// periods (LiveOptions' rates) are measured on the caller's clock.
+
+#include <cstdint>
+#include <deque>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "sensornet/messages/messages.hpp"
+#include "sensornet/robot_node/odometry_buffer.hpp"
+#include "sensornet/robot_node/robot_node_options.hpp"
+#include "sensornet/slam/fastslam.hpp"
+
+namespace sensornet::robot_node {
+
+// What is due for publishing; each is absent when not due.
+struct RobotOutputs {
+  std::optional<RobotPose> pose;
+  std::optional<Trajectory> trajectory;
+  std::optional<OccupancyGrid> map;
+  std::optional<NodeStatus> status;
+};
+
+class RobotCore {
+ public:
+  // `vendor`: what the status names as the transport ("fastdds", "cyclonedds", "offline").
+  // `now`: the caller's clock (s) at start; uptime and every period are measured on it.
+  RobotCore(const RobotNodeOptions& options, std::string vendor, double now);
+
+  // Odometry of another robot is ignored.
+  void on_odometry(const Odometry& odom);
+  void on_scan(const LaserScan& scan);
+  // Used when slam.use_sensor_maps: fusion_server's estimates and the sensors' maps.
+  void on_sensor_estimate(const SensorPoseEstimate& estimate);
+  void on_sensor_map(const OccupancyGrid& map);
+
+  // Rebuilds the sensor evidence when due, feeds FastSLAM the scans odometry now covers (at
+  // most `max_scans`: the live node returns to its DDS queues in between, so a burst it
+  // cannot keep up with waits here rather than overflowing them), and returns what is due
+  // for publishing, stamped `stamp`.
+  RobotOutputs tick(double now, const Time& stamp,
+                    std::size_t max_scans = std::numeric_limits<std::size_t>::max());
+  // Everything, due or not (at the end of a run).
+  RobotOutputs finish(double now, const Time& stamp);
+  std::size_t pending_scans() const { return pending_.size(); }
+
+  const slam::FastSlam& slam() const { return slam_; }
+  uint64_t scans_dropped() const { return scans_dropped_; }
+  uint64_t odometry_out_of_order() const { return odometry_.dropped(); }
+  uint64_t maps_published() const { return maps_published_; }
+  const RobotNodeOptions& options() const { return options_; }
+
+ private:
+  void process_ready_scans(std::size_t max_scans);
+  void rebuild_sensor_evidence();
+  RobotOutputs due(double now, const Time& stamp, bool force);
+
+  RobotNodeOptions options_;
+  std::string vendor_;
+  slam::FastSlam slam_;
+  OdometryBuffer odometry_;
+  std::deque<LaserScan> pending_;  // scans waiting for odometry to cover them
+  std::map<std::string, SensorPoseEstimate> estimates_;
+  std::map<std::string, OccupancyGrid> sensor_maps_;
+  bool evidence_dirty_ = false;
+  double started_;
+  double next_evidence_;
+  double next_map_;
+  double next_trajectory_;
+  double next_status_;
+  double next_pose_;
+  uint64_t scans_dropped_ = 0;
+  uint64_t maps_published_ = 0;
+  uint64_t last_steps_published_ = 0;
+};
+
+}  // namespace sensornet::robot_node

@@ -1,0 +1,28 @@
+#pragma once
+// robot_node's offline mode: FastSLAM over a CARMEN log as fast as possible, writing
+// the trajectory, the map and statistics.
+
+#include <filesystem>
+#include <functional>
+
+#include "sensornet/slam/fastslam.hpp"
+
+namespace sensornet::robot_node {
+
+struct OfflineResult {
+  slam::FastSlamStats stats;
+  double wall_time_s = 0.0;
+  double cpu_time_s = 0.0;
+  double peak_rss_mb = 0.0;
+  std::size_t distinct_tiles = 0;
+  bool timestamps_unique = true;
+};
+
+// Writes out_dir/trajectory.txt, map.pgm + map.yaml, map.png and stats.json.
+// `progress(fraction)` is called now and then.
+OfflineResult run_offline(
+    const std::filesystem::path& log, const std::filesystem::path& out_dir,
+    const slam::FastSlamOptions& options,
+    const std::function<void(double, const slam::FastSlamStats&)>& progress = {});
+
+}  // namespace sensornet::robot_node

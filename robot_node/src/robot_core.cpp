@@ -1,0 +1,156 @@
+#include "sensornet/robot_node/robot_core.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "sensornet/version.hpp"
+
+namespace sensornet::robot_node {
+namespace {
+
+// Scans older than this with no odometry to place them are given up.
+constexpr double kMaxScanWait = 1.0;
+// Odometry held to place scans: a node behind a fast replay (or a slow machine) places its
+// backlog of scans for up to this long instead of dropping them (60 Hz: ~2 MB).
+constexpr double kOdometryKept = 600.0;
+// Rebuilding the sensor evidence costs a pass over every sensor map.
+constexpr double kEvidencePeriod = 5.0;
+
+}  // namespace
+
+RobotCore::RobotCore(const RobotNodeOptions& options, std::string vendor, double now)
+    : options_(options),
+      vendor_(std::move(vendor)),
+      slam_(options.slam),
+      odometry_(kOdometryKept),
+      started_(now),
+      next_evidence_(now),
+      next_map_(now),
+      next_trajectory_(now),
+      next_status_(now),
+      next_pose_(now) {}
+
+void RobotCore::on_odometry(const Odometry& odom) {
+  if (odom.robot_id != options_.live.robot_id) return;
+  odometry_.add(odom.header.stamp.seconds(), odom.pose.pose);
+}
+
+void RobotCore::on_scan(const LaserScan& scan) { pending_.push_back(scan); }
+
+void RobotCore::on_sensor_estimate(const SensorPoseEstimate& estimate) {
+  if (!options_.slam.use_sensor_maps) return;
+  estimates_[estimate.sensor_id] = estimate;
+  evidence_dirty_ = true;
+}
+
+void RobotCore::on_sensor_map(const OccupancyGrid& map) {
+  if (!options_.slam.use_sensor_maps) return;
+  sensor_maps_[map.map_id] = map;
+  evidence_dirty_ = true;
+}
+
+void RobotCore::process_ready_scans(std::size_t max_scans) {
+  for (std::size_t done = 0; !pending_.empty() && done < max_scans; ++done) {
+    const LaserScan& scan = pending_.front();
+    const double t0 = scan.header.stamp.seconds();
+    const double t1 = t0 + static_cast<double>(scan.ranges.size()) * double{scan.time_increment};
+    const auto newest = odometry_.newest();
+    if (!newest || *newest < t1) {
+      if (newest && *newest - t0 > kMaxScanWait) {
+        ++scans_dropped_;
+        pending_.pop_front();
+        continue;
+      }
+      return;  // wait for more odometry
+    }
+    const auto odom = odometry_.at(t0);
+    if (!odom) {  // older than the odometry held: cannot be placed
+      ++scans_dropped_;
+      pending_.pop_front();
+      continue;
+    }
+    const OdometryBuffer& buffer = odometry_;
+    slam_.add_scan(scan, *odom, [&buffer, odom](double t) { return buffer.at(t).value_or(*odom); });
+    pending_.pop_front();
+  }
+}
+
+void RobotCore::rebuild_sensor_evidence() {
+  std::vector<slam::PlacedSensorMap> placed;
+  for (const auto& [id, e] : estimates_) {
+    if (e.state != RegistrationState::kLocked) continue;
+    const auto m = sensor_maps_.find(id);
+    if (m != sensor_maps_.end()) placed.push_back({m->second, e.pose.pose});
+  }
+  slam_.set_sensor_evidence(
+      placed.empty() ? nullptr : std::make_shared<slam::SensorEvidence>(options_.slam.map, placed));
+  spdlog::info("robot {}: {} placed sensor maps used as evidence", options_.live.robot_id,
+               placed.size());
+}
+
+RobotOutputs RobotCore::tick(double now, const Time& stamp, std::size_t max_scans) {
+  if (evidence_dirty_ && now >= next_evidence_) {
+    evidence_dirty_ = false;
+    next_evidence_ = now + kEvidencePeriod;
+    rebuild_sensor_evidence();
+  }
+  process_ready_scans(max_scans);
+  return due(now, stamp, false);
+}
+
+RobotOutputs RobotCore::finish(double now, const Time& stamp) { return due(now, stamp, true); }
+
+RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
+  const LiveOptions& live = options_.live;
+  const slam::FastSlamStats& s = slam_.stats();
+  RobotOutputs out;
+  if (s.scans > 0 && (force || now >= next_pose_)) {
+    next_pose_ = now + 1.0 / live.pose_rate_hz;
+    RobotPose& p = out.pose.emplace();
+    p.header = {stamp, "map"};
+    p.robot_id = live.robot_id;
+    p.pose.pose = slam_.pose();
+  }
+  // The path and the map only when a filter step changed them.
+  const bool changed = s.steps > last_steps_published_;
+  if (s.steps > 0 && (force || (changed && now >= next_trajectory_))) {
+    next_trajectory_ = now + 1.0 / live.trajectory_rate_hz;
+    Trajectory& t = out.trajectory.emplace();
+    t.header = {stamp, "map"};
+    t.robot_id = live.robot_id;
+    t.poses = slam_.trajectory();
+  }
+  if (s.steps > 0 && (force || (changed && now >= next_map_))) {
+    next_map_ = now + 1.0 / live.map_rate_hz;
+    OccupancyGrid& m = out.map.emplace(slam_.map());
+    m.header = {stamp, "map"};
+    m.map_id = live.robot_id;
+    ++maps_published_;
+    last_steps_published_ = s.steps;
+  }
+  if (force || now >= next_status_) {
+    next_status_ = now + 1.0 / live.status_rate_hz;
+    NodeStatus& st = out.status.emplace();
+    st.header = {stamp, ""};
+    st.node_id = "robot_node/" + live.robot_id;
+    st.role = "robot";
+    st.version = kVersion;
+    st.vendor = vendor_;
+    st.uptime_s = now - started_;
+    st.health = HealthLevel::kOk;
+    st.counters = {{"scans", s.scans},
+                   {"steps", s.steps},
+                   {"resamplings", s.resamplings},
+                   {"match_failures", s.match_failures},
+                   {"scans_dropped", scans_dropped_},
+                   {"scans_pending", pending_.size()},
+                   {"odometry_out_of_order", odometry_.dropped()},
+                   {"maps_published", maps_published_}};
+  }
+  return out;
+}
+
+}  // namespace sensornet::robot_node

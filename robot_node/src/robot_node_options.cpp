@@ -1,0 +1,92 @@
+#include "sensornet/robot_node/robot_node_options.hpp"
+
+#include "sensornet/config/checks.hpp"
+#include "sensornet/config/config_node.hpp"
+#include "sensornet/config/dds_section.hpp"
+
+namespace sensornet::robot_node {
+namespace {
+
+using config::Check;
+using config::ConfigNode;
+
+Check<double> positive = config::positive;
+Check<double> non_negative = config::non_negative;
+
+using config::int_range;
+
+void read_slam(const ConfigNode& n, slam::FastSlamOptions& o) {
+  o.particles = n.get("particles", o.particles, int_range(1, 10000));
+  o.seed = n.get("seed", o.seed);
+  o.threads = n.get("threads", o.threads);
+  o.linear_update = n.get("linear_update", o.linear_update, positive);
+  o.angular_update = n.get("angular_update", o.angular_update, positive);
+  o.resample_threshold = n.get("resample_threshold", o.resample_threshold, config::in_range(0, 1));
+  o.min_match_score = n.get("min_match_score", o.min_match_score, config::in_range(0, 1));
+  o.proposal_linear = n.get("proposal_linear", o.proposal_linear, positive);
+  o.proposal_angular = n.get("proposal_angular", o.proposal_angular, positive);
+  o.match_from_sample = n.get("match_from_sample", o.match_from_sample);
+  o.use_sensor_maps = n.get("use_sensor_maps", o.use_sensor_maps);
+  o.sensor_evidence_weight =
+      n.get("sensor_evidence_weight", o.sensor_evidence_weight, non_negative);
+  const ConfigNode map = n["map"];
+  o.map.resolution = map.get("resolution", o.map.resolution, config::in_range(0.01, 1.0));
+  o.map.p_hit = map.get("p_hit", o.map.p_hit, config::in_range(0.5, 1.0));
+  o.map.p_miss = map.get("p_miss", o.map.p_miss, config::in_range(0.0, 0.5));
+  o.map.p_min = map.get("p_min", o.map.p_min, config::in_range(0.0, 0.5));
+  o.map.p_max = map.get("p_max", o.map.p_max, config::in_range(0.5, 1.0));
+  o.map.p_occupied = map.get("p_occupied", o.map.p_occupied, config::in_range(0.5, 1.0));
+  o.map.field_sigma = map.get("field_sigma", o.map.field_sigma, positive);
+  o.map.field_radius = map.get("field_radius", o.map.field_radius, int_range(1, 10));
+  const ConfigNode m = n["matcher"];
+  o.matcher.angular_search = m.get("angular_search", o.matcher.angular_search, non_negative);
+  o.matcher.angular_search_step =
+      m.get("angular_search_step", o.matcher.angular_search_step, positive);
+  o.matcher.linear_step = m.get("linear_step", o.matcher.linear_step, positive);
+  o.matcher.angular_step = m.get("angular_step", o.matcher.angular_step, positive);
+  o.matcher.refinements = m.get("refinements", o.matcher.refinements, int_range(0, 20));
+  o.matcher.max_evaluations =
+      m.get("max_evaluations", o.matcher.max_evaluations, int_range(1, 100000));
+  o.matcher.z_random = m.get("z_random", o.matcher.z_random, config::in_range(0.001, 0.999));
+  o.matcher.temperature = m.get("temperature", o.matcher.temperature, positive);
+  const ConfigNode mo = n["motion"];
+  o.motion.alpha1 = mo.get("alpha1", o.motion.alpha1, non_negative);
+  o.motion.alpha2 = mo.get("alpha2", o.motion.alpha2, non_negative);
+  o.motion.alpha3 = mo.get("alpha3", o.motion.alpha3, non_negative);
+  o.motion.alpha4 = mo.get("alpha4", o.motion.alpha4, non_negative);
+  const ConfigNode s = n["scan"];
+  o.scan.range_cutoff = s.get("range_cutoff", o.scan.range_cutoff, positive);
+  o.scan.range_min = s.get("range_min", o.scan.range_min, non_negative);
+  o.scan.match_decimation = s.get("match_decimation", o.scan.match_decimation, int_range(1, 100));
+  o.scan.correct_motion = s.get("correct_motion", o.scan.correct_motion);
+  o.scan.mounting = config::read_pose(s, "mounting", o.scan.mounting);
+}
+
+}  // namespace
+
+RobotNodeOptions parse_robot_node_options(const std::string& yaml, const std::string& source_name) {
+  const ConfigNode root = ConfigNode::load_string(yaml, source_name);
+  RobotNodeOptions o;
+  o.log_level = root.get("log_level", o.log_level);
+  read_slam(root["slam"], o.slam);
+  const ConfigNode live = root["live"];
+  o.live.robot_id = live.get("robot_id", o.live.robot_id);
+  o.live.dds = config::read_dds_section(root, o.live.dds);
+  o.live.map_rate_hz = live.get("map_rate_hz", o.live.map_rate_hz, config::in_range(0.01, 1.0));
+  o.live.pose_rate_hz = live.get("pose_rate_hz", o.live.pose_rate_hz, positive);
+  o.live.trajectory_rate_hz = live.get("trajectory_rate_hz", o.live.trajectory_rate_hz, positive);
+  o.live.status_rate_hz = live.get("status_rate_hz", o.live.status_rate_hz, positive);
+  root.reject_unknown();
+  try {
+    o.slam.validate();
+  } catch (const std::invalid_argument& e) {
+    throw config::ConfigError(source_name + ": " + e.what());
+  }
+  return o;
+}
+
+RobotNodeOptions load_robot_node_options(const std::filesystem::path& file) {
+  return parse_robot_node_options(config::read_config_text(file), file.string());
+}
+
+}  // namespace sensornet::robot_node

@@ -1,0 +1,274 @@
+// FusionDriver without DDS: plain messages in, on a message clock (seconds of log time);
+// malformed inputs are rejected, counted and named in the status, and the driver carries
+// on; steps, global maps and statuses fall due at the configured rates.
+
+#include "sensornet/fusion_server/fusion_driver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace sensornet::fusion_server {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kT0 = 1000.0;  // message time at start
+
+FusionServerOptions options() {
+  FusionServerOptions o;  // step 2 Hz, global map 1 Hz, status 1 Hz; no state or output dir
+  return o;
+}
+
+DriverSetup setup() {
+  DriverSetup s;
+  s.vendor = "none";
+  s.resume = false;
+  s.save_periodically = false;
+  return s;
+}
+
+OccupancyGrid grid(const std::string& id) {
+  OccupancyGrid g;
+  g.map_id = id;
+  g.resolution = 0.05;
+  g.width = 40;
+  g.height = 30;
+  g.origin = {-1.0, -0.75, 0.0};
+  g.data.assign(std::size_t{40} * 30, OccupancyGrid::kFree);
+  for (uint32_t x = 0; x < 40; ++x) g.data[x] = OccupancyGrid::kOccupied;  // a wall
+  return g;
+}
+
+uint64_t counter(const NodeStatus& st, const std::string& name) {
+  for (const Counter& c : st.counters)
+    if (c.name == name) return c.value;
+  ADD_FAILURE() << "no counter " << name;
+  return 0;
+}
+
+TEST(FusionDriver, StatusAtStartNamesNoErrorAndCountsNothing) {
+  FusionDriver d(options(), setup(), kT0);
+  EXPECT_EQ(d.next_due(), kT0);
+  const FusionOutputs out = d.tick(kT0, Time::from_seconds(kT0));
+  ASSERT_TRUE(out.status.has_value());
+  EXPECT_EQ(out.status->node_id, "fusion_server");
+  EXPECT_EQ(out.status->vendor, "none");
+  EXPECT_EQ(out.status->uptime_s, 0.0);
+  EXPECT_EQ(out.status->health, HealthLevel::kOk);
+  EXPECT_EQ(out.status->last_error, "");
+  EXPECT_EQ(out.status->header.stamp, Time::from_seconds(kT0));
+  EXPECT_EQ(counter(*out.status, "rejected_inputs"), 0U);
+  EXPECT_EQ(counter(*out.status, "sensors"), 0U);
+  EXPECT_FALSE(out.global_map.has_value());  // no robot map yet
+  EXPECT_TRUE(out.estimates.empty());
+}
+
+struct BadMap {
+  const char* what;
+  void (*spoil)(OccupancyGrid&);
+  const char* field;  // what the error must name
+};
+
+class FusionDriverBadMap : public ::testing::TestWithParam<BadMap> {};
+
+TEST_P(FusionDriverBadMap, IsRejectedNamedAndTheDriverCarriesOn) {
+  FusionDriver d(options(), setup(), kT0);
+  OccupancyGrid bad = grid("s1");
+  GetParam().spoil(bad);
+  d.on_local_map(bad, kT0);
+  EXPECT_EQ(d.rejected_inputs(), 1U);
+  EXPECT_EQ(d.core().sensors().count("s1"), 0U);  // never passed on
+  // The robot map gets the same checks.
+  OccupancyGrid bad_robot = grid("robot");
+  GetParam().spoil(bad_robot);
+  d.on_robot_map(bad_robot, kT0);
+  EXPECT_EQ(d.rejected_inputs(), 2U);
+  EXPECT_EQ(d.core().robot_map(), nullptr);
+  const FusionOutputs out = d.tick(kT0, Time::from_seconds(kT0));
+  ASSERT_TRUE(out.status.has_value());
+  EXPECT_EQ(out.status->health, HealthLevel::kWarn);
+  EXPECT_EQ(counter(*out.status, "rejected_inputs"), 2U);
+  EXPECT_NE(out.status->last_error.find("robot"), std::string::npos) << out.status->last_error;
+  EXPECT_NE(out.status->last_error.find(GetParam().field), std::string::npos)
+      << out.status->last_error;
+  // Good maps after it are taken.
+  d.on_local_map(grid("s1"), kT0 + 0.1);
+  d.on_robot_map(grid("robot"), kT0 + 0.1);
+  EXPECT_EQ(d.rejected_inputs(), 2U);
+  EXPECT_EQ(d.core().sensors().count("s1"), 1U);
+  ASSERT_NE(d.core().robot_map(), nullptr);
+  EXPECT_EQ(d.core().robot_map_version(), 1U);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Maps, FusionDriverBadMap,
+    ::testing::Values(
+        BadMap{"nan_resolution", [](OccupancyGrid& g) { g.resolution = kNaN; }, "resolution"},
+        BadMap{"zero_resolution", [](OccupancyGrid& g) { g.resolution = 0.0; }, "resolution"},
+        BadMap{"negative_resolution", [](OccupancyGrid& g) { g.resolution = -0.05; }, "resolution"},
+        BadMap{"inf_resolution",
+               [](OccupancyGrid& g) { g.resolution = std::numeric_limits<double>::infinity(); },
+               "resolution"},
+        BadMap{"nan_origin_x", [](OccupancyGrid& g) { g.origin.x = kNaN; }, "origin"},
+        BadMap{"inf_origin_y",
+               [](OccupancyGrid& g) { g.origin.y = -std::numeric_limits<double>::infinity(); },
+               "origin"},
+        BadMap{"nan_origin_theta", [](OccupancyGrid& g) { g.origin.theta = kNaN; }, "origin"},
+        BadMap{"cells_missing", [](OccupancyGrid& g) { g.data.pop_back(); }, "cells"},
+        BadMap{"zero_width", [](OccupancyGrid& g) { g.width = 0; }, "empty"}),
+    [](const auto& p) { return std::string(p.param.what); });
+
+TEST(FusionDriver, MapWithoutIdIsRejected) {
+  FusionDriver d(options(), setup(), kT0);
+  d.on_local_map(grid(""), kT0);
+  EXPECT_EQ(d.rejected_inputs(), 1U);
+  EXPECT_TRUE(d.core().sensors().empty());
+}
+
+TEST(FusionDriver, AnotherRobotsMapIsIgnoredNotRejected) {
+  FusionDriver d(options(), setup(), kT0);
+  d.on_robot_map(grid("other_robot"), kT0);
+  EXPECT_EQ(d.rejected_inputs(), 0U);
+  EXPECT_EQ(d.core().robot_map(), nullptr);
+}
+
+LaserScan scan(const std::string& id) {
+  LaserScan s;
+  s.header.stamp = Time::from_seconds(kT0);
+  s.sensor_id = id;
+  s.angle_min = -1.0F;
+  s.angle_increment = 0.01F;
+  s.range_min = 0.02F;
+  s.range_max = 5.6F;
+  s.ranges.assign(200, 2.0F);
+  return s;
+}
+
+TEST(FusionDriver, ScanChecks) {
+  FusionDriver d(options(), setup(), kT0);
+  LaserScan s = scan("s1");
+  s.ranges[17] = std::numeric_limits<float>::quiet_NaN();
+  d.on_scan(s, kT0);
+  EXPECT_EQ(d.rejected_inputs(), 1U);
+  const auto first = d.tick(kT0, Time::from_seconds(kT0));
+  ASSERT_TRUE(first.status.has_value());
+  EXPECT_NE(first.status->last_error.find("NaN"), std::string::npos) << first.status->last_error;
+  s = scan("s1");
+  s.angle_increment = 0.0F;
+  d.on_scan(s, kT0);
+  EXPECT_EQ(d.rejected_inputs(), 2U);
+  s = scan("s1");
+  s.intensities.assign(3, 1.0F);
+  d.on_scan(s, kT0);
+  EXPECT_EQ(d.rejected_inputs(), 3U);
+  d.on_scan(scan(""), kT0);
+  EXPECT_EQ(d.rejected_inputs(), 4U);
+  EXPECT_EQ(d.core().sensors().count("s1"), 0U);
+  // +-inf ranges are what sources write for no return: accepted.
+  s = scan("s1");
+  s.ranges[3] = std::numeric_limits<float>::infinity();
+  s.ranges[4] = -std::numeric_limits<float>::infinity();
+  d.on_scan(s, kT0);
+  EXPECT_EQ(d.rejected_inputs(), 4U);
+  ASSERT_EQ(d.core().sensors().count("s1"), 1U);
+  EXPECT_EQ(d.core().sensors().at("s1").scans, 1U);
+}
+
+TEST(FusionDriver, AbsurdButFiniteMapGeometryIsRejected) {
+  // A resolution of 1 km per cell or an origin a million km away is no sensor's local map;
+  // the driver must survive it, and should refuse it before the core sees it.
+  FusionDriver d(options(), setup(), kT0);
+  OccupancyGrid far = grid("s1");
+  far.origin.x = 1e9;
+  d.on_local_map(far, kT0);
+  OccupancyGrid coarse = grid("s2");
+  coarse.resolution = 1000.0;
+  d.on_local_map(coarse, kT0);
+  OccupancyGrid fine = grid("s3");
+  fine.resolution = 1e-9;
+  d.on_local_map(fine, kT0);
+  const auto out = d.tick(kT0, Time::from_seconds(kT0));  // survives
+  ASSERT_TRUE(out.status.has_value());
+  EXPECT_EQ(d.rejected_inputs(), 3U);
+  EXPECT_EQ(d.core().sensors().size(), 0U);
+}
+
+TEST(FusionDriver, StatusOfOtherRolesIsIgnored) {
+  FusionDriver d(options(), setup(), kT0);
+  NodeStatus st;
+  st.node_id = "robot_node";
+  st.role = "robot";
+  d.on_status(st, kT0);
+  EXPECT_TRUE(d.core().sensors().empty());
+  st.node_id = "";
+  st.role = "sensor";
+  d.on_status(st, kT0);
+  EXPECT_EQ(d.rejected_inputs(), 1U);
+}
+
+TEST(FusionDriver, StepsMapsAndStatusesFallDueAtTheirRatesInMessageTime) {
+  FusionServerOptions o = options();
+  o.server.step_rate_hz = 4.0;
+  o.server.global_map_rate_hz = 1.0;
+  o.server.status_rate_hz = 0.5;
+  FusionDriver d(o, setup(), kT0);
+  d.on_robot_map(grid("robot"), kT0);
+  // Ticking only when due (as a run over a recording does between messages): the due
+  // times are the step times, every 0.25 s.
+  std::vector<double> due;
+  int statuses = 0, maps = 0;
+  for (double t = d.next_due(); t <= kT0 + 10.0 + 1e-9; t = d.next_due()) {
+    due.push_back(t);
+    const FusionOutputs out = d.tick(t, Time::from_seconds(t));
+    if (out.status) {
+      ++statuses;
+      EXPECT_NEAR(std::fmod(t - kT0, 2.0), 0.0, 1e-9) << t;
+      EXPECT_DOUBLE_EQ(out.status->uptime_s, t - kT0);
+    }
+    if (out.global_map) {
+      ++maps;
+      EXPECT_EQ(out.global_map->header.stamp, Time::from_seconds(t));
+    }
+  }
+  ASSERT_EQ(due.size(), 41U);  // 0, 0.25, ..., 10 s
+  for (std::size_t i = 0; i < due.size(); ++i)
+    EXPECT_DOUBLE_EQ(due[i], kT0 + 0.25 * static_cast<double>(i));
+  EXPECT_EQ(statuses, 6);  // 0, 2, ..., 10 s
+  // The global map: once for the robot map; it does not change without a new robot map
+  // or estimate, so later due times publish nothing.
+  EXPECT_EQ(maps, 1);
+  // A new robot map: published at the next global-map time, not before.
+  d.on_robot_map(grid("robot"), kT0 + 10.1);
+  EXPECT_FALSE(d.tick(kT0 + 10.25, Time::from_seconds(kT0 + 10.25)).global_map.has_value());
+  EXPECT_FALSE(d.tick(kT0 + 10.75, Time::from_seconds(kT0 + 10.75)).global_map.has_value());
+  EXPECT_TRUE(d.tick(kT0 + 11.0, Time::from_seconds(kT0 + 11.0)).global_map.has_value());
+}
+
+TEST(FusionDriver, TicksBetweenDueTimesDoNothing) {
+  FusionDriver d(options(), setup(), kT0);
+  EXPECT_TRUE(d.tick(kT0, Time::from_seconds(kT0)).status.has_value());
+  EXPECT_EQ(d.next_due(), kT0 + 0.5);  // the next step (2 Hz)
+  for (double t = kT0 + 0.1; t < kT0 + 1.0 - 1e-9; t += 0.1) {
+    const FusionOutputs out = d.tick(t, Time::from_seconds(t));
+    EXPECT_FALSE(out.status.has_value()) << t - kT0;
+    EXPECT_FALSE(out.global_map.has_value());
+  }
+  EXPECT_TRUE(d.tick(kT0 + 1.0, Time::from_seconds(kT0 + 1.0)).status.has_value());
+}
+
+TEST(FusionDriver, FinishPublishesTheGlobalMapAndStatus) {
+  FusionDriver d(options(), setup(), kT0);
+  d.on_robot_map(grid("robot"), kT0);
+  const FusionOutputs out = d.finish(kT0 + 0.3, Time::from_seconds(kT0 + 0.3));
+  ASSERT_TRUE(out.global_map.has_value());
+  ASSERT_TRUE(out.status.has_value());
+  EXPECT_EQ(counter(*out.status, "robot_maps"), 1U);
+  EXPECT_EQ(counter(*out.status, "global_maps"), 1U);
+  EXPECT_EQ(d.save_error(), "");
+}
+
+}  // namespace
+}  // namespace sensornet::fusion_server

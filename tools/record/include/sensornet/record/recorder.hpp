@@ -1,0 +1,67 @@
+#pragma once
+// sensornet-record's work: a reader per selected topic, each sample re-encoded (the codec
+// reproduces the wire bytes exactly, tests/dds/cdr_test.cpp) into a recording::RecordingWriter with
+// the reception time as log time and the writer's source time as publish time.
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sensornet/dds/participant.hpp"
+#include "sensornet/recording/recording_format.hpp"
+#include "sensornet/recording/recording_writer.hpp"
+
+namespace sensornet::record {
+
+struct RecorderOptions {
+  std::filesystem::path output = "sensornet.mcap";
+  std::vector<std::string> topics;   // globs; empty: every system topic
+  std::vector<std::string> exclude;  // globs taken out of the selection
+  mcap::WriterOptions mcap;
+  mcap::SplitOptions split;
+  std::size_t queue_capacity = 8192;  // samples held per topic between spins
+  double flush_period_s = 2.0;        // a killed recorder loses at most this much
+};
+
+// The system topics `topics` and `exclude` select; throws std::invalid_argument naming a
+// pattern that selects nothing (a typo would otherwise record an empty file).
+std::vector<recording::TopicEntry> select_topics(const std::vector<std::string>& topics,
+                                                 const std::vector<std::string>& exclude);
+
+class Recorder {
+ public:
+  Recorder(dds::Participant& participant, RecorderOptions options);
+  ~Recorder();
+
+  // Runs the readers' callbacks (writes what arrived); flushes now and then.
+  void spin_once(std::chrono::steady_clock::duration timeout);
+  void close();
+
+  const std::vector<recording::TopicEntry>& topics() const { return topics_; }
+  uint64_t messages() const { return writer_.messages(); }
+  const std::map<std::string, uint64_t>& counts() const { return writer_.counts(); }
+  uint64_t dropped() const;  // samples the queues lost because writing fell behind
+  int32_t matched_writers() const;
+  const std::vector<std::filesystem::path>& files() const { return writer_.files(); }
+
+  struct Subscription {
+    virtual ~Subscription() = default;
+    virtual uint64_t dropped() const = 0;
+    virtual int32_t matched_writers() const = 0;
+  };
+
+ private:
+  dds::Participant& participant_;
+  RecorderOptions options_;
+  std::vector<recording::TopicEntry> topics_;
+  recording::RecordingWriter writer_;
+  std::vector<std::unique_ptr<Subscription>> subscriptions_;
+  std::chrono::steady_clock::time_point next_flush_;
+  uint64_t dropped_at_close_ = 0;
+};
+
+}  // namespace sensornet::record

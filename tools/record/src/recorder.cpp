@@ -1,0 +1,101 @@
+#include "sensornet/record/recorder.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <stdexcept>
+
+#include "sensornet/messages/cdr.hpp"
+
+namespace sensornet::record {
+namespace {
+
+template <class T>
+struct TypedSubscription final : Recorder::Subscription {
+  explicit TypedSubscription(dds::Reader<T> r) : reader(std::move(r)) {}
+  uint64_t dropped() const override { return reader.dropped(); }
+  int32_t matched_writers() const override { return reader.matched_writers(); }
+  dds::Reader<T> reader;
+};
+
+}  // namespace
+
+std::vector<recording::TopicEntry> select_topics(const std::vector<std::string>& topics,
+                                                 const std::vector<std::string>& exclude) {
+  for (const auto& p : topics) {
+    bool any = false;
+    for (const auto& t : recording::system_topics())
+      any = any || recording::topic_matches(p, t.name);
+    if (!any) throw std::invalid_argument("topic pattern '" + p + "' matches no sensornet topic");
+  }
+  std::vector<recording::TopicEntry> out;
+  for (const auto& t : recording::system_topics()) {
+    if (!recording::topic_matches_any(topics, t.name)) continue;
+    if (!exclude.empty() && recording::topic_matches_any(exclude, t.name)) continue;
+    out.push_back(t);
+  }
+  if (out.empty()) throw std::invalid_argument("the topic selection is empty");
+  return out;
+}
+
+Recorder::Recorder(dds::Participant& participant, RecorderOptions options)
+    : participant_(participant),
+      options_(std::move(options)),
+      topics_(select_topics(options_.topics, options_.exclude)),
+      writer_(options_.output, options_.mcap, options_.split),
+      next_flush_(std::chrono::steady_clock::now()) {
+  for (const recording::TopicEntry& t : topics_) {
+    subscriptions_.push_back(dds::visit_type(t.type, [&]<class T>() {
+      auto reader = participant_.create_reader<T>(t.name, dds::qos_settings(t.profile),
+                                                  {.queue_capacity = options_.queue_capacity});
+      reader.on_sample([this, &t](const dds::Sample<T>& s) {
+        const auto bytes = cdr::encode(s.data);
+        writer_.write_payload(
+            t.name, t.type, t.profile, bytes,
+            static_cast<uint64_t>(std::max<int64_t>(0, s.info.reception_timestamp_ns)),
+            static_cast<uint64_t>(std::max<int64_t>(0, s.info.source_timestamp_ns)));
+      });
+      return std::unique_ptr<Subscription>(
+          std::make_unique<TypedSubscription<T>>(std::move(reader)));
+    }));
+  }
+}
+
+Recorder::~Recorder() {
+  try {
+    close();
+  } catch (const std::exception& e) {
+    spdlog::error("closing the recording: {}", e.what());
+  }
+}
+
+void Recorder::spin_once(std::chrono::steady_clock::duration timeout) {
+  participant_.spin_once(timeout);
+  const auto now = std::chrono::steady_clock::now();
+  if (now >= next_flush_) {
+    next_flush_ = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(options_.flush_period_s));
+    writer_.flush();
+  }
+}
+
+void Recorder::close() {
+  if (subscriptions_.empty()) return;
+  participant_.spin_once(std::chrono::milliseconds(0));  // what already arrived
+  dropped_at_close_ = dropped();
+  subscriptions_.clear();  // no more deliveries
+  writer_.close();
+}
+
+uint64_t Recorder::dropped() const {
+  uint64_t n = dropped_at_close_;
+  for (const auto& s : subscriptions_) n += s->dropped();
+  return n;
+}
+
+int32_t Recorder::matched_writers() const {
+  int32_t n = 0;
+  for (const auto& s : subscriptions_) n += s->matched_writers();
+  return n;
+}
+
+}  // namespace sensornet::record
