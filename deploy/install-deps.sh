@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   # toolchain
-  build-essential cmake ninja-build pkg-config git ca-certificates
+  build-essential cmake ninja-build pkg-config git ca-certificates ccache
   # DDS: Fast DDS 2.9 (+ fastddsgen on OpenJDK) and Cyclone DDS 0.10 (C API, idlc, ddsperf)
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
   cyclonedds-dev cyclonedds-tools

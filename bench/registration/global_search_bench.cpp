@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
   std::string data = SENSORNET_DATA_DIR;
   app.add_option("--rounds", rounds, "rounds over the 20 poses (median over all searches)");
   app.add_flag("--quick", quick, "2 poses, 1 round (keeps the bench building and running)");
-  app.add_option("--data", data, "shared data directory");
+  app.add_option("--data", data, "the data directory (default: the repository's data/)");
   CLI11_PARSE(app, argc, argv);
   const std::string log = data + "/carmen/intel-corrected.log.gz";
 

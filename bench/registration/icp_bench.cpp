@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
   double pcl_distance = 5.0;
   int pcl_iterations = PclIcpOptions{}.max_iterations;
   bool quick = false;
-  cli.add_option("--data", data, "shared data folder (holds icp/laserazosSM3.log.gz)");
+  cli.add_option("--data", data, "the data directory (holds icp/laserazosSM3.log.gz)");
   cli.add_option("--stride", stride, "every stride-th scan (1: all 778)")
       ->check(CLI::PositiveNumber);
   cli.add_option("--trials", trials, "trials per scan (100: the full protocol)")

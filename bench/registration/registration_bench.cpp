@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "sensor i's lidar noise is seeded with seed + i");
   app.add_flag("--quick", quick, "3 sensors, 1 round (keeps the bench building and running)");
-  app.add_option("--data", data, "shared data directory");
+  app.add_option("--data", data, "the data directory (default: the repository's data/)");
   CLI11_PARSE(app, argc, argv);
   if (quick) sensors = 3, rounds = 1;
   const std::string log = data + "/carmen/intel-corrected.log.gz";

@@ -68,11 +68,8 @@ class FusionServerLive : public ::testing::TestWithParam<dds::Vendor> {
            ("sensornet-fusion-live-" + std::to_string(domain_.id()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
-    dds::ParticipantOptions po;
-    po.vendor = dds::other(GetParam());  // the test reads on the other vendor
-    po.domain_id = domain_.id();
-    po.transport = dds::TransportOptions::loopback();
-    participant_.emplace(po);
+    // The test reads on the other vendor.
+    participant_.emplace(testing::loopback_options(dds::other(GetParam()), domain_.id()));
   }
 
   std::string fusion_config(const std::string& name = "fusion.yaml") {

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # A clone works on its own: copies the tracked tree (with the working tree's changes) to
-# WORK/sensornet, where nothing is beside it, configures it as `make` does, builds a
-# benchmark that reads the repository's data/ and runs its quick check, and asks the demo's
-# topology where its world data is. Usage: self_contained.sh REPO WORK
+# WORK/sensornet, where nothing is beside it, configures it as `make` does, checks that its
+# build reads the copy's data/ (and nothing outside the copy), runs BENCH's quick check on
+# the copy's data/, and asks the demo's topology where its world data is.
+# Usage: self_contained.sh REPO WORK BENCH (this build's sensornet-global-search-bench)
 set -euo pipefail
-repo=$1 work=$2
+repo=$1 work=$2 bench=$3
 rm -rf "$work"
 mkdir -p "$work/sensornet"
 copy=$work/sensornet
@@ -20,10 +21,13 @@ case "$data" in "$copy"/data/*) ;; *) echo "self_contained: the demo's data is $
 
 cmake -S "$copy" -B "$work/build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSENSORNET_WERROR=ON \
   > "$work/configure.log" 2>&1 || { cat "$work/configure.log"; exit 1; }
-grep -q "SENSORNET_DATA_DIR:.*=$copy/data\$" "$work/build/CMakeCache.txt" 2> /dev/null ||
-  grep -q "$copy/data" "$work/build/build.ninja" ||
+# Every compile definition of a data path names the copy's data/.
+grep -qF -- "-DSENSORNET_DATA_DIR=\\\"$copy/data\\\"" "$work/build/build.ninja" ||
   { echo "self_contained: the build does not read $copy/data" >&2; exit 1; }
-cmake --build "$work/build" --target sensornet-global-search-bench -j "${SENSORNET_SELF_CONTAINED_JOBS:-1}"
-bench=$(find "$work/build" -name sensornet-global-search-bench -type f -perm -u+x | head -n 1)
-"$bench" --quick
-echo "self_contained: a copy with nothing beside it configured, built and read its data/"
+if grep -o -- '-DSENSORNET_[A-Z_]*DIR=[^ ]*' "$work/build/build.ninja" | grep -v -- "$work/" | grep -q .; then
+  echo "self_contained: a build path outside the copy:" >&2
+  grep -o -- '-DSENSORNET_[A-Z_]*DIR=[^ ]*' "$work/build/build.ninja" | grep -v -- "$work/" | sort -u >&2
+  exit 1
+fi
+"$bench" --quick --data "$copy/data"
+echo "self_contained: a copy with nothing beside it configured, and its data/ is complete"
