@@ -1,4 +1,5 @@
-# Trajectory evaluation (ATE after rigid 2D alignment, RPE of Kümmerle et al. 2009).
+# Trajectory evaluation (ATE after rigid 2D alignment, RPE of Kümmerle et al. 2009, and
+# their benchmark's metric over its relations files).
 # The library has no DDS; the binary is a thin CLI over it.
 find_package(nlohmann_json REQUIRED)
 
@@ -6,7 +7,8 @@ add_library(sensornet_eval STATIC
   src/trajectory.cpp
   src/association.cpp
   src/metrics.cpp
-  src/evaluate.cpp)
+  src/evaluate.cpp
+  src/relations.cpp)
 target_include_directories(sensornet_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(sensornet_eval PUBLIC cxx_std_20)
 target_link_libraries(sensornet_eval PUBLIC nlohmann_json::nlohmann_json

@@ -2,6 +2,10 @@
 //   sensornet-eval traj EST REF [--json FILE] [--k 1,10,50] [--by-order] [--tolerance S]
 // prints the pairing, ATE after the best rigid 2D alignment (RMSE/mean/median/max,
 // heading RMSE) and RPE per k; optionally writes the same as JSON ("-" for stdout).
+//   sensornet-eval relations TRAJ RELATIONS [--tolerance S] [--json FILE]
+// scores TRAJ against a relations file of the SLAM benchmark of Kümmerle et al. 2009
+// (data/benchmark/*.relations): relations used and skipped, mean ± sample std of the
+// absolute and squared translational and rotational errors, min, max.
 // Exit 0 on success, 2 on bad input (the message names the file and line), 1 otherwise.
 
 #include <spdlog/spdlog.h>
@@ -10,18 +14,35 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "sensornet/app/logging.hpp"
 #include "sensornet/eval/evaluate.hpp"
+#include "sensornet/eval/relations.hpp"
 #include "sensornet/eval/trajectory.hpp"
 #include "sensornet/version.hpp"
 
 namespace {
 
 constexpr int kBadInput = 2;
+
+// Writes `j` to `json` ("-": stdout; "": nowhere).
+void write_json(const nlohmann::json& j, const std::string& json) {
+  if (json.empty()) return;
+  const std::string text = j.dump(2) + "\n";
+  if (json == "-") {
+    std::fputs(text.c_str(), stdout);
+    return;
+  }
+  std::ofstream out(json);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + json);
+  spdlog::info("wrote {}", json);
+}
 
 int run_traj(const std::string& est_file, const std::string& ref_file, const std::string& json,
              const sensornet::eval::EvalOptions& options) {
@@ -31,18 +52,19 @@ int run_traj(const std::string& est_file, const std::string& ref_file, const std
   const TrajEvaluation evaluation = evaluate(est, ref, options);
   if (!evaluation.association.notice.empty()) spdlog::warn("{}", evaluation.association.notice);
   std::fputs(format_report(evaluation).c_str(), stdout);
-  if (!json.empty()) {
-    const std::string text = to_json(evaluation).dump(2) + "\n";
-    if (json == "-") {
-      std::fputs(text.c_str(), stdout);
-    } else {
-      std::ofstream out(json);
-      out << text;
-      out.close();
-      if (!out) throw std::runtime_error("cannot write " + json);
-      spdlog::info("wrote {}", json);
-    }
-  }
+  write_json(to_json(evaluation), json);
+  return 0;
+}
+
+int run_relations(const std::string& traj_file, const std::string& relations_file,
+                  const std::string& json, const sensornet::eval::RelationsOptions& options) {
+  using namespace sensornet::eval;
+  const Trajectory trajectory = read_trajectory(traj_file);
+  const Relations relations = read_relations(relations_file);
+  const RelationsEvaluation evaluation = evaluate_relations(trajectory, relations, options);
+  if (!evaluation.notice.empty()) spdlog::warn("{}", evaluation.notice);
+  std::fputs(format_report(evaluation).c_str(), stdout);
+  write_json(to_json(evaluation), json);
   return 0;
 }
 
@@ -50,7 +72,9 @@ int run_traj(const std::string& est_file, const std::string& ref_file, const std
 
 int main(int argc, char** argv) {
   using namespace sensornet;
-  CLI::App cli{"Score trajectories against a reference (ATE after rigid 2D alignment, RPE)"};
+  CLI::App cli{
+      "Score trajectories against a reference (ATE after rigid 2D alignment, RPE) or against "
+      "the relations of the SLAM benchmark"};
   cli.set_version_flag("--version", std::string("sensornet ") + kVersion);
   cli.require_subcommand(1);
   std::string log_level = "info";
@@ -75,6 +99,24 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
 
+  CLI::App* relations = cli.add_subcommand(
+      "relations",
+      "TRAJ against a relations file of the SLAM benchmark (Kuemmerle et al. 2009): lines "
+      "`t1 t2 x y z roll pitch yaw`, the pose at t2 in the frame of the pose at t1");
+  std::string traj_file;
+  std::string relations_file;
+  std::string relations_json;
+  eval::RelationsOptions relations_options;
+  relations->add_option("TRAJ", traj_file, "trajectory, `timestamp x y theta` lines")->required();
+  relations->add_option("RELATIONS", relations_file, "relations file")->required();
+  relations
+      ->add_option("--tolerance", relations_options.tolerance,
+                   "s: a relation is scored only with a pose this close to t1 and to t2")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  relations->add_option("--json", relations_json,
+                        "also write the results as JSON to FILE (- for stdout)");
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -89,8 +131,14 @@ int main(int argc, char** argv) {
   }
   try {
     if (*traj) return run_traj(est_file, ref_file, json, options);
+    if (*relations) {
+      return run_relations(traj_file, relations_file, relations_json, relations_options);
+    }
     return kBadInput;
   } catch (const eval::TrajectoryFileError& e) {
+    spdlog::error("{}", e.what());
+    return kBadInput;
+  } catch (const eval::RelationsFileError& e) {
     spdlog::error("{}", e.what());
     return kBadInput;
   } catch (const std::invalid_argument& e) {

@@ -1,43 +1,19 @@
 #include "sensornet/eval/trajectory.hpp"
 
 #include <array>
-#include <charconv>
-#include <cmath>
 #include <fstream>
 #include <string_view>
-#include <system_error>
 #include <utility>
 
+#include "text_fields.hpp"
+
 namespace sensornet::eval {
-namespace {
-
-std::string located(const std::string& file, std::size_t line, const std::string& message) {
-  return line == 0 ? file + ": " + message : file + ":" + std::to_string(line) + ": " + message;
-}
-
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
-
-// Splits on whitespace, at most `max` fields (the rest is ignored); returns the count.
-template <std::size_t N>
-std::size_t split_fields(std::string_view text, std::array<std::string_view, N>& fields) {
-  std::size_t count = 0;
-  std::size_t i = 0;
-  while (i < text.size()) {
-    while (i < text.size() && is_space(text[i])) ++i;
-    if (i == text.size()) break;
-    const std::size_t start = i;
-    while (i < text.size() && !is_space(text[i])) ++i;
-    if (count < N) fields[count] = text.substr(start, i - start);
-    ++count;
-  }
-  return count;
-}
-
-}  // namespace
 
 TrajectoryFileError::TrajectoryFileError(std::string file, std::size_t line,
                                          const std::string& message)
-    : std::runtime_error(located(file, line, message)), file_(std::move(file)), line_(line) {}
+    : std::runtime_error(detail::located(file, line, message)),
+      file_(std::move(file)),
+      line_(line) {}
 
 Trajectory parse_trajectory(std::istream& in, const std::string& name) {
   static constexpr std::array<const char*, 4> kFieldNames{"timestamp", "x", "y", "theta"};
@@ -47,12 +23,8 @@ Trajectory parse_trajectory(std::istream& in, const std::string& name) {
   std::size_t line_number = 0;
   while (std::getline(in, text)) {
     ++line_number;
-    std::string_view line(text);
-    if (const auto hash = line.find('#'); hash != std::string_view::npos) {
-      line = line.substr(0, hash);
-    }
     std::array<std::string_view, 4> fields;
-    const std::size_t count = split_fields(line, fields);
+    const std::size_t count = detail::split_fields(detail::strip_comment(text), fields);
     if (count == 0) continue;
     if (count < fields.size()) {
       throw TrajectoryFileError(
@@ -62,9 +34,7 @@ Trajectory parse_trajectory(std::istream& in, const std::string& name) {
     std::array<double, 4> values{};
     for (std::size_t f = 0; f < fields.size(); ++f) {
       const std::string_view field = fields[f];
-      const char* end = field.data() + field.size();
-      const auto [ptr, ec] = std::from_chars(field.data(), end, values[f]);
-      if (ec != std::errc{} || ptr != end || !std::isfinite(values[f])) {
+      if (!detail::parse_finite(field, values[f])) {
         throw TrajectoryFileError(name, line_number,
                                   std::string("field ") + std::to_string(f + 1) + " (" +
                                       kFieldNames[f] + ") is not a finite number: '" +
