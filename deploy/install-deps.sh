@@ -12,6 +12,8 @@ PACKAGES=(
   # common libraries
   libeigen3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libzstd-dev liblz4-dev zlib1g-dev
+  # pose graph optimisation (common/pose_graph, Ceres 2.1; not on the sensor-only Pi build)
+  libceres-dev
   # registration baseline (fusion_server's alternate ICP backend)
   libpcl-dev
   # map files (tools only; sensor_node does not link it)

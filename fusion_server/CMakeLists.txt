@@ -1,5 +1,5 @@
-# Registration (no DDS): global search, then ICP refinement; PCL's as an alternate backend.
-add_subdirectory(registration)
+# sensornet_registration (global search, ICP; PCL's as an alternate backend) is in
+# common/registration, so robot_node can use it too.
 # sensornet_fusion (no DDS): quality gate, registry, triggers, joining, persisted state.
 add_subdirectory(fusion)
 

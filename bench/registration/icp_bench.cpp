@@ -11,7 +11,7 @@
 //   pcl-icp           PCL IterativeClosestPoint, 2D solver (TransformationEstimation2D)
 //   pcl-icp-plane     PCL IterativeClosestPointWithNormals, point-to-plane LM over x, y, yaw
 //   pcl-gicp          PCL GeneralizedIterativeClosestPoint, plane-to-plane covariances
-// (see fusion_server/registration/include/sensornet/registration/pcl_icp.hpp).
+// (see common/registration/include/sensornet/registration/pcl_icp.hpp).
 //
 // Default: every scan x 10 trials (7,780 trials per backend; all four backends take
 // about 50 ms per trial together, so the full protocol, --trials 100 = 77,800 trials, is

@@ -1,4 +1,4 @@
-# Registration (fusion_server/registration): ICP refinement, the global search, and PCL's
+# Registration (common/registration): ICP refinement, the global search, and PCL's
 # backend where PCL was found. The csm protocol tests read SENSORNET_DATA_DIR/icp.
 sensornet_test(icp_test point_grid_index_test.cpp icp_synthetic_test.cpp icp_csm_protocol_test.cpp)
 find_package(ZLIB REQUIRED)
