@@ -1,5 +1,6 @@
 #include "offline_run.hpp"
 
+#include <spdlog/spdlog.h>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -7,6 +8,7 @@
 
 #include "process_usage.hpp"
 #include "sensornet/logs/carmen_reader.hpp"
+#include "sensornet/robot_node/carmen_input.hpp"
 #include "sensornet/version.hpp"
 #include "slam_outputs.hpp"
 
@@ -19,20 +21,33 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
   const double cpu0 = cpu_seconds();
   logs::ReaderOptions ro;
   ro.sensor_id = "robot";
-  ro.read_odometry = false;  // FLASER lines carry the odometry pose of each scan
-  logs::CarmenReader reader(log, ro);
-  slam::FastSlam slam(options);
-  while (auto rec = reader.next_scan()) {
-    slam.add_scan(rec->scan, rec->odom_pose);
-    if (progress && slam.stats().scans % 25 == 0)
-      progress(reader.progress().fraction(), slam.stats());
+  ro.read_params = true;  // the laser's mounting offset
+  // The whole log in memory: a few MB of text (the 2 691 s Intel log: 13 631 scans), and
+  // the mounting and odometry interpolation need to see all of it first.
+  const logs::ScanLog carmen = logs::read_log(log, ro);
+  if (carmen.scans.empty()) throw std::runtime_error(log.string() + ": no laser scans in the log");
+  if (!carmen.stats.stream_error.empty()) {
+    spdlog::warn("{} (kept the {} scans before it)", carmen.stats.stream_error,
+                 carmen.scans.size());
   }
-  if (slam.stats().scans == 0)
-    throw std::runtime_error(log.string() + ": no laser scans in the log");
-  if (!reader.stats().stream_error.empty()) {
-    std::fprintf(stderr, "warning: %s (kept the %llu scans before it)\n",
-                 reader.stats().stream_error.c_str(),
-                 static_cast<unsigned long long>(slam.stats().scans));
+  if (carmen.stats.malformed > 0) {
+    spdlog::warn("{}: {} malformed lines skipped; first: {}", log.string(), carmen.stats.malformed,
+                 carmen.stats.first_error);
+  }
+  slam::FastSlamOptions slam_options = options;
+  const CarmenInput input = prepare_carmen_input(carmen, options.scan.mounting);
+  slam_options.scan.mounting = input.mounting;
+  spdlog::info(
+      "{}: {} scans, {} odometry lines; odometry at scan time: {} interpolated, {} from the scan "
+      "line; laser mounting ({}) x {:.3f} y {:.3f} theta {:.4f}",
+      log.string(), carmen.scans.size(), carmen.odometry.size(), input.interpolated,
+      input.from_scan_line, input.mounting_source, input.mounting.x, input.mounting.y,
+      input.mounting.theta);
+  slam::FastSlam slam(slam_options);
+  for (std::size_t i = 0; i < carmen.scans.size(); ++i) {
+    slam.add_scan(carmen.scans[i].scan, input.odometry[i]);
+    if (progress && slam.stats().scans % 25 == 0)
+      progress(static_cast<double>(i + 1) / static_cast<double>(carmen.scans.size()), slam.stats());
   }
   if (progress) progress(1.0, slam.stats());
 
@@ -44,7 +59,7 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   r.cpu_time_s = cpu_seconds() - cpu0;
   r.peak_rss_mb = peak_rss_mb();
-  r.timestamps_unique = reader.timestamps_increasing();
+  r.timestamps_unique = carmen.timestamps_increasing;
   nlohmann::json j;
   j["version"] = kVersion;
   j["log"] = log.string();
@@ -55,6 +70,9 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
   j["cpu_time_s"] = r.cpu_time_s;
   j["peak_rss_mb"] = r.peak_rss_mb;
   j["threads"] = options.threads;
+  j["mounting"] = {input.mounting.x, input.mounting.y, input.mounting.theta};
+  j["mounting_source"] = input.mounting_source;
+  j["odometry_interpolated"] = input.interpolated;
   j["timestamps_increasing"] = r.timestamps_unique;
   std::ofstream(out_dir / "stats.json") << j.dump(2) << '\n';
   return r;

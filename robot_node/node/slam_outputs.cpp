@@ -1,7 +1,9 @@
 #include "slam_outputs.hpp"
 
+#include <fmt/format.h>
 #include <fstream>
-#include <iomanip>
+
+#include <stdexcept>
 
 #include "sensornet/mapping/map_io.hpp"
 #include "sensornet/mapping/map_render.hpp"
@@ -13,11 +15,14 @@ void write_slam_outputs(const std::filesystem::path& out_dir, const slam::FastSl
   std::filesystem::create_directories(out_dir);
   {
     std::ofstream traj(out_dir / "trajectory.txt");
-    traj << std::setprecision(9);
+    // Stamps to the microsecond whatever their size (Unix times need 16 digits), poses
+    // to 0.1 um and 1 urad.
     for (const auto& p : slam.trajectory()) {
-      traj << p.stamp.seconds() << ' ' << p.pose.x << ' ' << p.pose.y << ' ' << p.pose.theta
-           << '\n';
+      traj << fmt::format("{:.6f} {:.7f} {:.7f} {:.7f}\n", p.stamp.seconds(), p.pose.x, p.pose.y,
+                          p.pose.theta);
     }
+    traj.close();
+    if (!traj) throw std::runtime_error("cannot write " + (out_dir / "trajectory.txt").string());
   }
   OccupancyGrid map = slam.map();
   map.map_id = map_id;
@@ -32,6 +37,8 @@ void add_slam_stats(nlohmann::json& j, const slam::FastSlam& slam) {
   j["steps"] = stats.steps;
   j["resamplings"] = stats.resamplings;
   j["match_failures"] = stats.match_failures;
+  j["tracked"] = stats.tracked;
+  j["tracking_failures"] = stats.tracking_failures;
   j["match_evaluations"] = stats.match_evaluations;
   j["last_neff"] = stats.last_neff;
   j["mean_match_score"] = stats.mean_match_score;

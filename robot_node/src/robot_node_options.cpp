@@ -26,6 +26,7 @@ void read_slam(const ConfigNode& n, slam::FastSlamOptions& o) {
   o.proposal_linear = n.get("proposal_linear", o.proposal_linear, positive);
   o.proposal_angular = n.get("proposal_angular", o.proposal_angular, positive);
   o.match_from_sample = n.get("match_from_sample", o.match_from_sample);
+  o.track_scans = n.get("track_scans", o.track_scans);
   o.use_sensor_maps = n.get("use_sensor_maps", o.use_sensor_maps);
   o.sensor_evidence_weight =
       n.get("sensor_evidence_weight", o.sensor_evidence_weight, non_negative);

@@ -515,3 +515,50 @@ TEST(LogsCarmenReaderHostOrder, TheCsmLogReadsAll778Scans) {
 
 }  // namespace
 }  // namespace sensornet::logs
+
+namespace sensornet::logs {
+namespace {
+
+TEST(LogsParse, ParamLinesOnlyWhenAsked) {
+  const std::string line =
+      "PARAM robot_frontlaser_offset -0.04 1071078718.462495 merci 1071078718.4";
+  EXPECT_FALSE(parse_line(line).has_value());  // skipped by default, as before
+  ReaderOptions options;
+  options.read_params = true;
+  const auto entry = parse_line(line, options);
+  ASSERT_TRUE(entry && std::holds_alternative<ParamRecord>(*entry));
+  const auto& p = std::get<ParamRecord>(*entry);
+  EXPECT_EQ(p.name, "robot_frontlaser_offset");
+  EXPECT_EQ(p.value, "-0.04");
+  EXPECT_DOUBLE_EQ(p.timestamp, 1071078718.462495);
+  // Old logs have no time fields; a PARAM without a value is malformed.
+  const auto bare = parse_line("PARAM robot_use_laser on", options);
+  ASSERT_TRUE(bare && std::holds_alternative<ParamRecord>(*bare));
+  EXPECT_EQ(std::get<ParamRecord>(*bare).value, "on");
+  EXPECT_THROW(parse_line("PARAM lonely", options), std::runtime_error);
+}
+
+TEST(LogsRead, RawBenchmarkLogsKeepOdometryParamsAndUnixStamps) {
+  ReaderOptions options;
+  options.read_params = true;
+  const ScanLog fr =
+      read_log(carmen_dir().parent_path() / "benchmark" / "fr079-raw.log.gz", options);
+  EXPECT_EQ(fr.scans.size(), 4934U);
+  EXPECT_EQ(fr.odometry.size(), 8951U);
+  EXPECT_EQ(fr.params.size(), 187U);
+  EXPECT_EQ(fr.stats.malformed, 0U);
+  EXPECT_EQ(fr.scans.front().scan.ranges.size(), 360U);
+  const ScanLog intel = read_log(carmen_dir().parent_path() / "benchmark" / "intel-raw.log.gz");
+  EXPECT_EQ(intel.scans.size(), 13631U);
+  EXPECT_EQ(intel.odometry.size(), 26915U);
+  // Unix time to the microsecond survives (a double holds 976052905.167303 exactly enough).
+  bool found = false;
+  for (const auto& s : intel.scans) {
+    if (std::fabs(s.timestamp - 976052905.167303) < 5e-7) found = true;
+  }
+  EXPECT_TRUE(found);
+  EXPECT_NEAR(intel.scans.front().scan.header.stamp.seconds(), intel.scans.front().timestamp, 1e-6);
+}
+
+}  // namespace
+}  // namespace sensornet::logs

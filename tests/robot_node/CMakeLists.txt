@@ -36,3 +36,32 @@ add_dependencies(robot_node_offline_test robot_node sensornet_no_network)
 
 sensornet_test(odometry_buffer_test odometry_buffer_test.cpp)
 target_link_libraries(odometry_buffer_test PRIVATE sensornet_robot_node)
+
+sensornet_test(carmen_input_test carmen_input_test.cpp)
+target_link_libraries(carmen_input_test PRIVATE sensornet_robot_node)
+
+# The SLAM benchmark (Kümmerle et al. 2009) as regression guards, not as the benchmark
+# (bench/slam/ and docs/benchmarks.md hold that). Bounds: a few times the figures measured
+# when they were set (docs/benchmarks.md), far below what the filter scored before
+# (Intel 0.776 m, FR079 2.133 m): they catch a broken filter, not a 1 cm drift.
+set(SENSORNET_BENCHMARK_DIR "${SENSORNET_DATA_DIR}/benchmark")
+set(_eval "$<TARGET_FILE:sensornet-eval>")
+set(_robot "$<TARGET_FILE:robot_node>")
+set(_out "${CMAKE_CURRENT_BINARY_DIR}/benchmark")
+set(_bound_intel 0.5)  # front end alone: 0.163 (seed 1), 0.204 (seed 2)
+set(_bound_fr079 1.5)  # front end alone: 0.550, 0.952
+foreach(log intel fr079)
+  add_test(NAME robot_node.benchmark_${log}
+    COMMAND sh -c "rm -rf '${_out}/${log}' && '${_robot}' --carmen '${SENSORNET_BENCHMARK_DIR}/${log}-raw.log.gz' --out '${_out}/${log}' --quiet --log-level warn && '${_eval}' relations '${_out}/${log}/trajectory.txt' '${SENSORNET_BENCHMARK_DIR}/${log}.relations' --min-used 1000 --max-trans ${_bound_${log}} --max-rot 5")
+  set_tests_properties(robot_node.benchmark_${log} PROPERTIES TIMEOUT 300)
+endforeach()
+
+# CARMEN variants on slices of the raw logs (the first 3000 lines: ~1000 scans, ~200 s):
+# - Unix timestamps written to the microsecond: scored against the benchmark's relations,
+#   which name scans by their 16-digit stamps (with 6 significant digits none would match);
+# - a FLASER-only log (no ODOM lines: the odometry inside each FLASER line) gives the same
+#   relations as the log with its ODOM lines when those cannot be used (Intel's stamps);
+# - the same bytes for 1 and 2 worker threads.
+add_test(NAME robot_node.carmen_variants
+  COMMAND sh -c "set -e; d='${_out}/slices'; rm -rf \"$d\"; mkdir -p \"$d\"; gzip -dc '${SENSORNET_BENCHMARK_DIR}/intel-raw.log.gz' | head -n 3000 > \"$d/intel.log\"; grep -v '^ODOM' \"$d/intel.log\" > \"$d/intel-flaser.log\"; gzip -dc '${SENSORNET_BENCHMARK_DIR}/fr079-raw.log.gz' | head -n 3000 > \"$d/fr079.log\"; for v in intel intel-flaser fr079; do '${_robot}' --carmen \"$d/$v.log\" --out \"$d/$v\" --threads 1 --quiet --log-level warn; done; '${_robot}' --carmen \"$d/fr079.log\" --out \"$d/fr079-2\" --threads 2 --quiet --log-level warn; cmp \"$d/fr079/trajectory.txt\" \"$d/fr079-2/trajectory.txt\"; cmp \"$d/intel/trajectory.txt\" \"$d/intel-flaser/trajectory.txt\"; '${_eval}' relations \"$d/intel/trajectory.txt\" '${SENSORNET_BENCHMARK_DIR}/intel.relations' --min-used 20 --max-trans 0.1; '${_eval}' relations \"$d/fr079/trajectory.txt\" '${SENSORNET_BENCHMARK_DIR}/fr079.relations' --min-used 20 --max-trans 0.1")
+set_tests_properties(robot_node.carmen_variants PROPERTIES TIMEOUT 300)

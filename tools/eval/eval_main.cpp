@@ -3,6 +3,7 @@
 // prints the pairing, ATE after the best rigid 2D alignment (RMSE/mean/median/max,
 // heading RMSE) and RPE per k; optionally writes the same as JSON ("-" for stdout).
 //   sensornet-eval relations TRAJ RELATIONS [--tolerance S] [--json FILE]
+//                            [--max-trans M] [--max-rot DEG] [--min-used N]
 // scores TRAJ against a relations file of the SLAM benchmark of Kümmerle et al. 2009
 // (data/benchmark/*.relations): relations used and skipped, mean ± sample std of the
 // absolute and squared translational and rotational errors, min, max.
@@ -56,8 +57,16 @@ int run_traj(const std::string& est_file, const std::string& ref_file, const std
   return 0;
 }
 
+// Regression guards for tests and CI: exit 1 when a figure is worse than stated.
+struct RelationsBounds {
+  double max_trans = 0.0;  // m, mean absolute translational error; 0: no bound
+  double max_rot = 0.0;    // deg, mean absolute rotational error; 0: no bound
+  std::size_t min_used = 0;
+};
+
 int run_relations(const std::string& traj_file, const std::string& relations_file,
-                  const std::string& json, const sensornet::eval::RelationsOptions& options) {
+                  const std::string& json, const sensornet::eval::RelationsOptions& options,
+                  const RelationsBounds& bounds) {
   using namespace sensornet::eval;
   const Trajectory trajectory = read_trajectory(traj_file);
   const Relations relations = read_relations(relations_file);
@@ -65,7 +74,23 @@ int run_relations(const std::string& traj_file, const std::string& relations_fil
   if (!evaluation.notice.empty()) spdlog::warn("{}", evaluation.notice);
   std::fputs(format_report(evaluation).c_str(), stdout);
   write_json(to_json(evaluation), json);
-  return 0;
+  int rc = 0;
+  if (bounds.max_trans > 0.0 && !(evaluation.trans.abs_mean <= bounds.max_trans)) {
+    spdlog::error("mean translational error {:.4f} m is above the bound {:.4f} m",
+                  evaluation.trans.abs_mean, bounds.max_trans);
+    rc = 1;
+  }
+  if (bounds.max_rot > 0.0 && !(evaluation.rot.abs_mean <= bounds.max_rot)) {
+    spdlog::error("mean rotational error {:.3f} deg is above the bound {:.3f} deg",
+                  evaluation.rot.abs_mean, bounds.max_rot);
+    rc = 1;
+  }
+  if (evaluation.errors.size() < bounds.min_used) {
+    spdlog::error("{} relations used, fewer than the {} required", evaluation.errors.size(),
+                  bounds.min_used);
+    rc = 1;
+  }
+  return rc;
 }
 
 }  // namespace
@@ -116,6 +141,17 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   relations->add_option("--json", relations_json,
                         "also write the results as JSON to FILE (- for stdout)");
+  RelationsBounds bounds;
+  relations
+      ->add_option("--max-trans", bounds.max_trans,
+                   "m: exit 1 if the mean absolute translational error is above this")
+      ->check(CLI::NonNegativeNumber);
+  relations
+      ->add_option("--max-rot", bounds.max_rot,
+                   "deg: exit 1 if the mean absolute rotational error is above this")
+      ->check(CLI::NonNegativeNumber);
+  relations->add_option("--min-used", bounds.min_used,
+                        "exit 1 if fewer relations than this could be scored");
 
   try {
     cli.parse(argc, argv);
@@ -132,7 +168,7 @@ int main(int argc, char** argv) {
   try {
     if (*traj) return run_traj(est_file, ref_file, json, options);
     if (*relations) {
-      return run_relations(traj_file, relations_file, relations_json, relations_options);
+      return run_relations(traj_file, relations_file, relations_json, relations_options, bounds);
     }
     return kBadInput;
   } catch (const eval::TrajectoryFileError& e) {

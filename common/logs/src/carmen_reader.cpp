@@ -209,7 +209,18 @@ OdomRecord parse_odom(const Fields& f) {
   return rec;
 }
 
-enum class Kind { kSkip, kFlaser, kRobotLaser1, kOdom };
+// PARAM name value timestamp host logger_timestamp. Older logs have no time fields.
+ParamRecord parse_param(const Fields& f, std::size_t fields) {
+  if (fields < 3)
+    throw ParseError("PARAM: expected at least 3 fields, got " + std::to_string(fields));
+  ParamRecord rec;
+  rec.name = std::string(f.text(1));
+  rec.value = std::string(f.text(2));
+  if (fields >= 4 && f.is_number(3)) rec.timestamp = f.number(3, "timestamp");
+  return rec;
+}
+
+enum class Kind { kSkip, kFlaser, kRobotLaser1, kOdom, kParam };
 
 // Returns the kind and the type name used for skip counts.
 Kind classify(const std::vector<std::string_view>& tokens, const ReaderOptions& options,
@@ -226,6 +237,7 @@ Kind classify(const std::vector<std::string_view>& tokens, const ReaderOptions& 
   if (type == "FLASER") return Kind::kFlaser;
   if (type == "ROBOTLASER1") return Kind::kRobotLaser1;
   if (type == "ODOM" && options.read_odometry) return Kind::kOdom;
+  if (type == "PARAM" && options.read_params) return Kind::kParam;
   return Kind::kSkip;
 }
 
@@ -237,6 +249,7 @@ std::optional<LogEntry> parse_tokens(Kind kind, std::string_view type,
     case Kind::kFlaser: return LogEntry{parse_flaser(f, options)};
     case Kind::kRobotLaser1: return LogEntry{parse_robotlaser1(f, options)};
     case Kind::kOdom: return LogEntry{parse_odom(f)};
+    case Kind::kParam: return LogEntry{parse_param(f, tokens.size())};
     case Kind::kSkip: break;
   }
   return std::nullopt;
@@ -381,6 +394,9 @@ std::optional<LogEntry> CarmenReader::next() {
     } else if (auto* odom = std::get_if<OdomRecord>(&*entry)) {
       odom->index = stats_.odometry++;
       odom->line = stats_.lines;
+    } else if (auto* param = std::get_if<ParamRecord>(&*entry)) {
+      ++stats_.params;
+      param->line = stats_.lines;
     }
     return entry;
   }
@@ -404,8 +420,10 @@ ScanLog read_log(const std::filesystem::path& path, const ReaderOptions& options
   while (auto entry = reader.next()) {
     if (auto* scan = std::get_if<ScanRecord>(&*entry)) {
       log.scans.push_back(std::move(*scan));
+    } else if (auto* odom = std::get_if<OdomRecord>(&*entry)) {
+      log.odometry.push_back(std::move(*odom));
     } else {
-      log.odometry.push_back(std::get<OdomRecord>(std::move(*entry)));
+      log.params.push_back(std::get<ParamRecord>(std::move(*entry)));
     }
   }
   log.stats = reader.stats();

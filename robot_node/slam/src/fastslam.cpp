@@ -95,26 +95,78 @@ OccupancyGrid FastSlam::map() const { return particles_[best_particle()].map.to_
 void FastSlam::add_scan(const LaserScan& scan, const Pose2D& odometry,
                         const std::function<Pose2D(double)>& odometry_at) {
   ++stats_.scans;
-  bool due = !last_step_odometry_.has_value();
-  if (!due) {
-    const Pose2D moved = geometry::between(*last_step_odometry_, odometry);
-    due = std::hypot(moved.x, moved.y) >= options_.linear_update ||
-          std::fabs(moved.theta) >= options_.angular_update;
+  std::optional<ProcessedScan> processed;
+  if (options_.track_scans || observer_) processed = preprocess(scan, options_.scan, odometry_at);
+  place(scan, odometry, processed, odometry_at);
+  if (observer_) {
+    // The motion along the best particle's own path: its previous pose is its own, even
+    // when another particle was the best one at the previous scan.
+    const PathNode* node = particles_[best_particle()].path.get();
+    const Pose2D motion =
+        node->parent ? geometry::between(node->parent->pose.pose, node->pose.pose) : Pose2D{};
+    observer_(scan.header.stamp, motion, *processed);
   }
-  if (due) {
-    const ProcessedScan processed = preprocess(scan, options_.scan, odometry_at);
-    step(processed, odometry);
-    last_step_odometry_ = odometry;
-  }
-  append_path(scan.header.stamp, odometry);
 }
 
-void FastSlam::append_path(const Time& stamp, const Pose2D& odometry) {
-  // Between steps a particle moves by odometry from its pose at the last step.
-  const Pose2D since = geometry::between(*last_step_odometry_, odometry);
+void FastSlam::place(const LaserScan& scan, const Pose2D& odometry,
+                     std::optional<ProcessedScan>& processed,
+                     const std::function<Pose2D(double)>& odometry_at) {
+  if (!last_step_odometry_) {
+    if (!processed) processed = preprocess(scan, options_.scan, odometry_at);
+    step(*processed, odometry);
+    last_step_odometry_ = odometry;
+    last_scan_odometry_ = odometry;
+    tracked_ = tracked_at_step_ = odometry;
+    append_path(scan.header.stamp, {});
+    return;
+  }
+  if (options_.track_scans) {
+    track(*processed, odometry);
+  } else {
+    tracked_ = geometry::compose(tracked_, geometry::between(last_scan_odometry_, odometry));
+  }
+  last_scan_odometry_ = odometry;
+  const Pose2D moved = geometry::between(tracked_at_step_, tracked_);
+  if (std::hypot(moved.x, moved.y) >= options_.linear_update ||
+      std::fabs(moved.theta) >= options_.angular_update) {
+    if (!processed) processed = preprocess(scan, options_.scan, odometry_at);
+    step(*processed, tracked_);
+    last_step_odometry_ = odometry;
+    // The filter's answer is where tracking goes on from.
+    tracked_ = tracked_at_step_ = particles_[best_particle()].pose;
+    append_path(scan.header.stamp, {});
+    return;
+  }
+  append_path(scan.header.stamp, moved);
+}
+
+void FastSlam::track(const ProcessedScan& scan, const Pose2D& odometry) {
+  const OdometryDelta d = decompose(last_scan_odometry_, odometry);
+  const Pose2D guess = MotionModel::predict(tracked_, d);
+  // tracked_ is in the best particle's map frame (it restarts from that particle at
+  // every step, and the best particle only changes at steps).
+  // The prior's spread is that of the whole motion since the last step: odometry errors
+  // accumulate as a random walk, so the step model applied to one scan's few centimetres
+  // would be several times too confident; the prior only has to hold the directions the
+  // scan cannot see.
+  MatchPrior prior{guess, 0.0, 0.0};
+  motion_.spread(decompose(tracked_at_step_, guess), prior.sigma_xy, prior.sigma_theta);
+  const MatchResult m =
+      matcher_.match(particles_[best_particle()].map, scan.match_points, guess, &prior);
+  if (m.score >= options_.min_match_score) {
+    tracked_ = m.pose;
+    ++stats_.tracked;
+  } else {
+    tracked_ = guess;
+    ++stats_.tracking_failures;
+  }
+}
+
+void FastSlam::append_path(const Time& stamp, const Pose2D& since_step) {
+  // Between steps a particle moves by the tracked motion from its pose at the last step.
   for (auto& p : particles_) {
     p.path = std::make_shared<const PathNode>(
-        PathNode{{stamp, geometry::compose(p.pose, since)}, p.path});
+        PathNode{{stamp, geometry::compose(p.pose, since_step)}, p.path});
   }
 }
 
@@ -132,7 +184,7 @@ void FastSlam::step(const ProcessedScan& scan, const Pose2D& odometry) {
     });
     return;
   }
-  const OdometryDelta d = decompose(*last_step_odometry_, odometry);
+  const OdometryDelta d = decompose(tracked_at_step_, odometry);
   std::fill(failed_.begin(), failed_.end(), 0);
   workers_.run(particles_.size(), [&](std::size_t i) { update_particle(i, scan, d); });
   for (std::size_t i = 0; i < particles_.size(); ++i) {

@@ -70,8 +70,17 @@ double ScanMatcher::log_likelihood(const ParticleMap& map, const std::vector<Poi
 }
 
 MatchResult ScanMatcher::match(const ParticleMap& map, const std::vector<Point2D>& points,
-                               const Pose2D& start) const {
-  MatchResult best{start, score(map, points, start), 1};
+                               const Pose2D& start, const MatchPrior* prior) const {
+  const auto objective = [&](const Pose2D& p) {
+    if (prior == nullptr) return score(map, points, p);
+    const double ex = (p.x - prior->mean.x) / prior->sigma_xy;
+    const double ey = (p.y - prior->mean.y) / prior->sigma_xy;
+    const double et = geometry::wrap_angle(p.theta - prior->mean.theta) / prior->sigma_theta;
+    return log_likelihood(map, points, p) - 0.5 * (ex * ex + ey * ey + et * et);
+  };
+  Pose2D best_pose = start;
+  double best_value = objective(start);
+  int evaluations = 1;
   // Heading errors are what odometry gets most wrong and what moves far points most:
   // scan a window of headings first, then climb from the best one.
   if (options_.angular_search > 0.0) {
@@ -81,39 +90,42 @@ MatchResult ScanMatcher::match(const ParticleMap& map, const std::vector<Point2D
       if (k == 0) continue;
       const Pose2D p{start.x, start.y,
                      geometry::wrap_angle(start.theta + k * options_.angular_search_step)};
-      const double sc = score(map, points, p);
-      ++best.evaluations;
-      if (sc > best.score) best = {p, sc, best.evaluations};
+      const double v = objective(p);
+      ++evaluations;
+      if (v > best_value) {
+        best_value = v;
+        best_pose = p;
+      }
     }
   }
   double lin = options_.linear_step;
   double ang = options_.angular_step;
   int halvings = 0;
-  while (halvings <= options_.refinements && best.evaluations < options_.max_evaluations) {
+  while (halvings <= options_.refinements && evaluations < options_.max_evaluations) {
     const std::array<Pose2D, 6> moves{
         {{lin, 0, 0}, {-lin, 0, 0}, {0, lin, 0}, {0, -lin, 0}, {0, 0, ang}, {0, 0, -ang}}};
-    Pose2D candidate_best = best.pose;
-    double candidate_score = best.score;
+    Pose2D candidate_best = best_pose;
+    double candidate_value = best_value;
     for (const auto& m : moves) {
-      const Pose2D p{best.pose.x + m.x, best.pose.y + m.y,
-                     geometry::wrap_angle(best.pose.theta + m.theta)};
-      const double sc = score(map, points, p);
-      ++best.evaluations;
-      if (sc > candidate_score) {
-        candidate_score = sc;
+      const Pose2D p{best_pose.x + m.x, best_pose.y + m.y,
+                     geometry::wrap_angle(best_pose.theta + m.theta)};
+      const double v = objective(p);
+      ++evaluations;
+      if (v > candidate_value) {
+        candidate_value = v;
         candidate_best = p;
       }
     }
-    if (candidate_score > best.score) {
-      best.pose = candidate_best;
-      best.score = candidate_score;
+    if (candidate_value > best_value) {
+      best_pose = candidate_best;
+      best_value = candidate_value;
     } else {
       lin *= 0.5;
       ang *= 0.5;
       ++halvings;
     }
   }
-  return best;
+  return {best_pose, prior == nullptr ? best_value : score(map, points, best_pose), evaluations};
 }
 
 }  // namespace sensornet::slam

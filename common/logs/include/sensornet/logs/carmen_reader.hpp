@@ -7,7 +7,8 @@
 //               n r1..rn m rem1..remm laser_x laser_y laser_theta robot_x robot_y robot_theta
 //               tv rv forward_safety side_safety turn_axis timestamp host logger_timestamp
 //   ODOM x y theta tv rv accel timestamp host logger_timestamp
-// Everything else (PARAM, RLASER, RAWLASER*, NEFF, SYNC, TRUEPOS, '#' comments, blank
+//   PARAM name value timestamp host logger_timestamp    (only with ReaderOptions::read_params)
+// Everything else (PARAM by default, RLASER, RAWLASER*, NEFF, SYNC, TRUEPOS, '#' comments, blank
 // lines) is skipped and counted, never an error.
 //
 // "No return" convention: a reading at or beyond the log's maximum range is kept as its
@@ -62,6 +63,7 @@ struct ReaderOptions {
   float max_range = 0.0F;
   float range_min = 0.0F;     // LaserScan::range_min (FLASER has none)
   bool read_odometry = true;  // false: ODOM lines are skipped like unknown types
+  bool read_params = false;   // true: PARAM lines are delivered (robot and laser settings)
 };
 
 struct ScanRecord {
@@ -93,12 +95,22 @@ struct OdomRecord {
   uint64_t line = 0;
 };
 
-using LogEntry = std::variant<ScanRecord, OdomRecord>;
+// A robot or laser setting, e.g. `robot_frontlaser_offset -0.04` (the laser's forward
+// offset from the robot's centre, m). The value is kept as text ("on", "0.33").
+struct ParamRecord {
+  std::string name;
+  std::string value;
+  double timestamp = 0.0;
+  uint64_t line = 0;
+};
+
+using LogEntry = std::variant<ScanRecord, OdomRecord, ParamRecord>;
 
 struct LogStats {
   uint64_t lines = 0;            // lines read so far
   uint64_t scans = 0;            // FLASER + ROBOTLASER1 delivered
   uint64_t odometry = 0;         // ODOM delivered (or passed over by next_scan())
+  uint64_t params = 0;           // PARAM delivered (read_params)
   uint64_t skipped = 0;          // unused types, comments, blank lines
   uint64_t malformed = 0;        // lines of a used type that failed to parse (kSkip)
   uint64_t stamp_anomalies = 0;  // scans whose timestamp was not > the previous one
@@ -180,6 +192,7 @@ std::optional<LogEntry> parse_line(std::string_view line, const ReaderOptions& o
 struct ScanLog {
   std::vector<ScanRecord> scans;
   std::vector<OdomRecord> odometry;
+  std::vector<ParamRecord> params;  // with ReaderOptions::read_params
   LogStats stats;
   bool timestamps_increasing = true;  // false: order by index, not by timestamp
 };

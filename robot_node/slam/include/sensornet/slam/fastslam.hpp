@@ -8,11 +8,19 @@
 // (the improved proposal); the weight grows by that Gaussian's normaliser. Adaptive
 // low-variance resampling when the effective sample size falls below a threshold.
 // Maps share copy-on-write tiles, paths share an ancestry tree.
+//
+// Between filter steps every scan is tracked: matched against the best particle's map
+// from the previous scan's tracked pose moved by odometry. Real wheel odometry is poor in
+// heading (the Kümmerle et al. 2009 benchmark logs: ~20 % of each turn, ~5 deg per metre
+// driven), so poses extrapolated by odometry over a step (0.5 m) are degrees off; the
+// tracked motion replaces odometry both for the path between steps and as the motion a
+// step predicts from, which keeps the particles' matches inside their basin.
 
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "sensornet/messages/common.hpp"
@@ -38,9 +46,9 @@ struct FastSlamOptions {
   double proposal_angular = 0.01;   // rad
   bool use_sensor_maps = false;     // placed sensor maps also weigh the particles (live)
   double sensor_evidence_weight = 1.0;
-  bool match_from_sample =
-      false;             // start matches from a motion sample (GMapping) instead of the prediction
-  unsigned threads = 0;  // 0: one per hardware thread
+  bool match_from_sample = false;  // start matches from a motion-model sample (GMapping)
+  bool track_scans = true;         // match every scan between steps (see above); false: odometry
+  unsigned threads = 0;            // 0: one per hardware thread
   MapModel map;
   MatcherOptions matcher;
   MotionNoise motion;
@@ -52,7 +60,9 @@ struct FastSlamStats {
   uint64_t scans = 0;
   uint64_t steps = 0;
   uint64_t resamplings = 0;
-  uint64_t match_failures = 0;  // particle updates that fell back to odometry sampling
+  uint64_t match_failures = 0;     // particle updates that fell back to odometry sampling
+  uint64_t tracked = 0;            // scans between steps placed by matching
+  uint64_t tracking_failures = 0;  // ... placed by odometry (match score too low)
   uint64_t match_evaluations = 0;
   double mean_match_score = 0.0;  // over all particle updates of the run
   double last_neff = 0.0;
@@ -67,6 +77,13 @@ class FastSlam {
   // gives odometry at any time within the scan, for motion-distortion correction.
   void add_scan(const LaserScan& scan, const Pose2D& odometry,
                 const std::function<Pose2D(double)>& odometry_at = {});
+
+  // Called after every scan is placed, with the robot's motion from the previous scan
+  // along the best particle's own path (zero for the first scan) and the scan as the
+  // filter used it: what a back end (robot_node/backend) builds its graph from.
+  using ScanObserver =
+      std::function<void(const Time& stamp, const Pose2D& motion, const ProcessedScan& scan)>;
+  void set_scan_observer(ScanObserver observer) { observer_ = std::move(observer); }
 
   // Sensor maps placed at their estimated poses; used when options.use_sensor_maps.
   // Replaces the previous set (nullptr: none).
@@ -89,7 +106,10 @@ class FastSlam {
   struct Particle;
   void step(const ProcessedScan& scan, const Pose2D& odometry);
   void update_particle(std::size_t i, const ProcessedScan& scan, const OdometryDelta& d);
-  void append_path(const Time& stamp, const Pose2D& odometry);
+  void append_path(const Time& stamp, const Pose2D& since_step);
+  void track(const ProcessedScan& scan, const Pose2D& odometry);
+  void place(const LaserScan& scan, const Pose2D& odometry, std::optional<ProcessedScan>& processed,
+             const std::function<Pose2D(double)>& odometry_at);
   void maybe_resample();
 
   FastSlamOptions options_;
@@ -98,6 +118,12 @@ class FastSlam {
   parallel::ThreadPool workers_;
   std::vector<Particle> particles_;
   std::optional<Pose2D> last_step_odometry_;
+  // Tracking: the motion input of the filter, in a frame of its own. `tracked_` is the
+  // tracked pose of the latest scan, `tracked_at_step_` that at the last step (then also
+  // the best particle's pose).
+  Pose2D last_scan_odometry_;
+  Pose2D tracked_;
+  Pose2D tracked_at_step_;
   FastSlamStats stats_;
   std::vector<uint8_t> failed_;   // per particle, this step
   std::vector<double> scores_;    // per particle, this step
@@ -106,6 +132,7 @@ class FastSlam {
   uint64_t score_count_ = 0;
   std::size_t best_ = 0;  // reported particle when weights tie (after resampling)
   std::shared_ptr<const SensorEvidence> evidence_;
+  ScanObserver observer_;
 };
 
 }  // namespace sensornet::slam

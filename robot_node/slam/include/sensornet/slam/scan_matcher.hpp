@@ -22,6 +22,16 @@ struct MatcherOptions {
   void validate() const;
 };
 
+// A Gaussian prior on the matched pose (the motion model's prediction and spread). With
+// it the climb maximises the posterior, log-likelihood + log-prior, instead of the mean
+// field value: along a corridor the scan says nothing and the prior keeps the pose,
+// where the likelihood alone lets it slide.
+struct MatchPrior {
+  Pose2D mean;
+  double sigma_xy = 1.0;     // m
+  double sigma_theta = 1.0;  // rad
+};
+
 struct MatchResult {
   Pose2D pose;
   double score = 0.0;  // mean field value over the points, 0..1
@@ -38,8 +48,8 @@ class ScanMatcher {
   // Observation log-likelihood (tempered) of `points` from `pose`.
   double log_likelihood(const ParticleMap& map, const std::vector<Point2D>& points,
                         const Pose2D& pose) const;
-  MatchResult match(const ParticleMap& map, const std::vector<Point2D>& points,
-                    const Pose2D& start) const;
+  MatchResult match(const ParticleMap& map, const std::vector<Point2D>& points, const Pose2D& start,
+                    const MatchPrior* prior = nullptr) const;
   const MatcherOptions& options() const { return options_; }
 
  private:

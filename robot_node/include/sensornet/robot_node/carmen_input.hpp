@@ -1,0 +1,41 @@
+#pragma once
+// What robot_node's offline run feeds FastSLAM from a CARMEN log: each scan with the
+// robot's odometry pose at the scan's own time, and the laser's pose on the robot.
+//
+// Real logs (the Kümmerle et al. 2009 benchmark's Intel and FR079) record ODOM and
+// FLASER at their own rates; the odometry triple inside a FLASER line is only the last
+// ODOM before it (stale by up to one odometry period, ~5 cm at 0.5 m/s and 10 Hz).
+// When ODOM lines with increasing timestamps cover a scan, the pose is interpolated at
+// the scan's timestamp; otherwise (FLASER-only logs, scans outside the ODOM span,
+// unusable ODOM stamps) the FLASER line's own odometry is used.
+//
+// The laser's mounting (lidar pose in the robot frame), in order of precedence:
+//   1. a non-zero `slam.scan.mounting` in the configuration;
+//   2. PARAM robot_frontlaser_offset (forward, m), robot_frontlaser_side_offset (left, m),
+//      robot_frontlaser_angular_offset (rad), as CARMEN's robot module defines them;
+//   3. the FLASER lines' laser pose seen from their odometry pose, when that is one rigid
+//      offset for the whole log (within 1 mm and 1 mrad; under 1 m): a CARMEN robot
+//      module writes the laser pose as odometry x mounting;
+//   4. none (the two triples are unrelated, e.g. corrected logs hold reference poses).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sensornet/logs/carmen_reader.hpp"
+#include "sensornet/messages/common.hpp"
+
+namespace sensornet::robot_node {
+
+struct CarmenInput {
+  std::vector<Pose2D> odometry;  // per scan of the log, the robot's odometry at its time
+  Pose2D mounting;               // the laser's pose in the robot frame
+  std::string mounting_source;   // "config", "PARAM", "FLASER poses", "none"
+  uint64_t interpolated = 0;     // scans placed by interpolating ODOM lines
+  uint64_t from_scan_line = 0;   // scans placed by their own line's odometry
+};
+
+// `configured`: slam.scan.mounting (all zero: not set).
+CarmenInput prepare_carmen_input(const logs::ScanLog& log, const Pose2D& configured);
+
+}  // namespace sensornet::robot_node
