@@ -1,15 +1,16 @@
 # Grid FastSLAM, the algorithm (no DDS).
 add_subdirectory(slam)
+add_subdirectory(backend)
 
 find_package(nlohmann_json REQUIRED)
 # sensornet_robot_node: the node's logic without DDS (odometry buffer, scans held for
 # odometry, FastSLAM, what to publish when), shared by the live node, the run over
 # recordings and the tests.
 add_library(sensornet_robot_node STATIC src/robot_core.cpp src/odometry_buffer.cpp
-  src/robot_node_options.cpp src/carmen_input.cpp)
+  src/robot_node_options.cpp src/carmen_input.cpp src/slam_pipeline.cpp)
 target_include_directories(sensornet_robot_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sensornet_robot_node PUBLIC sensornet_slam sensornet_config sensornet_messages
-  sensornet_logs
+target_link_libraries(sensornet_robot_node PUBLIC sensornet_slam sensornet_backend sensornet_config
+  sensornet_messages sensornet_logs
   PRIVATE spdlog::spdlog)
 sensornet_warnings(sensornet_robot_node)
 

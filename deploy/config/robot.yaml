@@ -1,6 +1,6 @@
 # robot_node configuration. Every key is shown with its default; unknown keys and
 # out-of-range values are errors that name the key. Offline runs
-# (robot_node --carmen LOG --out DIR) read only log_level and slam.
+# (robot_node --carmen LOG --out DIR) read only log_level, slam and backend.
 
 log_level: info              # trace, debug, info, warn, error, critical, off
 
@@ -47,6 +47,48 @@ slam:                        # grid FastSLAM (robot_node/slam/fastslam.hpp)
     match_decimation: 2      # every n-th return is used for matching
     correct_motion: true     # motion-distortion correction when scans carry beam times
     mounting: [0.0, 0.0, 0.0]  # lidar pose in the robot frame
+
+backend:                     # submap pose graph with loop closure behind FastSLAM (robot_node/backend)
+  enabled: true              # false: FastSLAM's best particle is the answer
+  input: odometry            # the chain of scans from: odometry (wheel odometry, each scan refined
+                             # against its submaps) or front_end (the best particle's motions)
+  resolution: 0.05           # m: submaps and the final map
+  max_range: 15.0            # m: longer returns only clear free space
+  submap_travel: 3.0         # m of path (rotation counts rotation_travel_radius m per rad) per new submap;
+                             # every scan goes into the two newest submaps
+  rotation_travel_radius: 1.0
+  local_matching: true       # point-to-line ICP of each scan against its submap before insertion
+  local_max_correction: 0.3  # m: larger ICP corrections are refused (the motion is kept)
+  local_max_rotation: 0.2    # rad
+  local_min_inlier_fraction: 0.25  # of the scan's points with a correspondence
+  local_max_rms: 0.05        # m: RMS point-to-line distance of an accepted match
+  points_per_independent: 16.0  # returns per independent one in a match's information
+  min_translation_sigma: 0.005  # m: floor of a consecutive constraint's sigma
+  min_rotation_sigma: 0.002  # rad
+  closure_search_travel: 0.5 # m of path between scans searched for loop closures
+  window_xy_base: 1.0        # m: half-width of the closure search window around the estimate ...
+  window_xy_per_metre: 0.05  # ... growing per metre of path since the last accepted closure ...
+  window_xy_max: 6.0         # ... up to this (then: lost, every heading searched)
+  window_theta_base: 0.35    # rad, likewise
+  window_theta_per_metre: 0.02
+  window_theta_max: 1.0
+  closure_reach: 6.0         # m: submaps farther than this plus the window are not searched
+  closure_exclude_recent_submaps: 2  # the scan's newest submaps are tied already, not searched
+  closure_max_submaps_per_scan: 3    # nearest finished submaps searched per scan
+  closure_min_score: 0.6     # mean likelihood (0..1) of an accepted closure
+  closure_max_second_ratio: 0.9  # ambiguous (refused) when a distinct second solution scores above this x best
+  closure_loss_scale: 5.0    # Cauchy scale of closure edges (whitened sigmas)
+  closure_sigma_factor: 3.0  # closure edges count this many times less precise than a consecutive match
+  gnc_scale_factors: [100.0, 20.0, 5.0, 1.0]  # graduated non-convexity: loss scale factors of each solve
+  outlier_strikes: 0         # background solves in a row flagging a closure before it is dropped (0: only at the end)
+  optimize_every_closures: 4 # accepted closures between background optimisations
+  optimize_latency_scans: 20 # scans between an optimisation's start and when its result is applied
+  background: true           # false: solve inline (the same results)
+  optimizer_iterations: 30
+  final_optimizer_iterations: 100
+  final_outlier_rounds: 3    # at the end: rounds of solving and dropping flagged closures
+  search_min_score: 0.45     # branch-and-bound pruning floor
+  search_threads: 1          # threads per closure search (results do not depend on it)
 
 live:                        # DDS mode (robot_node --config FILE)
   robot_id: robot            # Odometry.robot_id to follow; key of the pose, path and map

@@ -100,13 +100,21 @@ int main(int argc, char** argv) {
       node.run(context.stop);
       return 0;
     }
-    const auto r = robot_node::run_offline(carmen, out, node_options.slam, progress);
+    const auto r = robot_node::run_offline(carmen, out, node_options, progress);
     if (!quiet) std::fprintf(stderr, "\n");
     spdlog::info(
         "{} scans, {} steps, {} resamplings, {} match failures; {:.2f} s wall, {:.2f} s CPU, "
         "{:.0f} MB peak; wrote {}",
         r.stats.scans, r.stats.steps, r.stats.resamplings, r.stats.match_failures, r.wall_time_s,
         r.cpu_time_s, r.peak_rss_mb, out.string());
+    if (r.backend) {
+      spdlog::info(
+          "back end: {} submaps, {} loop closures ({} ambiguous, {} outliers rejected), "
+          "{} optimisations ({:.2f} s), {:.2f} s of loop-closure search",
+          r.backend->submaps, r.backend->closures_accepted, r.backend->closures_ambiguous,
+          r.backend->closures_outliers, r.backend->optimizations, r.backend->optimization_seconds,
+          r.backend->search_seconds);
+    }
     return 0;
   };
   return app::run_node(argc, argv, spec);

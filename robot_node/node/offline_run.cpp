@@ -15,7 +15,7 @@
 namespace sensornet::robot_node {
 
 OfflineResult run_offline(const std::filesystem::path& log, const std::filesystem::path& out_dir,
-                          const slam::FastSlamOptions& options,
+                          const RobotNodeOptions& node_options,
                           const std::function<void(double, const slam::FastSlamStats&)>& progress) {
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0 = cpu_seconds();
@@ -34,6 +34,7 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
     spdlog::warn("{}: {} malformed lines skipped; first: {}", log.string(), carmen.stats.malformed,
                  carmen.stats.first_error);
   }
+  const slam::FastSlamOptions& options = node_options.slam;
   slam::FastSlamOptions slam_options = options;
   const CarmenInput input = prepare_carmen_input(carmen, options.scan.mounting);
   slam_options.scan.mounting = input.mounting;
@@ -43,19 +44,23 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
       log.string(), carmen.scans.size(), carmen.odometry.size(), input.interpolated,
       input.from_scan_line, input.mounting_source, input.mounting.x, input.mounting.y,
       input.mounting.theta);
-  slam::FastSlam slam(slam_options);
+  SlamPipeline slam(slam_options, node_options.backend);
   for (std::size_t i = 0; i < carmen.scans.size(); ++i) {
     slam.add_scan(carmen.scans[i].scan, input.odometry[i]);
-    if (progress && slam.stats().scans % 25 == 0)
-      progress(static_cast<double>(i + 1) / static_cast<double>(carmen.scans.size()), slam.stats());
+    if (progress && i % 25 == 0) {
+      progress(static_cast<double>(i + 1) / static_cast<double>(carmen.scans.size()),
+               slam.front_end().stats());
+    }
   }
-  if (progress) progress(1.0, slam.stats());
+  slam.finish();
+  if (progress) progress(1.0, slam.front_end().stats());
 
   write_slam_outputs(out_dir, slam, "robot");
 
   OfflineResult r;
-  r.stats = slam.stats();
-  r.distinct_tiles = slam.distinct_tiles();
+  r.stats = slam.front_end().stats();
+  r.distinct_tiles = slam.front_end().distinct_tiles();
+  if (const auto* back = slam.back_end()) r.backend = back->stats();
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   r.cpu_time_s = cpu_seconds() - cpu0;
   r.peak_rss_mb = peak_rss_mb();
@@ -65,7 +70,7 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
   j["log"] = log.string();
   j["particles"] = options.particles;
   j["seed"] = options.seed;
-  add_slam_stats(j, slam);
+  add_slam_stats(j, slam, true);
   j["wall_time_s"] = r.wall_time_s;
   j["cpu_time_s"] = r.cpu_time_s;
   j["peak_rss_mb"] = r.peak_rss_mb;

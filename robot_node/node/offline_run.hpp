@@ -5,12 +5,17 @@
 #include <filesystem>
 #include <functional>
 
+#include <optional>
+
+#include "sensornet/backend/submap_backend.hpp"
+#include "sensornet/robot_node/robot_node_options.hpp"
 #include "sensornet/slam/fastslam.hpp"
 
 namespace sensornet::robot_node {
 
 struct OfflineResult {
   slam::FastSlamStats stats;
+  std::optional<backend::BackendStats> backend;
   double wall_time_s = 0.0;
   double cpu_time_s = 0.0;
   double peak_rss_mb = 0.0;
@@ -22,7 +27,7 @@ struct OfflineResult {
 // `progress(fraction)` is called now and then.
 OfflineResult run_offline(
     const std::filesystem::path& log, const std::filesystem::path& out_dir,
-    const slam::FastSlamOptions& options,
+    const RobotNodeOptions& options,
     const std::function<void(double, const slam::FastSlamStats&)>& progress = {});
 
 }  // namespace sensornet::robot_node

@@ -96,7 +96,7 @@ RecordingRunResult run_recording(
   writer.close();
   if (progress) progress(1.0, core.slam().stats());
 
-  write_slam_outputs(out_dir, core.slam(), options.live.robot_id);
+  write_slam_outputs(out_dir, core.pipeline(), options.live.robot_id);
 
   RecordingRunResult r;
   r.stats = core.slam().stats();
@@ -122,7 +122,7 @@ RecordingRunResult run_recording(
   j["undecodable_messages"] = playback.undecodable;
   j["first_log_time_ns"] = playback.first_log_time_ns;
   j["last_log_time_ns"] = playback.last_log_time_ns;
-  add_slam_stats(j, core.slam());
+  add_slam_stats(j, core.pipeline(), false);
   j["scans_dropped"] = r.scans_dropped;
   j["odometry_out_of_order"] = r.odometry_out_of_order;
   j["published"] = r.published;

@@ -10,19 +10,28 @@
 
 namespace sensornet::robot_node {
 
-void write_slam_outputs(const std::filesystem::path& out_dir, const slam::FastSlam& slam,
+namespace {
+
+void write_trajectory(const std::filesystem::path& file, const std::vector<TimedPose2D>& path) {
+  std::ofstream traj(file);
+  // Stamps to the microsecond whatever their size (Unix times need 16 digits), poses to
+  // 0.1 um and 1 urad.
+  for (const auto& p : path) {
+    traj << fmt::format("{:.6f} {:.7f} {:.7f} {:.7f}\n", p.stamp.seconds(), p.pose.x, p.pose.y,
+                        p.pose.theta);
+  }
+  traj.close();
+  if (!traj) throw std::runtime_error("cannot write " + file.string());
+}
+
+}  // namespace
+
+void write_slam_outputs(const std::filesystem::path& out_dir, const SlamPipeline& slam,
                         const std::string& map_id) {
   std::filesystem::create_directories(out_dir);
-  {
-    std::ofstream traj(out_dir / "trajectory.txt");
-    // Stamps to the microsecond whatever their size (Unix times need 16 digits), poses
-    // to 0.1 um and 1 urad.
-    for (const auto& p : slam.trajectory()) {
-      traj << fmt::format("{:.6f} {:.7f} {:.7f} {:.7f}\n", p.stamp.seconds(), p.pose.x, p.pose.y,
-                          p.pose.theta);
-    }
-    traj.close();
-    if (!traj) throw std::runtime_error("cannot write " + (out_dir / "trajectory.txt").string());
+  write_trajectory(out_dir / "trajectory.txt", slam.trajectory());
+  if (slam.back_end() != nullptr) {
+    write_trajectory(out_dir / "frontend_trajectory.txt", slam.front_end().trajectory());
   }
   OccupancyGrid map = slam.map();
   map.map_id = map_id;
@@ -31,7 +40,8 @@ void write_slam_outputs(const std::filesystem::path& out_dir, const slam::FastSl
   mapping::render_map_png(map, out_dir / "map.png");
 }
 
-void add_slam_stats(nlohmann::json& j, const slam::FastSlam& slam) {
+void add_slam_stats(nlohmann::json& j, const SlamPipeline& pipeline, bool timings) {
+  const slam::FastSlam& slam = pipeline.front_end();
   const slam::FastSlamStats& stats = slam.stats();
   j["scans"] = stats.scans;
   j["steps"] = stats.steps;
@@ -43,6 +53,21 @@ void add_slam_stats(nlohmann::json& j, const slam::FastSlam& slam) {
   j["last_neff"] = stats.last_neff;
   j["mean_match_score"] = stats.mean_match_score;
   j["distinct_tiles"] = slam.distinct_tiles();
+  if (const auto* back = pipeline.back_end()) {
+    const backend::BackendStats b = back->stats();
+    nlohmann::json& k = j["backend"];
+    k["submaps"] = b.submaps;
+    k["local_matches_used"] = b.local_matches_used;
+    k["closure_searches"] = b.closure_searches;
+    k["closures_accepted"] = b.closures_accepted;
+    k["closures_ambiguous"] = b.closures_ambiguous;
+    k["closures_outliers"] = b.closures_outliers;
+    k["optimizations"] = b.optimizations;
+    if (timings) {
+      k["optimization_seconds"] = b.optimization_seconds;
+      k["search_seconds"] = b.search_seconds;
+    }
+  }
 }
 
 }  // namespace sensornet::robot_node

@@ -1,21 +1,24 @@
 #pragma once
-// The files both offline modes write from FastSLAM's result: DIR/trajectory.txt (stamp x y
-// theta per scan, the best particle's path) and DIR/map.pgm + map.yaml + map.png, and the
-// FastSLAM figures of their stats.json.
+// The files both offline modes write from the SLAM result: DIR/trajectory.txt (stamp x y
+// theta per scan: the back end's optimised path, or the best particle's without it),
+// DIR/frontend_trajectory.txt (the best particle's path, when a back end ran),
+// DIR/map.pgm + map.yaml + map.png, and the SLAM figures of their stats.json.
 
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <string>
 
-#include "sensornet/slam/fastslam.hpp"
+#include "sensornet/robot_node/slam_pipeline.hpp"
 
 namespace sensornet::robot_node {
 
-void write_slam_outputs(const std::filesystem::path& out_dir, const slam::FastSlam& slam,
+void write_slam_outputs(const std::filesystem::path& out_dir, const SlamPipeline& slam,
                         const std::string& map_id);
 
-// FastSLAM's counters and the number of distinct map tiles, as stats.json keys.
-void add_slam_stats(nlohmann::json& j, const slam::FastSlam& slam);
+// FastSLAM's counters and the number of distinct map tiles, and the back end's counters
+// (under "backend"), as stats.json keys. `timings`: also the back end's wall times
+// (not for outputs that must be the same bytes run after run).
+void add_slam_stats(nlohmann::json& j, const SlamPipeline& slam, bool timings);
 
 }  // namespace sensornet::robot_node

@@ -24,7 +24,7 @@ constexpr double kEvidencePeriod = 5.0;
 RobotCore::RobotCore(const RobotNodeOptions& options, std::string vendor, double now)
     : options_(options),
       vendor_(std::move(vendor)),
-      slam_(options.slam),
+      slam_(options.slam, options.backend),
       odometry_(kOdometryKept),
       started_(now),
       next_evidence_(now),
@@ -101,11 +101,14 @@ RobotOutputs RobotCore::tick(double now, const Time& stamp, std::size_t max_scan
   return due(now, stamp, false);
 }
 
-RobotOutputs RobotCore::finish(double now, const Time& stamp) { return due(now, stamp, true); }
+RobotOutputs RobotCore::finish(double now, const Time& stamp) {
+  slam_.finish();  // the back end's final optimisation
+  return due(now, stamp, true);
+}
 
 RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
   const LiveOptions& live = options_.live;
-  const slam::FastSlamStats& s = slam_.stats();
+  const slam::FastSlamStats& s = slam_.front_end().stats();
   RobotOutputs out;
   if (s.scans > 0 && (force || now >= next_pose_)) {
     next_pose_ = now + 1.0 / live.pose_rate_hz;
@@ -114,8 +117,8 @@ RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
     p.robot_id = live.robot_id;
     p.pose.pose = slam_.pose();
   }
-  // The path and the map only when a filter step changed them.
-  const bool changed = s.steps > last_steps_published_;
+  // The path and the map only when a filter step or an optimisation changed them.
+  const bool changed = slam_.revision() > last_revision_published_;
   if (s.steps > 0 && (force || (changed && now >= next_trajectory_))) {
     next_trajectory_ = now + 1.0 / live.trajectory_rate_hz;
     Trajectory& t = out.trajectory.emplace();
@@ -129,7 +132,7 @@ RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
     m.header = {stamp, "map"};
     m.map_id = live.robot_id;
     ++maps_published_;
-    last_steps_published_ = s.steps;
+    last_revision_published_ = slam_.revision();
   }
   if (force || now >= next_status_) {
     next_status_ = now + 1.0 / live.status_rate_hz;
@@ -149,6 +152,13 @@ RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
                    {"scans_pending", pending_.size()},
                    {"odometry_out_of_order", odometry_.dropped()},
                    {"maps_published", maps_published_}};
+    if (const auto* back = slam_.back_end()) {
+      const backend::BackendStats b = back->stats();
+      st.counters.push_back({"submaps", b.submaps});
+      st.counters.push_back({"loop_closures", b.closures_accepted});
+      st.counters.push_back({"loop_closures_rejected", b.closures_ambiguous + b.closures_outliers});
+      st.counters.push_back({"optimizations", b.optimizations});
+    }
   }
   return out;
 }

@@ -63,6 +63,61 @@ void read_slam(const ConfigNode& n, slam::FastSlamOptions& o) {
   o.scan.mounting = config::read_pose(s, "mounting", o.scan.mounting);
 }
 
+void read_backend(const ConfigNode& n, BackendSection& section) {
+  section.enabled = n.get("enabled", section.enabled);
+  const std::string input = n.get<std::string>(
+      "input", section.input == BackendInput::kOdometry ? "odometry" : "front_end",
+      [](const std::string& v) {
+        return v == "odometry" || v == "front_end" ? "" : "must be odometry or front_end";
+      });
+  section.input = input == "odometry" ? BackendInput::kOdometry : BackendInput::kFrontEnd;
+  backend::BackendOptions& o = section.options;
+  o.resolution = n.get("resolution", o.resolution, config::in_range(0.01, 1.0));
+  o.max_range = n.get("max_range", o.max_range, positive);
+  o.submap_travel = n.get("submap_travel", o.submap_travel, positive);
+  o.rotation_travel_radius =
+      n.get("rotation_travel_radius", o.rotation_travel_radius, non_negative);
+  o.local_matching = n.get("local_matching", o.local_matching);
+  o.local_max_correction = n.get("local_max_correction", o.local_max_correction, positive);
+  o.local_max_rotation = n.get("local_max_rotation", o.local_max_rotation, positive);
+  o.local_min_inlier_fraction =
+      n.get("local_min_inlier_fraction", o.local_min_inlier_fraction, config::in_range(0, 1));
+  o.local_max_rms = n.get("local_max_rms", o.local_max_rms, positive);
+  o.points_per_independent = n.get("points_per_independent", o.points_per_independent, positive);
+  o.min_translation_sigma = n.get("min_translation_sigma", o.min_translation_sigma, positive);
+  o.min_rotation_sigma = n.get("min_rotation_sigma", o.min_rotation_sigma, positive);
+  o.closure_search_travel = n.get("closure_search_travel", o.closure_search_travel, positive);
+  o.window_xy_base = n.get("window_xy_base", o.window_xy_base, non_negative);
+  o.window_xy_per_metre = n.get("window_xy_per_metre", o.window_xy_per_metre, non_negative);
+  o.window_xy_max = n.get("window_xy_max", o.window_xy_max, positive);
+  o.window_theta_base = n.get("window_theta_base", o.window_theta_base, non_negative);
+  o.window_theta_per_metre =
+      n.get("window_theta_per_metre", o.window_theta_per_metre, non_negative);
+  o.window_theta_max = n.get("window_theta_max", o.window_theta_max, positive);
+  o.closure_reach = n.get("closure_reach", o.closure_reach, non_negative);
+  o.closure_exclude_recent_submaps =
+      n.get("closure_exclude_recent_submaps", o.closure_exclude_recent_submaps);
+  o.closure_max_submaps_per_scan =
+      n.get("closure_max_submaps_per_scan", o.closure_max_submaps_per_scan);
+  o.closure_min_score = n.get("closure_min_score", o.closure_min_score, config::in_range(0, 1));
+  o.closure_max_second_ratio =
+      n.get("closure_max_second_ratio", o.closure_max_second_ratio, config::in_range(0, 1));
+  o.closure_loss_scale = n.get("closure_loss_scale", o.closure_loss_scale, positive);
+  o.closure_sigma_factor = n.get("closure_sigma_factor", o.closure_sigma_factor, positive);
+  o.gnc_scale_factors = n.get("gnc_scale_factors", o.gnc_scale_factors);
+  o.outlier_strikes = n.get("outlier_strikes", o.outlier_strikes, int_range(0, 1000));
+  o.optimize_every_closures = n.get("optimize_every_closures", o.optimize_every_closures);
+  o.optimize_latency_scans = n.get("optimize_latency_scans", o.optimize_latency_scans);
+  o.background = n.get("background", o.background);
+  o.optimizer_iterations =
+      n.get("optimizer_iterations", o.optimizer_iterations, int_range(1, 10000));
+  o.final_optimizer_iterations =
+      n.get("final_optimizer_iterations", o.final_optimizer_iterations, int_range(1, 10000));
+  o.final_outlier_rounds = n.get("final_outlier_rounds", o.final_outlier_rounds, int_range(0, 100));
+  o.search_min_score = n.get("search_min_score", o.search_min_score, config::in_range(0, 1));
+  o.search_threads = n.get("search_threads", o.search_threads, int_range(0, 64));
+}
+
 }  // namespace
 
 RobotNodeOptions parse_robot_node_options(const std::string& yaml, const std::string& source_name) {
@@ -70,6 +125,7 @@ RobotNodeOptions parse_robot_node_options(const std::string& yaml, const std::st
   RobotNodeOptions o;
   o.log_level = root.get("log_level", o.log_level);
   read_slam(root["slam"], o.slam);
+  read_backend(root["backend"], o.backend);
   const ConfigNode live = root["live"];
   o.live.robot_id = live.get("robot_id", o.live.robot_id);
   o.live.dds = config::read_dds_section(root, o.live.dds);
@@ -80,6 +136,7 @@ RobotNodeOptions parse_robot_node_options(const std::string& yaml, const std::st
   root.reject_unknown();
   try {
     o.slam.validate();
+    o.backend.options.validate();
   } catch (const std::invalid_argument& e) {
     throw config::ConfigError(source_name + ": " + e.what());
   }

@@ -70,8 +70,9 @@ nlohmann::json stats_of(const fs::path& dir) {
 
 TEST(RobotNodeOffline, TwoRunsWriteTheSameBytes) {
   const auto files = testing::files_under(kDir / "robot_a");
-  EXPECT_EQ(files, (std::vector<std::string>{"map.pgm", "map.png", "map.yaml", "robot.mcap",
-                                             "stats.json", "trajectory.txt"}));
+  EXPECT_EQ(files,
+            (std::vector<std::string>{"frontend_trajectory.txt", "map.pgm", "map.png", "map.yaml",
+                                      "robot.mcap", "stats.json", "trajectory.txt"}));
   EXPECT_EQ(first_difference(kDir / "robot_a", kDir / "robot_b"), "");
 }
 
@@ -161,7 +162,7 @@ TEST(RobotNodeOffline, PublishesWhatTheLiveNodeWouldOnTheRecordingClock) {
     ASSERT_LT(k, last_path->poses.size());
     const TimedPose2D& p = last_path->poses[k++];
     char expect[128];
-    std::snprintf(expect, sizeof expect, "%.9g %.9g %.9g %.9g", p.stamp.seconds(), p.pose.x,
+    std::snprintf(expect, sizeof expect, "%.6f %.7f %.7f %.7f", p.stamp.seconds(), p.pose.x,
                   p.pose.y, p.pose.theta);
     EXPECT_EQ(line, expect) << "pose " << k;
   }

@@ -18,6 +18,7 @@
 #include "sensornet/messages/messages.hpp"
 #include "sensornet/robot_node/odometry_buffer.hpp"
 #include "sensornet/robot_node/robot_node_options.hpp"
+#include "sensornet/robot_node/slam_pipeline.hpp"
 #include "sensornet/slam/fastslam.hpp"
 
 namespace sensornet::robot_node {
@@ -53,7 +54,8 @@ class RobotCore {
   RobotOutputs finish(double now, const Time& stamp);
   std::size_t pending_scans() const { return pending_.size(); }
 
-  const slam::FastSlam& slam() const { return slam_; }
+  const slam::FastSlam& slam() const { return slam_.front_end(); }
+  const SlamPipeline& pipeline() const { return slam_; }
   uint64_t scans_dropped() const { return scans_dropped_; }
   uint64_t odometry_out_of_order() const { return odometry_.dropped(); }
   uint64_t maps_published() const { return maps_published_; }
@@ -66,7 +68,7 @@ class RobotCore {
 
   RobotNodeOptions options_;
   std::string vendor_;
-  slam::FastSlam slam_;
+  SlamPipeline slam_;
   OdometryBuffer odometry_;
   std::deque<LaserScan> pending_;  // scans waiting for odometry to cover them
   std::map<std::string, SensorPoseEstimate> estimates_;
@@ -78,9 +80,9 @@ class RobotCore {
   double next_trajectory_;
   double next_status_;
   double next_pose_;
+  uint64_t last_revision_published_ = 0;  // SlamPipeline::revision() of the last map sent
   uint64_t scans_dropped_ = 0;
   uint64_t maps_published_ = 0;
-  uint64_t last_steps_published_ = 0;
 };
 
 }  // namespace sensornet::robot_node

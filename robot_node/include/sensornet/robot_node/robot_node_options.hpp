@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sensornet/backend/submap_backend.hpp"
 #include "sensornet/config/dds_section.hpp"
 #include "sensornet/slam/fastslam.hpp"
 
@@ -20,9 +21,24 @@ struct LiveOptions {
   double status_rate_hz = 1.0;
 };
 
+// The back end behind FastSLAM (robot_node/backend): submaps, pose graph, loop closure.
+// What the back end builds its chain of scans from (it matches each scan against its
+// submaps itself). Measured on the benchmark's raw logs (docs/benchmarks.md): the wheel
+// odometry gives the better graph; the best particle's path jumps where resampling
+// switches to another hypothesis, and those jumps become rigid links the loop closures
+// cannot undo (FR079: 0.05 m against 0.93 m).
+enum class BackendInput { kOdometry, kFrontEnd };
+
+struct BackendSection {
+  bool enabled = true;
+  BackendInput input = BackendInput::kOdometry;
+  backend::BackendOptions options;
+};
+
 struct RobotNodeOptions {
   std::string log_level = "info";
   slam::FastSlamOptions slam;
+  BackendSection backend;
   LiveOptions live;
 };
 

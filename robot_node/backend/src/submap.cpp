@@ -1,0 +1,49 @@
+#include "submap.hpp"
+
+#include <cmath>
+
+#include "scan_grid.hpp"
+#include "sensornet/geometry/pose2d.hpp"
+#include "sensornet/mapping/log_odds_grid.hpp"
+
+namespace sensornet::backend {
+
+void Submap::insert(std::size_t scan, const Pose2D& pose, const std::vector<Point2D>& returns,
+                    double resolution, double pose_variance_xy, double pose_variance_theta) {
+  scans.push_back(scan);
+  scan_poses.push_back(pose);
+  position_sum_.x += pose.x;
+  position_sum_.y += pose.y;
+  const double n = static_cast<double>(scans.size());
+  center = {position_sum_.x / n, position_sum_.y / n};
+  variance_xy_sum_ += pose_variance_xy;
+  variance_theta_sum_ += pose_variance_theta;
+  variance_xy = variance_xy_sum_ / n;
+  variance_theta = variance_theta_sum_ / n;
+  for (const Point2D& r : returns) {
+    const Point2D p = geometry::transform(pose, r);
+    const auto cx = static_cast<int64_t>(std::floor(p.x / resolution));
+    const auto cy = static_cast<int64_t>(std::floor(p.y / resolution));
+    if (cells_.insert((cx << 32) ^ (cy & 0xffffffff)).second) points.push_back(p);
+  }
+}
+
+void Submap::finish(const std::vector<FrontEndScan>& all_scans, const BackendOptions& options) {
+  Box box;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    add_rays(box, all_scans[scans[i]], scan_poses[i], options.max_range);
+  }
+  mapping::LogOddsGrid grid(geometry_for(box, options.resolution));
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    insert_rays(grid, all_scans[scans[i]], scan_poses[i], options.max_range);
+  }
+  registration::GlobalSearchOptions search;
+  search.min_score = options.search_min_score;
+  search.threads = options.search_threads;
+  search.partitions = options.search_threads;
+  searcher = std::make_unique<registration::GlobalSearcher>(grid.to_occupancy_grid(), search);
+  finished = true;
+  cells_ = {};
+}
+
+}  // namespace sensornet::backend

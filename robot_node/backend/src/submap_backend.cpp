@@ -1,0 +1,377 @@
+// SubmapBackend: the graph bookkeeping of Hess et al. 2016 (scan and submap nodes,
+// consecutive, intra-submap and loop-closure edges), the local ICP matching, the closure
+// search and the optimisation schedule (see the header for determinism).
+#include "sensornet/backend/submap_backend.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <future>
+#include <optional>
+#include <stdexcept>
+#include <utility>
+
+#include "robust_solve.hpp"
+#include "scan_grid.hpp"
+#include "sensornet/geometry/pose2d.hpp"
+#include "sensornet/mapping/log_odds_grid.hpp"
+#include "sensornet/pose_graph/pose_graph.hpp"
+#include "sensornet/registration/icp.hpp"
+#include "submap.hpp"
+
+namespace sensornet::backend {
+namespace {
+
+using pose_graph::EdgeId;
+using pose_graph::NodeId;
+
+constexpr pose_graph::NodeKind kScanNode = 1;
+constexpr pose_graph::NodeKind kSubmapNode = 2;
+
+// Variances (x/y, theta) of one scan match, the model of BackendOptions
+// (points_per_independent), the sigmas multiplied by `factor`.
+struct Variance {
+  double xy = 0.0;
+  double theta = 0.0;
+};
+Variance match_variance(const BackendOptions& o, const std::vector<Point2D>& points,
+                        double factor) {
+  const double sigma_point = o.resolution / std::sqrt(12.0);
+  const double independent =
+      std::max(1.0, static_cast<double>(points.size()) / o.points_per_independent);
+  const double sigma_xy = std::max(o.min_translation_sigma, sigma_point / std::sqrt(independent));
+  const double sigma_theta = std::max(o.min_rotation_sigma, sigma_xy / rms_range(points));
+  return {sigma_xy * sigma_xy * factor * factor, sigma_theta * sigma_theta * factor * factor};
+}
+
+Eigen::Matrix3d information(const Variance& v) {
+  Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
+  info(0, 0) = info(1, 1) = 1.0 / v.xy;
+  info(2, 2) = 1.0 / v.theta;
+  return info;
+}
+
+double travel_of(const Pose2D& motion, double radius) {
+  return std::hypot(motion.x, motion.y) + radius * std::abs(motion.theta);
+}
+
+registration::IcpOptions icp_options(const BackendOptions& o) {
+  registration::IcpOptions icp;
+  icp.max_correspondence_distance = std::max(0.5, 2.0 * o.local_max_correction);
+  icp.min_correspondence_distance = std::max(0.1, 2.0 * o.resolution);
+  icp.max_iterations = 30;
+  return icp;
+}
+
+}  // namespace
+
+struct SubmapBackend::Impl {
+  struct Pending {
+    std::size_t apply_at = 0;  // scan index at which the result is applied
+    std::future<pose_graph::OptimizeResult> future;
+  };
+
+  BackendOptions options;
+  registration::IcpOptions icp;
+  pose_graph::PoseGraph graph;
+  std::vector<FrontEndScan> scans;
+  std::vector<NodeId> scan_nodes;
+  std::vector<std::unique_ptr<Submap>> submaps;
+  std::vector<EdgeId> closure_edges;
+  std::vector<int> closure_strikes;  // consecutive optimisations flagging the edge
+  BackendStats stats;
+  double travel = 0.0;
+  double last_search_travel = -1e300;
+  double last_closure_travel = 0.0;
+  std::size_t closures_since_optimization = 0;
+  std::optional<Pending> pending;
+  bool finished = false;
+
+  explicit Impl(const BackendOptions& o) : options(o), icp(icp_options(o)) {}
+
+  std::vector<Submap*> active() {
+    std::vector<Submap*> a;
+    for (auto& s : submaps) {
+      if (!s->finished) a.push_back(s.get());
+    }
+    return a;
+  }
+
+  // The front end's prediction refined against the older active submap; nullopt when the
+  // match is not trusted.
+  std::optional<Pose2D> local_match(const Pose2D& predicted, const std::vector<Point2D>& points,
+                                    const Submap*& matched) {
+    matched = nullptr;
+    const std::vector<Submap*> a = active();
+    if (!options.local_matching || a.empty() || points.size() < 10) return std::nullopt;
+    const Submap& target = *a.front();
+    if (target.points.size() < 20) return std::nullopt;
+    const Pose2D origin = graph.pose(target.node);
+    const Pose2D initial = geometry::between(origin, predicted);
+    const registration::IcpResult r =
+        registration::icp_point_to_line(points, target.points, initial, icp);
+    const Pose2D d = geometry::between(initial, r.pose);
+    // Not `converged`: ICP often stops at its iteration cap a tenth of a millimetre from
+    // the answer; the residual says whether the match is good.
+    if (r.rms_error > options.local_max_rms ||
+        static_cast<double>(r.inliers) <
+            options.local_min_inlier_fraction * static_cast<double>(points.size()) ||
+        std::hypot(d.x, d.y) > options.local_max_correction ||
+        std::abs(d.theta) > options.local_max_rotation) {
+      return std::nullopt;
+    }
+    matched = &target;
+    return geometry::compose(origin, r.pose);
+  }
+
+  void add_submap_if_due(std::size_t index) {
+    if (!submaps.empty() && travel - submaps.back()->start_travel < options.submap_travel) return;
+    std::vector<Submap*> a = active();
+    if (a.size() >= 2) a.front()->finish(scans, options);
+    auto s = std::make_unique<Submap>();
+    s->node = graph.add_node(graph.pose(scan_nodes[index]), kSubmapNode);
+    s->start_travel = travel;
+    submaps.push_back(std::move(s));
+    ++stats.submaps;
+  }
+
+  // `matched`: the submap the scan was ICP-matched against, if any. That edge carries one
+  // match's information. Without a match the edges only restate the chain of motions since
+  // the submap's first scan, so they get that chain's: n consecutive motions, variance
+  // 2 n sigma^2.
+  void insert_into_active(std::size_t index, const std::vector<Point2D>& points,
+                          const Submap* matched) {
+    const Pose2D pose = graph.pose(scan_nodes[index]);
+    for (Submap* s : active()) {
+      const double steps = static_cast<double>(std::max<std::size_t>(1, s->scans.size()));
+      // Matched against the other active submap: both hold the scans since this one
+      // began, so the pose relative to this one is two matches apart.
+      const double factor = s == matched         ? 1.0
+                            : matched != nullptr ? std::sqrt(2.0)
+                                                 : std::sqrt(2.0 * steps);
+      const Variance v = match_variance(options, points, factor);
+      const Pose2D rel = geometry::between(graph.pose(s->node), pose);
+      graph.add_edge(s->node, scan_nodes[index], rel, information(v));
+      s->insert(index, rel, points, options.resolution, v.xy, v.theta);
+    }
+  }
+
+  void add_closure_edge(std::size_t scan, const Submap& submap, const Pose2D& measured,
+                        const std::vector<Point2D>& points) {
+    // The match's own variance plus the submap's: a closure against a submap whose scans
+    // were chained by the front end's motions alone is only as good as that chain.
+    Variance v = match_variance(options, points, options.closure_sigma_factor);
+    v.xy += submap.variance_xy;
+    v.theta += submap.variance_theta;
+    const EdgeId e = graph.add_edge(submap.node, scan_nodes[scan], measured, information(v),
+                                    pose_graph::Loss::cauchy(options.closure_loss_scale));
+    closure_edges.push_back(e);
+    closure_strikes.push_back(0);
+    ++stats.closures_accepted;
+    ++closures_since_optimization;
+  }
+
+  void search_closures(std::size_t index, const std::vector<Point2D>& points) {
+    if (points.size() < 10) return;
+    last_search_travel = travel;
+    const double since = travel - last_closure_travel;
+    const double xy = std::min(options.window_xy_max,
+                               options.window_xy_base + options.window_xy_per_metre * since);
+    // At the cap the drift is no longer bounded by the model: lost, every heading.
+    const bool lost = xy >= options.window_xy_max;
+    const double theta =
+        lost ? M_PI
+             : std::min(options.window_theta_max,
+                        options.window_theta_base + options.window_theta_per_metre * since);
+    const Pose2D pose = graph.pose(scan_nodes[index]);
+    const std::size_t active_count = active().size();
+    const std::size_t searchable =
+        submaps.size() > active_count + options.closure_exclude_recent_submaps
+            ? submaps.size() - active_count - options.closure_exclude_recent_submaps
+            : 0;
+    std::vector<std::pair<double, std::size_t>> candidates;
+    for (std::size_t j = 0; j < searchable; ++j) {
+      const Point2D c = geometry::transform(graph.pose(submaps[j]->node), submaps[j]->center);
+      const double d = std::hypot(c.x - pose.x, c.y - pose.y);
+      if (d <= options.closure_reach + xy) candidates.emplace_back(d, j);
+    }
+    std::sort(candidates.begin(), candidates.end());
+    if (candidates.size() > options.closure_max_submaps_per_scan) {
+      candidates.resize(options.closure_max_submaps_per_scan);
+    }
+    for (const auto& [distance, j] : candidates) {
+      const Submap& s = *submaps[j];
+      registration::SearchWindow window;
+      window.center = geometry::between(graph.pose(s.node), pose);
+      window.x_half = window.y_half = xy;
+      window.theta_half = theta;
+      const registration::GlobalSearchResult r = s.searcher->search(points, window);
+      ++stats.closure_searches;
+      stats.search_seconds += r.stats.seconds;
+      if (!r.found || r.score < options.closure_min_score) continue;
+      if (r.has_second && r.second_score > options.closure_max_second_ratio * r.score) {
+        ++stats.closures_ambiguous;
+        continue;
+      }
+      // The lattice answer refined off the lattice against the submap's points; kept only
+      // if it stays within a search cell (a larger jump means ICP slid somewhere else).
+      Pose2D measured = r.pose;
+      const registration::IcpResult refined =
+          registration::icp_point_to_line(points, s.points, r.pose, icp);
+      const Pose2D d = geometry::between(r.pose, refined.pose);
+      if (refined.converged && std::hypot(d.x, d.y) <= 2.0 * options.resolution &&
+          std::abs(d.theta) <= 0.05) {
+        measured = refined.pose;
+      }
+      add_closure_edge(index, s, measured, points);
+      last_closure_travel = travel;
+    }
+  }
+
+  void start_optimization(std::size_t index, int iterations) {
+    Pending p;
+    p.apply_at = index + options.optimize_latency_scans;
+    auto solve = [snapshot = graph, factors = options.gnc_scale_factors, iterations] {
+      return robust_solve(snapshot, factors, iterations);
+    };
+    p.future = std::async(options.background ? std::launch::async : std::launch::deferred,
+                          std::move(solve));
+    if (!options.background) p.future.wait();  // deferred: runs now, inline
+    pending = std::move(p);
+    closures_since_optimization = 0;
+  }
+
+  // Applies a result; closures it flags (chi2 beyond the Cauchy scale) for `strikes`
+  // optimisations in a row are deactivated. Returns how many were.
+  std::size_t apply(const pose_graph::OptimizeResult& result, int strikes) {
+    graph.apply(result);
+    ++stats.optimizations;
+    stats.optimization_seconds += result.summary.seconds;
+    std::size_t dropped = 0;
+    for (std::size_t k = 0; k < closure_edges.size(); ++k) {
+      const EdgeId e = closure_edges[k];
+      if (e >= result.edges.size() || !graph.edge(e).active) continue;
+      closure_strikes[k] = result.edges[e].outlier ? closure_strikes[k] + 1 : 0;
+      if (strikes > 0 && closure_strikes[k] >= strikes) {
+        graph.set_edge_active(e, false);
+        ++stats.closures_outliers;
+        ++dropped;
+      }
+    }
+    return dropped;
+  }
+
+  void finish_pending() {
+    if (!pending) return;
+    const pose_graph::OptimizeResult result = pending->future.get();
+    pending.reset();
+    apply(result, options.outlier_strikes);
+  }
+
+  void add_scan(const FrontEndScan& scan) {
+    if (finished) throw std::invalid_argument("SubmapBackend::add_scan after finish()");
+    if (scan.hit.size() != scan.ray_ends.size()) {
+      throw std::invalid_argument("FrontEndScan: hit and ray_ends differ in size");
+    }
+    const std::size_t index = scans.size();
+    scans.push_back(scan);
+    const std::vector<Point2D> points = hit_points(scan, options.max_range);
+    const Submap* matched = nullptr;
+    if (index == 0) {
+      // The first scan's motion is its pose: the caller's frame (robot_node: the odometry
+      // frame at the first scan, where the front end starts too).
+      scan_nodes.push_back(graph.add_node(scan.motion, kScanNode, true));
+    } else {
+      const NodeId prev = scan_nodes.back();
+      const Pose2D predicted = geometry::compose(graph.pose(prev), scan.motion);
+      Pose2D pose = predicted;
+      if (const auto refined = local_match(predicted, points, matched)) {
+        pose = *refined;
+        ++stats.local_matches_used;
+      }
+      const Pose2D motion = geometry::between(graph.pose(prev), pose);
+      travel += travel_of(motion, options.rotation_travel_radius);
+      scan_nodes.push_back(graph.add_node(pose, kScanNode));
+      graph.add_edge(prev, scan_nodes.back(), motion,
+                     information(match_variance(options, points, std::sqrt(2.0))));
+    }
+    ++stats.scans;
+    add_submap_if_due(index);
+    insert_into_active(index, points, matched);
+    if (travel - last_search_travel >= options.closure_search_travel) {
+      search_closures(index, points);
+    }
+    if (pending && index >= pending->apply_at) finish_pending();
+    if (!pending && closures_since_optimization >= options.optimize_every_closures) {
+      start_optimization(index, options.optimizer_iterations);
+    }
+  }
+
+  void finish() {
+    if (finished) return;
+    finished = true;
+    finish_pending();
+    for (Submap* s : active()) s->finish(scans, options);
+    if (scans.empty()) return;
+    // Outliers of the final solve are dropped and the graph solved again without them
+    // (each round drops at least one edge, or ends).
+    for (int round = 0;; ++round) {
+      const int strikes = round < options.final_outlier_rounds ? 1 : 0;
+      const pose_graph::OptimizeResult result =
+          robust_solve(graph, options.gnc_scale_factors, options.final_optimizer_iterations);
+      if (apply(result, strikes) == 0) break;
+    }
+  }
+};
+
+SubmapBackend::SubmapBackend(const BackendOptions& options) {
+  options.validate();
+  impl_ = std::make_unique<Impl>(options);
+}
+
+SubmapBackend::~SubmapBackend() {
+  if (impl_->pending) impl_->pending->future.wait();
+}
+
+void SubmapBackend::add_scan(const FrontEndScan& scan) { impl_->add_scan(scan); }
+
+void SubmapBackend::add_closure(std::size_t scan, std::size_t submap, const Pose2D& submap_T_scan) {
+  if (scan >= impl_->scans.size()) throw std::out_of_range("SubmapBackend::add_closure: scan");
+  if (submap >= impl_->submaps.size()) {
+    throw std::out_of_range("SubmapBackend::add_closure: submap");
+  }
+  impl_->add_closure_edge(scan, *impl_->submaps[submap], submap_T_scan,
+                          hit_points(impl_->scans[scan], impl_->options.max_range));
+}
+
+void SubmapBackend::finish() { impl_->finish(); }
+
+std::vector<TimedPose2D> SubmapBackend::trajectory() const {
+  std::vector<TimedPose2D> t;
+  t.reserve(impl_->scans.size());
+  for (std::size_t i = 0; i < impl_->scans.size(); ++i) {
+    t.push_back({impl_->scans[i].stamp, impl_->graph.pose(impl_->scan_nodes[i])});
+  }
+  return t;
+}
+
+OccupancyGrid SubmapBackend::map() const {
+  const double range = impl_->options.max_range;
+  Box box;
+  for (std::size_t i = 0; i < impl_->scans.size(); ++i) {
+    add_rays(box, impl_->scans[i], impl_->graph.pose(impl_->scan_nodes[i]), range);
+  }
+  mapping::LogOddsGrid grid(geometry_for(box, impl_->options.resolution));
+  for (std::size_t i = 0; i < impl_->scans.size(); ++i) {
+    insert_rays(grid, impl_->scans[i], impl_->graph.pose(impl_->scan_nodes[i]), range);
+  }
+  OccupancyGrid map = grid.to_occupancy_grid();
+  map.header.frame_id = "map";
+  if (!impl_->scans.empty()) map.header.stamp = impl_->scans.back().stamp;
+  return map;
+}
+
+BackendStats SubmapBackend::stats() const { return impl_->stats; }
+
+const BackendOptions& SubmapBackend::options() const { return impl_->options; }
+
+}  // namespace sensornet::backend

@@ -1,0 +1,164 @@
+// The back end on a drive once around the rooms-loop building with a heading bias
+// (dead reckoning ends metres off): it closes the loop and every pose ends near the truth,
+// a forced false closure is flagged and dropped, and two runs give the same bytes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "loop_world.hpp"
+#include "sensornet/backend/submap_backend.hpp"
+#include "sensornet/geometry/pose2d.hpp"
+
+namespace sensornet::backend {
+namespace {
+
+// -0.01 rad of heading error per metre and 3 % of every (clockwise) turn: -0.23 - 0.19 rad
+// over the loop.
+constexpr double kBias = -0.008;
+constexpr double kTurnError = 0.02;
+
+struct BackendRun {
+  std::vector<TimedPose2D> trajectory;
+  OccupancyGrid map;
+  BackendStats stats;
+};
+
+BackendOptions test_options(bool background, bool closures = true, bool matching = false) {
+  BackendOptions o;
+  // By default the front end's motions alone: no local matching to take the drift out
+  // before the loop closes.
+  o.local_matching = matching;
+  o.background = background;
+  if (!closures) o.closure_min_score = o.search_min_score = 1.0;  // nothing is accepted
+  return o;
+}
+
+// `false_at`: if set, a closure claiming the scan sits at submap 0's origin is forced at
+// that scan (metres from the truth).
+BackendRun run_backend(const testing::LoopDrive& drive, bool background, std::size_t false_at = 0,
+                       bool closures = true, bool matching = false) {
+  SubmapBackend backend(test_options(background, closures, matching));
+  for (std::size_t k = 0; k < drive.scans.size(); ++k) {
+    backend.add_scan(drive.scans[k]);
+    if (false_at != 0 && k == false_at) backend.add_closure(k, 0, {0.0, 0.0, 0.0});
+  }
+  backend.finish();
+  return {backend.trajectory(), backend.map(), backend.stats()};
+}
+
+// Largest position error against the truth (the first pose is the graph's origin).
+double max_error(const testing::LoopDrive& drive, const std::vector<Pose2D>& poses) {
+  double worst = 0.0;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const Pose2D truth = geometry::between(drive.truth[0], drive.truth[k]);
+    worst = std::max(worst, std::hypot(poses[k].x - truth.x, poses[k].y - truth.y));
+  }
+  return worst;
+}
+
+std::vector<Pose2D> poses_of(const std::vector<TimedPose2D>& t) {
+  std::vector<Pose2D> p;
+  for (const auto& s : t) p.push_back(s.pose);
+  return p;
+}
+
+// Honest bound. The scans are exact, so the search lattice (5 cm, ICP-refined) is not
+// what limits; the submaps are. Without local matching each submap is built at the poses
+// the biased motions chain, so it is bent inside, and closures move submaps but cannot
+// unbend them: over a submap's 6 m of path (with up to one 90 degree turn) the heading
+// drifts by up to 0.008 x 6 + 0.02 x pi/2 = 0.08 rad, which at the 3 m from its middle to
+// its ends is 0.24 m. Measured: 0.18 m, against 1.25 m without closures.
+constexpr double kBound = 0.25;
+// With the back end's local matching (the default) the submaps are straight: what is left
+// is the ICP residual on exact points, a few millimetres (measured 2.2 mm); 2 cm.
+constexpr double kMatchedBound = 0.02;
+
+// The scan where the robot is back at its start, once around the loop.
+std::size_t loop_end(const testing::LoopDrive& drive) {
+  std::size_t best = drive.truth.size() / 2;
+  double best_d = 1e9;
+  for (std::size_t k = drive.truth.size() / 2; k < drive.truth.size(); ++k) {
+    const double d =
+        std::hypot(drive.truth[k].x - drive.truth[0].x, drive.truth[k].y - drive.truth[0].y);
+    if (d < best_d) best_d = d, best = k;
+  }
+  return best;
+}
+
+TEST(SubmapBackendLoop, DeadReckoningDriftsMetres) {
+  const auto drive = testing::drive_loop(kBias, kTurnError);
+  ASSERT_GT(drive.truth.size(), 250U);
+  const std::size_t end = loop_end(drive);
+  const Pose2D& dr = drive.dead_reckoning[end];
+  EXPECT_GT(std::hypot(dr.x - drive.truth[end].x, dr.y - drive.truth[end].y), 1.0);
+}
+
+TEST(SubmapBackendLoop, ClosesTheLoop) {
+  const auto drive = testing::drive_loop(kBias, kTurnError);
+  const BackendRun r = run_backend(drive, true);
+  ASSERT_EQ(r.trajectory.size(), drive.truth.size());
+  EXPECT_GT(r.stats.closures_accepted, 5U);
+  EXPECT_GE(r.stats.submaps, 8U);
+  EXPECT_GE(r.stats.optimizations, 2U);
+  const double error = max_error(drive, poses_of(r.trajectory));
+  RecordProperty("max_error_m", std::to_string(error));
+  EXPECT_LT(error, kBound);
+  EXPECT_EQ(r.map.header.frame_id, "map");
+  EXPECT_DOUBLE_EQ(r.map.resolution, 0.05);
+  EXPECT_EQ(r.trajectory[10].stamp, drive.scans[10].stamp);
+}
+
+TEST(SubmapBackendLoop, LocalMatchingStraightensTheSubmaps) {
+  const auto drive = testing::drive_loop(kBias, kTurnError);
+  const BackendRun r = run_backend(drive, true, 0, true, true);
+  EXPECT_GT(r.stats.local_matches_used, drive.scans.size() * 9 / 10);
+  EXPECT_GT(r.stats.closures_accepted, 5U);
+  const double error = max_error(drive, poses_of(r.trajectory));
+  RecordProperty("max_error_m", std::to_string(error));
+  EXPECT_LT(error, kMatchedBound);
+}
+
+TEST(SubmapBackendLoop, WithoutClosuresTheDriftStays) {
+  const auto drive = testing::drive_loop(kBias, kTurnError);
+  const BackendRun r = run_backend(drive, true, 0, false);
+  EXPECT_EQ(r.stats.closures_accepted, 0U);
+  // What the closures have to undo: the drift of the motions, undiminished.
+  const double error = max_error(drive, poses_of(r.trajectory));
+  RecordProperty("max_error_m", std::to_string(error));
+  EXPECT_GT(error, 1.0);
+}
+
+TEST(SubmapBackendLoop, ForcedFalseClosureIsRejected) {
+  const auto drive = testing::drive_loop(kBias, kTurnError);
+  // At the far corner of the loop: ~9 m from submap 0's origin.
+  const std::size_t at = drive.scans.size() / 2;
+  const BackendRun r = run_backend(drive, true, at);
+  const BackendRun clean = run_backend(drive, true);
+  EXPECT_EQ(clean.stats.closures_outliers, 0U);
+  // The forced one, and only it, is flagged and dropped.
+  EXPECT_EQ(r.stats.closures_outliers, 1U);
+  EXPECT_EQ(r.stats.closures_accepted, clean.stats.closures_accepted + 1);
+  const double error = max_error(drive, poses_of(r.trajectory));
+  RecordProperty("max_error_m", std::to_string(error));
+  EXPECT_LT(error, kBound);
+}
+
+TEST(SubmapBackendLoop, RunsAreBitIdentical) {
+  const auto drive = testing::drive_loop(kBias, kTurnError);
+  const BackendRun a = run_backend(drive, true);
+  const BackendRun b = run_backend(drive, true);
+  const BackendRun inline_run = run_backend(drive, false);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  ASSERT_EQ(a.trajectory.size(), inline_run.trajectory.size());
+  const std::size_t bytes = a.trajectory.size() * sizeof(TimedPose2D);
+  EXPECT_EQ(std::memcmp(a.trajectory.data(), b.trajectory.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.trajectory.data(), inline_run.trajectory.data(), bytes), 0);
+  EXPECT_EQ(a.map, b.map);
+  EXPECT_EQ(a.map, inline_run.map);
+  EXPECT_EQ(a.stats.closures_accepted, inline_run.stats.closures_accepted);
+}
+
+}  // namespace
+}  // namespace sensornet::backend
