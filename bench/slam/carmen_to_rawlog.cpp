@@ -4,6 +4,7 @@
 //
 //   sensornet-carmen2rawlog --carmen LOG --out OUT.rawlog [--odometry ODOM.txt]
 //                           [--max-range M] [--motion-model gaussian|thrun]
+//                           [--laser-pose auto|X,Y,THETA]
 //
 // Per scan, in file order: one CActionCollection holding a CActionRobotMovement2D (the
 // odometry increment from the previous scan's FLASER odometry pose to this one's; zero
@@ -16,10 +17,17 @@
 //
 // Geometry in MRPT terms: ray i of a right-to-left scan points at -aperture/2 +
 // i * aperture/(n-1), so aperture = (n-1) * increment (179 deg for 180 beams) and the
-// sensor pose (x = y = z = 0: all poses in these logs are laser poses) carries a yaw of
-// angle_min + aperture/2 (-0.5 deg for 180 beams, 0 for 181) so that ray i points where
-// CARMEN's does. MRPT's robot frame is thereby the CARMEN laser frame, and its poses are
-// directly comparable with the log's reference poses.
+// sensor pose carries a yaw of angle_min + aperture/2 (-0.5 deg for 180 beams, 0 for 181)
+// so that ray i points where CARMEN's does, composed after the laser's mounting on the
+// robot. The odometry increments are those of the FLASER odometry fields (the robot's
+// pose; ODOM lines are not used), so MRPT's robot frame is the CARMEN robot frame.
+//
+// Mounting (--laser-pose, default auto), in this order: the given X,Y,THETA (m, m, rad);
+// PARAM robot_frontlaser_offset / _side_offset / _angular_offset (the last setting wins:
+// FR079's -0.04 m); the FLASER laser pose in the frame of its odometry pose, if it is the
+// same in every scan (within 1 mm / 1 mrad) and under 1 m; otherwise none. The same rules
+// as robot_node's CARMEN input. In the noisy logs and in Intel both FLASER poses are the
+// same (no offset); in the corrected logs they differ by far more than 1 m (none).
 //
 // No return: sensornet's reader decides the log's no-return threshold (SICK error codes:
 // >= 81.83 m, or Orebro's 32.759..32.767 m; --max-range M forces "readings >= M"). Such
@@ -33,6 +41,7 @@
 
 #include <mrpt/core/Clock.h>
 #include <mrpt/io/CFileGZOutputStream.h>
+#include <mrpt/math/wrap2pi.h>
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
@@ -44,12 +53,15 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "sensornet/logs/carmen_reader.hpp"
 
@@ -61,13 +73,63 @@ struct Options {
   std::filesystem::path odometry;
   float max_range = 0.0F;
   std::string motion_model = "gaussian";
+  std::string laser_pose = "auto";
 };
 
 mrpt::poses::CPose2D to_mrpt(const sensornet::Pose2D& p) {
   return mrpt::poses::CPose2D(p.x, p.y, p.theta);
 }
 
-mrpt::obs::CObservation2DRangeScan::Ptr make_scan(const sensornet::logs::ScanRecord& rec) {
+constexpr double kSameOffset = 1e-3;     // m (FLASER poses are printed to 1e-6)
+constexpr double kSameAngle = 1e-3;      // rad
+constexpr double kMaxMountOffset = 1.0;  // m: a laser sits on the robot
+
+std::optional<double> param_number(const sensornet::logs::ScanLog& log, const std::string& name) {
+  std::optional<double> value;
+  for (const auto& p : log.params) {
+    if (p.name != name) continue;
+    char* end = nullptr;
+    const double v = std::strtod(p.value.c_str(), &end);
+    if (end != p.value.c_str() && *end == '\0' && std::isfinite(v)) value = v;
+  }
+  return value;  // the last setting wins, as in CARMEN's param server
+}
+
+// The laser's pose on the robot and where it came from (see the header comment).
+std::pair<mrpt::poses::CPose2D, std::string> mounting(const sensornet::logs::ScanLog& log,
+                                                      const std::string& given) {
+  if (given != "auto") {
+    double x = 0.0;
+    double y = 0.0;
+    double theta = 0.0;
+    char tail = 0;
+    if (std::sscanf(given.c_str(), "%lf,%lf,%lf%c", &x, &y, &theta, &tail) != 3)
+      throw std::runtime_error("--laser-pose wants auto or X,Y,THETA, not '" + given + "'");
+    return {mrpt::poses::CPose2D(x, y, theta), "--laser-pose"};
+  }
+  if (const auto forward = param_number(log, "robot_frontlaser_offset")) {
+    return {mrpt::poses::CPose2D(
+                *forward, param_number(log, "robot_frontlaser_side_offset").value_or(0.0),
+                param_number(log, "robot_frontlaser_angular_offset").value_or(0.0)),
+            "PARAM robot_frontlaser_*"};
+  }
+  if (log.scans.empty()) return {mrpt::poses::CPose2D(), "none"};
+  const auto between = [](const sensornet::logs::ScanRecord& s) {
+    return to_mrpt(s.pose) - to_mrpt(s.odom_pose);  // laser pose in the odometry pose's frame
+  };
+  const mrpt::poses::CPose2D first = between(log.scans.front());
+  if (std::hypot(first.x(), first.y()) > kMaxMountOffset) return {mrpt::poses::CPose2D(), "none"};
+  for (const auto& s : log.scans) {
+    const mrpt::poses::CPose2D m = between(s);
+    if (std::hypot(m.x() - first.x(), m.y() - first.y()) > kSameOffset ||
+        std::abs(mrpt::math::wrapToPi(m.phi() - first.phi())) > kSameAngle)
+      return {mrpt::poses::CPose2D(), "none"};
+  }
+  return {first, "FLASER laser vs odometry poses"};
+}
+
+mrpt::obs::CObservation2DRangeScan::Ptr make_scan(const sensornet::logs::ScanRecord& rec,
+                                                  const mrpt::poses::CPose2D& mount) {
   const auto& scan = rec.scan;
   const std::size_t n = scan.ranges.size();
   auto obs = mrpt::obs::CObservation2DRangeScan::Create();
@@ -78,7 +140,7 @@ mrpt::obs::CObservation2DRangeScan::Ptr make_scan(const sensornet::logs::ScanRec
   const double aperture = static_cast<double>(n - 1) * increment;
   obs->aperture = static_cast<float>(aperture);
   const double yaw = static_cast<double>(scan.angle_min) + aperture / 2.0;
-  obs->sensorPose = mrpt::poses::CPose3D(0.0, 0.0, 0.0, yaw, 0.0, 0.0);
+  obs->sensorPose = mrpt::poses::CPose3D(mount.x(), mount.y(), 0.0, mount.phi() + yaw, 0.0, 0.0);
   obs->maxRange = scan.range_max;  // just below the no-return threshold
   obs->resizeScan(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -94,7 +156,10 @@ int run(const Options& opt) {
   sensornet::logs::ReaderOptions ro;
   ro.max_range = opt.max_range;
   ro.read_odometry = false;  // the FLASER odometry fields are used, not ODOM lines
-  sensornet::logs::CarmenReader reader(opt.carmen, ro);
+  ro.read_params = true;     // the laser mounting (PARAM robot_frontlaser_*)
+  // The whole log in memory (a few MB of text; PARAM lines may follow the first scans).
+  const sensornet::logs::ScanLog log = sensornet::logs::read_log(opt.carmen, ro);
+  const auto [mount, mount_source] = mounting(log, opt.laser_pose);
 
   mrpt::io::CFileGZOutputStream out_file;
   if (!out_file.open(opt.out.string(), 1)) {
@@ -125,7 +190,8 @@ int run(const Options& opt) {
   std::size_t beams_total = 0;
   float min_threshold = 0.0F;
   std::size_t first_beams = 0;
-  while (auto rec = reader.next_scan()) {
+  for (const auto& scan_record : log.scans) {
+    const auto* rec = &scan_record;
     const mrpt::poses::CPose2D odom = to_mrpt(rec->odom_pose);
     const mrpt::poses::CPose2D increment = previous ? odom - *previous : mrpt::poses::CPose2D();
     previous = odom;
@@ -138,7 +204,7 @@ int run(const Options& opt) {
     mrpt::obs::CActionCollection actions;
     actions.insert(move);
 
-    auto obs = make_scan(*rec);
+    auto obs = make_scan(*rec, mount);
     for (std::size_t i = 0; i < obs->getScanSize(); ++i)
       if (!obs->getScanRangeValidity(i)) ++invalid;
     beams_total += obs->getScanSize();
@@ -158,7 +224,7 @@ int run(const Options& opt) {
     ++scans;
   }
 
-  const auto& stats = reader.stats();
+  const auto& stats = log.stats;
   if (!stats.stream_error.empty()) {
     std::cerr << "sensornet-carmen2rawlog: " << stats.stream_error << "\n";
     return 1;
@@ -171,9 +237,12 @@ int run(const Options& opt) {
             << " beams in the first), " << invalid << " of " << beams_total
             << " readings no return (maxRange down to " << min_threshold << " m), "
             << stats.malformed << " malformed lines skipped"
-            << (reader.timestamps_increasing() ? ""
-                                               : "; timestamps not increasing (kept as in the log)")
-            << " -> " << opt.out.string() << "\n";
+            << (log.timestamps_increasing
+                    ? ""
+                    : "; timestamps not increasing (" + std::to_string(stats.stamp_anomalies) +
+                          " scans; kept in file order)")
+            << "; laser mounting x=" << mount.x() << " y=" << mount.y() << " theta=" << mount.phi()
+            << " (" << mount_source << ") -> " << opt.out.string() << "\n";
   if (!stats.first_error.empty())
     std::cout << "  first malformed line: " << stats.first_error << "\n";
   return 0;
@@ -194,6 +263,9 @@ int main(int argc, char** argv) {
                  "readings >= this mean no return (default: automatic, SICK codes)");
   app.add_option("--motion-model", opt.motion_model, "odometry motion model stored in the actions")
       ->check(CLI::IsMember({"gaussian", "thrun"}));
+  app.add_option("--laser-pose", opt.laser_pose,
+                 "laser mounting on the robot: auto (PARAM, else FLASER poses) or X,Y,THETA")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     return run(opt);

@@ -19,7 +19,10 @@
 // MRPT starts at the origin; the result is moved into the odometry frame by composing the
 // first scan's odometry pose (first line of --odometry, as written by
 // sensornet-carmen2rawlog) on the left. Timestamps come from --ref by order (pair by
-// order: Orebro's are all 0), or from --odometry without --ref.
+// order: Orebro's are all 0), or from --odometry without --ref: sensornet-carmen2rawlog
+// writes there every scan's FLASER timestamp in file order, to the microsecond, which is
+// what the benchmark's relations files refer to (data/benchmark: no reference trajectory;
+// Intel's timestamps are not sorted, the order of the file is kept).
 
 #include <mrpt/config/CConfigFile.h>
 #include <mrpt/io/CFileGZInputStream.h>

@@ -23,6 +23,7 @@
 #               contract is only --carmen --out --particles --config
 #   --data DIR  the CARMEN folder (default: the repository's data/carmen)
 #
+# Shared with run_benchmark_relations.sh (the raw benchmark logs): bench/slam/lib.sh.
 # Tools: rbpf-slam from PATH (Debian mrpt-apps), its shipped configs from
 # /usr/share/mrpt/config_files/rbpf-slam (Debian mrpt-common); robot_node and
 # sensornet-eval from BUILD_DIR (or $ROBOT_NODE / $SENSORNET_EVAL, or PATH). A missing
@@ -83,47 +84,11 @@ if [ -z "$WORK" ]; then WORK=$(mktemp -d /tmp/sensornet-slam-bench.XXXXXX); fi
 mkdir -p "$WORK"; WORK=$(cd "$WORK" && pwd)
 if [ -n "$MD" ]; then MD=$(realpath -m "$MD"); fi
 
-say() { echo "[slam-bench] $*" >&2; }
-has_method() { [[ ",$METHODS," == *",$1,"* ]]; }
+BENCH_NAME=slam-bench
+. "$REPO/bench/slam/lib.sh"
 
 # ---- tools -------------------------------------------------------------------------
-find_tool() {  # NAME ENVVAR: $ENVVAR, else BUILD_DIR, else PATH; prints the path or nothing
-  local name=$1 env=$2 p
-  if [ -n "${!env:-}" ]; then [ -x "${!env}" ] && echo "${!env}"; return 0; fi
-  p=$(find "$BUILD" -maxdepth 4 -type f -name "$name" -perm -u+x 2>/dev/null | head -n 1)
-  if [ -z "$p" ]; then p=$(command -v "$name" 2>/dev/null || true); fi
-  echo "$p"
-}
-[ -x /usr/bin/time ] || { echo "/usr/bin/time missing: run deploy/install-bench-deps.sh" >&2; exit 1; }
-command -v jq >/dev/null || { echo "jq missing: run deploy/install-bench-deps.sh" >&2; exit 1; }
-CONVERT=$(find_tool sensornet-carmen2rawlog SENSORNET_CARMEN2RAWLOG)
-EXTRACT=$(find_tool sensornet-mrpt-trajectory SENSORNET_MRPT_TRAJECTORY)
-RBPF=$(command -v rbpf-slam 2>/dev/null || true)
-ROBOT=$(find_tool robot_node ROBOT_NODE)
-EVAL=$(find_tool sensornet-eval SENSORNET_EVAL)
-MRPT_CONFIGS=/usr/share/mrpt/config_files/rbpf-slam
-declare -A MRPT_INI=([mrpt-icp]=gridmapping_RBPF_ICPbased_intel.ini [mrpt-optimal]=gridmapping_optimal_sampling.ini)
-
-MRPT_OK=1
-if [ -z "$CONVERT" ] || [ -z "$EXTRACT" ]; then
-  say "MRPT comparison skipped: sensornet-carmen2rawlog / sensornet-mrpt-trajectory not in $BUILD" \
-      "(install MRPT with deploy/install-bench-deps.sh, reconfigure, ninja -C BUILD sensornet-carmen2rawlog sensornet-mrpt-trajectory)"
-  MRPT_OK=0
-elif [ -z "$RBPF" ]; then
-  say "MRPT comparison skipped: rbpf-slam not found (Debian package mrpt-apps: deploy/install-bench-deps.sh)"
-  MRPT_OK=0
-fi
-for m in mrpt-icp mrpt-optimal; do
-  if [ $MRPT_OK = 1 ] && has_method $m && [ ! -f "$MRPT_CONFIGS/${MRPT_INI[$m]}" ]; then
-    say "MRPT comparison skipped: $MRPT_CONFIGS/${MRPT_INI[$m]} missing (Debian package mrpt-common)"
-    MRPT_OK=0
-  fi
-done
-OURS_OK=1
-if has_method ours && [ -z "$ROBOT" ]; then
-  say "robot_node skipped: no robot_node binary in $BUILD (nor \$ROBOT_NODE, nor PATH); build it with ninja -C BUILD robot_node"
-  OURS_OK=0
-fi
+find_bench_tools
 if [ -z "$EVAL" ]; then
   say "eval tool missing: sensornet-eval not in $BUILD (nor \$SENSORNET_EVAL, nor PATH): no ATE/RPE, only times and trajectory line counts"
 fi
@@ -131,32 +96,6 @@ say "work dir: $WORK"
 say "tools: convert=${CONVERT:-none} rbpf-slam=${RBPF:-none} robot_node=${ROBOT:-none} eval=${EVAL:-none}"
 
 # ---- helpers -----------------------------------------------------------------------
-# Rewrites KEY=VALUE pairs ("K1=V1;K2=V2") inside [MappingApplication] of an MRPT .ini
-# (CRLF stripped; keys not present are added at the end of the section). Every changed
-# line keeps the shipped one in a comment.
-patch_ini() {  # SRC DST "K=V;..."
-  tr -d '\r' < "$1" | awk -v kv="$3" '
-    BEGIN { n = split(kv, a, ";"); for (i = 1; i <= n; i++) { p = index(a[i], "=")
-              k = substr(a[i], 1, p - 1); val[k] = substr(a[i], p + 1); order[i] = k } }
-    function flush(  i) { for (i = 1; i <= n; i++) if (!(order[i] in done)) {
-              print order[i] "=" val[order[i]] "   // sensornet harness (added)"; done[order[i]] = 1 } }
-    /^[ \t]*\[/ { if (insec) flush(); insec = ($0 ~ /^[ \t]*\[MappingApplication\][ \t]*$/) }
-    insec { line = $0; sub(/^[ \t]+/, "", line); p = index(line, "=")
-            if (p > 0) { k = substr(line, 1, p - 1); gsub(/[ \t]+$/, "", k)
-              if (k in val) { print k "=" val[k] "   // sensornet harness (shipped: " line ")"; done[k] = 1; next } } }
-    { print }
-    END { if (insec) flush() }' > "$2"
-}
-
-# GNU time -v report -> "wall_s cpu_s rss_mb"
-time_fields() {
-  awk -F': ' '
-    /Elapsed \(wall clock\)/ { n = split($2, t, ":"); w = 0; for (i = 1; i <= n; i++) w = w * 60 + t[i] }
-    /User time \(seconds\)/ { u = $2 } /System time \(seconds\)/ { s = $2 }
-    /Maximum resident set size/ { r = $2 / 1024 }
-    END { printf "%.2f %.2f %.1f\n", w, u + s, r }' "$1"
-}
-
 # sensornet-eval JSON -> "ate rpe1 rpe10" (NA where absent). Looks for the ATE RMSE under
 # "ate" and for RPE entries carrying "k", whatever their nesting.
 eval_fields() {
@@ -170,8 +109,6 @@ eval_fields() {
     [ (ate // "NA"), (rpe(1) // "NA"), (rpe(10) // "NA") ] | map(tostring) | join(" ")' "$1" 2>/dev/null \
     || echo "NA NA NA"
 }
-
-count_poses() { grep -cv '^\s*\(#\|$\)' "$1" || true; }
 
 # score EST REF OUTDIR -> appends "ate rpe1 rpe10" (NA without the eval tool)
 score() {
@@ -202,13 +139,12 @@ for log in "${LOG_LIST[@]}"; do
   rawlog="$dir/$log.rawlog"
   odom="$dir/odometry.txt"
   if [ $MRPT_OK = 1 ]; then
-    "$CONVERT" --carmen "$carmen" --out "$rawlog" --odometry "$odom" >&2
+    convert_log "$carmen" "$rawlog" "$odom"
   fi
 
   if has_method odometry; then
     if [ ! -f "$odom" ]; then
-      # Without the converter: the FLASER odometry fields straight from the log.
-      zcat -f "$carmen" | awk '$1 == "FLASER" { n = $2; printf "%s %s %s %s\n", $(n + 9), $(n + 6), $(n + 7), $(n + 8) }' > "$odom"
+      flaser_odometry "$carmen" "$odom"  # without the converter: straight from the log
     fi
     mkdir -p "$dir/odometry"
     printf '%s\todometry\t1\tNA\tNA\tNA\t%s\t%s\n' "$log" "$(score "$odom" "$ref" "$dir/odometry" | tr ' ' '\t')" \
@@ -219,18 +155,13 @@ for log in "${LOG_LIST[@]}"; do
     if ! has_method $m || [ $MRPT_OK != 1 ]; then continue; fi
     for ((r = 1; r <= RUNS; r++)); do
       rd="$dir/$m/run$r"
-      rm -rf "$rd"; mkdir -p "$rd"
-      patch_ini "$MRPT_CONFIGS/${MRPT_INI[$m]}" "$rd/config.ini" \
-        "rawlog_file=$rawlog;logOutput_dir=$rd/out;SHOW_PROGRESS_IN_WINDOW=0;SAVE_3D_SCENE=0;SAVE_MAP_IMAGES=0;sampleSize=30"
       say "$log $m run $r/$RUNS ..."
-      if ! /usr/bin/time -v -o "$rd/time.txt" "$RBPF" "$rd/config.ini" "$rawlog" < /dev/null > "$rd/rbpf-slam.log" 2>&1; then
-        say "  rbpf-slam failed (see $rd/rbpf-slam.log)"
+      rc=0
+      mrpt_run "$m" "$rawlog" "$odom" "$rd" --ref "$ref" || rc=$?
+      if [ $rc = 1 ]; then
         printf '%s\t%s\t%s\tNA\tNA\tNA\tNA\tNA\tNA\t0\n' "$log" "$m" "$r" >> "$RESULTS"
         continue
-      fi
-      if ! "$EXTRACT" --rawlog "$rawlog" --ini "$rd/config.ini" --path "$rd/out/most_likely_path.txt" \
-           --odometry "$odom" --ref "$ref" --out "$rd/trajectory.txt" >&2; then
-        say "  trajectory extraction failed"
+      elif [ $rc != 0 ]; then
         printf '%s\t%s\t%s\t%s\tNA\tNA\tNA\t0\n' "$log" "$m" "$r" "$(time_fields "$rd/time.txt" | tr ' ' '\t')" >> "$RESULTS"
         continue
       fi
@@ -246,14 +177,11 @@ for log in "${LOG_LIST[@]}"; do
   if has_method ours && [ $OURS_OK = 1 ]; then
     for ((r = 1; r <= RUNS; r++)); do
       rd="$dir/ours/run$r"
-      rm -rf "$rd"; mkdir -p "$rd"
-      args=(--carmen "$carmen" --out "$rd/out" --particles "$PARTICLES")
+      args=(--carmen "$carmen" --particles "$PARTICLES")
       if [ -n "$ROBOT_CONFIG" ]; then args+=(--config "$ROBOT_CONFIG"); fi
       if [ -n "$ROBOT_ARGS" ]; then read -r -a extra <<< "$ROBOT_ARGS"; args+=("${extra[@]}"); fi
       say "$log ours run $r/$RUNS ..."
-      if ! /usr/bin/time -v -o "$rd/time.txt" "$ROBOT" "${args[@]}" < /dev/null > "$rd/robot_node.log" 2>&1 \
-         || [ ! -f "$rd/out/trajectory.txt" ]; then
-        say "  robot_node failed or wrote no trajectory.txt (see $rd/robot_node.log)"
+      if ! robot_run "$rd" "${args[@]}"; then
         printf '%s\tours\t%s\tNA\tNA\tNA\tNA\tNA\tNA\t0\n' "$log" "$r" >> "$RESULTS"
         continue
       fi
