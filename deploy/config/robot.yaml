@@ -49,7 +49,8 @@ slam:                        # grid FastSLAM (robot_node/slam/fastslam.hpp)
     mounting: [0.0, 0.0, 0.0]  # lidar pose in the robot frame
 
 backend:                     # submap pose graph with loop closure behind FastSLAM (robot_node/backend)
-  enabled: true              # false: FastSLAM's best particle is the answer
+  enabled: false             # true: the back end's optimised path and map are the answer (robot_node --backend on);
+                             # false: FastSLAM's best particle. Off until it beats the front end everywhere (docs/benchmarks.md)
   input: odometry            # the chain of scans from: odometry (wheel odometry, each scan refined
                              # against its submaps) or front_end (the best particle's motions)
   resolution: 0.05           # m: submaps and the final map

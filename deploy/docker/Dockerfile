@@ -31,7 +31,8 @@ FROM ${DEBIAN_IMAGE} AS runtime
 # Fast DDS, Cyclone DDS, yaml-cpp, spdlog, fmt, zlib; OpenCV core/imgcodecs/imgproc
 # (map PNGs); PCL common/kdtree/search (fusion_server's PCL ICP backend: registration
 # itself is header templates, libpcl_registration is not linked); zstd and lz4 (MCAP
-# chunk compression of the recording tools). procps for the health checks (pgrep).
+# chunk compression of the recording tools); what robot_node's pose graph (Ceres, linked
+# statically) needs: glog, SuiteSparse's CHOLMOD and CXSparse, BLAS/LAPACK. procps for the health checks (pgrep).
 # ctest deploy.runtime_packages checks that each name exists in Debian and that the
 # list covers every library the four node binaries link.
 # runtime-packages-begin
@@ -42,6 +43,7 @@ ARG RUNTIME_PACKAGES="\
   libopencv-core406 libopencv-imgcodecs406 libopencv-imgproc406 \
   libpcl-common1.13 libpcl-kdtree1.13 libpcl-search1.13 \
   libzstd1 liblz4-1 zlib1g \
+  libgoogle-glog0v6 libcholmod3 libcxsparse3 libatlas3-base \
   procps"
 # runtime-packages-end
 RUN apt-get update -qq \

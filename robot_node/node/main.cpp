@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   std::optional<int> particles;
   std::optional<uint64_t> seed;
   std::optional<unsigned> threads;
+  std::optional<bool> backend;
   bool quiet = false;
   robot_node::RobotNodeOptions node_options;
 
@@ -57,6 +58,9 @@ int main(int argc, char** argv) {
     cli.add_option("--seed", seed, "random seed: same seed, same result (overrides slam.seed)");
     cli.add_option("--threads", threads,
                    "worker threads, 0: one per core (overrides slam.threads)");
+    cli.add_option("--backend", backend,
+                   "on/off: the submap pose graph with loop closure behind FastSLAM (overrides "
+                   "backend.enabled)");
     shared.log_level();
     cli.add_flag("--quiet", quiet, "no progress bar");
   };
@@ -67,6 +71,7 @@ int main(int argc, char** argv) {
     if (particles) options.particles = *particles;
     if (seed) options.seed = *seed;
     if (threads) options.threads = *threads;
+    if (backend) node_options.backend.enabled = *backend;
     if (!robot_id.empty()) node_options.live.robot_id = robot_id;
     return app::NodeLogging{"robot_node", node_options.log_level};
   };

@@ -48,13 +48,13 @@ set(SENSORNET_BENCHMARK_DIR "${SENSORNET_DATA_DIR}/benchmark")
 set(_eval "$<TARGET_FILE:sensornet-eval>")
 set(_robot "$<TARGET_FILE:robot_node>")
 set(_out "${CMAKE_CURRENT_BINARY_DIR}/benchmark")
-# Measured with the defaults (back end on, docs/benchmarks.md): Intel 0.169 m / 0.42 deg,
+# Measured with the back end on (--backend on, docs/benchmarks.md): Intel 0.169 m / 0.42 deg,
 # FR079 0.069 m / 0.61 deg; the front end alone: Intel 0.163, FR079 0.550 m.
 set(_bound_intel 0.4)
 set(_bound_fr079 0.15)
 foreach(log intel fr079)
   add_test(NAME robot_node.benchmark_${log}
-    COMMAND sh -c "rm -rf '${_out}/${log}' && '${_robot}' --carmen '${SENSORNET_BENCHMARK_DIR}/${log}-raw.log.gz' --out '${_out}/${log}' --quiet --log-level warn && '${_eval}' relations '${_out}/${log}/trajectory.txt' '${SENSORNET_BENCHMARK_DIR}/${log}.relations' --min-used 1000 --max-trans ${_bound_${log}} --max-rot 1.5")
+    COMMAND sh -c "rm -rf '${_out}/${log}' && '${_robot}' --carmen '${SENSORNET_BENCHMARK_DIR}/${log}-raw.log.gz' --out '${_out}/${log}' --backend on --quiet --log-level warn && '${_eval}' relations '${_out}/${log}/trajectory.txt' '${SENSORNET_BENCHMARK_DIR}/${log}.relations' --min-used 1000 --max-trans ${_bound_${log}} --max-rot 1.5")
   # The whole Intel log: minutes of background optimisation on one core (docs/benchmarks.md).
   set_tests_properties(robot_node.benchmark_${log} PROPERTIES TIMEOUT 1800)
 endforeach()

@@ -70,9 +70,8 @@ nlohmann::json stats_of(const fs::path& dir) {
 
 TEST(RobotNodeOffline, TwoRunsWriteTheSameBytes) {
   const auto files = testing::files_under(kDir / "robot_a");
-  EXPECT_EQ(files,
-            (std::vector<std::string>{"frontend_trajectory.txt", "map.pgm", "map.png", "map.yaml",
-                                      "robot.mcap", "stats.json", "trajectory.txt"}));
+  EXPECT_EQ(files, (std::vector<std::string>{"map.pgm", "map.png", "map.yaml", "robot.mcap",
+                                             "stats.json", "trajectory.txt"}));
   EXPECT_EQ(first_difference(kDir / "robot_a", kDir / "robot_b"), "");
 }
 

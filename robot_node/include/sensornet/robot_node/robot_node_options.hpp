@@ -30,7 +30,11 @@ struct LiveOptions {
 enum class BackendInput { kOdometry, kFrontEnd };
 
 struct BackendSection {
-  bool enabled = true;
+  // Off by default until it is better than the front end alone on every input
+  // (docs/benchmarks.md): on the benchmark's FR079 it is (0.069 against 0.550 m), on Intel
+  // it is not yet (0.169 against 0.163 m), and on the simulated rooms loop its map made
+  // fusion_server lock a sensor 10 m off. `robot_node --backend on` or backend.enabled.
+  bool enabled = false;
   BackendInput input = BackendInput::kOdometry;
   backend::BackendOptions options;
 };
