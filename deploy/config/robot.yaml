@@ -15,7 +15,8 @@ slam:                        # grid FastSLAM (robot_node/slam/fastslam.hpp)
   proposal_linear: 0.02      # m: lattice spacing of the improved proposal around a match
   proposal_angular: 0.01     # rad
   match_from_sample: false   # start matches from a motion-model sample instead of the prediction
-  track_scans: true          # match every scan between steps against the best map (its path and the next step's motion); false: odometry
+  track_scans: false         # true: match every scan between steps against the best map (its path and the next step's
+                             # motion); the benchmark's raw logs want it (docs/benchmarks.md); false: odometry between steps
   use_sensor_maps: false     # live: sensors' local maps, placed at fusion_server's locked poses, also weigh particles
   sensor_evidence_weight: 1.0  # weight of that evidence against the robot's own map
   map:

@@ -47,8 +47,11 @@ struct FastSlamOptions {
   bool use_sensor_maps = false;     // placed sensor maps also weigh the particles (live)
   double sensor_evidence_weight = 1.0;
   bool match_from_sample = false;  // start matches from a motion-model sample (GMapping)
-  bool track_scans = true;         // match every scan between steps (see above); false: odometry
-  unsigned threads = 0;            // 0: one per hardware thread
+  // match every scan between steps (see above); off by default until the replayed demo
+  // agrees with its live run as before (ctest record.demo_replay: a corridor sensor moved
+  // 65 mm between replay speeds with it on); the benchmark's raw logs want it on
+  bool track_scans = false;
+  unsigned threads = 0;  // 0: one per hardware thread
   MapModel map;
   MatcherOptions matcher;
   MotionNoise motion;
