@@ -54,15 +54,19 @@ backend:                     # submap pose graph with loop closure behind FastSL
                              # false: FastSLAM's best particle. Off until it beats the front end everywhere (docs/benchmarks.md)
   input: odometry            # the chain of scans from: odometry (wheel odometry, each scan refined
                              # against its submaps) or front_end (the best particle's motions)
+  run_front_end: false       # input odometry: run the particle filter alongside anyway (its path in
+                             # frontend_trajectory.txt, for comparison); it adds nothing to the answer
   resolution: 0.05           # m: submaps and the final map
   max_range: 15.0            # m: longer returns only clear free space
   submap_travel: 3.0         # m of path (rotation counts rotation_travel_radius m per rad) per new submap;
                              # every scan goes into the two newest submaps
   rotation_travel_radius: 1.0
+  node_travel: 0.2           # m of path between scans given a pose-graph node (0: every scan); the
+                             # scans between hang on the last node at their matched pose
   local_matching: true       # point-to-line ICP of each scan against its submap before insertion
   local_max_correction: 0.3  # m: larger ICP corrections are refused (the motion is kept)
   local_max_rotation: 0.2    # rad
-  local_min_inlier_fraction: 0.25  # of the scan's points with a correspondence
+  local_min_inlier_fraction: 0.1   # of the scan's points with a correspondence
   local_max_rms: 0.05        # m: RMS point-to-line distance of an accepted match
   points_per_independent: 16.0  # returns per independent one in a match's information
   min_translation_sigma: 0.005  # m: floor of a consecutive constraint's sigma
@@ -84,13 +88,15 @@ backend:                     # submap pose graph with loop closure behind FastSL
   gnc_scale_factors: [100.0, 20.0, 5.0, 1.0]  # graduated non-convexity: loss scale factors of each solve
   outlier_strikes: 0         # background solves in a row flagging a closure before it is dropped (0: only at the end)
   optimize_every_closures: 4 # accepted closures between background optimisations
+  optimize_every_travel: 0.0 # m of path (submap_travel's measure) at least between their starts
   optimize_latency_scans: 20 # scans between an optimisation's start and when its result is applied
   background: true           # false: solve inline (the same results)
   optimizer_iterations: 30
   final_optimizer_iterations: 100
   final_outlier_rounds: 3    # at the end: rounds of solving and dropping flagged closures
   search_min_score: 0.45     # branch-and-bound pruning floor
-  search_threads: 1          # threads per closure search (results do not depend on it)
+  search_partitions: 1       # heading partitions of each closure search (the result depends on them)
+  search_threads: 1          # threads running them (the result does not depend on it)
 
 live:                        # DDS mode (robot_node --config FILE)
   robot_id: robot            # Odometry.robot_id to follow; key of the pose, path and map

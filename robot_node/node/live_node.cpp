@@ -67,7 +67,7 @@ void LiveNode::run(const std::atomic<bool>& stop) {
   map_writer_.wait_for_acks(2s);
   trajectory_writer_.wait_for_acks(2s);
   spdlog::info("robot {}: stopped after {} scans, {} filter steps", options_.live.robot_id,
-               core_.slam().stats().scans, core_.slam().stats().steps);
+               core_.pipeline().stats().scans, core_.pipeline().stats().steps);
 }
 
 }  // namespace sensornet::robot_node

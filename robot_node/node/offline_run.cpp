@@ -48,17 +48,16 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
   for (std::size_t i = 0; i < carmen.scans.size(); ++i) {
     slam.add_scan(carmen.scans[i].scan, input.odometry[i]);
     if (progress && i % 25 == 0) {
-      progress(static_cast<double>(i + 1) / static_cast<double>(carmen.scans.size()),
-               slam.front_end().stats());
+      progress(static_cast<double>(i + 1) / static_cast<double>(carmen.scans.size()), slam.stats());
     }
   }
   slam.finish();
-  if (progress) progress(1.0, slam.front_end().stats());
+  if (progress) progress(1.0, slam.stats());
 
   write_slam_outputs(out_dir, slam, "robot");
 
   OfflineResult r;
-  r.stats = slam.front_end().stats();
+  r.stats = slam.stats();
   r.distinct_tiles = slam.front_end().distinct_tiles();
   if (const auto* back = slam.back_end()) r.backend = back->stats();
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -72,20 +72,20 @@ RecordingRunResult run_recording(
         const double now = static_cast<double>(m.log_time_ns - t0) * 1e-9;
         write(core.tick(now, Time::from_nanoseconds(static_cast<int64_t>(m.log_time_ns))),
               m.log_time_ns);
-        if (progress && core.slam().stats().scans != scans_seen &&
-            core.slam().stats().scans % 25 == 0) {
+        if (progress && core.pipeline().stats().scans != scans_seen &&
+            core.pipeline().stats().scans % 25 == 0) {
           progress(
               span > 0.0 ? static_cast<double>(m.log_time_ns - reader.start_time_ns()) / span : 1.0,
-              core.slam().stats());
+              core.pipeline().stats());
         }
-        scans_seen = core.slam().stats().scans;
+        scans_seen = core.pipeline().stats().scans;
         return true;
       });
   if (playback.undecodable > 0) {
     spdlog::warn("{} undecodable message(s) skipped; the first: {}", playback.undecodable,
                  playback.first_error);
   }
-  if (core.slam().stats().scans == 0) {
+  if (core.pipeline().stats().scans == 0) {
     throw std::runtime_error(names(inputs) + ": no scan of robot '" + options.live.robot_id +
                              "' placed (" + std::string(topics::kRobotScan.name) + " with " +
                              std::string(topics::kRobotOdometry.name) + " covering it)");
@@ -94,12 +94,12 @@ RecordingRunResult run_recording(
                     Time::from_nanoseconds(static_cast<int64_t>(last))),
         last);
   writer.close();
-  if (progress) progress(1.0, core.slam().stats());
+  if (progress) progress(1.0, core.pipeline().stats());
 
   write_slam_outputs(out_dir, core.pipeline(), options.live.robot_id);
 
   RecordingRunResult r;
-  r.stats = core.slam().stats();
+  r.stats = core.pipeline().stats();
   r.playback = playback;
   r.scans_dropped = core.scans_dropped();
   r.odometry_out_of_order = core.odometry_out_of_order();

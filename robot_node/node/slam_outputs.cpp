@@ -30,7 +30,7 @@ void write_slam_outputs(const std::filesystem::path& out_dir, const SlamPipeline
                         const std::string& map_id) {
   std::filesystem::create_directories(out_dir);
   write_trajectory(out_dir / "trajectory.txt", slam.trajectory());
-  if (slam.back_end() != nullptr) {
+  if (slam.back_end() != nullptr && slam.front_end_running()) {
     write_trajectory(out_dir / "frontend_trajectory.txt", slam.front_end().trajectory());
   }
   OccupancyGrid map = slam.map();
@@ -42,7 +42,7 @@ void write_slam_outputs(const std::filesystem::path& out_dir, const SlamPipeline
 
 void add_slam_stats(nlohmann::json& j, const SlamPipeline& pipeline, bool timings) {
   const slam::FastSlam& slam = pipeline.front_end();
-  const slam::FastSlamStats& stats = slam.stats();
+  const slam::FastSlamStats stats = pipeline.stats();
   j["scans"] = stats.scans;
   j["steps"] = stats.steps;
   j["resamplings"] = stats.resamplings;
@@ -53,16 +53,20 @@ void add_slam_stats(nlohmann::json& j, const SlamPipeline& pipeline, bool timing
   j["last_neff"] = stats.last_neff;
   j["mean_match_score"] = stats.mean_match_score;
   j["distinct_tiles"] = slam.distinct_tiles();
+  j["front_end_running"] = pipeline.front_end_running();
   if (const auto* back = pipeline.back_end()) {
     const backend::BackendStats b = back->stats();
     nlohmann::json& k = j["backend"];
     k["submaps"] = b.submaps;
+    k["nodes"] = b.nodes;
     k["local_matches_used"] = b.local_matches_used;
     k["closure_searches"] = b.closure_searches;
     k["closures_accepted"] = b.closures_accepted;
     k["closures_ambiguous"] = b.closures_ambiguous;
+    k["closures_unrefined"] = b.closures_unrefined;
     k["closures_outliers"] = b.closures_outliers;
     k["optimizations"] = b.optimizations;
+    k["optimizer_iterations"] = b.optimizer_iterations;
     if (timings) {
       k["optimization_seconds"] = b.optimization_seconds;
       k["search_seconds"] = b.search_seconds;

@@ -1,7 +1,8 @@
 #pragma once
 // The files both offline modes write from the SLAM result: DIR/trajectory.txt (stamp x y
 // theta per scan: the back end's optimised path, or the best particle's without it),
-// DIR/frontend_trajectory.txt (the best particle's path, when a back end ran),
+// DIR/frontend_trajectory.txt (the best particle's path, when the
+// particle filter ran alongside a back end),
 // DIR/map.pgm + map.yaml + map.png, and the SLAM figures of their stats.json.
 
 #include <nlohmann/json.hpp>

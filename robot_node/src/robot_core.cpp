@@ -108,7 +108,7 @@ RobotOutputs RobotCore::finish(double now, const Time& stamp) {
 
 RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
   const LiveOptions& live = options_.live;
-  const slam::FastSlamStats& s = slam_.front_end().stats();
+  const slam::FastSlamStats s = slam_.stats();
   RobotOutputs out;
   if (s.scans > 0 && (force || now >= next_pose_)) {
     next_pose_ = now + 1.0 / live.pose_rate_hz;
@@ -119,14 +119,15 @@ RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
   }
   // The path and the map only when a filter step or an optimisation changed them.
   const bool changed = slam_.revision() > last_revision_published_;
-  if (s.steps > 0 && (force || (changed && now >= next_trajectory_))) {
+  // revision() > 0: a first filter step or a first submap, something to publish.
+  if (slam_.revision() > 0 && (force || (changed && now >= next_trajectory_))) {
     next_trajectory_ = now + 1.0 / live.trajectory_rate_hz;
     Trajectory& t = out.trajectory.emplace();
     t.header = {stamp, "map"};
     t.robot_id = live.robot_id;
     t.poses = slam_.trajectory();
   }
-  if (s.steps > 0 && (force || (changed && now >= next_map_))) {
+  if (slam_.revision() > 0 && (force || (changed && now >= next_map_))) {
     next_map_ = now + 1.0 / live.map_rate_hz;
     OccupancyGrid& m = out.map.emplace(slam_.map());
     m.header = {stamp, "map"};
@@ -156,7 +157,8 @@ RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
       const backend::BackendStats b = back->stats();
       st.counters.push_back({"submaps", b.submaps});
       st.counters.push_back({"loop_closures", b.closures_accepted});
-      st.counters.push_back({"loop_closures_rejected", b.closures_ambiguous + b.closures_outliers});
+      st.counters.push_back({"loop_closures_rejected",
+                             b.closures_ambiguous + b.closures_unrefined + b.closures_outliers});
       st.counters.push_back({"optimizations", b.optimizations});
     }
   }

@@ -71,10 +71,12 @@ void read_backend(const ConfigNode& n, BackendSection& section) {
         return v == "odometry" || v == "front_end" ? "" : "must be odometry or front_end";
       });
   section.input = input == "odometry" ? BackendInput::kOdometry : BackendInput::kFrontEnd;
+  section.run_front_end = n.get("run_front_end", section.run_front_end);
   backend::BackendOptions& o = section.options;
   o.resolution = n.get("resolution", o.resolution, config::in_range(0.01, 1.0));
   o.max_range = n.get("max_range", o.max_range, positive);
   o.submap_travel = n.get("submap_travel", o.submap_travel, positive);
+  o.node_travel = n.get("node_travel", o.node_travel, non_negative);
   o.rotation_travel_radius =
       n.get("rotation_travel_radius", o.rotation_travel_radius, non_negative);
   o.local_matching = n.get("local_matching", o.local_matching);
@@ -107,6 +109,7 @@ void read_backend(const ConfigNode& n, BackendSection& section) {
   o.gnc_scale_factors = n.get("gnc_scale_factors", o.gnc_scale_factors);
   o.outlier_strikes = n.get("outlier_strikes", o.outlier_strikes, int_range(0, 1000));
   o.optimize_every_closures = n.get("optimize_every_closures", o.optimize_every_closures);
+  o.optimize_every_travel = n.get("optimize_every_travel", o.optimize_every_travel, non_negative);
   o.optimize_latency_scans = n.get("optimize_latency_scans", o.optimize_latency_scans);
   o.background = n.get("background", o.background);
   o.optimizer_iterations =
@@ -115,7 +118,8 @@ void read_backend(const ConfigNode& n, BackendSection& section) {
       n.get("final_optimizer_iterations", o.final_optimizer_iterations, int_range(1, 10000));
   o.final_outlier_rounds = n.get("final_outlier_rounds", o.final_outlier_rounds, int_range(0, 100));
   o.search_min_score = n.get("search_min_score", o.search_min_score, config::in_range(0, 1));
-  o.search_threads = n.get("search_threads", o.search_threads, int_range(0, 64));
+  o.search_partitions = n.get("search_partitions", o.search_partitions, int_range(1, 64));
+  o.search_threads = n.get("search_threads", o.search_threads, int_range(1, 64));
 }
 
 }  // namespace

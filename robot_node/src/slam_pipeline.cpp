@@ -4,9 +4,13 @@
 namespace sensornet::robot_node {
 
 SlamPipeline::SlamPipeline(const slam::FastSlamOptions& front, const BackendSection& back)
-    : front_(front), input_(back.input) {
+    : front_(front),
+      input_(back.input),
+      run_front_end_(!back.enabled || back.input == BackendInput::kFrontEnd || back.run_front_end),
+      preprocess_(front.scan) {
   if (!back.enabled) return;
   back_ = std::make_unique<backend::SubmapBackend>(back.options);
+  if (!run_front_end_) return;
   front_.set_scan_observer(
       [this](const Time& stamp, const Pose2D& motion, const slam::ProcessedScan& scan) {
         // The first scan's "motion" is its pose: the back end starts where the front end does.
@@ -25,16 +29,32 @@ SlamPipeline::~SlamPipeline() = default;
 void SlamPipeline::add_scan(const LaserScan& scan, const Pose2D& odometry,
                             const std::function<Pose2D(double)>& odometry_at) {
   const uint64_t steps = front_.stats().steps;
+  ++scans_;
   prev_odometry_ = odometry_;
   odometry_ = odometry;
-  front_.add_scan(scan, odometry, odometry_at);
+  if (run_front_end_) {
+    front_.add_scan(scan, odometry, odometry_at);
+  } else {
+    // The back end alone on the odometry: it starts at the first scan's odometry pose, where
+    // the front end would start its particles.
+    const Pose2D motion =
+        back_->scans() == 0 ? odometry : geometry::between(prev_odometry_, odometry);
+    const slam::ProcessedScan p = slam::preprocess(scan, preprocess_, odometry_at);
+    back_->add_scan({scan.header.stamp, motion, p.ray_ends, p.hit, p.lidar_origin});
+  }
   if (!back_) {
     if (front_.stats().steps != steps) ++revision_;
     return;
   }
-  const std::size_t optimizations = back_->stats().optimizations;
-  if (optimizations != last_optimizations_ || front_.stats().steps != steps) ++revision_;
-  last_optimizations_ = optimizations;
+  // Without the front end's steps, a new submap (every submap_travel of path) marks a new
+  // answer for the live node to publish.
+  const backend::BackendStats b = back_->stats();
+  if (b.optimizations != last_optimizations_ || b.submaps != last_submaps_ ||
+      (run_front_end_ && front_.stats().steps != steps)) {
+    ++revision_;
+  }
+  last_optimizations_ = b.optimizations;
+  last_submaps_ = b.submaps;
 }
 
 void SlamPipeline::finish() {
@@ -45,8 +65,7 @@ void SlamPipeline::finish() {
 
 Pose2D SlamPipeline::pose() const {
   if (!back_) return front_.pose();
-  const auto path = back_->trajectory();
-  return path.empty() ? front_.pose() : path.back().pose;
+  return back_->scans() == 0 ? front_.pose() : back_->latest_pose();
 }
 
 std::vector<TimedPose2D> SlamPipeline::trajectory() const {
@@ -56,5 +75,11 @@ std::vector<TimedPose2D> SlamPipeline::trajectory() const {
 OccupancyGrid SlamPipeline::map() const { return back_ ? back_->map() : front_.map(); }
 
 uint64_t SlamPipeline::revision() const { return revision_; }
+
+slam::FastSlamStats SlamPipeline::stats() const {
+  slam::FastSlamStats s = front_.stats();
+  s.scans = scans_;
+  return s;
+}
 
 }  // namespace sensornet::robot_node

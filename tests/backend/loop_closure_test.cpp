@@ -25,8 +25,10 @@ struct BackendRun {
   BackendStats stats;
 };
 
-BackendOptions test_options(bool background, bool closures = true, bool matching = false) {
+BackendOptions test_options(bool background, bool closures = true, bool matching = false,
+                            double node_travel = BackendOptions{}.node_travel) {
   BackendOptions o;
+  o.node_travel = node_travel;
   // By default the front end's motions alone: no local matching to take the drift out
   // before the loop closes.
   o.local_matching = matching;
@@ -38,8 +40,9 @@ BackendOptions test_options(bool background, bool closures = true, bool matching
 // `false_at`: if set, a closure claiming the scan sits at submap 0's origin is forced at
 // that scan (metres from the truth).
 BackendRun run_backend(const testing::LoopDrive& drive, bool background, std::size_t false_at = 0,
-                       bool closures = true, bool matching = false) {
-  SubmapBackend backend(test_options(background, closures, matching));
+                       bool closures = true, bool matching = false,
+                       double node_travel = BackendOptions{}.node_travel) {
+  SubmapBackend backend(test_options(background, closures, matching, node_travel));
   for (std::size_t k = 0; k < drive.scans.size(); ++k) {
     backend.add_scan(drive.scans[k]);
     if (false_at != 0 && k == false_at) backend.add_closure(k, 0, {0.0, 0.0, 0.0});
@@ -143,6 +146,36 @@ TEST(SubmapBackendLoop, ForcedFalseClosureIsRejected) {
   const double error = max_error(drive, poses_of(r.trajectory));
   RecordProperty("max_error_m", std::to_string(error));
   EXPECT_LT(error, kBound);
+}
+
+// Scans between graph nodes hang on the last node: every scan keeps a pose, the graph is
+// smaller, and the loop closes as well as with a node per scan.
+TEST(SubmapBackendLoop, ScansBetweenNodesKeepTheirPoses) {
+  const auto drive = testing::drive_loop(kBias, kTurnError);
+  const BackendRun every = run_backend(drive, true, 0, true, true, 0.0);
+  const BackendRun sparse = run_backend(drive, true, 0, true, true, 0.35);
+  EXPECT_EQ(every.stats.nodes, drive.scans.size());
+  ASSERT_EQ(sparse.trajectory.size(), drive.scans.size());
+  // 0.1 m + 0.1 rad steps: a node every second or third scan (and at every submap start
+  // and closure search).
+  EXPECT_LT(sparse.stats.nodes, drive.scans.size() * 2 / 3);
+  EXPECT_GT(sparse.stats.closures_accepted, 5U);
+  EXPECT_LT(max_error(drive, poses_of(every.trajectory)), kMatchedBound);
+  const double error = max_error(drive, poses_of(sparse.trajectory));
+  RecordProperty("max_error_m", std::to_string(error));
+  EXPECT_LT(error, kMatchedBound);
+}
+
+// A forced closure on a scan without a node of its own reaches the graph through that
+// scan's offset from its node, and is rejected like one on a node scan: of three
+// consecutive scans (0.1 m apart, a node every 0.35 m) at least one has no node.
+TEST(SubmapBackendLoop, ForcedFalseClosureOnAScanWithoutNodeIsRejected) {
+  const auto drive = testing::drive_loop(kBias, kTurnError);
+  for (std::size_t at = drive.scans.size() / 2; at < drive.scans.size() / 2 + 3; ++at) {
+    const BackendRun r = run_backend(drive, true, at, true, true, 0.35);
+    EXPECT_EQ(r.stats.closures_outliers, 1U) << "forced at scan " << at;
+    EXPECT_LT(max_error(drive, poses_of(r.trajectory)), kMatchedBound) << "forced at scan " << at;
+  }
 }
 
 TEST(SubmapBackendLoop, RunsAreBitIdentical) {

@@ -159,3 +159,26 @@ TEST(PoseGraphInput, HeadingsAreKeptInRange) {
 
 }  // namespace
 }  // namespace sensornet::pose_graph
+
+namespace sensornet::pose_graph {
+namespace {
+
+// edge_chi2 is the whitened squared error the optimiser sees: 0 on a met edge, (d / sigma)^2
+// for a position d off along x, wrapping headings.
+TEST(PoseGraphEdgeChi2, WhitenedSquaredError) {
+  PoseGraph g;
+  const NodeId a = g.add_node({1.0, 2.0, M_PI / 2});
+  const NodeId b = g.add_node({1.0, 3.0, M_PI / 2});  // 1 m ahead of a, same heading
+  Eigen::Matrix3d info = Eigen::Matrix3d::Identity();
+  info(0, 0) = info(1, 1) = 1.0 / (0.1 * 0.1);  // sigma 0.1 m
+  info(2, 2) = 1.0 / (0.01 * 0.01);             // sigma 0.01 rad
+  const EdgeId met = g.add_edge(a, b, {1.0, 0.0, 0.0}, info);
+  const EdgeId off = g.add_edge(a, b, {1.2, 0.0, 0.0}, info);
+  const EdgeId turned = g.add_edge(a, b, {1.0, 0.0, 2 * M_PI - 0.02}, info);
+  EXPECT_NEAR(edge_chi2(g, met), 0.0, 1e-18);
+  EXPECT_NEAR(edge_chi2(g, off), 4.0, 1e-9);
+  EXPECT_NEAR(edge_chi2(g, turned), 4.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace sensornet::pose_graph

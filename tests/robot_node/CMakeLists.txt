@@ -48,15 +48,15 @@ set(SENSORNET_BENCHMARK_DIR "${SENSORNET_DATA_DIR}/benchmark")
 set(_eval "$<TARGET_FILE:sensornet-eval>")
 set(_robot "$<TARGET_FILE:robot_node>")
 set(_out "${CMAKE_CURRENT_BINARY_DIR}/benchmark")
-# Measured with the back end on (--backend on, docs/benchmarks.md): Intel 0.169 m / 0.42 deg,
-# FR079 0.069 m / 0.61 deg; the front end alone: Intel 0.163, FR079 0.550 m.
-set(_bound_intel 0.4)
-set(_bound_fr079 0.15)
+# Measured with the back end on (--backend on, docs/benchmarks.md): Intel 0.059 m / 0.39 deg,
+# FR079 0.032 m / 0.47 deg; the front end alone: Intel 0.163, FR079 0.550 m.
+set(_bound_intel 0.2)
+set(_bound_fr079 0.1)
 foreach(log intel fr079)
   add_test(NAME robot_node.benchmark_${log}
     COMMAND sh -c "rm -rf '${_out}/${log}' && '${_robot}' --carmen '${SENSORNET_BENCHMARK_DIR}/${log}-raw.log.gz' --out '${_out}/${log}' --backend on --quiet --log-level warn && '${_eval}' relations '${_out}/${log}/trajectory.txt' '${SENSORNET_BENCHMARK_DIR}/${log}.relations' --min-used 1000 --max-trans ${_bound_${log}} --max-rot 1.5")
-  # The whole Intel log: minutes of background optimisation on one core (docs/benchmarks.md).
-  set_tests_properties(robot_node.benchmark_${log} PROPERTIES TIMEOUT 1800)
+  # The whole Intel log: a minute or two of background optimisation (docs/benchmarks.md).
+  set_tests_properties(robot_node.benchmark_${log} PROPERTIES TIMEOUT 900)
 endforeach()
 
 # CARMEN variants on slices of the raw logs (the first 3000 lines: ~1000 scans, ~200 s):
@@ -68,3 +68,14 @@ endforeach()
 add_test(NAME robot_node.carmen_variants
   COMMAND sh -c "set -e; d='${_out}/slices'; rm -rf \"$d\"; mkdir -p \"$d\"; printf 'slam:\\n  track_scans: true\\n' > \"$d/track.yaml\"; gzip -dc '${SENSORNET_BENCHMARK_DIR}/intel-raw.log.gz' | head -n 3000 > \"$d/intel.log\"; grep -v '^ODOM' \"$d/intel.log\" > \"$d/intel-flaser.log\"; gzip -dc '${SENSORNET_BENCHMARK_DIR}/fr079-raw.log.gz' | head -n 3000 > \"$d/fr079.log\"; for v in intel intel-flaser fr079; do '${_robot}' --config \"$d/track.yaml\" --carmen \"$d/$v.log\" --out \"$d/$v\" --threads 1 --quiet --log-level warn; done; '${_robot}' --config \"$d/track.yaml\" --carmen \"$d/fr079.log\" --out \"$d/fr079-2\" --threads 2 --quiet --log-level warn; cmp \"$d/fr079/trajectory.txt\" \"$d/fr079-2/trajectory.txt\"; cmp \"$d/intel/trajectory.txt\" \"$d/intel-flaser/trajectory.txt\"; '${_eval}' relations \"$d/intel/trajectory.txt\" '${SENSORNET_BENCHMARK_DIR}/intel.relations' --min-used 20 --max-trans 0.1; '${_eval}' relations \"$d/fr079/trajectory.txt\" '${SENSORNET_BENCHMARK_DIR}/fr079.relations' --min-used 20 --max-trans 0.1")
 set_tests_properties(robot_node.carmen_variants PROPERTIES TIMEOUT 300)
+
+# The back end on a slice of FR079 (closure searches in 2 heading partitions): the same
+# bytes whether the partitions run on 1 or 2 threads and whether the optimisations run in
+# the background or inline.
+add_test(NAME robot_node.backend_determinism
+  COMMAND sh -c "set -e; d='${_out}/backend-det'; rm -rf \"$d\"; mkdir -p \"$d\"; gzip -dc '${SENSORNET_BENCHMARK_DIR}/fr079-raw.log.gz' | head -n 6000 > \"$d/fr079.log\"; printf 'backend:\\n  search_partitions: 2\\n' > \"$d/a.yaml\"; printf 'backend:\\n  search_partitions: 2\\n  search_threads: 2\\n' > \"$d/t2.yaml\"; printf 'backend:\\n  search_partitions: 2\\n  background: false\\n' > \"$d/inline.yaml\"; for v in a t2 inline; do '${_robot}' --config \"$d/$v.yaml\" --carmen \"$d/fr079.log\" --out \"$d/$v\" --backend on --quiet --log-level warn; done; for v in t2 inline; do cmp \"$d/a/trajectory.txt\" \"$d/$v/trajectory.txt\"; cmp \"$d/a/map.pgm\" \"$d/$v/map.pgm\"; done; '${_eval}' relations \"$d/a/trajectory.txt\" '${SENSORNET_BENCHMARK_DIR}/fr079.relations' --min-used 100 --max-trans 0.1")
+set_tests_properties(robot_node.backend_determinism PROPERTIES TIMEOUT 300)
+
+sensornet_test(robot_node_options_test options_test.cpp)
+target_link_libraries(robot_node_options_test PRIVATE sensornet_robot_node)
+target_compile_definitions(robot_node_options_test PRIVATE SENSORNET_CONFIG_DIR="${PROJECT_SOURCE_DIR}/deploy/config")

@@ -87,6 +87,15 @@ void OptimizerOptions::validate() const {
   }
 }
 
+double edge_chi2(const PoseGraph& graph, EdgeId edge) {
+  const Edge& e = graph.edge(edge);
+  const Pose2D& a = graph.pose(e.from);
+  const Pose2D& b = graph.pose(e.to);
+  const std::array<double, 3> pa{a.x, a.y, a.theta};
+  const std::array<double, 3> pb{b.x, b.y, b.theta};
+  return (e.sqrt_information * detail::edge_error(pa.data(), pb.data(), e.measured)).squaredNorm();
+}
+
 OptimizeResult optimize(const PoseGraph& graph, const OptimizerOptions& options) {
   options.validate();
   const auto& nodes = graph.node_list();

@@ -212,6 +212,7 @@ class Matcher {
       result.converged = false;
       result.degeneracy = 0.0;
       result.covariance.fill(0.0);
+      result.normal_matrix.fill(0.0);
       for (int k = 0; k < 3; ++k)
         result.covariance[static_cast<std::size_t>(4 * k)] = kUnconstrainedVariance;
       return;
@@ -235,8 +236,10 @@ class Matcher {
       cov += var * es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
     }
     for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c)
+      for (int c = 0; c < 3; ++c) {
         result.covariance[static_cast<std::size_t>(3 * r + c)] = cov(r, c);
+        result.normal_matrix[static_cast<std::size_t>(3 * r + c)] = h(r, c);
+      }
     }
   }
 

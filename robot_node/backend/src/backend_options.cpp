@@ -32,6 +32,7 @@ void BackendOptions::validate() const {
         "must be finite and > resolution", max_range);
   positive(submap_travel, "submap_travel");
   non_negative(rotation_travel_radius, "rotation_travel_radius");
+  non_negative(node_travel, "node_travel");
   positive(local_max_correction, "local_max_correction");
   positive(local_max_rotation, "local_max_rotation");
   check(local_min_inlier_fraction >= 0.0 && local_min_inlier_fraction <= 1.0,
@@ -62,18 +63,23 @@ void BackendOptions::validate() const {
         "must be finite and >= 1", closure_sigma_factor);
   check(!gnc_scale_factors.empty() && gnc_scale_factors.back() == 1.0, "gnc_scale_factors",
         "must end with 1", gnc_scale_factors.empty() ? 0.0 : gnc_scale_factors.back());
-  for (const double f : gnc_scale_factors) {
+  for (std::size_t i = 0; i < gnc_scale_factors.size(); ++i) {
+    const double f = gnc_scale_factors[i];
     check(std::isfinite(f) && f >= 1.0, "gnc_scale_factors", "must be finite and >= 1", f);
+    check(i == 0 || f < gnc_scale_factors[i - 1], "gnc_scale_factors", "must be decreasing", f);
   }
   check(outlier_strikes >= 0, "outlier_strikes", "must be >= 0", outlier_strikes);
   check(optimize_every_closures >= 1, "optimize_every_closures", "must be >= 1",
         optimize_every_closures);
+  non_negative(optimize_every_travel, "optimize_every_travel");
   check(optimizer_iterations >= 1, "optimizer_iterations", "must be >= 1", optimizer_iterations);
   check(final_optimizer_iterations >= 1, "final_optimizer_iterations", "must be >= 1",
         final_optimizer_iterations);
   check(final_outlier_rounds >= 0, "final_outlier_rounds", "must be >= 0", final_outlier_rounds);
   check(search_min_score > 0.0 && search_min_score <= closure_min_score, "search_min_score",
         "must be in (0, closure_min_score]", search_min_score);
+  check(search_partitions >= 1 && search_partitions <= 256, "search_partitions",
+        "must be in [1, 256]", search_partitions);
   check(search_threads >= 1 && search_threads <= 256, "search_threads", "must be in [1, 256]",
         search_threads);
 }

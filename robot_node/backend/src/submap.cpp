@@ -40,7 +40,7 @@ void Submap::finish(const std::vector<FrontEndScan>& all_scans, const BackendOpt
   registration::GlobalSearchOptions search;
   search.min_score = options.search_min_score;
   search.threads = options.search_threads;
-  search.partitions = options.search_threads;
+  search.partitions = options.search_partitions;
   searcher = std::make_unique<registration::GlobalSearcher>(grid.to_occupancy_grid(), search);
   finished = true;
   cells_ = {};

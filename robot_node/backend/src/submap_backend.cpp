@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include <Eigen/Eigenvalues>
+
 #include "robust_solve.hpp"
 #include "scan_grid.hpp"
 #include "sensornet/geometry/pose2d.hpp"
@@ -74,12 +76,18 @@ struct SubmapBackend::Impl {
   registration::IcpOptions icp;
   pose_graph::PoseGraph graph;
   std::vector<FrontEndScan> scans;
+  // Per scan: the graph node it hangs on (its own, for a node scan, else the latest node
+  // scan's) and its pose relative to that node.
   std::vector<NodeId> scan_nodes;
+  std::vector<Pose2D> scan_offsets;
   std::vector<std::unique_ptr<Submap>> submaps;
   std::vector<EdgeId> closure_edges;
   std::vector<int> closure_strikes;  // consecutive optimisations flagging the edge
   BackendStats stats;
   double travel = 0.0;
+  double last_node_travel = 0.0;
+  double last_optimization_travel = 0.0;
+  EdgeId edges_at_last_solve = 0;  // edges the previous background solve saw
   double last_search_travel = -1e300;
   double last_closure_travel = 0.0;
   std::size_t closures_since_optimization = 0;
@@ -87,6 +95,10 @@ struct SubmapBackend::Impl {
   bool finished = false;
 
   explicit Impl(const BackendOptions& o) : options(o), icp(icp_options(o)) {}
+
+  Pose2D pose_of(std::size_t scan) const {
+    return geometry::compose(graph.pose(scan_nodes[scan]), scan_offsets[scan]);
+  }
 
   std::vector<Submap*> active() {
     std::vector<Submap*> a;
@@ -123,8 +135,13 @@ struct SubmapBackend::Impl {
     return geometry::compose(origin, r.pose);
   }
 
+  bool submap_due() const {
+    return submaps.empty() || travel - submaps.back()->start_travel >= options.submap_travel;
+  }
+
+  // Called at node scans only: a submap's frame is a node scan's pose.
   void add_submap_if_due(std::size_t index) {
-    if (!submaps.empty() && travel - submaps.back()->start_travel < options.submap_travel) return;
+    if (!submap_due()) return;
     std::vector<Submap*> a = active();
     if (a.size() >= 2) a.front()->finish(scans, options);
     auto s = std::make_unique<Submap>();
@@ -134,13 +151,14 @@ struct SubmapBackend::Impl {
     ++stats.submaps;
   }
 
+  // Every scan's returns go into the active submaps; node scans also get an edge from each.
   // `matched`: the submap the scan was ICP-matched against, if any. That edge carries one
   // match's information. Without a match the edges only restate the chain of motions since
   // the submap's first scan, so they get that chain's: n consecutive motions, variance
   // 2 n sigma^2.
   void insert_into_active(std::size_t index, const std::vector<Point2D>& points,
-                          const Submap* matched) {
-    const Pose2D pose = graph.pose(scan_nodes[index]);
+                          const Submap* matched, bool node_scan) {
+    const Pose2D pose = pose_of(index);
     for (Submap* s : active()) {
       const double steps = static_cast<double>(std::max<std::size_t>(1, s->scans.size()));
       // Matched against the other active submap: both hold the scans since this one
@@ -150,29 +168,80 @@ struct SubmapBackend::Impl {
                                                  : std::sqrt(2.0 * steps);
       const Variance v = match_variance(options, points, factor);
       const Pose2D rel = geometry::between(graph.pose(s->node), pose);
-      graph.add_edge(s->node, scan_nodes[index], rel, information(v));
+      if (node_scan) graph.add_edge(s->node, scan_nodes[index], rel, information(v));
       s->insert(index, rel, points, options.resolution, v.xy, v.theta);
     }
   }
 
+  // `refined`: the ICP that refined the match, if it did; its normal equations shape the
+  // closure's covariance (below).
   void add_closure_edge(std::size_t scan, const Submap& submap, const Pose2D& measured,
-                        const std::vector<Point2D>& points) {
+                        const std::vector<Point2D>& points,
+                        const registration::IcpResult* refined = nullptr) {
     // The match's own variance plus the submap's: a closure against a submap whose scans
     // were chained by the front end's motions alone is only as good as that chain.
     Variance v = match_variance(options, points, options.closure_sigma_factor);
-    v.xy += submap.variance_xy;
-    v.theta += submap.variance_theta;
-    const EdgeId e = graph.add_edge(submap.node, scan_nodes[scan], measured, information(v),
-                                    pose_graph::Loss::cauchy(options.closure_loss_scale));
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+    covariance(0, 0) = covariance(1, 1) = v.xy;
+    covariance(2, 2) = v.theta;
+    if (refined != nullptr) {
+      if (const auto shaped = shaped_covariance(*refined)) covariance = *shaped;
+    }
+    covariance(0, 0) += submap.variance_xy;
+    covariance(1, 1) += submap.variance_xy;
+    covariance(2, 2) += submap.variance_theta;
+    // A scan without a node of its own: the edge goes to its node, through its offset.
+    const Pose2D to_node = geometry::compose(measured, geometry::inverse(scan_offsets[scan]));
+    const Eigen::Matrix3d info = covariance.inverse();
+    const EdgeId e =
+        graph.add_edge(submap.node, scan_nodes[scan], to_node, 0.5 * (info + info.transpose()),
+                       pose_graph::Loss::cauchy(options.closure_loss_scale));
     closure_edges.push_back(e);
     closure_strikes.push_back(0);
     ++stats.closures_accepted;
     ++closures_since_optimization;
   }
 
+  // A match's covariance in the shape of its point-to-line normal equations J^T W J, scaled
+  // to the point model of match_variance (each independent return with the grid's
+  // variance, the closure factor on top): a corridor constrains the pose across its axis
+  // and barely along it, and an isotropic covariance would let a closure that slid along it
+  // pull the graph with full weight (FR079's long corridor: segments 0.8 m off). An
+  // unconstrained direction gets the window's variance: the search bounded it, no more.
+  // Censi 2007 ("An accurate closed-form estimate of ICP's covariance") for the shape;
+  // nullopt when the ICP has no usable normal equations.
+  std::optional<Eigen::Matrix3d> shaped_covariance(const registration::IcpResult& r) const {
+    Eigen::Matrix3d h;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) h(i, j) = r.normal_matrix[static_cast<std::size_t>(3 * i + j)];
+    }
+    if (!h.allFinite() || h.trace() <= 0.0) return std::nullopt;
+    const double sigma_point = options.resolution / std::sqrt(12.0);
+    const double point_variance = sigma_point * sigma_point * options.points_per_independent *
+                                  options.closure_sigma_factor * options.closure_sigma_factor;
+    const double max_xy = options.window_xy_max * options.window_xy_max;
+    const double max_theta = M_PI * M_PI;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(0.5 * (h + h.transpose()));
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d u = es.eigenvectors().col(k);
+      // The cap of an eigen-direction: its mix of metres and radians.
+      const double cap = max_xy * (u(0) * u(0) + u(1) * u(1)) + max_theta * u(2) * u(2);
+      const double ev = es.eigenvalues()(k);
+      const double var = ev > 0.0 ? std::min(cap, point_variance / ev) : cap;
+      cov += var * u * u.transpose();
+    }
+    const double floor_xy = options.min_translation_sigma * options.min_translation_sigma;
+    const double floor_theta = options.min_rotation_sigma * options.min_rotation_sigma;
+    cov(0, 0) += floor_xy;
+    cov(1, 1) += floor_xy;
+    cov(2, 2) += floor_theta;
+    return cov;
+  }
+
   void search_closures(std::size_t index, const std::vector<Point2D>& points) {
-    if (points.size() < 10) return;
     last_search_travel = travel;
+    if (points.size() < 10) return;
     const double since = travel - last_closure_travel;
     const double xy = std::min(options.window_xy_max,
                                options.window_xy_base + options.window_xy_per_metre * since);
@@ -182,7 +251,7 @@ struct SubmapBackend::Impl {
         lost ? M_PI
              : std::min(options.window_theta_max,
                         options.window_theta_base + options.window_theta_per_metre * since);
-    const Pose2D pose = graph.pose(scan_nodes[index]);
+    const Pose2D pose = pose_of(index);
     const std::size_t active_count = active().size();
     const std::size_t searchable =
         submaps.size() > active_count + options.closure_exclude_recent_submaps
@@ -212,17 +281,21 @@ struct SubmapBackend::Impl {
         ++stats.closures_ambiguous;
         continue;
       }
-      // The lattice answer refined off the lattice against the submap's points; kept only
-      // if it stays within a search cell (a larger jump means ICP slid somewhere else).
-      Pose2D measured = r.pose;
+      // The lattice answer refined off the lattice against the submap's points. A match
+      // whose refinement does not converge within a search cell of it is dropped: ICP
+      // slid (along a corridor, to the next door of a row) or found no stable pose, so the
+      // lattice answer is one point of a ridge, and as an edge it would pin the scan there
+      // with full weight in every direction. On Intel such closures (12 % of those found)
+      // slid a corridor 2.2 m (mean relation error 0.18 m against 0.059 m without them).
       const registration::IcpResult refined =
           registration::icp_point_to_line(points, s.points, r.pose, icp);
       const Pose2D d = geometry::between(r.pose, refined.pose);
-      if (refined.converged && std::hypot(d.x, d.y) <= 2.0 * options.resolution &&
-          std::abs(d.theta) <= 0.05) {
-        measured = refined.pose;
+      if (!refined.converged || std::hypot(d.x, d.y) > 2.0 * options.resolution ||
+          std::abs(d.theta) > 0.05) {
+        ++stats.closures_unrefined;
+        continue;
       }
-      add_closure_edge(index, s, measured, points);
+      add_closure_edge(index, s, refined.pose, points, &refined);
       last_closure_travel = travel;
     }
   }
@@ -230,9 +303,11 @@ struct SubmapBackend::Impl {
   void start_optimization(std::size_t index, int iterations) {
     Pending p;
     p.apply_at = index + options.optimize_latency_scans;
-    auto solve = [snapshot = graph, factors = options.gnc_scale_factors, iterations] {
-      return robust_solve(snapshot, factors, iterations);
+    auto solve = [snapshot = graph, factors = options.gnc_scale_factors, iterations,
+                  first_new = edges_at_last_solve] {
+      return robust_solve(snapshot, factors, iterations, first_new);
     };
+    edges_at_last_solve = static_cast<EdgeId>(graph.edges());
     p.future = std::async(options.background ? std::launch::async : std::launch::deferred,
                           std::move(solve));
     if (!options.background) p.future.wait();  // deferred: runs now, inline
@@ -246,6 +321,7 @@ struct SubmapBackend::Impl {
     graph.apply(result);
     ++stats.optimizations;
     stats.optimization_seconds += result.summary.seconds;
+    stats.optimizer_iterations += static_cast<std::size_t>(result.summary.iterations);
     std::size_t dropped = 0;
     for (std::size_t k = 0; k < closure_edges.size(); ++k) {
       const EdgeId e = closure_edges[k];
@@ -276,32 +352,47 @@ struct SubmapBackend::Impl {
     scans.push_back(scan);
     const std::vector<Point2D> points = hit_points(scan, options.max_range);
     const Submap* matched = nullptr;
+    bool node_scan = true;
     if (index == 0) {
       // The first scan's motion is its pose: the caller's frame (robot_node: the odometry
       // frame at the first scan, where the front end starts too).
       scan_nodes.push_back(graph.add_node(scan.motion, kScanNode, true));
+      scan_offsets.push_back({});
+      ++stats.nodes;
     } else {
-      const NodeId prev = scan_nodes.back();
-      const Pose2D predicted = geometry::compose(graph.pose(prev), scan.motion);
+      const Pose2D previous = pose_of(index - 1);
+      const Pose2D predicted = geometry::compose(previous, scan.motion);
       Pose2D pose = predicted;
       if (const auto refined = local_match(predicted, points, matched)) {
         pose = *refined;
         ++stats.local_matches_used;
       }
-      const Pose2D motion = geometry::between(graph.pose(prev), pose);
-      travel += travel_of(motion, options.rotation_travel_radius);
-      scan_nodes.push_back(graph.add_node(pose, kScanNode));
-      graph.add_edge(prev, scan_nodes.back(), motion,
-                     information(match_variance(options, points, std::sqrt(2.0))));
+      travel += travel_of(geometry::between(previous, pose), options.rotation_travel_radius);
+      const NodeId last = scan_nodes.back();
+      node_scan = travel - last_node_travel >= options.node_travel || submap_due() ||
+                  travel - last_search_travel >= options.closure_search_travel;
+      if (node_scan) {
+        last_node_travel = travel;
+        scan_nodes.push_back(graph.add_node(pose, kScanNode));
+        scan_offsets.push_back({});
+        graph.add_edge(last, scan_nodes.back(), geometry::between(graph.pose(last), pose),
+                       information(match_variance(options, points, std::sqrt(2.0))));
+        ++stats.nodes;
+      } else {
+        scan_nodes.push_back(last);
+        scan_offsets.push_back(geometry::between(graph.pose(last), pose));
+      }
     }
     ++stats.scans;
-    add_submap_if_due(index);
-    insert_into_active(index, points, matched);
-    if (travel - last_search_travel >= options.closure_search_travel) {
+    if (node_scan) add_submap_if_due(index);
+    insert_into_active(index, points, matched, node_scan);
+    if (node_scan && travel - last_search_travel >= options.closure_search_travel) {
       search_closures(index, points);
     }
     if (pending && index >= pending->apply_at) finish_pending();
-    if (!pending && closures_since_optimization >= options.optimize_every_closures) {
+    if (!pending && closures_since_optimization >= options.optimize_every_closures &&
+        travel - last_optimization_travel >= options.optimize_every_travel) {
+      last_optimization_travel = travel;
       start_optimization(index, options.optimizer_iterations);
     }
   }
@@ -349,20 +440,26 @@ std::vector<TimedPose2D> SubmapBackend::trajectory() const {
   std::vector<TimedPose2D> t;
   t.reserve(impl_->scans.size());
   for (std::size_t i = 0; i < impl_->scans.size(); ++i) {
-    t.push_back({impl_->scans[i].stamp, impl_->graph.pose(impl_->scan_nodes[i])});
+    t.push_back({impl_->scans[i].stamp, impl_->pose_of(i)});
   }
   return t;
 }
+
+Pose2D SubmapBackend::latest_pose() const {
+  return impl_->scan_nodes.empty() ? Pose2D{} : impl_->pose_of(impl_->scan_nodes.size() - 1);
+}
+
+std::size_t SubmapBackend::scans() const { return impl_->scans.size(); }
 
 OccupancyGrid SubmapBackend::map() const {
   const double range = impl_->options.max_range;
   Box box;
   for (std::size_t i = 0; i < impl_->scans.size(); ++i) {
-    add_rays(box, impl_->scans[i], impl_->graph.pose(impl_->scan_nodes[i]), range);
+    add_rays(box, impl_->scans[i], impl_->pose_of(i), range);
   }
   mapping::LogOddsGrid grid(geometry_for(box, impl_->options.resolution));
   for (std::size_t i = 0; i < impl_->scans.size(); ++i) {
-    insert_rays(grid, impl_->scans[i], impl_->graph.pose(impl_->scan_nodes[i]), range);
+    insert_rays(grid, impl_->scans[i], impl_->pose_of(i), range);
   }
   OccupancyGrid map = grid.to_occupancy_grid();
   map.header.frame_id = "map";

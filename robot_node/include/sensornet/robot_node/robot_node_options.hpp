@@ -36,6 +36,9 @@ struct BackendSection {
   // fusion_server lock a sensor 10 m off. `robot_node --backend on` or backend.enabled.
   bool enabled = false;
   BackendInput input = BackendInput::kOdometry;
+  // With input kOdometry the particle filter feeds nothing into the answer: it runs only
+  // when asked (frontend_trajectory.txt, for comparison), since it costs ~15x the back end.
+  bool run_front_end = false;
   backend::BackendOptions options;
 };
 

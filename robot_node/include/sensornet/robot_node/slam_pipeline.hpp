@@ -42,21 +42,31 @@ class SlamPipeline {
   // Grows whenever the published answer changes as a whole (a filter step, an applied
   // optimisation): the live node republishes the path and the map then.
   uint64_t revision() const;
+  // The front end's figures, `scans` counting every scan given to the pipeline (also when
+  // the front end is not run).
+  slam::FastSlamStats stats() const;
 
   void set_sensor_evidence(std::shared_ptr<const slam::SensorEvidence> evidence) {
     front_.set_sensor_evidence(std::move(evidence));
   }
 
+  // The particle filter; with the back end on its odometry and run_front_end off it is not
+  // run (its stats stay at zero).
   const slam::FastSlam& front_end() const { return front_; }
+  bool front_end_running() const { return run_front_end_; }
   const backend::SubmapBackend* back_end() const { return back_.get(); }
 
  private:
   slam::FastSlam front_;
   std::unique_ptr<backend::SubmapBackend> back_;
   std::size_t last_optimizations_ = 0;
+  std::size_t last_submaps_ = 0;
   BackendInput input_;
+  bool run_front_end_;
+  slam::PreprocessOptions preprocess_;
   Pose2D prev_odometry_, odometry_;  // of the previous and the latest scan
   uint64_t revision_ = 0;
+  uint64_t scans_ = 0;
 };
 
 }  // namespace sensornet::robot_node

@@ -114,4 +114,7 @@ class PoseGraph {
   std::vector<Edge> edges_;
 };
 
+// eᵀ Ω e of `edge` at the graph's current poses (whatever its loss or active flag).
+double edge_chi2(const PoseGraph& graph, EdgeId edge);
+
 }  // namespace sensornet::pose_graph

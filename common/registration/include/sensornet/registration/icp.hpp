@@ -89,7 +89,10 @@ struct IcpResult {
   double rms_error = 0.0;   // of the final inliers (point-to-line or point-to-point), m
   std::size_t inliers = 0;  // final correspondences kept (within the floor distance, trimmed)
   bool converged = false;
-  std::array<double, 9> covariance{};   // row-major (x, y, theta), Hessian approximation
+  std::array<double, 9> covariance{};  // row-major (x, y, theta), Hessian approximation
+  // J^T W J of the final residuals, row-major (x, y, theta): the shape of what the match
+  // constrains, without the residual-variance scale of `covariance`.
+  std::array<double, 9> normal_matrix{};
   double degeneracy = 0.0;              // lambda_min / lambda_max of scaled J^T W J
   std::size_t rotation_candidates = 1;  // ICP runs (1 without rotation search)
 };

@@ -51,17 +51,29 @@ struct BackendOptions {
   double submap_travel = 3.0;
   double rotation_travel_radius = 1.0;
 
+  // --- graph nodes ---
+  // A scan gets a node of its own once the path since the last node reaches node_travel
+  // (and where a submap starts or a closure is searched); the scans between hang rigidly
+  // on the last node at their locally matched pose. Hess 2016's motion filter drops such
+  // scans; here they still go into the submaps and get a pose, but the optimiser does not
+  // carry them: on Intel (13 631 scans, robot often still or turning slowly) a tenth of
+  // the nodes, and each solve a tenth of the work. 0: every scan is a node.
+  double node_travel = 0.2;
+
   // --- local matching ---
   // Each scan is point-to-line ICP matched against the older active submap's points from
   // the front end's prediction (Censi 2008; sensornet_registration's icp). Off: the front
   // end's motion is taken as is. The correction is kept only if it stays within these
   // bounds, enough points found a correspondence and their RMS point-to-line distance is
-  // within local_max_rms (a bad match falls back to the motion). A quarter, not most:
-  // turning into a new room, most of a scan sees what the submap has not seen yet.
+  // within local_max_rms (a bad match falls back to the motion). A tenth, not most:
+  // turning on the spot or into a new room, most of a scan sees what the submap has not
+  // seen yet (FR079's last minutes: 290 scans in a row with 7-25 % of their points
+  // matched at 1-3 cm RMS were refused at a quarter, the submaps were chained from wheel
+  // odometry while turning, and that part of the map ended 2 m off).
   bool local_matching = true;
   double local_max_correction = 0.3;
   double local_max_rotation = 0.2;
-  double local_min_inlier_fraction = 0.25;
+  double local_min_inlier_fraction = 0.1;
   double local_max_rms = 0.05;
 
   // --- consecutive constraints ---
@@ -126,6 +138,10 @@ struct BackendOptions {
   // to 0.075 m; meanwhile the Cauchy weight keeps a false one from pulling.
   int outlier_strikes = 0;
   std::size_t optimize_every_closures = 4;  // accepted closures between optimisations
+  // ... and at least this much path (submap_travel's measure) since the last one started:
+  // a solve costs the whole graph, so solving at every few closures makes the total grow
+  // with the square of the path (Intel: ~700 solves). Hess 2016 solves every 90 nodes.
+  double optimize_every_travel = 0.0;
   std::size_t optimize_latency_scans = 20;  // scans between start and apply
   bool background = true;                   // false: solve inline (same results)
   int optimizer_iterations = 30;
@@ -136,7 +152,11 @@ struct BackendOptions {
 
   // --- search cost ---
   double search_min_score = 0.45;  // the GlobalSearcher's own pruning floor
-  int search_threads = 1;          // threads of each search (results do not depend on it)
+  // Each search's headings are split into search_partitions parts, searched on up to
+  // search_threads threads. The result depends on the partitions (each prunes on its own
+  // best), never on the threads: more threads than partitions are idle.
+  int search_partitions = 1;
+  int search_threads = 1;
 
   void validate() const;
 };
@@ -155,14 +175,17 @@ struct FrontEndScan {
 struct BackendStats {
   std::size_t scans = 0;
   std::size_t submaps = 0;
-  std::size_t local_matches_used = 0;  // ICP corrections kept
-  std::size_t closure_searches = 0;    // (scan, submap) searches run
-  std::size_t closures_accepted = 0;   // edges added
-  std::size_t closures_ambiguous = 0;  // rejected by the second-best check
-  std::size_t closures_outliers = 0;   // deactivated after the optimiser flagged them
-  std::size_t optimizations = 0;       // including the final one
-  double optimization_seconds = 0.0;   // wall clock, reports only
-  double search_seconds = 0.0;         // wall clock, reports only
+  std::size_t nodes = 0;                 // scans with a graph node of their own
+  std::size_t local_matches_used = 0;    // ICP corrections kept
+  std::size_t closure_searches = 0;      // (scan, submap) searches run
+  std::size_t closures_accepted = 0;     // edges added
+  std::size_t closures_ambiguous = 0;    // rejected by the second-best check
+  std::size_t closures_unrefined = 0;    // dropped: ICP did not settle near the match
+  std::size_t closures_outliers = 0;     // deactivated after the optimiser flagged them
+  std::size_t optimizations = 0;         // including the final one
+  std::size_t optimizer_iterations = 0;  // solver iterations over all of them
+  double optimization_seconds = 0.0;     // wall clock, reports only
+  double search_seconds = 0.0;           // wall clock, reports only
 };
 
 class SubmapBackend {
@@ -186,6 +209,9 @@ class SubmapBackend {
 
   // Optimised pose of every scan so far (the graph's current estimate before finish()).
   std::vector<TimedPose2D> trajectory() const;
+  // The latest scan's pose (identity before the first): the live node asks at every scan.
+  Pose2D latest_pose() const;
+  std::size_t scans() const;
   // Every scan re-inserted at its pose: resolution cells, -1 unknown, 0..100, frame "map".
   OccupancyGrid map() const;
   BackendStats stats() const;
