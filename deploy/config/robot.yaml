@@ -71,6 +71,11 @@ backend:                     # submap pose graph with loop closure behind FastSL
   points_per_independent: 16.0  # returns per independent one in a match's information
   min_translation_sigma: 0.005  # m: floor of a consecutive constraint's sigma
   min_rotation_sigma: 0.002  # rad
+  motion_edges: false        # true: odometry edges between graph nodes and local-match edges shaped by
+                             # their ICP (weak along a corridor's axis); docs/benchmarks.md
+  motion_min_sigma: 0.01     # the input motion between graph nodes is an edge too, sigma (m, rad) =
+  motion_sigma_per_metre: 0.1   # this + per_metre x distance + per_radian x rotation: it holds the
+  motion_sigma_per_radian: 0.1  # chain where scan matches leave a direction free (a corridor's axis)
   closure_search_travel: 0.5 # m of path between scans searched for loop closures
   window_xy_base: 1.0        # m: half-width of the closure search window around the estimate ...
   window_xy_per_metre: 0.05  # ... growing per metre of path since the last accepted closure ...

@@ -88,6 +88,12 @@ void read_backend(const ConfigNode& n, BackendSection& section) {
   o.points_per_independent = n.get("points_per_independent", o.points_per_independent, positive);
   o.min_translation_sigma = n.get("min_translation_sigma", o.min_translation_sigma, positive);
   o.min_rotation_sigma = n.get("min_rotation_sigma", o.min_rotation_sigma, positive);
+  o.motion_edges = n.get("motion_edges", o.motion_edges);
+  o.motion_min_sigma = n.get("motion_min_sigma", o.motion_min_sigma, positive);
+  o.motion_sigma_per_metre =
+      n.get("motion_sigma_per_metre", o.motion_sigma_per_metre, non_negative);
+  o.motion_sigma_per_radian =
+      n.get("motion_sigma_per_radian", o.motion_sigma_per_radian, non_negative);
   o.closure_search_travel = n.get("closure_search_travel", o.closure_search_travel, positive);
   o.window_xy_base = n.get("window_xy_base", o.window_xy_base, non_negative);
   o.window_xy_per_metre = n.get("window_xy_per_metre", o.window_xy_per_metre, non_negative);

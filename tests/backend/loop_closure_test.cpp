@@ -26,9 +26,11 @@ struct BackendRun {
 };
 
 BackendOptions test_options(bool background, bool closures = true, bool matching = false,
-                            double node_travel = BackendOptions{}.node_travel) {
+                            double node_travel = BackendOptions{}.node_travel,
+                            bool motion_edges = false) {
   BackendOptions o;
   o.node_travel = node_travel;
+  o.motion_edges = motion_edges;
   // By default the front end's motions alone: no local matching to take the drift out
   // before the loop closes.
   o.local_matching = matching;
@@ -41,8 +43,9 @@ BackendOptions test_options(bool background, bool closures = true, bool matching
 // that scan (metres from the truth).
 BackendRun run_backend(const testing::LoopDrive& drive, bool background, std::size_t false_at = 0,
                        bool closures = true, bool matching = false,
-                       double node_travel = BackendOptions{}.node_travel) {
-  SubmapBackend backend(test_options(background, closures, matching, node_travel));
+                       double node_travel = BackendOptions{}.node_travel,
+                       bool motion_edges = false) {
+  SubmapBackend backend(test_options(background, closures, matching, node_travel, motion_edges));
   for (std::size_t k = 0; k < drive.scans.size(); ++k) {
     backend.add_scan(drive.scans[k]);
     if (false_at != 0 && k == false_at) backend.add_closure(k, 0, {0.0, 0.0, 0.0});
@@ -176,6 +179,22 @@ TEST(SubmapBackendLoop, ForcedFalseClosureOnAScanWithoutNodeIsRejected) {
     EXPECT_EQ(r.stats.closures_outliers, 1U) << "forced at scan " << at;
     EXPECT_LT(max_error(drive, poses_of(r.trajectory)), kMatchedBound) << "forced at scan " << at;
   }
+}
+
+// With the motion edges and the local edges shaped by their ICP the loop closes as well;
+// without closures the drift left is the matched chain's, far below the biased motions'.
+TEST(SubmapBackendLoop, MotionEdgesKeepTheLoopClosed) {
+  const auto drive = testing::drive_loop(kBias, kTurnError);
+  const double node_travel = BackendOptions{}.node_travel;
+  const BackendRun r = run_backend(drive, true, 0, true, true, node_travel, true);
+  EXPECT_GT(r.stats.closures_accepted, 5U);
+  const double error = max_error(drive, poses_of(r.trajectory));
+  RecordProperty("max_error_m", std::to_string(error));
+  EXPECT_LT(error, kMatchedBound);
+  const BackendRun forced =
+      run_backend(drive, true, drive.scans.size() / 2, true, true, node_travel, true);
+  EXPECT_EQ(forced.stats.closures_outliers, 1U);
+  EXPECT_LT(max_error(drive, poses_of(forced.trajectory)), kMatchedBound);
 }
 
 TEST(SubmapBackendLoop, RunsAreBitIdentical) {

@@ -1,6 +1,7 @@
 // BackendOptions::validate names the bad field; the back end refuses bad input.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -36,6 +37,21 @@ TEST(BackendOptions, BadFieldsAreNamed) {
   o = {};
   o.search_min_score = o.closure_min_score + 0.1;
   EXPECT_NE(error_of(o).find("search_min_score"), std::string::npos);
+  o = {};
+  o.node_travel = -0.1;
+  EXPECT_NE(error_of(o).find("node_travel"), std::string::npos);
+  o = {};
+  o.motion_min_sigma = 0.0;
+  EXPECT_NE(error_of(o).find("motion_min_sigma"), std::string::npos);
+  o = {};
+  o.motion_sigma_per_metre = std::nan("");
+  EXPECT_NE(error_of(o).find("motion_sigma_per_metre"), std::string::npos);
+  o = {};
+  o.gnc_scale_factors = {5.0, 20.0, 1.0};
+  EXPECT_NE(error_of(o).find("decreasing"), std::string::npos);
+  o = {};
+  o.search_partitions = 0;
+  EXPECT_NE(error_of(o).find("search_partitions"), std::string::npos);
   o = {};
   o.optimize_every_closures = 0;
   EXPECT_NE(error_of(o).find("optimize_every_closures"), std::string::npos);

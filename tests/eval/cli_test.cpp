@@ -10,7 +10,9 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "eval_test_util.hpp"
 #include "sensornet/eval/relations.hpp"
@@ -167,6 +169,39 @@ TEST(EvalCli, RelationsReportAndJsonHoldEveryFigure) {
   EXPECT_NE(wide.output.find("relations: 5 used, 0 skipped (tolerance 0.500 s)"), std::string::npos)
       << wide.output;
   EXPECT_NE(wide.output.find("\"used\": 5"), std::string::npos) << wide.output;
+}
+
+// --errors: one line per relation used, in file order, with its errors and the poses taken.
+TEST(EvalCli, RelationsErrorsFileListsEveryRelationUsed) {
+  const testing::TempDir dir;
+  const auto traj = dir.write("traj.txt", kRelTraj);
+  const auto relations = dir.write("rel.relations", kRelations);
+  const auto errors = dir.path() / "errors.txt";
+  const CliRun r = run("relations '" + traj.string() + "' '" + relations.string() + "' --errors '" +
+                       errors.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(errors);
+  std::string line;
+  std::vector<double> trans;
+  std::vector<double> rot;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream f(line);
+    double t1 = 0, t2 = 0, e = 0, d = 0, x1 = 0, y1 = 0, x2 = 0, y2 = 0;
+    ASSERT_TRUE(f >> t1 >> t2 >> e >> d >> x1 >> y1 >> x2 >> y2) << line;
+    trans.push_back(e);
+    rot.push_back(d);
+  }
+  // The four relations used (errors 1, 2, 3, 4 m and degrees, in file order).
+  ASSERT_EQ(trans.size(), 4U);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR(trans[i], static_cast<double>(i + 1), 1e-4);
+    EXPECT_NEAR(rot[i], static_cast<double>(i + 1), 1e-3);
+  }
+  const CliRun bad = run("relations '" + traj.string() + "' '" + relations.string() +
+                         "' --errors '" + (dir.path() / "no" / "such" / "dir.txt").string() + "'");
+  EXPECT_EQ(bad.status, 1) << bad.output;
+  EXPECT_NE(bad.output.find("cannot open for writing"), std::string::npos) << bad.output;
 }
 
 TEST(EvalCli, RelationsBadInputExitsTwoNamingFileAndLine) {

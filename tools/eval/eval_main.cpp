@@ -3,15 +3,17 @@
 // prints the pairing, ATE after the best rigid 2D alignment (RMSE/mean/median/max,
 // heading RMSE) and RPE per k; optionally writes the same as JSON ("-" for stdout).
 //   sensornet-eval relations TRAJ RELATIONS [--tolerance S] [--json FILE]
-//                            [--max-trans M] [--max-rot DEG] [--min-used N]
+//                            [--max-trans M] [--max-rot DEG] [--min-used N] [--errors FILE]
 // scores TRAJ against a relations file of the SLAM benchmark of Kümmerle et al. 2009
 // (data/benchmark/*.relations): relations used and skipped, mean ± sample std of the
-// absolute and squared translational and rotational errors, min, max.
+// absolute and squared translational and rotational errors, min, max; --errors writes every
+// relation's errors with the poses taken for it (the error along the path, for a plot).
 // Exit 0 on success, 2 on bad input (the message names the file and line), 1 otherwise.
 
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -64,9 +66,29 @@ struct RelationsBounds {
   std::size_t min_used = 0;
 };
 
+// One line per relation used, in file order: `t1 t2 trans_m rot_deg x1 y1 x2 y2` (the
+// trajectory's poses taken for t1 and t2), so that `sort -k3 -g` lists the worst and a plot
+// of column 3 over column 2 shows where along the path the error is.
+void write_errors(const sensornet::eval::RelationsEvaluation& evaluation,
+                  const sensornet::eval::Trajectory& trajectory,
+                  const sensornet::eval::Relations& relations, const std::string& file) {
+  std::ofstream out(file);
+  if (!out) throw std::runtime_error(file + ": cannot open for writing");
+  out << "# t1 t2 trans_m rot_deg x1 y1 x2 y2 (sensornet-eval relations)\n";
+  for (const auto& e : evaluation.errors) {
+    const auto& r = relations.relations[e.relation];
+    const auto& a = trajectory.poses[e.pose1];
+    const auto& b = trajectory.poses[e.pose2];
+    out << fmt::format("{:.6f} {:.6f} {:.5f} {:.4f} {:.4f} {:.4f} {:.4f} {:.4f}\n", r.t1, r.t2,
+                       e.trans, e.rot * 180.0 / M_PI, a.x, a.y, b.x, b.y);
+  }
+  out.close();
+  if (!out) throw std::runtime_error(file + ": write failed");
+}
+
 int run_relations(const std::string& traj_file, const std::string& relations_file,
-                  const std::string& json, const sensornet::eval::RelationsOptions& options,
-                  const RelationsBounds& bounds) {
+                  const std::string& json, const std::string& errors_file,
+                  const sensornet::eval::RelationsOptions& options, const RelationsBounds& bounds) {
   using namespace sensornet::eval;
   const Trajectory trajectory = read_trajectory(traj_file);
   const Relations relations = read_relations(relations_file);
@@ -74,6 +96,7 @@ int run_relations(const std::string& traj_file, const std::string& relations_fil
   if (!evaluation.notice.empty()) spdlog::warn("{}", evaluation.notice);
   std::fputs(format_report(evaluation).c_str(), stdout);
   write_json(to_json(evaluation), json);
+  if (!errors_file.empty()) write_errors(evaluation, trajectory, relations, errors_file);
   int rc = 0;
   if (bounds.max_trans > 0.0 && !(evaluation.trans.abs_mean <= bounds.max_trans)) {
     spdlog::error("mean translational error {:.4f} m is above the bound {:.4f} m",
@@ -150,6 +173,10 @@ int main(int argc, char** argv) {
       ->add_option("--max-rot", bounds.max_rot,
                    "deg: exit 1 if the mean absolute rotational error is above this")
       ->check(CLI::NonNegativeNumber);
+  std::string errors_file;
+  relations->add_option("--errors", errors_file,
+                        "also write every relation's errors to FILE: `t1 t2 trans_m rot_deg x1 "
+                        "y1 x2 y2`, the poses taken for t1 and t2");
   relations->add_option("--min-used", bounds.min_used,
                         "exit 1 if fewer relations than this could be scored");
 
@@ -168,7 +195,8 @@ int main(int argc, char** argv) {
   try {
     if (*traj) return run_traj(est_file, ref_file, json, options);
     if (*relations) {
-      return run_relations(traj_file, relations_file, relations_json, relations_options, bounds);
+      return run_relations(traj_file, relations_file, relations_json, errors_file,
+                           relations_options, bounds);
     }
     return kBadInput;
   } catch (const eval::TrajectoryFileError& e) {

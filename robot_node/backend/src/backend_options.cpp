@@ -42,6 +42,9 @@ void BackendOptions::validate() const {
         "points_per_independent", "must be finite and >= 1", points_per_independent);
   positive(min_translation_sigma, "min_translation_sigma");
   positive(min_rotation_sigma, "min_rotation_sigma");
+  positive(motion_min_sigma, "motion_min_sigma");
+  non_negative(motion_sigma_per_metre, "motion_sigma_per_metre");
+  non_negative(motion_sigma_per_radian, "motion_sigma_per_radian");
   positive(closure_search_travel, "closure_search_travel");
   non_negative(window_xy_base, "window_xy_base");
   non_negative(window_xy_per_metre, "window_xy_per_metre");

@@ -92,6 +92,8 @@ struct SubmapBackend::Impl {
   double last_closure_travel = 0.0;
   std::size_t closures_since_optimization = 0;
   std::optional<Pending> pending;
+  registration::IcpResult last_local_icp;  // of the latest scan's local match, if it had one
+  Pose2D motion_since_node;                // the input motions since the latest node scan
   bool finished = false;
 
   explicit Impl(const BackendOptions& o) : options(o), icp(icp_options(o)) {}
@@ -132,6 +134,7 @@ struct SubmapBackend::Impl {
       return std::nullopt;
     }
     matched = &target;
+    last_local_icp = r;
     return geometry::compose(origin, r.pose);
   }
 
@@ -168,7 +171,10 @@ struct SubmapBackend::Impl {
                                                  : std::sqrt(2.0 * steps);
       const Variance v = match_variance(options, points, factor);
       const Pose2D rel = geometry::between(graph.pose(s->node), pose);
-      if (node_scan) graph.add_edge(s->node, scan_nodes[index], rel, information(v));
+      if (node_scan) {
+        graph.add_edge(s->node, scan_nodes[index], rel,
+                       match_information(v, matched != nullptr, factor));
+      }
       s->insert(index, rel, points, options.resolution, v.xy, v.theta);
     }
   }
@@ -185,7 +191,9 @@ struct SubmapBackend::Impl {
     covariance(0, 0) = covariance(1, 1) = v.xy;
     covariance(2, 2) = v.theta;
     if (refined != nullptr) {
-      if (const auto shaped = shaped_covariance(*refined)) covariance = *shaped;
+      if (const auto shaped = shaped_covariance(*refined, options.closure_sigma_factor)) {
+        covariance = *shaped;
+      }
     }
     covariance(0, 0) += submap.variance_xy;
     covariance(1, 1) += submap.variance_xy;
@@ -202,6 +210,35 @@ struct SubmapBackend::Impl {
     ++closures_since_optimization;
   }
 
+  // The information of a local match's edge: shaped by its ICP (shaped_covariance, with
+  // `factor`) when the scan was matched, else the isotropic model `v`.
+  Eigen::Matrix3d match_information(const Variance& v, bool matched, double factor) const {
+    if (matched && options.motion_edges) {
+      if (const auto shaped = shaped_covariance(last_local_icp, factor)) {
+        const Eigen::Matrix3d info = shaped->inverse();
+        return 0.5 * (info + info.transpose());
+      }
+    }
+    return information(v);
+  }
+
+  // The input motion (wheel odometry, or the front end's) between two consecutive node
+  // scans as an edge of its own, with a noise that grows with the motion. Where the scan
+  // matches constrain the pose it is negligible beside them; where they do not (along a
+  // corridor, whose matches now say so, see shaped_covariance) it is what holds the chain,
+  // as the odometry constraints of Hess 2016's optimisation problem do.
+  void add_motion_edge(NodeId from, NodeId to) {
+    const Pose2D& m = motion_since_node;
+    const double sxy = options.motion_min_sigma +
+                       options.motion_sigma_per_metre * std::hypot(m.x, m.y) +
+                       options.motion_sigma_per_radian * std::abs(m.theta);
+    const double st = options.motion_min_sigma +
+                      options.motion_sigma_per_radian * std::abs(m.theta) +
+                      options.motion_sigma_per_metre * std::hypot(m.x, m.y);
+    graph.add_edge(from, to, m, information({sxy * sxy, st * st}));
+    motion_since_node = {};
+  }
+
   // A match's covariance in the shape of its point-to-line normal equations J^T W J, scaled
   // to the point model of match_variance (each independent return with the grid's
   // variance, the closure factor on top): a corridor constrains the pose across its axis
@@ -210,15 +247,16 @@ struct SubmapBackend::Impl {
   // unconstrained direction gets the window's variance: the search bounded it, no more.
   // Censi 2007 ("An accurate closed-form estimate of ICP's covariance") for the shape;
   // nullopt when the ICP has no usable normal equations.
-  std::optional<Eigen::Matrix3d> shaped_covariance(const registration::IcpResult& r) const {
+  std::optional<Eigen::Matrix3d> shaped_covariance(const registration::IcpResult& r,
+                                                   double factor) const {
     Eigen::Matrix3d h;
     for (int i = 0; i < 3; ++i) {
       for (int j = 0; j < 3; ++j) h(i, j) = r.normal_matrix[static_cast<std::size_t>(3 * i + j)];
     }
     if (!h.allFinite() || h.trace() <= 0.0) return std::nullopt;
     const double sigma_point = options.resolution / std::sqrt(12.0);
-    const double point_variance = sigma_point * sigma_point * options.points_per_independent *
-                                  options.closure_sigma_factor * options.closure_sigma_factor;
+    const double point_variance =
+        sigma_point * sigma_point * options.points_per_independent * factor * factor;
     const double max_xy = options.window_xy_max * options.window_xy_max;
     const double max_theta = M_PI * M_PI;
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(0.5 * (h + h.transpose()));
@@ -362,6 +400,7 @@ struct SubmapBackend::Impl {
     } else {
       const Pose2D previous = pose_of(index - 1);
       const Pose2D predicted = geometry::compose(previous, scan.motion);
+      motion_since_node = geometry::compose(motion_since_node, scan.motion);
       Pose2D pose = predicted;
       if (const auto refined = local_match(predicted, points, matched)) {
         pose = *refined;
@@ -376,7 +415,10 @@ struct SubmapBackend::Impl {
         scan_nodes.push_back(graph.add_node(pose, kScanNode));
         scan_offsets.push_back({});
         graph.add_edge(last, scan_nodes.back(), geometry::between(graph.pose(last), pose),
-                       information(match_variance(options, points, std::sqrt(2.0))));
+                       match_information(match_variance(options, points, std::sqrt(2.0)),
+                                         matched != nullptr, std::sqrt(2.0)));
+        if (options.motion_edges) add_motion_edge(last, scan_nodes.back());
+        motion_since_node = {};
         ++stats.nodes;
       } else {
         scan_nodes.push_back(last);

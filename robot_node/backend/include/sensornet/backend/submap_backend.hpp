@@ -86,6 +86,18 @@ struct BackendOptions {
   double min_translation_sigma = 0.005;  // floor of that model (a few hundred points)
   double min_rotation_sigma = 0.002;
 
+  // --- motion constraints ---
+  // The input motion between consecutive graph nodes is an edge too, with sigma (m and
+  // rad alike) = motion_min_sigma + per_metre x distance + per_radian x rotation: a
+  // deliberately loose model of wheel odometry (a few % of distance is typical; 10 % here)
+  // that matters only where the scan matches leave a direction free.
+  // On: these edges, and the local matches' edges shaped by their ICP like the closures'
+  // (weak along a corridor). Off: isotropic local edges and no motion edges.
+  bool motion_edges = false;
+  double motion_min_sigma = 0.01;
+  double motion_sigma_per_metre = 0.1;
+  double motion_sigma_per_radian = 0.1;
+
   // --- loop closure (Hess 2016, section V) ---
   double closure_search_travel = 0.5;  // path between scans that are searched
   // Window half-widths around the graph's estimate: a base plus a growth per metre of
