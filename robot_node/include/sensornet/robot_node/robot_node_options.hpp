@@ -31,13 +31,14 @@ enum class BackendInput { kOdometry, kFrontEnd };
 
 struct BackendSection {
   // Off by default until it is better than the front end alone on every input
-  // (docs/benchmarks.md): on the benchmark's FR079 it is (0.069 against 0.550 m), on Intel
-  // it is not yet (0.169 against 0.163 m), and on the simulated rooms loop its map made
-  // fusion_server lock a sensor 10 m off. `robot_node --backend on` or backend.enabled.
+  // (docs/benchmarks.md): on the benchmark's raw logs it is (FR079 0.032 against 0.550 m,
+  // Intel 0.059 against 0.163 m), on the noisy logs not on all three with one input.
+  // `robot_node --backend on` or backend.enabled.
   bool enabled = false;
   BackendInput input = BackendInput::kOdometry;
   // With input kOdometry the particle filter feeds nothing into the answer: it runs only
-  // when asked (frontend_trajectory.txt, for comparison), since it costs ~15x the back end.
+  // when asked (frontend_trajectory.txt, for comparison); on the raw logs it costs 12-13 s
+  // of CPU.
   bool run_front_end = false;
   backend::BackendOptions options;
 };
