@@ -63,5 +63,33 @@ TEST(ScanMatcher, ConvergesToTheTruePoseFromPerturbedStarts) {
   EXPECT_GT(matcher.score(f.map, f.scan.match_points, f.truth), 0.5);
 }
 
+// MatchPrior: the climb maximises likelihood + prior. A prior far tighter than the
+// scan's own precision holds the pose at its mean; one far wider leaves the match to the
+// scan. 6 cm off the truth is within the climb's basin (the test above).
+TEST(ScanMatcher, TightPriorHoldsThePoseAtItsMean) {
+  Fixture f;
+  ScanMatcher matcher(MatcherOptions{});
+  const Pose2D start{f.truth.x + 0.06, f.truth.y - 0.03, f.truth.theta + 0.01};
+  const MatchResult free = matcher.match(f.map, f.scan.match_points, start);
+  EXPECT_LT(std::hypot(free.pose.x - f.truth.x, free.pose.y - f.truth.y), 0.02);
+  const MatchPrior tight{start, 0.002, 0.0005};
+  const MatchResult held = matcher.match(f.map, f.scan.match_points, start, &tight);
+  const double from_mean = std::hypot(held.pose.x - start.x, held.pose.y - start.y);
+  RecordProperty("tight_prior_from_mean_m", std::to_string(from_mean));
+  EXPECT_LT(from_mean, 0.01);
+  EXPECT_LT(std::fabs(geometry::wrap_angle(held.pose.theta - start.theta)), 0.003);
+}
+
+TEST(ScanMatcher, WidePriorLeavesTheMatchToTheScan) {
+  Fixture f;
+  ScanMatcher matcher(MatcherOptions{});
+  const Pose2D start{f.truth.x + 0.06, f.truth.y - 0.03, f.truth.theta + 0.01};
+  const MatchResult free = matcher.match(f.map, f.scan.match_points, start);
+  const MatchPrior wide{start, 100.0, 100.0};
+  const MatchResult m = matcher.match(f.map, f.scan.match_points, start, &wide);
+  EXPECT_LT(std::hypot(m.pose.x - f.truth.x, m.pose.y - f.truth.y), 0.02);
+  EXPECT_LT(std::hypot(m.pose.x - free.pose.x, m.pose.y - free.pose.y), 0.005);
+}
+
 }  // namespace
 }  // namespace sensornet::slam
