@@ -72,13 +72,13 @@ RecordingRunResult run_recording(
         const double now = static_cast<double>(m.log_time_ns - t0) * 1e-9;
         write(core.tick(now, Time::from_nanoseconds(static_cast<int64_t>(m.log_time_ns))),
               m.log_time_ns);
-        if (progress && core.pipeline().stats().scans != scans_seen &&
-            core.pipeline().stats().scans % 25 == 0) {
+        const slam::FastSlamStats stats = core.pipeline().stats();
+        if (progress && stats.scans != scans_seen && stats.scans % 25 == 0) {
           progress(
               span > 0.0 ? static_cast<double>(m.log_time_ns - reader.start_time_ns()) / span : 1.0,
-              core.pipeline().stats());
+              stats);
         }
-        scans_seen = core.pipeline().stats().scans;
+        scans_seen = stats.scans;
         return true;
       });
   if (playback.undecodable > 0) {

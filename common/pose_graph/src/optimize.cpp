@@ -36,11 +36,15 @@ std::unique_ptr<ceres::LossFunction> make_loss(const Loss& loss) {
   return nullptr;
 }
 
+double chi2_at(const Edge& edge, const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return (edge.sqrt_information * detail::edge_error(a.data(), b.data(), edge.measured))
+      .squaredNorm();
+}
+
 EdgeDiagnostics diagnose(const Edge& edge, const std::array<double, 3>& a,
                          const std::array<double, 3>& b) {
   EdgeDiagnostics d;
-  d.chi2 =
-      (edge.sqrt_information * detail::edge_error(a.data(), b.data(), edge.measured)).squaredNorm();
+  d.chi2 = chi2_at(edge, a, b);
   if (const auto loss = make_loss(edge.loss)) {
     double rho[3];
     loss->Evaluate(d.chi2, rho);
@@ -91,9 +95,7 @@ double edge_chi2(const PoseGraph& graph, EdgeId edge) {
   const Edge& e = graph.edge(edge);
   const Pose2D& a = graph.pose(e.from);
   const Pose2D& b = graph.pose(e.to);
-  const std::array<double, 3> pa{a.x, a.y, a.theta};
-  const std::array<double, 3> pb{b.x, b.y, b.theta};
-  return (e.sqrt_information * detail::edge_error(pa.data(), pb.data(), e.measured)).squaredNorm();
+  return chi2_at(e, {a.x, a.y, a.theta}, {b.x, b.y, b.theta});
 }
 
 OptimizeResult optimize(const PoseGraph& graph, const OptimizerOptions& options) {

@@ -52,6 +52,12 @@ Eigen::Matrix3d information(const Variance& v) {
   return info;
 }
 
+// The information of a full covariance, symmetrised against rounding.
+Eigen::Matrix3d information(const Eigen::Matrix3d& covariance) {
+  const Eigen::Matrix3d info = covariance.inverse();
+  return 0.5 * (info + info.transpose());
+}
+
 double travel_of(const Pose2D& motion, double radius) {
   return std::hypot(motion.x, motion.y) + radius * std::abs(motion.theta);
 }
@@ -142,6 +148,8 @@ struct SubmapBackend::Impl {
     return submaps.empty() || travel - submaps.back()->start_travel >= options.submap_travel;
   }
 
+  bool search_due() const { return travel - last_search_travel >= options.closure_search_travel; }
+
   // Called at node scans only: a submap's frame is a node scan's pose.
   void add_submap_if_due(std::size_t index) {
     if (!submap_due()) return;
@@ -200,10 +208,8 @@ struct SubmapBackend::Impl {
     covariance(2, 2) += submap.variance_theta;
     // A scan without a node of its own: the edge goes to its node, through its offset.
     const Pose2D to_node = geometry::compose(measured, geometry::inverse(scan_offsets[scan]));
-    const Eigen::Matrix3d info = covariance.inverse();
-    const EdgeId e =
-        graph.add_edge(submap.node, scan_nodes[scan], to_node, 0.5 * (info + info.transpose()),
-                       pose_graph::Loss::cauchy(options.closure_loss_scale));
+    const EdgeId e = graph.add_edge(submap.node, scan_nodes[scan], to_node, information(covariance),
+                                    pose_graph::Loss::cauchy(options.closure_loss_scale));
     closure_edges.push_back(e);
     closure_strikes.push_back(0);
     ++stats.closures_accepted;
@@ -214,10 +220,8 @@ struct SubmapBackend::Impl {
   // `factor`) when the scan was matched, else the isotropic model `v`.
   Eigen::Matrix3d match_information(const Variance& v, bool matched, double factor) const {
     if (matched && options.motion_edges) {
-      if (const auto shaped = shaped_covariance(last_local_icp, factor)) {
-        const Eigen::Matrix3d info = shaped->inverse();
-        return 0.5 * (info + info.transpose());
-      }
+      if (const auto shaped = shaped_covariance(last_local_icp, factor))
+        return information(*shaped);
     }
     return information(v);
   }
@@ -232,11 +236,13 @@ struct SubmapBackend::Impl {
     const double sxy = options.motion_min_sigma +
                        options.motion_sigma_per_metre * std::hypot(m.x, m.y) +
                        options.motion_sigma_per_radian * std::abs(m.theta);
+    // The same terms as sxy, summed in another order. Kept: with one sum (a last-bit
+    // change) Intel with motion edges scores 0.22 m instead of the 0.0185 m of
+    // docs/benchmarks.md, which shows how far that figure is from a property of the method.
     const double st = options.motion_min_sigma +
                       options.motion_sigma_per_radian * std::abs(m.theta) +
                       options.motion_sigma_per_metre * std::hypot(m.x, m.y);
-    graph.add_edge(from, to, m, information({sxy * sxy, st * st}));
-    motion_since_node = {};
+    graph.add_edge(from, to, m, information(Variance{sxy * sxy, st * st}));
   }
 
   // A match's covariance in the shape of its point-to-line normal equations J^T W J, scaled
@@ -408,8 +414,7 @@ struct SubmapBackend::Impl {
       }
       travel += travel_of(geometry::between(previous, pose), options.rotation_travel_radius);
       const NodeId last = scan_nodes.back();
-      node_scan = travel - last_node_travel >= options.node_travel || submap_due() ||
-                  travel - last_search_travel >= options.closure_search_travel;
+      node_scan = travel - last_node_travel >= options.node_travel || submap_due() || search_due();
       if (node_scan) {
         last_node_travel = travel;
         scan_nodes.push_back(graph.add_node(pose, kScanNode));
@@ -428,9 +433,7 @@ struct SubmapBackend::Impl {
     ++stats.scans;
     if (node_scan) add_submap_if_due(index);
     insert_into_active(index, points, matched, node_scan);
-    if (node_scan && travel - last_search_travel >= options.closure_search_travel) {
-      search_closures(index, points);
-    }
+    if (node_scan && search_due()) search_closures(index, points);
     if (pending && index >= pending->apply_at) finish_pending();
     if (!pending && closures_since_optimization >= options.optimize_every_closures &&
         travel - last_optimization_travel >= options.optimize_every_travel) {
