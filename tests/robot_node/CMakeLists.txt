@@ -76,6 +76,14 @@ add_test(NAME robot_node.backend_determinism
   COMMAND sh -c "set -e; d='${_out}/backend-det'; rm -rf \"$d\"; mkdir -p \"$d\"; gzip -dc '${SENSORNET_BENCHMARK_DIR}/fr079-raw.log.gz' | head -n 6000 > \"$d/fr079.log\"; printf 'backend:\\n  search_partitions: 2\\n' > \"$d/a.yaml\"; printf 'backend:\\n  search_partitions: 2\\n  search_threads: 2\\n' > \"$d/t2.yaml\"; printf 'backend:\\n  search_partitions: 2\\n  background: false\\n' > \"$d/inline.yaml\"; for v in a t2 inline; do '${_robot}' --config \"$d/$v.yaml\" --carmen \"$d/fr079.log\" --out \"$d/$v\" --backend on --quiet --log-level warn; done; for v in t2 inline; do cmp \"$d/a/trajectory.txt\" \"$d/$v/trajectory.txt\"; cmp \"$d/a/map.pgm\" \"$d/$v/map.pgm\"; done; '${_eval}' relations \"$d/a/trajectory.txt\" '${SENSORNET_BENCHMARK_DIR}/fr079.relations' --min-used 100 --max-trans 0.1")
 set_tests_properties(robot_node.backend_determinism PROPERTIES TIMEOUT 300)
 
+# With the back end on the odometry the particle filter is not run (no
+# frontend_trajectory.txt, stats.json says so, every scan still counted and placed);
+# backend.run_front_end: true runs it alongside and writes its path, and the back end's
+# answer stays the same bytes.
+add_test(NAME robot_node.backend_front_end_switch
+  COMMAND sh -c "set -e; d='${_out}/front-switch'; rm -rf \"$d\"; mkdir -p \"$d\"; gzip -dc '${SENSORNET_BENCHMARK_DIR}/fr079-raw.log.gz' | head -n 1500 > \"$d/fr079.log\"; printf 'backend:\\n  run_front_end: true\\n' > \"$d/run.yaml\"; '${_robot}' --carmen \"$d/fr079.log\" --out \"$d/alone\" --backend on --quiet --log-level warn; '${_robot}' --config \"$d/run.yaml\" --carmen \"$d/fr079.log\" --out \"$d/both\" --backend on --quiet --log-level warn; test ! -e \"$d/alone/frontend_trajectory.txt\"; test -s \"$d/both/frontend_trajectory.txt\"; grep -q '\"front_end_running\": false' \"$d/alone/stats.json\"; grep -q '\"front_end_running\": true' \"$d/both/stats.json\"; grep -q '\"steps\": 0,' \"$d/alone/stats.json\"; ! grep -q '\"steps\": 0,' \"$d/both/stats.json\"; n=$(grep -c '^FLASER' \"$d/fr079.log\"); test $(grep -o '\"scans\": [0-9]*' \"$d/alone/stats.json\" | grep -o '[0-9]*$') -eq $n; test $(wc -l < \"$d/alone/trajectory.txt\") -eq $n; cmp \"$d/alone/trajectory.txt\" \"$d/both/trajectory.txt\"")
+set_tests_properties(robot_node.backend_front_end_switch PROPERTIES TIMEOUT 300)
+
 sensornet_test(robot_node_options_test options_test.cpp)
 target_link_libraries(robot_node_options_test PRIVATE sensornet_robot_node)
 target_compile_definitions(robot_node_options_test PRIVATE SENSORNET_CONFIG_DIR="${PROJECT_SOURCE_DIR}/deploy/config")
