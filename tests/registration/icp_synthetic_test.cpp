@@ -212,6 +212,56 @@ TEST(Icp, CorridorIsFlaggedDegenerate) {
   std::printf("degeneracy: corridor %.3g, room %.3g\n", r.degeneracy, room_r.degeneracy);
 }
 
+// A target grown point by point (as a submap grows) matches exactly like the target built
+// at once and like the plain vector call: same pose bits, same inliers, same normals.
+TEST(IcpTarget, GrownTargetMatchesLikeTheWholeOne) {
+  const auto target = room();
+  const Pose2D truth{0.12, -0.08, 0.05};
+  const auto source = displaced(target, truth);
+  const IcpOptions options;
+  IcpTarget grown(std::vector<Point2D>(target.begin(), target.begin() + 10), options);
+  // Runs in between fit normals that later additions must refit.
+  (void)icp_point_to_line(source, grown, {}, options);
+  for (std::size_t i = 10; i < target.size(); i += 7) {
+    const auto end = std::min(target.size(), i + 7);
+    grown.add(std::vector<Point2D>(target.begin() + static_cast<std::ptrdiff_t>(i),
+                                   target.begin() + static_cast<std::ptrdiff_t>(end)));
+    if (i % 70 == 10) (void)icp_point_to_line(source, grown, {}, options);
+  }
+  const IcpTarget whole(target, options);
+  const IcpResult a = icp_point_to_line(source, target, {}, options);
+  const IcpResult b = icp_point_to_line(source, whole, {}, options);
+  const IcpResult c = icp_point_to_line(source, grown, {}, options);
+  for (const IcpResult* r : {&b, &c}) {
+    EXPECT_EQ(r->pose.x, a.pose.x);
+    EXPECT_EQ(r->pose.y, a.pose.y);
+    EXPECT_EQ(r->pose.theta, a.pose.theta);
+    EXPECT_EQ(r->inliers, a.inliers);
+    EXPECT_EQ(r->iterations, a.iterations);
+  }
+  expect_pose_near(a.pose, truth, 0.01);
+  const PointNormals all = estimate_normals(target, options);
+  const PointNormals& n = grown.normals();
+  ASSERT_EQ(n.normals.size(), all.normals.size());
+  for (std::size_t i = 0; i < all.normals.size(); ++i) {
+    ASSERT_EQ(n.valid[i], all.valid[i]) << i;
+    EXPECT_EQ(n.normals[i].x, all.normals[i].x) << i;
+    EXPECT_EQ(n.normals[i].y, all.normals[i].y) << i;
+  }
+}
+
+TEST(IcpTarget, OptionsMustMatchTheTargets) {
+  IcpOptions options;
+  const IcpTarget target(room(), options);
+  options.normal_radius = 0.2;
+  try {
+    (void)icp_point_to_line(room(), target, {}, options);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("normal_"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Icp, CovarianceGrowsWithNoise) {
   const auto target = room();
   const Pose2D truth{0.05, -0.05, 0.05};

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -74,6 +75,52 @@ TEST(PointGridIndex, EmptyAndInvalid) {
   // Negative coordinates land in their own cells (floor, not truncation).
   const PointGridIndex idx({{-0.05, -0.05}, {0.05, 0.05}}, 0.1);
   EXPECT_EQ(idx.nearest({-0.04, -0.04}, 0.02)->index, 0U);
+}
+
+// Points added one by one (the table grown many times over) give the same answers, to the
+// index and the bit, as the index built from all of them.
+TEST(PointGridIndex, AddedOneByOneIsTheSameIndex) {
+  const auto pts = random_points(1500, 4);
+  const PointGridIndex whole(pts, 0.1);
+  PointGridIndex grown({}, 0.1);
+  for (const auto& p : pts) grown.add(p);
+  ASSERT_EQ(grown.points().size(), pts.size());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-6.0, 6.0);
+  for (int q = 0; q < 1000; ++q) {
+    const Point2D query{u(rng), u(rng)};
+    const auto a = whole.nearest(query, 0.4);
+    const auto b = grown.nearest(query, 0.4);
+    ASSERT_EQ(a.has_value(), b.has_value());
+    if (a) {
+      EXPECT_EQ(a->index, b->index);
+    }
+    const auto ka = whole.k_nearest(query, 6, 0.5);
+    const auto kb = grown.k_nearest(query, 6, 0.5);
+    ASSERT_EQ(ka.size(), kb.size());
+    for (std::size_t k = 0; k < ka.size(); ++k) EXPECT_EQ(ka[k].index, kb[k].index);
+  }
+}
+
+// Points kilometres apart would need a table of billions of cells: the index falls back to
+// a hash of the occupied cells, and still finds every point.
+TEST(PointGridIndex, ScatteredPointsAreStillFound) {
+  // Two near points (a table), then far ones one by one (the table given up on the way).
+  std::vector<Point2D> pts = {{0.0, 0.0}, {0.05, 0.02}};
+  PointGridIndex index(pts, 0.1);
+  for (const Point2D& p :
+       {Point2D{3.0, 2.0}, Point2D{1e4, -3e4}, Point2D{-2e5, 7e3}, Point2D{5e6, 5e6}}) {
+    index.add(p);
+    pts.push_back(p);
+  }
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto nb = index.nearest({pts[i].x + 0.01, pts[i].y}, 0.02);
+    ASSERT_TRUE(nb.has_value()) << i;
+    EXPECT_EQ(nb->index, i);
+  }
+  EXPECT_EQ(index.k_nearest({0.0, 0.0}, 5, 0.1).size(), 2U);
+  EXPECT_THROW(index.add({std::nan(""), 0.0}), std::invalid_argument);
+  EXPECT_EQ(index.points().size(), pts.size());  // nothing added by the bad call
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -36,6 +37,52 @@ double kernel_weight(const IcpOptions& o, double r) {
   return 1.0;
 }
 
+std::optional<Point2D> normal_at(const PointGridIndex& index, std::size_t i,
+                                 const IcpOptions& options);
+
+// A target's normals fitted on first use: a refinement touches the few hundred target
+// points near the source, not the thousands of a whole submap or map (a normal is a pure
+// function of the point set, so fitting late changes nothing). One run at a time.
+class LazyNormals {
+ public:
+  LazyNormals(const PointGridIndex& index, const IcpOptions& options)
+      : index_(index), options_(options) {
+    resize();
+  }
+  // After points were added to the index: the new ones are unfitted.
+  void resize() {
+    normals_.normals.resize(index_.points().size(), Point2D{});
+    normals_.valid.resize(index_.points().size(), false);
+    fitted_.resize(index_.points().size(), 0);
+  }
+  void invalidate(std::size_t i) { fitted_[i] = 0; }
+  bool valid(std::size_t i) const {
+    fit(i);
+    return normals_.valid[i];
+  }
+  const Point2D& at(std::size_t i) const {
+    fit(i);
+    return normals_.normals[i];
+  }
+  const PointNormals& all() const {
+    for (std::size_t i = 0; i < fitted_.size(); ++i) fit(i);
+    return normals_;
+  }
+
+ private:
+  void fit(std::size_t i) const {
+    if (fitted_[i] != 0) return;
+    const auto n = normal_at(index_, i, options_);
+    normals_.normals[i] = n.value_or(Point2D{});
+    normals_.valid[i] = n.has_value();
+    fitted_[i] = 1;
+  }
+  const PointGridIndex& index_;
+  const IcpOptions& options_;
+  mutable PointNormals normals_;
+  mutable std::vector<uint8_t> fitted_;
+};
+
 struct Correspondence {
   std::size_t source = 0;
   std::size_t target = 0;
@@ -44,15 +91,9 @@ struct Correspondence {
 
 class Matcher {
  public:
-  Matcher(const std::vector<Point2D>& source, const std::vector<Point2D>& target,
-          const IcpOptions& options)
-      : source_(source),
-        options_(options),
-        index_(target, options.grid_cell_size),
-        normals_(options.metric == IcpMetric::kPointToLine ? estimate_normals(target, options)
-                                                           : PointNormals{}) {}
-
-  const PointNormals& target_normals() const { return normals_; }
+  Matcher(const std::vector<Point2D>& source, const PointGridIndex& index,
+          const LazyNormals& normals, const IcpOptions& options)
+      : source_(source), options_(options), index_(index), normals_(normals) {}
 
   IcpResult run(const Pose2D& initial) {
     IcpResult result;
@@ -89,10 +130,13 @@ class Matcher {
   void correspond(const Pose2D& pose, double max_distance) {
     corr_.clear();
     const bool need_normal = options_.metric == IcpMetric::kPointToLine;
+    const geometry::PointTransform to_target(pose);
+    moved_.resize(source_.size());
     for (std::size_t i = 0; i < source_.size(); ++i) {
-      const auto nn = index_.nearest(transform(pose, source_[i]), max_distance);
+      moved_[i] = to_target(source_[i]);
+      const auto nn = index_.nearest(moved_[i], max_distance);
       if (!nn) continue;
-      if (need_normal && !normals_.valid[nn->index]) continue;
+      if (need_normal && !normals_.valid(nn->index)) continue;
       corr_.push_back({i, nn->index, nn->squared_distance});
     }
     const double trim = max_distance > options_.min_correspondence_distance
@@ -111,17 +155,17 @@ class Matcher {
     }
   }
 
-  // Residual rows of one correspondence at pose: point-to-line gives one row, point-to-point
-  // two. J is d(residual)/d(x, y, theta).
+  // Residual rows of one correspondence at pose (the one of the last correspond()):
+  // point-to-line gives one row, point-to-point two. J is d(residual)/d(x, y, theta).
   template <typename F>
   void rows(const Pose2D& pose, const Correspondence& c, F&& emit) const {
-    const Point2D p = transform(pose, source_[c.source]);
+    const Point2D& p = moved_[c.source];
     const Point2D& q = index_.points()[c.target];
     // d(R s)/d theta = perp(p - t)
     const double ax = -(p.y - pose.y);
     const double ay = p.x - pose.x;
     if (options_.metric == IcpMetric::kPointToLine) {
-      const Point2D& n = normals_.normals[c.target];
+      const Point2D& n = normals_.at(c.target);
       const double r = n.x * (p.x - q.x) + n.y * (p.y - q.y);
       emit(Eigen::Vector3d(n.x, n.y, n.x * ax + n.y * ay), r, kernel_weight(options_, r));
     } else {
@@ -204,7 +248,7 @@ class Matcher {
         sum_wr2 += w * r * r;
         ++n_rows;
       });
-      const Point2D p = transform(pose, source_[c.source]);
+      const Point2D& p = moved_[c.source];
       lever2 += (p.x - pose.x) * (p.x - pose.x) + (p.y - pose.y) * (p.y - pose.y);
     }
     if (n_rows == 0) {
@@ -245,9 +289,10 @@ class Matcher {
 
   const std::vector<Point2D>& source_;
   const IcpOptions& options_;
-  PointGridIndex index_;
-  PointNormals normals_;
+  const PointGridIndex& index_;
+  const LazyNormals& normals_;
   std::vector<Correspondence> corr_;
+  std::vector<Point2D> moved_;  // source points at the pose of the last correspond()
 };
 
 // Smoothed histogram of line orientations (mod pi) of the valid normals.
@@ -370,62 +415,141 @@ void IcpOptions::validate() const {
   require(rotation_search.smoothing_bins >= 0.0, "rotation_search.smoothing_bins", "must be >= 0");
 }
 
+namespace {
+
+// The normal of point i from its neighbourhood in `index` (see IcpOptions), or nullopt.
+std::optional<Point2D> normal_at(const PointGridIndex& index, std::size_t i,
+                                 const IcpOptions& options) {
+  const std::vector<Point2D>& points = index.points();
+  const auto nb = index.k_nearest(points[i], options.normal_neighbours, options.normal_radius);
+  if (nb.size() < 3) return std::nullopt;
+  double mx = 0.0, my = 0.0;
+  for (const auto& n : nb) {
+    mx += points[n.index].x;
+    my += points[n.index].y;
+  }
+  const double cnt = static_cast<double>(nb.size());
+  mx /= cnt;
+  my /= cnt;
+  double sxx = 0.0, sxy = 0.0, syy = 0.0;
+  for (const auto& n : nb) {
+    const double dx = points[n.index].x - mx;
+    const double dy = points[n.index].y - my;
+    sxx += dx * dx;
+    sxy += dx * dy;
+    syy += dy * dy;
+  }
+  // Closed-form eigen-decomposition of the 2x2 scatter matrix.
+  const double tr = sxx + syy;
+  const double disc = std::sqrt(std::max(0.0, 0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy));
+  const double lmax = 0.5 * tr + disc;
+  const double lmin = std::max(0.0, 0.5 * tr - disc);
+  if (!(lmax > 0.0) || lmin > options.normal_max_eigen_ratio * lmax) return std::nullopt;
+  // Line direction: angle of the major axis; the normal is perpendicular to it.
+  const double phi = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
+  return Point2D{-std::sin(phi), std::cos(phi)};
+}
+
+void refit_normal(const PointGridIndex& index, std::size_t i, const IcpOptions& options,
+                  PointNormals& out) {
+  if (const auto n = normal_at(index, i, options)) {
+    out.normals[i] = *n;
+    out.valid[i] = true;
+  }
+}
+
+}  // namespace
+
 PointNormals estimate_normals(const std::vector<Point2D>& points, const IcpOptions& options) {
   PointNormals out;
   out.normals.assign(points.size(), Point2D{});
   out.valid.assign(points.size(), false);
   if (points.empty()) return out;
   const PointGridIndex index(points, options.grid_cell_size);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const auto nb = index.k_nearest(points[i], options.normal_neighbours, options.normal_radius);
-    if (nb.size() < 3) continue;
-    double mx = 0.0, my = 0.0;
-    for (const auto& n : nb) {
-      mx += points[n.index].x;
-      my += points[n.index].y;
-    }
-    const double cnt = static_cast<double>(nb.size());
-    mx /= cnt;
-    my /= cnt;
-    double sxx = 0.0, sxy = 0.0, syy = 0.0;
-    for (const auto& n : nb) {
-      const double dx = points[n.index].x - mx;
-      const double dy = points[n.index].y - my;
-      sxx += dx * dx;
-      sxy += dx * dy;
-      syy += dy * dy;
-    }
-    // Closed-form eigen-decomposition of the 2x2 scatter matrix.
-    const double tr = sxx + syy;
-    const double disc = std::sqrt(std::max(0.0, 0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy));
-    const double lmax = 0.5 * tr + disc;
-    const double lmin = std::max(0.0, 0.5 * tr - disc);
-    if (!(lmax > 0.0) || lmin > options.normal_max_eigen_ratio * lmax) continue;
-    // Line direction: angle of the major axis; the normal is perpendicular to it.
-    const double phi = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
-    out.normals[i] = {-std::sin(phi), std::cos(phi)};
-    out.valid[i] = true;
-  }
+  for (std::size_t i = 0; i < points.size(); ++i) refit_normal(index, i, options, out);
   return out;
+}
+
+struct IcpTarget::Impl {
+  IcpOptions options;
+  PointGridIndex index;
+  LazyNormals normals;
+  Impl(const IcpOptions& o, const std::vector<Point2D>& points)
+      : options(o), index(points, o.grid_cell_size), normals(index, options) {}
+};
+
+IcpTarget::IcpTarget(const std::vector<Point2D>& points, const IcpOptions& options) {
+  options.validate();
+  impl_ = std::make_unique<Impl>(options, points);
+}
+
+IcpTarget::~IcpTarget() = default;
+
+void IcpTarget::add(const std::vector<Point2D>& points) {
+  if (points.empty()) return;
+  Impl& t = *impl_;
+  const std::size_t first = t.index.points().size();
+  for (const Point2D& p : points) t.index.add(p);
+  t.normals.resize();
+  if (t.options.metric != IcpMetric::kPointToLine) return;
+  // A point's normal changes only if a new point falls within normal_radius of it (its
+  // k nearest are taken within that radius): those are fitted again when next used.
+  for (std::size_t i = first; i < t.index.points().size(); ++i) {
+    for (const Neighbour& n :
+         t.index.k_nearest(t.index.points()[i], std::numeric_limits<std::size_t>::max(),
+                           t.options.normal_radius)) {
+      if (n.index < first) t.normals.invalidate(n.index);
+    }
+  }
+}
+
+const std::vector<Point2D>& IcpTarget::points() const { return impl_->index.points(); }
+
+const PointNormals& IcpTarget::normals() const { return impl_->normals.all(); }
+
+void IcpTarget::check_compatible(const IcpOptions& o) const {
+  const IcpOptions& t = impl_->options;
+  require(o.metric == t.metric, "metric", "differs from the IcpTarget's");
+  require(o.grid_cell_size == t.grid_cell_size, "grid_cell_size", "differs from the IcpTarget's");
+  if (o.metric == IcpMetric::kPointToLine) {
+    require(o.normal_neighbours == t.normal_neighbours && o.normal_radius == t.normal_radius &&
+                o.normal_max_eigen_ratio == t.normal_max_eigen_ratio,
+            "normal_*", "differ from the IcpTarget's");
+  }
 }
 
 IcpResult icp_point_to_line(const std::vector<Point2D>& source, const std::vector<Point2D>& target,
                             const Pose2D& initial, const IcpOptions& options) {
   options.validate();
+  if (source.size() < options.min_correspondences || target.size() < options.min_correspondences) {
+    IcpResult result;
+    result.pose = initial;
+    result.covariance = {kUnconstrainedVariance, 0, 0, 0, kUnconstrainedVariance, 0, 0, 0,
+                         kUnconstrainedVariance};
+    return result;
+  }
+  return icp_point_to_line(source, IcpTarget(target, options), initial, options);
+}
+
+IcpResult icp_point_to_line(const std::vector<Point2D>& source, const IcpTarget& target,
+                            const Pose2D& initial, const IcpOptions& options) {
+  options.validate();
+  target.check_compatible(options);
   IcpResult result;
   result.pose = initial;
   result.covariance = {kUnconstrainedVariance, 0, 0, 0, kUnconstrainedVariance, 0, 0, 0,
                        kUnconstrainedVariance};
-  if (source.size() < options.min_correspondences || target.size() < options.min_correspondences) {
+  if (source.size() < options.min_correspondences ||
+      target.points().size() < options.min_correspondences) {
     return result;
   }
-  Matcher matcher(source, target, options);
+  Matcher matcher(source, target.impl_->index, target.impl_->normals, options);
   result = matcher.run(initial);
   if (!options.rotation_search.enabled) return result;
 
-  PointNormals target_normals = options.metric == IcpMetric::kPointToLine
-                                    ? matcher.target_normals()
-                                    : estimate_normals(target, options);
+  const PointNormals target_normals = options.metric == IcpMetric::kPointToLine
+                                          ? target.impl_->normals.all()
+                                          : estimate_normals(target.points(), options);
   const PointNormals source_normals = estimate_normals(source, options);
   const auto headings =
       rotation_candidates(source_normals, target_normals, initial.theta, options.rotation_search);

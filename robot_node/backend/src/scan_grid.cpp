@@ -49,12 +49,13 @@ void Box::add(const Point2D& p) {
 }
 
 void add_rays(Box& box, const FrontEndScan& scan, const Pose2D& pose, double max_range) {
-  box.add(geometry::transform(pose, scan.lidar_origin));
+  const geometry::PointTransform to_map(pose);
+  box.add(to_map(scan.lidar_origin));
   for (std::size_t i = 0; i < scan.ray_ends.size(); ++i) {
     const Point2D& p = scan.ray_ends[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
     bool hit = true;
-    box.add(geometry::transform(pose, cut_ray(scan.lidar_origin, p, max_range, hit)));
+    box.add(to_map(cut_ray(scan.lidar_origin, p, max_range, hit)));
   }
 }
 
@@ -71,7 +72,8 @@ mapping::GridGeometry geometry_for(const Box& box, double resolution) {
 void insert_rays(mapping::LogOddsGrid& grid, const FrontEndScan& scan, const Pose2D& pose,
                  double max_range) {
   const mapping::GridGeometry& g = grid.geometry();
-  const Point2D origin = g.world_to_grid(geometry::transform(pose, scan.lidar_origin));
+  const geometry::PointTransform to_map(pose);
+  const Point2D origin = g.world_to_grid(to_map(scan.lidar_origin));
   std::vector<Point2D> ends(scan.ray_ends.size());
   std::vector<uint8_t> hits(scan.ray_ends.size(), 0);
   const auto stamp = grid.begin_scan();
@@ -80,8 +82,7 @@ void insert_rays(mapping::LogOddsGrid& grid, const FrontEndScan& scan, const Pos
     const Point2D& p = scan.ray_ends[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
     bool hit = scan.hit[i] != 0;
-    ends[i] =
-        g.world_to_grid(geometry::transform(pose, cut_ray(scan.lidar_origin, p, max_range, hit)));
+    ends[i] = g.world_to_grid(to_map(cut_ray(scan.lidar_origin, p, max_range, hit)));
     hits[i] = hit ? 1 : 2;  // 0: skipped ray
     if (!hit) continue;
     // The traversal's own end cell, so that the miss pass below skips exactly this cell.

@@ -20,11 +20,16 @@ void Submap::insert(std::size_t scan, const Pose2D& pose, const std::vector<Poin
   variance_theta_sum_ += pose_variance_theta;
   variance_xy = variance_xy_sum_ / n;
   variance_theta = variance_theta_sum_ / n;
+  const std::size_t before = points.size();
+  const geometry::PointTransform to_submap(pose);
   for (const Point2D& r : returns) {
-    const Point2D p = geometry::transform(pose, r);
+    const Point2D p = to_submap(r);
     const auto cx = static_cast<int64_t>(std::floor(p.x / resolution));
     const auto cy = static_cast<int64_t>(std::floor(p.y / resolution));
     if (cells_.insert((cx << 32) ^ (cy & 0xffffffff)).second) points.push_back(p);
+  }
+  if (target && points.size() > before) {
+    target->add({points.begin() + static_cast<std::ptrdiff_t>(before), points.end()});
   }
 }
 
@@ -44,6 +49,7 @@ void Submap::finish(const std::vector<FrontEndScan>& all_scans, const BackendOpt
   searcher = std::make_unique<registration::GlobalSearcher>(grid.to_occupancy_grid(), search);
   finished = true;
   cells_ = {};
+  target.reset();
 }
 
 }  // namespace sensornet::backend

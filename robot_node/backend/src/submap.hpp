@@ -12,6 +12,7 @@
 #include "sensornet/backend/submap_backend.hpp"
 #include "sensornet/pose_graph/pose_graph.hpp"
 #include "sensornet/registration/global_search.hpp"
+#include "sensornet/registration/icp.hpp"
 
 namespace sensornet::backend {
 
@@ -21,7 +22,10 @@ struct Submap {
   std::vector<std::size_t> scans;  // indices into the back end's scans
   std::vector<Pose2D> scan_poses;  // robot pose of each in the submap frame, as inserted
   std::vector<Point2D> points;     // returns, submap frame, one per cell
-  Point2D center;                  // mean robot position, submap frame
+  // `points` prepared for the local matching's ICP while active (dropped when finished:
+  // closures are refined against a finished submap a few times, matches run every scan).
+  std::unique_ptr<registration::IcpTarget> target;
+  Point2D center;  // mean robot position, submap frame
   // Mean over its scans of the variance of their insertion pose (x/y, theta): how far its
   // picture of the world may be bent. A closure against it can be no more precise.
   double variance_xy = 0.0;

@@ -128,7 +128,7 @@ struct SubmapBackend::Impl {
     const Pose2D origin = graph.pose(target.node);
     const Pose2D initial = geometry::between(origin, predicted);
     const registration::IcpResult r =
-        registration::icp_point_to_line(points, target.points, initial, icp);
+        registration::icp_point_to_line(points, *target.target, initial, icp);
     const Pose2D d = geometry::between(initial, r.pose);
     // Not `converged`: ICP often stops at its iteration cap a tenth of a millimetre from
     // the answer; the residual says whether the match is good.
@@ -157,6 +157,9 @@ struct SubmapBackend::Impl {
     if (a.size() >= 2) a.front()->finish(scans, options);
     auto s = std::make_unique<Submap>();
     s->node = graph.add_node(graph.pose(scan_nodes[index]), kSubmapNode);
+    if (options.local_matching) {
+      s->target = std::make_unique<registration::IcpTarget>(std::vector<Point2D>{}, icp);
+    }
     s->start_travel = travel;
     submaps.push_back(std::move(s));
     ++stats.submaps;

@@ -70,6 +70,20 @@ inline Point2D transform(const Pose2D& a, const Point2D& p) {
   return {a.x + c * p.x - s * p.y, a.y + s * p.x + c * p.y};
 }
 
+// transform(a, .) with a's rotation evaluated once, for many points: the same values, without
+// a sine and cosine per point (a tenth of robot_node's scan work before).
+class PointTransform {
+ public:
+  explicit PointTransform(const Pose2D& a)
+      : x_(a.x), y_(a.y), c_(std::cos(a.theta)), s_(std::sin(a.theta)) {}
+  Point2D operator()(const Point2D& p) const {
+    return {x_ + c_ * p.x - s_ * p.y, y_ + s_ * p.x + c_ * p.y};
+  }
+
+ private:
+  double x_, y_, c_, s_;
+};
+
 // Linear interpolation of position, shortest-arc interpolation of heading.
 inline Pose2D interpolate(const Pose2D& a, const Pose2D& b, double t) {
   return {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y),

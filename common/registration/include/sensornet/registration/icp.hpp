@@ -37,6 +37,7 @@
 
 #include <array>
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "sensornet/messages/common.hpp"
@@ -109,5 +110,42 @@ struct PointNormals {
   std::vector<bool> valid;
 };
 PointNormals estimate_normals(const std::vector<Point2D>& points, const IcpOptions& options = {});
+
+// A target prepared once for many ICP runs: its nearest-neighbour index and, for
+// point-to-line, its normals, each fitted when a run first needs it (a refinement touches
+// the few hundred target points near the source, not the thousands of a map). A map that
+// grows a few points per scan (a SLAM submap) adds them with add(): the normals whose
+// neighbourhood the new points enter are fitted again when next needed, and the target
+// stays exactly the one built from all its points at once (same index order, same
+// normals), so results do not depend on how it was built. Building the normals of a
+// submap's thousands of points at every scan was a third of robot_node's time on the raw
+// Intel log. Not for concurrent runs: the normals are filled in as runs go.
+class IcpTarget {
+ public:
+  // Uses options' metric, normal_* and grid_cell_size (the same fields every run against
+  // it must have). Throws std::invalid_argument for invalid options or a non-finite point.
+  IcpTarget(const std::vector<Point2D>& points, const IcpOptions& options);
+  IcpTarget(const IcpTarget&) = delete;
+  IcpTarget& operator=(const IcpTarget&) = delete;
+  ~IcpTarget();
+
+  void add(const std::vector<Point2D>& points);
+
+  const std::vector<Point2D>& points() const;
+  const PointNormals& normals() const;
+  // Throws std::invalid_argument when options differ from the target's in a field above.
+  void check_compatible(const IcpOptions& options) const;
+
+ private:
+  friend IcpResult icp_point_to_line(const std::vector<Point2D>& source, const IcpTarget& target,
+                                     const Pose2D& initial, const IcpOptions& options);
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The same as icp_point_to_line(source, target.points(), ...), against a prepared target.
+// Throws std::invalid_argument for invalid or incompatible options.
+IcpResult icp_point_to_line(const std::vector<Point2D>& source, const IcpTarget& target,
+                            const Pose2D& initial, const IcpOptions& options = {});
 
 }  // namespace sensornet::registration
