@@ -114,11 +114,11 @@ int main(int argc, char** argv) {
         r.cpu_time_s, r.peak_rss_mb, out.string());
     if (r.backend) {
       spdlog::info(
-          "back end: {} graph nodes, {} submaps, {} loop closures ({} ambiguous and {} unrefined "
-          "not added, {} outliers rejected), "
+          "back end: {} graph nodes, {} submaps, {} loop closures ({} widened along a ridge; {} "
+          "ambiguous and {} unrefined not added, {} outliers rejected), "
           "{} optimisations ({:.2f} s), {:.2f} s of loop-closure search",
           r.backend->nodes, r.backend->submaps, r.backend->closures_accepted,
-          r.backend->closures_ambiguous, r.backend->closures_unrefined,
+          r.backend->closures_widened, r.backend->closures_ambiguous, r.backend->closures_unrefined,
           r.backend->closures_outliers, r.backend->optimizations, r.backend->optimization_seconds,
           r.backend->search_seconds);
     }

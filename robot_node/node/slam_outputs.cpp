@@ -64,6 +64,7 @@ void add_slam_stats(nlohmann::json& j, const SlamPipeline& pipeline, bool timing
     k["closures_accepted"] = b.closures_accepted;
     k["closures_ambiguous"] = b.closures_ambiguous;
     k["closures_unrefined"] = b.closures_unrefined;
+    k["closures_widened"] = b.closures_widened;
     k["closures_outliers"] = b.closures_outliers;
     k["optimizations"] = b.optimizations;
     k["optimizer_iterations"] = b.optimizer_iterations;

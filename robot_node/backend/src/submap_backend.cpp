@@ -18,6 +18,7 @@
 #include "sensornet/mapping/log_odds_grid.hpp"
 #include "sensornet/pose_graph/pose_graph.hpp"
 #include "sensornet/registration/icp.hpp"
+#include "sensornet/registration/score_profile.hpp"
 #include "submap.hpp"
 
 namespace sensornet::backend {
@@ -69,6 +70,13 @@ registration::IcpOptions icp_options(const BackendOptions& o) {
   icp.max_iterations = 30;
   return icp;
 }
+
+// Where a closure's score cannot tell poses apart: along `direction` (unit), over
+// +-extent metres from the match (see search_closures).
+struct Ridge {
+  Point2D direction{1.0, 0.0};
+  double extent = 0.0;
+};
 
 }  // namespace
 
@@ -191,10 +199,11 @@ struct SubmapBackend::Impl {
   }
 
   // `refined`: the ICP that refined the match, if it did; its normal equations shape the
-  // closure's covariance (below).
+  // closure's covariance (below). `ridge`: the variance along it is at least that of a
+  // uniform spread over the ridge (extent^2 / 3).
   void add_closure_edge(std::size_t scan, const Submap& submap, const Pose2D& measured,
                         const std::vector<Point2D>& points,
-                        const registration::IcpResult* refined = nullptr) {
+                        const registration::IcpResult* refined = nullptr, const Ridge& ridge = {}) {
     // The match's own variance plus the submap's: a closure against a submap whose scans
     // were chained by the front end's motions alone is only as good as that chain.
     Variance v = match_variance(options, points, options.closure_sigma_factor);
@@ -205,6 +214,13 @@ struct SubmapBackend::Impl {
       if (const auto shaped = shaped_covariance(*refined, options.closure_sigma_factor)) {
         covariance = *shaped;
       }
+    }
+    const Eigen::Vector2d u(ridge.direction.x, ridge.direction.y);
+    const double along = u.dot(covariance.topLeftCorner<2, 2>() * u);
+    const double spread = ridge.extent * ridge.extent / 3.0;
+    if (spread > along) {
+      covariance.topLeftCorner<2, 2>() += (spread - along) * u * u.transpose();
+      ++stats.closures_widened;
     }
     covariance(0, 0) += submap.variance_xy;
     covariance(1, 1) += submap.variance_xy;
@@ -342,7 +358,19 @@ struct SubmapBackend::Impl {
         ++stats.closures_unrefined;
         continue;
       }
-      add_closure_edge(index, s, refined.pose, points, &refined);
+      // Along the direction the refinement's normal equations constrain least, the score
+      // itself says how far the match pins the scan: in a corridor whose walls carry the
+      // match it stays within closure_max_second_ratio of the best over metres, and the
+      // normal equations, fed by the tilt of normals fitted to rasterised walls, claim a
+      // precision there that the score does not have. On Intel such closures slid ~1 m
+      // along the corridor from the truth, alternating with right ones of the same score.
+      Ridge ridge;
+      ridge.direction = registration::weakest_translation(refined.normal_matrix);
+      ridge.extent = registration::ambiguous_extent(
+          registration::score_profile(s.searcher->fine(), points, refined.pose, ridge.direction,
+                                      xy),
+          options.closure_max_second_ratio);
+      add_closure_edge(index, s, refined.pose, points, &refined, ridge);
       last_closure_travel = travel;
     }
   }

@@ -14,7 +14,9 @@
 // refined by ICP against the older active submap (local matching); a consecutive edge; an
 // edge from each of the two active submaps. Every closure_search_travel of path the scan is
 // searched (branch and bound, then ICP refinement) against the nearest finished submaps;
-// accepted matches become Cauchy-loss closure edges. Every optimize_every_closures closures
+// accepted matches become Cauchy-loss closure edges, their covariance shaped by the ICP's
+// normal equations and widened along a ridge of the score (registration/score_profile.hpp).
+// Every optimize_every_closures closures
 // a snapshot is solved in the background under graduated non-convexity of the closures'
 // loss. finish() solves once more and deactivates what that solve flags as outliers.
 //
@@ -119,7 +121,9 @@ struct BackendOptions {
   std::size_t closure_max_submaps_per_scan = 3;
   double closure_min_score = 0.6;  // mean likelihood (0..1) of the match
   // Ambiguity: rejected when a distinct second solution scores above this fraction of
-  // the best (a corridor or a repeated room).
+  // the best (a corridor or a repeated room). Also what "cannot tell apart" means along a
+  // closure's weakest direction: the stretch over which the score stays above this
+  // fraction of the match's widens the closure's variance along it (a corridor).
   double closure_max_second_ratio = 0.9;
   // Cauchy scale (whitened sigmas) of closure edges: beyond it the optimiser flags the
   // edge as an outlier and it is deactivated (see outlier_strikes). 5, not 3: a closure's
@@ -193,6 +197,7 @@ struct BackendStats {
   std::size_t closures_accepted = 0;     // edges added
   std::size_t closures_ambiguous = 0;    // rejected by the second-best check
   std::size_t closures_unrefined = 0;    // dropped: ICP did not settle near the match
+  std::size_t closures_widened = 0;      // added, variance widened along a score ridge
   std::size_t closures_outliers = 0;     // deactivated after the optimiser flagged them
   std::size_t optimizations = 0;         // including the final one
   std::size_t optimizer_iterations = 0;  // solver iterations over all of them
