@@ -450,24 +450,21 @@ std::optional<Point2D> normal_at(const PointGridIndex& index, std::size_t i,
   return Point2D{-std::sin(phi), std::cos(phi)};
 }
 
-void refit_normal(const PointGridIndex& index, std::size_t i, const IcpOptions& options,
-                  PointNormals& out) {
-  if (const auto n = normal_at(index, i, options)) {
-    out.normals[i] = *n;
-    out.valid[i] = true;
-  }
+// A run that cannot start: the initial pose, every direction unconstrained.
+IcpResult not_started(const Pose2D& initial) {
+  IcpResult result;
+  result.pose = initial;
+  result.covariance = {kUnconstrainedVariance, 0, 0, 0, kUnconstrainedVariance, 0, 0, 0,
+                       kUnconstrainedVariance};
+  return result;
 }
 
 }  // namespace
 
 PointNormals estimate_normals(const std::vector<Point2D>& points, const IcpOptions& options) {
-  PointNormals out;
-  out.normals.assign(points.size(), Point2D{});
-  out.valid.assign(points.size(), false);
-  if (points.empty()) return out;
+  if (points.empty()) return {};
   const PointGridIndex index(points, options.grid_cell_size);
-  for (std::size_t i = 0; i < points.size(); ++i) refit_normal(index, i, options, out);
-  return out;
+  return LazyNormals(index, options).all();
 }
 
 struct IcpTarget::Impl {
@@ -521,12 +518,9 @@ void IcpTarget::check_compatible(const IcpOptions& o) const {
 IcpResult icp_point_to_line(const std::vector<Point2D>& source, const std::vector<Point2D>& target,
                             const Pose2D& initial, const IcpOptions& options) {
   options.validate();
+  // Checked before the target is built: too few points give a result, not an index error.
   if (source.size() < options.min_correspondences || target.size() < options.min_correspondences) {
-    IcpResult result;
-    result.pose = initial;
-    result.covariance = {kUnconstrainedVariance, 0, 0, 0, kUnconstrainedVariance, 0, 0, 0,
-                         kUnconstrainedVariance};
-    return result;
+    return not_started(initial);
   }
   return icp_point_to_line(source, IcpTarget(target, options), initial, options);
 }
@@ -535,16 +529,12 @@ IcpResult icp_point_to_line(const std::vector<Point2D>& source, const IcpTarget&
                             const Pose2D& initial, const IcpOptions& options) {
   options.validate();
   target.check_compatible(options);
-  IcpResult result;
-  result.pose = initial;
-  result.covariance = {kUnconstrainedVariance, 0, 0, 0, kUnconstrainedVariance, 0, 0, 0,
-                       kUnconstrainedVariance};
   if (source.size() < options.min_correspondences ||
       target.points().size() < options.min_correspondences) {
-    return result;
+    return not_started(initial);
   }
   Matcher matcher(source, target.impl_->index, target.impl_->normals, options);
-  result = matcher.run(initial);
+  IcpResult result = matcher.run(initial);
   if (!options.rotation_search.enabled) return result;
 
   const PointNormals target_normals = options.metric == IcpMetric::kPointToLine

@@ -19,10 +19,6 @@ double sq_dist(const Point2D& a, const Point2D& b) {
   return dx * dx + dy * dy;
 }
 
-}  // namespace
-
-namespace {
-
 // The dense table may hold this many cells per point (and at least kMinDenseCells): a
 // submap of a few thousand returns over 30 x 30 m at 0.1 m cells is ~20 per point.
 constexpr int64_t kDenseCellsPerPoint = 64;

@@ -31,8 +31,9 @@ enum class BackendInput { kOdometry, kFrontEnd };
 
 struct BackendSection {
   // Off by default until it is better than the front end alone on every input
-  // (docs/benchmarks.md): on the benchmark's raw logs it is (FR079 0.032 against 0.550 m,
-  // Intel 0.059 against 0.163 m), on the noisy logs not on all three with one input.
+  // (docs/benchmarks.md): on the benchmark's raw logs it is (medians over node_travel
+  // 0.17-0.23: FR079 0.047 against 0.550 m, Intel 0.033 against 0.163 m), on the noisy logs
+  // not on all three with one input.
   // `robot_node --backend on` or backend.enabled.
   bool enabled = false;
   BackendInput input = BackendInput::kOdometry;

@@ -4,9 +4,10 @@
 // of them at once. The buckets are found through a dense table over the points' bounding
 // box (grown as points arrive), or a hash of occupied cells when the box would be far
 // larger than the points need (points scattered over kilometres): the hash look-up was a
-// tenth of robot_node's time on the raw Intel log. Nearest-neighbour queries search rings of cells
-// outward from the query's cell and stop as soon as no farther ring can hold a closer point, so a
-// query costs a few cell look-ups when the cell size is near the point spacing.
+// tenth of robot_node's time on the raw Intel log. Nearest-neighbour queries search rings
+// of cells outward from the query's cell and stop as soon as no farther ring can hold a
+// closer point, so a query costs a few cell look-ups when the cell size is near the point
+// spacing.
 
 #include <cstddef>
 #include <cstdint>

@@ -8,6 +8,8 @@
 // weakest (E. Olson, "Real-time correlative scan matching", ICRA 2009, for reading the
 // score surface as the match's uncertainty; Censi 2007 for what J^T W J misses).
 
+#include <array>
+#include <cstddef>
 #include <vector>
 
 #include "sensornet/messages/common.hpp"

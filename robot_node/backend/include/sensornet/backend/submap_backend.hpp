@@ -16,9 +16,9 @@
 // searched (branch and bound, then ICP refinement) against the nearest finished submaps;
 // accepted matches become Cauchy-loss closure edges, their covariance shaped by the ICP's
 // normal equations and widened along a ridge of the score (registration/score_profile.hpp).
-// Every optimize_every_closures closures
-// a snapshot is solved in the background under graduated non-convexity of the closures'
-// loss. finish() solves once more and deactivates what that solve flags as outliers.
+// Every optimize_every_closures closures a snapshot is solved in the background under
+// graduated non-convexity of the closures' loss. finish() solves once more and deactivates
+// what that solve flags as outliers.
 //
 // Determinism: every decision depends on the input only. Optimisation i is started at
 // scan s_i on a snapshot of the graph and its result applied at scan s_i +
