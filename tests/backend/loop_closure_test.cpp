@@ -116,6 +116,18 @@ TEST(SubmapBackendLoop, ClosesTheLoop) {
   EXPECT_EQ(r.trajectory[10].stamp, drive.scans[10].stamp);
 }
 
+// The closures' variance is widened only where the score is a ridge along the match's
+// weakest direction: some of the loop's closures (along its corridors), not all of them
+// (rooms pin the pose every way), and the loop still closes.
+TEST(SubmapBackendLoop, ClosuresAreWidenedOnlyAlongRidges) {
+  const auto drive = testing::drive_loop(kBias, kTurnError);
+  const BackendRun r = run_backend(drive, false, 0, true, true);
+  RecordProperty("closures_widened", std::to_string(r.stats.closures_widened));
+  EXPECT_GT(r.stats.closures_widened, 0U);
+  EXPECT_LT(r.stats.closures_widened, r.stats.closures_accepted);
+  EXPECT_LT(max_error(drive, poses_of(r.trajectory)), kBound);
+}
+
 TEST(SubmapBackendLoop, LocalMatchingStraightensTheSubmaps) {
   const auto drive = testing::drive_loop(kBias, kTurnError);
   const BackendRun r = run_backend(drive, true, 0, true, true);
