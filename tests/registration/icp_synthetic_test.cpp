@@ -212,6 +212,71 @@ TEST(Icp, CorridorIsFlaggedDegenerate) {
   std::printf("degeneracy: corridor %.3g, room %.3g\n", r.degeneracy, room_r.degeneracy);
 }
 
+// The prior of IcpOptions::prior_information (Zhang et al. 2016 remapping): along a
+// corridor whose only hold on the axis is a short end wall, a prior stronger than that wall
+// keeps the axis where the prior put it; across the corridor and in heading the points
+// decide. Without the prior the end wall pulls the pose to the truth along the axis too.
+TEST(IcpPrior, DegenerateDirectionStaysAtThePrior) {
+  auto target = corridor();
+  add_wall(target, {5.0, -1.0}, {5.0, 1.0}, 0.1);  // 20 points: a weak hold on x
+  const Pose2D truth{0.0, 0.05, 0.02};
+  const auto source = displaced(target, truth);
+  const Pose2D initial{0.12, 0.0, 0.0};
+  IcpOptions plain;
+  const auto free = icp_point_to_line(source, target, initial, plain);
+  EXPECT_NEAR(free.pose.x, truth.x, 1e-3);
+
+  IcpOptions with_prior = plain;
+  // 100 units of J^T W J per axis: above the end wall's 20 (one per point, normal along
+  // x), below the 400 of the side walls across the axis.
+  with_prior.prior_information = {100, 0, 0, 0, 100, 0, 0, 0, 100};
+  const auto r = icp_point_to_line(source, target, initial, with_prior);
+  EXPECT_NEAR(r.pose.x, initial.x, 1e-3);
+  EXPECT_NEAR(r.pose.y, truth.y, 2e-3);
+  EXPECT_NEAR(r.pose.theta, truth.theta, 1e-3);
+  std::printf("corridor with prior: %.4f %.4f %.4f (free %.4f)\n", r.pose.x, r.pose.y, r.pose.theta,
+              free.pose.x);
+}
+
+// Where the points constrain every direction more than the prior, the prior changes nothing:
+// the same pose bits as without it, however far the prior's mean (the initial pose) is.
+TEST(IcpPrior, ConstrainedMatchIgnoresThePrior) {
+  const auto target = room();
+  const Pose2D truth{0.1, -0.05, 0.03};
+  const auto source = displaced(target, truth);
+  IcpOptions plain;
+  IcpOptions with_prior = plain;
+  with_prior.prior_information = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  const auto a = icp_point_to_line(source, target, {}, plain);
+  const auto b = icp_point_to_line(source, target, {}, with_prior);
+  expect_pose_near(a.pose, truth, 1e-6);
+  EXPECT_EQ(a.pose.x, b.pose.x);
+  EXPECT_EQ(a.pose.y, b.pose.y);
+  EXPECT_EQ(a.pose.theta, b.pose.theta);
+  EXPECT_EQ(a.inliers, b.inliers);
+}
+
+TEST(IcpPrior, InvalidPriorsAreRefusedByName) {
+  IcpOptions o;
+  o.prior_information = {1, 0.5, 0, 0, 1, 0, 0, 0, 1};  // not symmetric
+  EXPECT_THROW(
+      {
+        try {
+          o.validate();
+        } catch (const std::invalid_argument& e) {
+          EXPECT_NE(std::string(e.what()).find("prior_information"), std::string::npos);
+          throw;
+        }
+      },
+      std::invalid_argument);
+  o.prior_information = {1, 0, 0, 0, 0, 0, 0, 0, 1};  // singular: no prior in y
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o.prior_information = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  EXPECT_NO_THROW(o.validate());
+  o.metric = IcpMetric::kPointToPoint;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
 // A target grown point by point (as a submap grows) matches exactly like the target built
 // at once and like the plain vector call: same pose bits, same inliers, same normals.
 TEST(IcpTarget, GrownTargetMatchesLikeTheWholeOne) {

@@ -62,6 +62,13 @@ foreach(log intel fr079)
   # The whole Intel log: a minute or two of background optimisation (docs/benchmarks.md).
   set_tests_properties(robot_node.benchmark_${log} PROPERTIES TIMEOUT 900)
 endforeach()
+# The back end with the local matches' motion prior (backend.local_motion_prior, off by
+# default): Intel 0.0185-0.0228 m over seven node_travel runs, 0.0228 at the default
+# (docs/benchmarks.md); the bound about twice that, below the 0.043 m worst of those runs
+# without the prior.
+add_test(NAME robot_node.benchmark_intel_motion_prior
+  COMMAND sh -c "set -e; d='${_out}/intel-prior'; rm -rf \"$d\"; mkdir -p \"$d\"; printf 'backend:\\n  local_motion_prior: true\\n' > \"$d/prior.yaml\"; '${_robot}' --config \"$d/prior.yaml\" --carmen '${SENSORNET_BENCHMARK_DIR}/intel-raw.log.gz' --out \"$d/out\" --backend on --quiet --log-level warn; '${_eval}' relations \"$d/out/trajectory.txt\" '${SENSORNET_BENCHMARK_DIR}/intel.relations' --min-used 1000 --max-trans 0.04 --max-rot 0.5")
+set_tests_properties(robot_node.benchmark_intel_motion_prior PROPERTIES TIMEOUT 900)
 
 # CARMEN variants on slices of the raw logs (the first 3000 lines: ~1000 scans, ~200 s):
 # - Unix timestamps written to the microsecond: scored against the benchmark's relations,

@@ -91,9 +91,21 @@ struct Correspondence {
 
 class Matcher {
  public:
+  // `prior_mean`: where options.prior_information is centred.
   Matcher(const std::vector<Point2D>& source, const PointGridIndex& index,
-          const LazyNormals& normals, const IcpOptions& options)
-      : source_(source), options_(options), index_(index), normals_(normals) {}
+          const LazyNormals& normals, const IcpOptions& options, const Pose2D& prior_mean)
+      : source_(source),
+        options_(options),
+        index_(index),
+        normals_(normals),
+        prior_mean_(prior_mean) {
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        prior_(r, c) = options.prior_information[static_cast<std::size_t>(3 * r + c)];
+      }
+    }
+    has_prior_ = !prior_.isZero();
+  }
 
   IcpResult run(const Pose2D& initial) {
     IcpResult result;
@@ -123,6 +135,11 @@ class Matcher {
     }
     result.pose = pose;
     evaluate(pose, result);
+    if (has_prior_) {
+      pose = to_prior_where_degenerate(pose, result);
+      result.pose = pose;
+      evaluate(pose, result);
+    }
     return result;
   }
 
@@ -189,6 +206,34 @@ class Matcher {
       }
     }
     return delta;
+  }
+
+  // The converged pose with its degenerate directions taken back to the prior's mean, after
+  // J. Zhang, M. Kaess, S. Singh, "On degeneracy of optimization-based state estimation
+  // problems", ICRA 2016 (solution remapping): in the generalised eigenvectors of the final
+  // (H, P) (V^T P V = I, V^T H V = diag(mu)) a direction with mu < 1 is one the points know
+  // less well than the prior; there the prior's value is kept, in the others the points'.
+  // The split is unit-free (no metres against radians). Once at the end, not in every step:
+  // in a step the prior took its share of every correction (a MAP step kept a tenth of
+  // each, and on FR079, where odometry claimed 20 cm per scan for a robot that was not
+  // moving, those tenths crept into the submap), and remapping every step, with the wide
+  // first correspondences, sent such scans off by 0.17 rad.
+  Pose2D to_prior_where_degenerate(const Pose2D& pose, const IcpResult& result) const {
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> h(
+        result.normal_matrix.data());
+    if (!h.allFinite()) return prior_mean_;
+    const Eigen::Vector3d e(pose.x - prior_mean_.x, pose.y - prior_mean_.y,
+                            wrap_angle(pose.theta - prior_mean_.theta));
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix3d> es(
+        Eigen::Matrix3d(0.5 * (h + h.transpose())), prior_);
+    const Eigen::Matrix3d& v = es.eigenvectors();
+    const Eigen::Vector3d vpe = v.transpose() * (prior_ * e);
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      if (es.eigenvalues()(k) < 1.0) c(k) = -vpe(k);
+    }
+    const Eigen::Vector3d delta = v * c;
+    return {pose.x + delta(0), pose.y + delta(1), wrap_angle(pose.theta + delta(2))};
   }
 
   Pose2D point_to_line_step(const Pose2D& pose) const {
@@ -293,6 +338,9 @@ class Matcher {
   const LazyNormals& normals_;
   std::vector<Correspondence> corr_;
   std::vector<Point2D> moved_;  // source points at the pose of the last correspond()
+  Pose2D prior_mean_;
+  Eigen::Matrix3d prior_ = Eigen::Matrix3d::Zero();
+  bool has_prior_ = false;
 };
 
 // Smoothed histogram of line orientations (mod pi) of the valid normals.
@@ -413,6 +461,16 @@ void IcpOptions::validate() const {
           "rotation_search.max_rotation", "must be >= 0");
   require(rotation_search.histogram_bins >= 8, "rotation_search.histogram_bins", "must be >= 8");
   require(rotation_search.smoothing_bins >= 0.0, "rotation_search.smoothing_bins", "must be >= 0");
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> prior(
+      prior_information.data());
+  const bool has_prior = !prior.isZero();
+  require(
+      prior.allFinite() && prior.isApprox(prior.transpose()) &&
+          (!has_prior ||
+           Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(prior).eigenvalues().minCoeff() > 0.0),
+      "prior_information", "must be all zero, or finite, symmetric and positive definite");
+  require(!has_prior || metric == IcpMetric::kPointToLine, "prior_information",
+          "needs metric point-to-line");
 }
 
 namespace {
@@ -533,7 +591,7 @@ IcpResult icp_point_to_line(const std::vector<Point2D>& source, const IcpTarget&
       target.points().size() < options.min_correspondences) {
     return not_started(initial);
   }
-  Matcher matcher(source, target.impl_->index, target.impl_->normals, options);
+  Matcher matcher(source, target.impl_->index, target.impl_->normals, options, initial);
   IcpResult result = matcher.run(initial);
   if (!options.rotation_search.enabled) return result;
 

@@ -124,10 +124,31 @@ struct SubmapBackend::Impl {
     return a;
   }
 
-  // The front end's prediction refined against the older active submap; nullopt when the
-  // match is not trusted.
-  std::optional<Pose2D> local_match(const Pose2D& predicted, const std::vector<Point2D>& points,
-                                    const Submap*& matched) {
+  // The sigma (m and rad alike) of an input motion: the model of BackendOptions' motion
+  // constraints.
+  double motion_sigma(const Pose2D& m) const {
+    return options.motion_min_sigma + options.motion_sigma_per_metre * std::hypot(m.x, m.y) +
+           options.motion_sigma_per_radian * std::abs(m.theta);
+  }
+
+  // ICP's options for a local match after `motion`: the motion's prior, in the units of the
+  // normal equations (one residual's variance, match_variance's point model, over the
+  // motion's variance).
+  registration::IcpOptions local_icp_options(const Pose2D& motion) const {
+    registration::IcpOptions o = icp;
+    if (!options.local_motion_prior) return o;
+    const double sigma_point = options.resolution / std::sqrt(12.0);
+    const double residual_variance = sigma_point * sigma_point * options.points_per_independent;
+    const double s = motion_sigma(motion);
+    o.prior_information[0] = o.prior_information[4] = o.prior_information[8] =
+        residual_variance / (s * s);
+    return o;
+  }
+
+  // The front end's prediction (after `motion`) refined against the older active submap;
+  // nullopt when the match is not trusted.
+  std::optional<Pose2D> local_match(const Pose2D& predicted, const Pose2D& motion,
+                                    const std::vector<Point2D>& points, const Submap*& matched) {
     matched = nullptr;
     const std::vector<Submap*> a = active();
     if (!options.local_matching || a.empty() || points.size() < 10) return std::nullopt;
@@ -136,7 +157,7 @@ struct SubmapBackend::Impl {
     const Pose2D origin = graph.pose(target.node);
     const Pose2D initial = geometry::between(origin, predicted);
     const registration::IcpResult r =
-        registration::icp_point_to_line(points, *target.target, initial, icp);
+        registration::icp_point_to_line(points, *target.target, initial, local_icp_options(motion));
     const Pose2D d = geometry::between(initial, r.pose);
     // Not `converged`: ICP often stops at its iteration cap a tenth of a millimetre from
     // the answer; the residual says whether the match is good.
@@ -252,9 +273,7 @@ struct SubmapBackend::Impl {
   // as the odometry constraints of Hess 2016's optimisation problem do.
   void add_motion_edge(NodeId from, NodeId to) {
     const Pose2D& m = motion_since_node;
-    const double sxy = options.motion_min_sigma +
-                       options.motion_sigma_per_metre * std::hypot(m.x, m.y) +
-                       options.motion_sigma_per_radian * std::abs(m.theta);
+    const double sxy = motion_sigma(m);
     // The same terms as sxy, summed in another order. Kept: with one sum (a last-bit
     // change) Intel with motion edges scores 0.22 m instead of the 0.0185 m of
     // docs/benchmarks.md, which shows how far that figure is from a property of the method.
@@ -439,7 +458,7 @@ struct SubmapBackend::Impl {
       const Pose2D predicted = geometry::compose(previous, scan.motion);
       motion_since_node = geometry::compose(motion_since_node, scan.motion);
       Pose2D pose = predicted;
-      if (const auto refined = local_match(predicted, points, matched)) {
+      if (const auto refined = local_match(predicted, scan.motion, points, matched)) {
         pose = *refined;
         ++stats.local_matches_used;
       }

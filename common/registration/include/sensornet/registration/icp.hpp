@@ -79,6 +79,13 @@ struct IcpOptions {
   double grid_cell_size = 0.1;           // m, nearest-neighbour grid
   std::size_t min_correspondences = 10;  // fewer: stop, not converged
   RotationSearchOptions rotation_search;
+  // A prior on the pose, centred on the initial pose (point-to-line only), information P
+  // (row-major x, y, theta) in the units of the normal equations J^T W J: the prior's
+  // inverse covariance times the variance of one residual. Directions the points constrain
+  // less than P does (a corridor's axis) are degenerate: the pose stays at the prior there
+  // instead of letting the tilt of a few normals slide it along; in the others the points
+  // alone decide (Zhang et al. 2016, see icp.cpp). All zero (the default): no prior.
+  std::array<double, 9> prior_information{};
 
   // Throws std::invalid_argument naming the offending field.
   void validate() const;
@@ -92,7 +99,8 @@ struct IcpResult {
   bool converged = false;
   std::array<double, 9> covariance{};  // row-major (x, y, theta), Hessian approximation
   // J^T W J of the final residuals, row-major (x, y, theta): the shape of what the match
-  // constrains, without the residual-variance scale of `covariance`.
+  // constrains, without the residual-variance scale of `covariance`. Neither includes the
+  // prior: they say what the points constrain.
   std::array<double, 9> normal_matrix{};
   double degeneracy = 0.0;              // lambda_min / lambda_max of scaled J^T W J
   std::size_t rotation_candidates = 1;  // ICP runs (1 without rotation search)

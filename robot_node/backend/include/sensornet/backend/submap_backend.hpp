@@ -77,6 +77,16 @@ struct BackendOptions {
   double local_max_rotation = 0.2;
   double local_min_inlier_fraction = 0.1;
   double local_max_rms = 0.05;
+  // The input motion as the match's prior, with the sigma of the motion constraints
+  // below: in directions the scan constrains less than that prior (a corridor's axis, a
+  // room seen through a door) the pose stays where the motion put it (IcpOptions::
+  // prior_information). Without it ICP slid along such directions, up to
+  // local_max_correction, from predictions that were right (Intel's noisy log: 0.27 m while
+  // turning on the spot, where odometry was 5 mm off). Off by default: on, Intel's raw log
+  // scores 0.0185-0.0228 m in all of seven node_travel runs (off: 0.033 median, 0.043
+  // worst), but FR079 0.148-0.168 m (off: 0.047 median), where the wheel odometry is wrong
+  // for stretches (docs/benchmarks.md).
+  bool local_motion_prior = false;
 
   // --- consecutive constraints ---
   // A scan matcher on a grid of `resolution` puts each point within +-resolution/2 of its
