@@ -24,6 +24,11 @@ void require(bool ok, const char* field, const char* what) {
   if (!ok) throw std::invalid_argument(std::string("IcpOptions.") + field + " " + what);
 }
 
+// A row-major (x, y, theta) 3x3 of IcpOptions / IcpResult as a matrix.
+Eigen::Matrix3d from_row_major(const std::array<double, 9>& m) {
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(m.data());
+}
+
 double kernel_weight(const IcpOptions& o, double r) {
   const double a = std::abs(r);
   switch (o.kernel) {
@@ -98,14 +103,9 @@ class Matcher {
         options_(options),
         index_(index),
         normals_(normals),
-        prior_mean_(prior_mean) {
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) {
-        prior_(r, c) = options.prior_information[static_cast<std::size_t>(3 * r + c)];
-      }
-    }
-    has_prior_ = !prior_.isZero();
-  }
+        prior_mean_(prior_mean),
+        prior_(from_row_major(options.prior_information)),
+        has_prior_(!prior_.isZero()) {}
 
   IcpResult run(const Pose2D& initial) {
     IcpResult result;
@@ -136,9 +136,10 @@ class Matcher {
     result.pose = pose;
     evaluate(pose, result);
     if (has_prior_) {
-      pose = to_prior_where_degenerate(pose, result);
-      result.pose = pose;
-      evaluate(pose, result);
+      if (const auto remapped = to_prior_where_degenerate(pose, result)) {
+        result.pose = *remapped;
+        evaluate(*remapped, result);
+      }
     }
     return result;
   }
@@ -218,9 +219,10 @@ class Matcher {
   // each, and on FR079, where odometry claimed 20 cm per scan for a robot that was not
   // moving, those tenths crept into the submap), and remapping every step, with the wide
   // first correspondences, sent such scans off by 0.17 rad.
-  Pose2D to_prior_where_degenerate(const Pose2D& pose, const IcpResult& result) const {
-    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> h(
-        result.normal_matrix.data());
+  // nullopt when no direction is degenerate (the pose stays, and so does its evaluation).
+  std::optional<Pose2D> to_prior_where_degenerate(const Pose2D& pose,
+                                                  const IcpResult& result) const {
+    const Eigen::Matrix3d h = from_row_major(result.normal_matrix);
     if (!h.allFinite()) return prior_mean_;
     const Eigen::Vector3d e(pose.x - prior_mean_.x, pose.y - prior_mean_.y,
                             wrap_angle(pose.theta - prior_mean_.theta));
@@ -229,11 +231,16 @@ class Matcher {
     const Eigen::Matrix3d& v = es.eigenvectors();
     const Eigen::Vector3d vpe = v.transpose() * (prior_ * e);
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    bool degenerate = false;
     for (int k = 0; k < 3; ++k) {
-      if (es.eigenvalues()(k) < 1.0) c(k) = -vpe(k);
+      if (es.eigenvalues()(k) < 1.0) {
+        c(k) = -vpe(k);
+        degenerate = true;
+      }
     }
+    if (!degenerate) return std::nullopt;
     const Eigen::Vector3d delta = v * c;
-    return {pose.x + delta(0), pose.y + delta(1), wrap_angle(pose.theta + delta(2))};
+    return Pose2D{pose.x + delta(0), pose.y + delta(1), wrap_angle(pose.theta + delta(2))};
   }
 
   Pose2D point_to_line_step(const Pose2D& pose) const {
@@ -339,8 +346,8 @@ class Matcher {
   std::vector<Correspondence> corr_;
   std::vector<Point2D> moved_;  // source points at the pose of the last correspond()
   Pose2D prior_mean_;
-  Eigen::Matrix3d prior_ = Eigen::Matrix3d::Zero();
-  bool has_prior_ = false;
+  Eigen::Matrix3d prior_;
+  bool has_prior_;
 };
 
 // Smoothed histogram of line orientations (mod pi) of the valid normals.
@@ -461,8 +468,7 @@ void IcpOptions::validate() const {
           "rotation_search.max_rotation", "must be >= 0");
   require(rotation_search.histogram_bins >= 8, "rotation_search.histogram_bins", "must be >= 8");
   require(rotation_search.smoothing_bins >= 0.0, "rotation_search.smoothing_bins", "must be >= 0");
-  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> prior(
-      prior_information.data());
+  const Eigen::Matrix3d prior = from_row_major(prior_information);
   const bool has_prior = !prior.isZero();
   require(
       prior.allFinite() && prior.isApprox(prior.transpose()) &&

@@ -46,6 +46,13 @@ Variance match_variance(const BackendOptions& o, const std::vector<Point2D>& poi
   return {sigma_xy * sigma_xy * factor * factor, sigma_theta * sigma_theta * factor * factor};
 }
 
+// The variance of one point's residual in a match: the grid's sigma_point^2 over the
+// 1 in points_per_independent that counts (match_variance's model, per point).
+double point_residual_variance(const BackendOptions& o) {
+  const double sigma_point = o.resolution / std::sqrt(12.0);
+  return sigma_point * sigma_point * o.points_per_independent;
+}
+
 Eigen::Matrix3d information(const Variance& v) {
   Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
   info(0, 0) = info(1, 1) = 1.0 / v.xy;
@@ -137,11 +144,9 @@ struct SubmapBackend::Impl {
   registration::IcpOptions local_icp_options(const Pose2D& motion) const {
     registration::IcpOptions o = icp;
     if (!options.local_motion_prior) return o;
-    const double sigma_point = options.resolution / std::sqrt(12.0);
-    const double residual_variance = sigma_point * sigma_point * options.points_per_independent;
     const double s = motion_sigma(motion);
     o.prior_information[0] = o.prior_information[4] = o.prior_information[8] =
-        residual_variance / (s * s);
+        point_residual_variance(options) / (s * s);
     return o;
   }
 
@@ -298,9 +303,7 @@ struct SubmapBackend::Impl {
       for (int j = 0; j < 3; ++j) h(i, j) = r.normal_matrix[static_cast<std::size_t>(3 * i + j)];
     }
     if (!h.allFinite() || h.trace() <= 0.0) return std::nullopt;
-    const double sigma_point = options.resolution / std::sqrt(12.0);
-    const double point_variance =
-        sigma_point * sigma_point * options.points_per_independent * factor * factor;
+    const double point_variance = point_residual_variance(options) * factor * factor;
     const double max_xy = options.window_xy_max * options.window_xy_max;
     const double max_theta = M_PI * M_PI;
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(0.5 * (h + h.transpose()));
