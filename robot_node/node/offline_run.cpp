@@ -44,6 +44,18 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
       log.string(), carmen.scans.size(), carmen.odometry.size(), input.interpolated,
       input.from_scan_line, input.mounting_source, input.mounting.x, input.mounting.y,
       input.mounting.theta);
+  if (input.steps_reversed > 0) {
+    spdlog::warn(
+        "{}: the odometry moves forward in {} of its steps while its velocity says the robot "
+        "backs up ({} steps agree); those steps were turned round (robot_node/include/sensornet/"
+        "robot_node/carmen_input.hpp)",
+        log.string(), input.steps_reversed, input.steps_agreeing);
+  } else if (input.steps_contradicted > 0) {
+    spdlog::warn(
+        "{}: in {} odometry steps the motion and the velocity disagree in sign, in {} they "
+        "agree; left as logged",
+        log.string(), input.steps_contradicted, input.steps_agreeing);
+  }
   SlamPipeline slam(slam_options, node_options.backend);
   for (std::size_t i = 0; i < carmen.scans.size(); ++i) {
     slam.add_scan(carmen.scans[i].scan, input.odometry[i]);
@@ -77,6 +89,7 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
   j["mounting"] = {input.mounting.x, input.mounting.y, input.mounting.theta};
   j["mounting_source"] = input.mounting_source;
   j["odometry_interpolated"] = input.interpolated;
+  j["odometry_steps_reversed"] = input.steps_reversed;
   j["timestamps_increasing"] = r.timestamps_unique;
   std::ofstream(out_dir / "stats.json") << j.dump(2) << '\n';
   return r;

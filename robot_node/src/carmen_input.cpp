@@ -58,6 +58,35 @@ bool odometry_usable(const std::vector<logs::OdomRecord>& odom) {
   return true;
 }
 
+// The ODOM poses with every step that contradicts its own velocity turned round (see the
+// header), counting the steps.
+std::vector<Pose2D> direction_checked(const std::vector<logs::OdomRecord>& odom, CarmenInput& in) {
+  std::vector<bool> contradicted(odom.size(), false);
+  for (std::size_t i = 1; i < odom.size(); ++i) {
+    const double v = 0.5 * (odom[i - 1].tv + odom[i].tv);
+    const double forward = geometry::between(odom[i - 1].pose, odom[i].pose).x;
+    if (v * forward > 0.0) ++in.steps_agreeing;
+    if (v * forward < 0.0) {
+      ++in.steps_contradicted;
+      contradicted[i] = true;
+    }
+  }
+  std::vector<Pose2D> poses;
+  poses.reserve(odom.size());
+  for (const auto& o : odom) poses.push_back(o.pose);
+  if (in.steps_contradicted == 0 || in.steps_contradicted >= in.steps_agreeing) return poses;
+  for (std::size_t i = 1; i < odom.size(); ++i) {
+    Pose2D step = geometry::between(odom[i - 1].pose, odom[i].pose);
+    if (contradicted[i]) {
+      step.x = -step.x;
+      step.y = -step.y;
+      ++in.steps_reversed;
+    }
+    poses[i] = geometry::compose(poses[i - 1], step);
+  }
+  return poses;
+}
+
 }  // namespace
 
 CarmenInput prepare_carmen_input(const logs::ScanLog& log, const Pose2D& configured) {
@@ -77,18 +106,27 @@ CarmenInput prepare_carmen_input(const logs::ScanLog& log, const Pose2D& configu
   const bool interpolate = odometry_usable(log.odometry);
   in.odometry.reserve(log.scans.size());
   const auto& odom = log.odometry;
+  const std::vector<Pose2D> poses =
+      interpolate ? direction_checked(odom, in) : std::vector<Pose2D>{};
   for (const auto& s : log.scans) {
     if (interpolate && s.timestamp >= odom.front().timestamp &&
         s.timestamp <= odom.back().timestamp) {
       const auto it =
           std::lower_bound(odom.begin(), odom.end(), s.timestamp,
                            [](const logs::OdomRecord& o, double t) { return o.timestamp < t; });
-      const auto& b = *it;
-      const auto& a = it == odom.begin() ? *it : *(it - 1);
-      const double span = b.timestamp - a.timestamp;
-      const double f = span > 0.0 ? (s.timestamp - a.timestamp) / span : 0.0;
-      in.odometry.push_back(geometry::interpolate(a.pose, b.pose, f));
+      const std::size_t b = static_cast<std::size_t>(it - odom.begin());
+      const std::size_t a = b == 0 ? 0 : b - 1;
+      const double span = odom[b].timestamp - odom[a].timestamp;
+      const double f = span > 0.0 ? (s.timestamp - odom[a].timestamp) / span : 0.0;
+      in.odometry.push_back(geometry::interpolate(poses[a], poses[b], f));
       ++in.interpolated;
+    } else if (in.steps_reversed > 0) {
+      // Outside the ODOM span: the line's own odometry, carried on from the nearest ODOM
+      // pose so that the turned-round chain has no seam.
+      const std::size_t k = s.timestamp < odom.front().timestamp ? 0 : odom.size() - 1;
+      in.odometry.push_back(
+          geometry::compose(poses[k], geometry::between(odom[k].pose, s.odom_pose)));
+      ++in.from_scan_line;
     } else {
       in.odometry.push_back(s.odom_pose);
       ++in.from_scan_line;

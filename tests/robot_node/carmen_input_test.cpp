@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "sensornet/geometry/pose2d.hpp"
 
 namespace sensornet::robot_node {
@@ -15,10 +17,11 @@ logs::ScanRecord scan_at(double t, Pose2D laser, Pose2D odom) {
   return s;
 }
 
-logs::OdomRecord odom_at(double t, Pose2D pose) {
+logs::OdomRecord odom_at(double t, Pose2D pose, double tv = 0.0) {
   logs::OdomRecord o;
   o.timestamp = t;
   o.pose = pose;
+  o.tv = tv;
   return o;
 }
 
@@ -40,6 +43,53 @@ TEST(CarmenInput, InterpolatesOdometryAtEachScansTime) {
   EXPECT_EQ(in.odometry[2].x, 9.0);
   EXPECT_EQ(in.interpolated, 2U);
   EXPECT_EQ(in.from_scan_line, 1U);
+}
+
+TEST(CarmenInput, OdometryThatLosesTheDirectionOfTravelIsTurnedRound) {
+  logs::ScanLog log;
+  // Forward 1 m along x and stop; back up 0.5 m along an arc turning by 0.2 rad (tv < 0)
+  // while the pose is integrated forward, as FR079's is; stop; forward 1 m again.
+  const auto arc = [](double length, double turn) {
+    return Pose2D{length * std::sin(turn) / turn, length * (1.0 - std::cos(turn)) / turn, turn};
+  };
+  const Pose2D stop{1.0, 0.0, 0.0};
+  const Pose2D logged_half = geometry::compose(stop, arc(0.25, 0.1));
+  const Pose2D logged_back = geometry::compose(logged_half, arc(0.25, 0.1));
+  const Pose2D logged_end = geometry::compose(logged_back, Pose2D{1.0, 0.0, 0.0});
+  log.odometry = {odom_at(0.0, {0, 0, 0}, 0.5),    odom_at(1.0, {0.5, 0, 0}, 0.5),
+                  odom_at(2.0, stop, 0.5),         odom_at(3.0, stop, 0.0),
+                  odom_at(4.0, logged_half, -0.5), odom_at(5.0, logged_back, -0.5),
+                  odom_at(6.0, logged_back, 0.0),  odom_at(7.0, logged_end, 0.5)};
+  log.scans = {scan_at(6.0, {}, {}), scan_at(7.0, {}, {}),
+               scan_at(8.0, {}, geometry::compose(logged_end, Pose2D{0.1, 0.0, 0.0}))};
+  const CarmenInput in = prepare_carmen_input(log, {});
+  EXPECT_EQ(in.steps_agreeing, 3U);  // the steps without motion count neither way
+  EXPECT_EQ(in.steps_contradicted, 2U);
+  EXPECT_EQ(in.steps_reversed, 2U);
+  const Pose2D a = arc(0.5, 0.2);
+  const Pose2D back = geometry::compose(stop, Pose2D{-a.x, -a.y, a.theta});
+  EXPECT_NEAR(in.odometry[0].x, back.x, 1e-12);
+  EXPECT_NEAR(in.odometry[0].y, back.y, 1e-12);
+  EXPECT_NEAR(in.odometry[0].theta, 0.2, 1e-12);
+  EXPECT_LT(in.odometry[0].x, 0.55);  // behind where the forward motion stopped
+  const Pose2D end = geometry::compose(back, Pose2D{1.0, 0.0, 0.0});
+  EXPECT_NEAR(in.odometry[1].x, end.x, 1e-12);
+  EXPECT_NEAR(in.odometry[1].y, end.y, 1e-12);
+  // Beyond the last ODOM the scan line's odometry goes on from the turned-round chain.
+  EXPECT_NEAR(in.odometry[2].x, end.x + 0.1 * std::cos(0.2), 1e-12);
+  EXPECT_NEAR(in.odometry[2].y, end.y + 0.1 * std::sin(0.2), 1e-12);
+}
+
+TEST(CarmenInput, VelocitySignedTheOtherWayRoundLeavesTheOdometryAlone) {
+  logs::ScanLog log;
+  // Every step moves forward with tv < 0: that robot signs its velocity the other way
+  // round, so the majority disagreeing is its convention, not an error.
+  for (int i = 0; i < 4; ++i) log.odometry.push_back(odom_at(i, {0.5 * i, 0.0, 0.0}, -0.5));
+  log.scans = {scan_at(2.5, {}, {})};
+  const CarmenInput in = prepare_carmen_input(log, {});
+  EXPECT_EQ(in.steps_contradicted, 3U);
+  EXPECT_EQ(in.steps_reversed, 0U);
+  EXPECT_NEAR(in.odometry[0].x, 1.25, 1e-12);
 }
 
 TEST(CarmenInput, UnusableOdometryStampsFallBackToTheScanLines) {

@@ -17,6 +17,17 @@
 //      offset for the whole log (within 1 mm and 1 mrad; under 1 m): a CARMEN robot
 //      module writes the laser pose as odometry x mounting;
 //   4. none (the two triples are unrelated, e.g. corrected logs hold reference poses).
+//
+// Odometry that loses the direction of travel. Some robots integrate the wheels' speed
+// without its sign: the ODOM pose moves forward while the same lines' translational
+// velocity `tv` says the robot backs up (the raw Freiburg 079 log: all 315 reversing
+// ODOM steps, each ~0.1 m per scan the wrong way, which no scan matcher with a motion
+// prior can absorb). A step is contradicted when the mean `tv` of its two lines and its
+// forward displacement have opposite signs. When contradicted steps are the minority of
+// the steps where both are non-zero (so a log whose `tv` is signed the other way round
+// is left alone), each contradicted step's translation is reversed: for motion along an
+// arc, (dx, dy, dtheta) backwards is (-dx, -dy, dtheta). The velocity is the encoders'
+// direct reading; the pose is what was integrated from it.
 
 #include <cstdint>
 #include <string>
@@ -28,11 +39,14 @@
 namespace sensornet::robot_node {
 
 struct CarmenInput {
-  std::vector<Pose2D> odometry;  // per scan of the log, the robot's odometry at its time
-  Pose2D mounting;               // the laser's pose in the robot frame
-  std::string mounting_source;   // "config", "PARAM", "FLASER poses", "none"
-  uint64_t interpolated = 0;     // scans placed by interpolating ODOM lines
-  uint64_t from_scan_line = 0;   // scans placed by their own line's odometry
+  std::vector<Pose2D> odometry;     // per scan of the log, the robot's odometry at its time
+  Pose2D mounting;                  // the laser's pose in the robot frame
+  std::string mounting_source;      // "config", "PARAM", "FLASER poses", "none"
+  uint64_t interpolated = 0;        // scans placed by interpolating ODOM lines
+  uint64_t from_scan_line = 0;      // scans placed by their own line's odometry
+  uint64_t steps_reversed = 0;      // ODOM steps whose translation was turned round (above)
+  uint64_t steps_agreeing = 0;      // ODOM steps whose velocity and motion agree in sign
+  uint64_t steps_contradicted = 0;  // ... disagree (reversed when a minority)
 };
 
 // `configured`: slam.scan.mounting (all zero: not set).
