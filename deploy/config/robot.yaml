@@ -37,6 +37,8 @@ slam:                        # grid FastSLAM (robot_node/slam/fastslam.hpp)
     max_evaluations: 400     # bound on score evaluations per match
     z_random: 0.05           # likelihood floor per beam
     temperature: 15.0        # log-likelihoods are divided by this (beams are not independent)
+    heading_prior_dof: 3.0   # scan tracking's heading prior is Student-t with these degrees of freedom
+                             # (0 = Gaussian): slipping wheels misreport turns far beyond a Gaussian tail
   motion:                    # odometry motion model (Probabilistic Robotics 5.4)
     alpha1: 0.05             # rotation variance per rotation^2
     alpha2: 0.01             # rotation variance per translation^2

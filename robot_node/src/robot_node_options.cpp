@@ -50,6 +50,8 @@ void read_slam(const ConfigNode& n, slam::FastSlamOptions& o) {
       m.get("max_evaluations", o.matcher.max_evaluations, int_range(1, 100000));
   o.matcher.z_random = m.get("z_random", o.matcher.z_random, config::in_range(0.001, 0.999));
   o.matcher.temperature = m.get("temperature", o.matcher.temperature, positive);
+  o.matcher.heading_prior_dof =
+      m.get("heading_prior_dof", o.matcher.heading_prior_dof, config::in_range(0.0, 1e6));
   const ConfigNode mo = n["motion"];
   o.motion.alpha1 = mo.get("alpha1", o.motion.alpha1, non_negative);
   o.motion.alpha2 = mo.get("alpha2", o.motion.alpha2, non_negative);

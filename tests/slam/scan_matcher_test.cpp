@@ -91,5 +91,29 @@ TEST(ScanMatcher, WidePriorLeavesTheMatchToTheScan) {
   EXPECT_LT(std::hypot(m.pose.x - free.pose.x, m.pose.y - free.pose.y), 0.005);
 }
 
+// Wheels that slip in a turn misreport the heading by many of the motion model's sigmas
+// (FR079's spins). The prior's Student-t heading term lets the scan's clear answer win;
+// a Gaussian one, 12 sigmas out, holds the odometry's heading. Position stays held by
+// its Gaussian term either way.
+TEST(ScanMatcher, HeavyTailedHeadingPriorLetsAClearMatchOverruleASlippedHeading) {
+  Fixture f;
+  const Pose2D odometry{f.truth.x, f.truth.y, f.truth.theta + 0.12};
+  const MatchPrior prior{odometry, 0.01, 0.01};
+  MatcherOptions robust;
+  robust.angular_search = 0.15;
+  MatcherOptions gaussian = robust;
+  gaussian.heading_prior_dof = 0.0;
+  const MatchResult held =
+      ScanMatcher(gaussian).match(f.map, f.scan.match_points, odometry, &prior);
+  const MatchResult won = ScanMatcher(robust).match(f.map, f.scan.match_points, odometry, &prior);
+  RecordProperty("gaussian_heading_error_rad",
+                 std::to_string(geometry::wrap_angle(held.pose.theta - f.truth.theta)));
+  RecordProperty("student_t_heading_error_rad",
+                 std::to_string(geometry::wrap_angle(won.pose.theta - f.truth.theta)));
+  EXPECT_GT(std::fabs(geometry::wrap_angle(held.pose.theta - f.truth.theta)), 0.05);
+  EXPECT_LT(std::fabs(geometry::wrap_angle(won.pose.theta - f.truth.theta)), 0.005);
+  EXPECT_LT(std::hypot(won.pose.x - f.truth.x, won.pose.y - f.truth.y), 0.02);
+}
+
 }  // namespace
 }  // namespace sensornet::slam

@@ -25,6 +25,8 @@ void MatcherOptions::validate() const {
   check(max_evaluations >= 1, "max_evaluations", max_evaluations);
   check(z_random > 0.0 && z_random < 1.0, "z_random", z_random);
   check(temperature > 0.0, "temperature", temperature);
+  check(heading_prior_dof >= 0.0 && heading_prior_dof <= 1e6, "heading_prior_dof",
+        heading_prior_dof);
 }
 
 namespace {
@@ -76,7 +78,9 @@ MatchResult ScanMatcher::match(const ParticleMap& map, const std::vector<Point2D
     const double ex = (p.x - prior->mean.x) / prior->sigma_xy;
     const double ey = (p.y - prior->mean.y) / prior->sigma_xy;
     const double et = geometry::wrap_angle(p.theta - prior->mean.theta) / prior->sigma_theta;
-    return log_likelihood(map, points, p) - 0.5 * (ex * ex + ey * ey + et * et);
+    const double nu = options_.heading_prior_dof;
+    const double heading = nu > 0.0 ? 0.5 * (nu + 1.0) * std::log1p(et * et / nu) : 0.5 * et * et;
+    return log_likelihood(map, points, p) - 0.5 * (ex * ex + ey * ey) - heading;
   };
   Pose2D best_pose = start;
   double best_value = objective(start);

@@ -20,7 +20,7 @@
 //
 // Odometry that loses the direction of travel. Some robots integrate the wheels' speed
 // without its sign: the ODOM pose moves forward while the same lines' translational
-// velocity `tv` says the robot backs up (the raw Freiburg 079 log: all 315 reversing
+// velocity `tv` says the robot backs up (the raw Freiburg 079 log: all 506 reversing
 // ODOM steps, each ~0.1 m per scan the wrong way, which no scan matcher with a motion
 // prior can absorb). A step is contradicted when the mean `tv` of its two lines and its
 // forward displacement have opposite signs. When contradicted steps are the minority of

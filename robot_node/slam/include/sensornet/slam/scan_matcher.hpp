@@ -19,13 +19,20 @@ struct MatcherOptions {
   int max_evaluations = 400;          // bound on score evaluations per match
   double z_random = 0.05;             // likelihood floor per beam (unexplained returns)
   double temperature = 15.0;          // likelihoods are divided by this: beams are not independent
+  // Degrees of freedom of a match prior's heading term: Student-t (0: Gaussian). Wheels
+  // that slip while turning report a fraction of the rotation (FR079: 5-10 deg per scan
+  // against the odometry's 1-3 while the robot spins), far beyond a Gaussian's tail,
+  // and a scan sees heading well almost everywhere; a heavy tail lets a clear match
+  // win there while the prior still holds a heading the scan cannot tell.
+  double heading_prior_dof = 3.0;
   void validate() const;
 };
 
-// A Gaussian prior on the matched pose (the motion model's prediction and spread). With
-// it the climb maximises the posterior, log-likelihood + log-prior, instead of the mean
-// field value: along a corridor the scan says nothing and the prior keeps the pose,
-// where the likelihood alone lets it slide.
+// A prior on the matched pose (the motion model's prediction and spread): Gaussian in
+// position, Student-t in heading (MatcherOptions::heading_prior_dof). With it the climb
+// maximises the posterior, log-likelihood + log-prior, instead of the mean field value:
+// along a corridor the scan says nothing and the prior keeps the pose, where the
+// likelihood alone lets it slide.
 struct MatchPrior {
   Pose2D mean;
   double sigma_xy = 1.0;     // m
