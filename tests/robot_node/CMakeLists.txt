@@ -49,9 +49,9 @@ set(_eval "$<TARGET_FILE:sensornet-eval>")
 set(_robot "$<TARGET_FILE:robot_node>")
 set(_out "${CMAKE_CURRENT_BINARY_DIR}/benchmark")
 # Measured with the back end on (--backend on, docs/benchmarks.md): Intel 0.018 m / 0.22 deg,
-# FR079 0.160 m / 1.31 deg (one stretch of FR079 off by a metre: with node_travel moved
-# +-15 % the same code scores 0.018-0.043 m on Intel and 0.032-0.160 m on FR079, so the
-# bounds sit above the worst of those); the front end alone: Intel 0.163, FR079 0.550 m.
+# FR079 0.152 m / 1.32 deg (one stretch of FR079 off by a metre: with node_travel moved
+# +-15 % the same code scores 0.018-0.043 m on Intel and 0.032-0.152 m on FR079, so the
+# bounds sit above the worst of those); the front end alone: Intel 0.218, FR079 0.049 m.
 set(_bound_intel 0.1)
 set(_rot_intel 1.0)
 set(_bound_fr079 0.25)
