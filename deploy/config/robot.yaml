@@ -106,6 +106,8 @@ backend:                     # submap pose graph with loop closure behind FastSL
   search_min_score: 0.45     # branch-and-bound pruning floor
   search_partitions: 1       # heading partitions of each closure search (the result depends on them)
   search_threads: 1          # threads running them (the result does not depend on it)
+  search_cache_mb: 64.0      # MB of finished submaps' search pyramids kept; the least recently searched
+                             # are rebuilt from their scans when needed again (the result does not depend on it)
 
 live:                        # DDS mode (robot_node --config FILE)
   robot_id: robot            # Odometry.robot_id to follow; key of the pose, path and map

@@ -66,6 +66,8 @@ void add_slam_stats(nlohmann::json& j, const SlamPipeline& pipeline, bool timing
     k["closures_unrefined"] = b.closures_unrefined;
     k["closures_widened"] = b.closures_widened;
     k["closures_outliers"] = b.closures_outliers;
+    k["searchers_rebuilt"] = b.searchers_rebuilt;
+    k["searcher_mb_peak"] = static_cast<double>(b.searcher_bytes_peak) / (1024.0 * 1024.0);
     k["optimizations"] = b.optimizations;
     k["optimizer_iterations"] = b.optimizer_iterations;
     if (timings) {

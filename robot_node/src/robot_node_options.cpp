@@ -129,6 +129,7 @@ void read_backend(const ConfigNode& n, BackendSection& section) {
   o.search_min_score = n.get("search_min_score", o.search_min_score, config::in_range(0, 1));
   o.search_partitions = n.get("search_partitions", o.search_partitions, int_range(1, 64));
   o.search_threads = n.get("search_threads", o.search_threads, int_range(1, 64));
+  o.search_cache_mb = n.get("search_cache_mb", o.search_cache_mb, config::in_range(0.0, 1e6));
 }
 
 }  // namespace

@@ -52,13 +52,15 @@ set(_out "${CMAKE_CURRENT_BINARY_DIR}/benchmark")
 # FR079 0.152 m / 1.32 deg (one stretch of FR079 off by a metre: with node_travel moved
 # +-15 % the same code scores 0.018-0.043 m on Intel and 0.032-0.152 m on FR079, so the
 # bounds sit above the worst of those); the front end alone: Intel 0.218, FR079 0.049 m.
+# Peak memory: at most the issue's 300 MB (Intel 238 MB, FR079 197 MB with the default
+# search_cache_mb; 320 MB when every search pyramid was kept).
 set(_bound_intel 0.1)
 set(_rot_intel 1.0)
 set(_bound_fr079 0.25)
 set(_rot_fr079 2.0)
 foreach(log intel fr079)
   add_test(NAME robot_node.benchmark_${log}
-    COMMAND sh -c "rm -rf '${_out}/${log}' && '${_robot}' --carmen '${SENSORNET_BENCHMARK_DIR}/${log}-raw.log.gz' --out '${_out}/${log}' --backend on --quiet --log-level warn && '${_eval}' relations '${_out}/${log}/trajectory.txt' '${SENSORNET_BENCHMARK_DIR}/${log}.relations' --min-used 1000 --max-trans ${_bound_${log}} --max-rot ${_rot_${log}}")
+    COMMAND sh -c "rm -rf '${_out}/${log}' && '${_robot}' --carmen '${SENSORNET_BENCHMARK_DIR}/${log}-raw.log.gz' --out '${_out}/${log}' --backend on --quiet --log-level warn && '${_eval}' relations '${_out}/${log}/trajectory.txt' '${SENSORNET_BENCHMARK_DIR}/${log}.relations' --min-used 1000 --max-trans ${_bound_${log}} --max-rot ${_rot_${log}} && awk -F': *' '/\"peak_rss_mb\"/ { found = 1; if ($2 + 0 > 300) { print \"peak RSS \" $2 \" MB > 300 MB\"; bad = 1 } } END { exit bad || !found }' '${_out}/${log}/stats.json'")
   # The whole Intel log: a minute or two of background optimisation (docs/benchmarks.md).
   set_tests_properties(robot_node.benchmark_${log} PROPERTIES TIMEOUT 900)
 endforeach()
@@ -81,10 +83,11 @@ add_test(NAME robot_node.carmen_variants
 set_tests_properties(robot_node.carmen_variants PROPERTIES TIMEOUT 300)
 
 # The back end on a slice of FR079 (closure searches in 2 heading partitions): the same
-# bytes whether the partitions run on 1 or 2 threads and whether the optimisations run in
-# the background or inline.
+# bytes whether the partitions run on 1 or 2 threads, whether the optimisations run in
+# the background or inline, and whether every search pyramid is kept or each one is
+# rebuilt from its submap's scans for every search (search_cache_mb 0).
 add_test(NAME robot_node.backend_determinism
-  COMMAND sh -c "set -e; d='${_out}/backend-det'; rm -rf \"$d\"; mkdir -p \"$d\"; gzip -dc '${SENSORNET_BENCHMARK_DIR}/fr079-raw.log.gz' | head -n 6000 > \"$d/fr079.log\"; printf 'backend:\\n  search_partitions: 2\\n' > \"$d/a.yaml\"; printf 'backend:\\n  search_partitions: 2\\n  search_threads: 2\\n' > \"$d/t2.yaml\"; printf 'backend:\\n  search_partitions: 2\\n  background: false\\n' > \"$d/inline.yaml\"; for v in a t2 inline; do '${_robot}' --config \"$d/$v.yaml\" --carmen \"$d/fr079.log\" --out \"$d/$v\" --backend on --quiet --log-level warn; done; for v in t2 inline; do cmp \"$d/a/trajectory.txt\" \"$d/$v/trajectory.txt\"; cmp \"$d/a/map.pgm\" \"$d/$v/map.pgm\"; done; '${_eval}' relations \"$d/a/trajectory.txt\" '${SENSORNET_BENCHMARK_DIR}/fr079.relations' --min-used 100 --max-trans 0.1")
+  COMMAND sh -c "set -e; d='${_out}/backend-det'; rm -rf \"$d\"; mkdir -p \"$d\"; gzip -dc '${SENSORNET_BENCHMARK_DIR}/fr079-raw.log.gz' | head -n 6000 > \"$d/fr079.log\"; printf 'backend:\\n  search_partitions: 2\\n' > \"$d/a.yaml\"; printf 'backend:\\n  search_partitions: 2\\n  search_threads: 2\\n' > \"$d/t2.yaml\"; printf 'backend:\\n  search_partitions: 2\\n  background: false\\n' > \"$d/inline.yaml\"; printf 'backend:\\n  search_partitions: 2\\n  search_cache_mb: 0\\n' > \"$d/nocache.yaml\"; for v in a t2 inline nocache; do '${_robot}' --config \"$d/$v.yaml\" --carmen \"$d/fr079.log\" --out \"$d/$v\" --backend on --quiet --log-level warn; done; for v in t2 inline nocache; do cmp \"$d/a/trajectory.txt\" \"$d/$v/trajectory.txt\"; cmp \"$d/a/map.pgm\" \"$d/$v/map.pgm\"; done; '${_eval}' relations \"$d/a/trajectory.txt\" '${SENSORNET_BENCHMARK_DIR}/fr079.relations' --min-used 100 --max-trans 0.1")
 set_tests_properties(robot_node.backend_determinism PROPERTIES TIMEOUT 300)
 
 # With the back end on the odometry the particle filter is not run (no

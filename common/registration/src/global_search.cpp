@@ -404,6 +404,12 @@ PrecomputationGrids::PrecomputationGrids(const OccupancyGrid& map, double resolu
   }
 }
 
+std::size_t PrecomputationGrids::memory_bytes() const {
+  std::size_t n = 0;
+  for (const auto& l : levels_) n += l.capacity();
+  return n;
+}
+
 DiscreteScan PrecomputationGrids::discretize(const std::vector<Point2D>& points,
                                              double theta) const {
   DiscreteScan d;

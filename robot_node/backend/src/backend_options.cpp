@@ -85,6 +85,8 @@ void BackendOptions::validate() const {
         "must be in [1, 256]", search_partitions);
   check(search_threads >= 1 && search_threads <= 256, "search_threads", "must be in [1, 256]",
         search_threads);
+  check(search_cache_mb >= 0.0 && search_cache_mb <= 1e6, "search_cache_mb", "must be in [0, 1e6]",
+        search_cache_mb);
 }
 
 }  // namespace sensornet::backend

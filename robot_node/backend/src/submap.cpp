@@ -34,6 +34,14 @@ void Submap::insert(std::size_t scan, const Pose2D& pose, const std::vector<Poin
 }
 
 void Submap::finish(const std::vector<FrontEndScan>& all_scans, const BackendOptions& options) {
+  build_searcher(all_scans, options);
+  finished = true;
+  cells_ = {};
+  target.reset();
+}
+
+void Submap::build_searcher(const std::vector<FrontEndScan>& all_scans,
+                            const BackendOptions& options) {
   Box box;
   for (std::size_t i = 0; i < scans.size(); ++i) {
     add_rays(box, all_scans[scans[i]], scan_poses[i], options.max_range);
@@ -47,9 +55,6 @@ void Submap::finish(const std::vector<FrontEndScan>& all_scans, const BackendOpt
   search.threads = options.search_threads;
   search.partitions = options.search_partitions;
   searcher = std::make_unique<registration::GlobalSearcher>(grid.to_occupancy_grid(), search);
-  finished = true;
-  cells_ = {};
-  target.reset();
 }
 
 }  // namespace sensornet::backend

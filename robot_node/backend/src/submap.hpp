@@ -31,13 +31,18 @@ struct Submap {
   double variance_xy = 0.0;
   double variance_theta = 0.0;
   bool finished = false;
-  std::unique_ptr<registration::GlobalSearcher> searcher;  // when finished
+  // When finished, unless the back end dropped it to bound memory (build_searcher()).
+  std::unique_ptr<registration::GlobalSearcher> searcher;
+  uint64_t last_search = 0;  // the back end's search clock at its latest use
 
   // Adds a scan's returns (robot frame) taken at `pose` (submap frame).
   void insert(std::size_t scan, const Pose2D& pose, const std::vector<Point2D>& returns,
               double resolution, double pose_variance_xy, double pose_variance_theta);
   // Builds the grid from the scans (at scan_poses) and the searcher over it.
   void finish(const std::vector<FrontEndScan>& all_scans, const BackendOptions& options);
+  // The same searcher again, bit for bit, after it was dropped: only scans and scan_poses,
+  // which a finished submap never changes, go into it.
+  void build_searcher(const std::vector<FrontEndScan>& all_scans, const BackendOptions& options);
 
  private:
   std::unordered_set<int64_t> cells_;

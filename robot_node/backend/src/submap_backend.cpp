@@ -113,6 +113,8 @@ struct SubmapBackend::Impl {
   double last_closure_travel = 0.0;
   std::size_t closures_since_optimization = 0;
   std::optional<Pending> pending;
+  std::size_t searcher_bytes = 0;          // pyramids of the finished submaps held now
+  uint64_t search_clock = 0;               // orders the searchers' uses, for dropping the oldest
   registration::IcpResult last_local_icp;  // of the latest scan's local match, if it had one
   Pose2D motion_since_node;                // the input motions since the latest node scan
   bool finished = false;
@@ -188,7 +190,10 @@ struct SubmapBackend::Impl {
   void add_submap_if_due(std::size_t index) {
     if (!submap_due()) return;
     std::vector<Submap*> a = active();
-    if (a.size() >= 2) a.front()->finish(scans, options);
+    if (a.size() >= 2) {
+      a.front()->finish(scans, options);
+      hold_searcher(*a.front());
+    }
     auto s = std::make_unique<Submap>();
     s->node = graph.add_node(graph.pose(scan_nodes[index]), kSubmapNode);
     if (options.local_matching) {
@@ -324,6 +329,40 @@ struct SubmapBackend::Impl {
     return cov;
   }
 
+  // A finished submap's searcher, rebuilt if search_cache_mb dropped it; valid until the
+  // next call (which may drop it).
+  const registration::GlobalSearcher& searcher_of(Submap& s) {
+    if (!s.searcher) {
+      s.build_searcher(scans, options);
+      ++stats.searchers_rebuilt;
+    } else {
+      searcher_bytes -= s.searcher->memory_bytes();
+    }
+    hold_searcher(s);
+    return *s.searcher;
+  }
+
+  // Counts s's searcher as held and most recently used, then drops the least recently used
+  // others while the pyramids exceed search_cache_mb.
+  void hold_searcher(Submap& s) {
+    s.last_search = ++search_clock;
+    searcher_bytes += s.searcher->memory_bytes();
+    stats.searcher_bytes_peak = std::max(stats.searcher_bytes_peak, searcher_bytes);
+    const auto budget = static_cast<std::size_t>(options.search_cache_mb * 1024.0 * 1024.0);
+    while (searcher_bytes > budget) {
+      Submap* oldest = nullptr;
+      for (const auto& other : submaps) {
+        if (other.get() != &s && other->searcher &&
+            (oldest == nullptr || other->last_search < oldest->last_search)) {
+          oldest = other.get();
+        }
+      }
+      if (oldest == nullptr) break;
+      searcher_bytes -= oldest->searcher->memory_bytes();
+      oldest->searcher.reset();
+    }
+  }
+
   void search_closures(std::size_t index, const std::vector<Point2D>& points) {
     last_search_travel = travel;
     if (points.size() < 10) return;
@@ -353,12 +392,13 @@ struct SubmapBackend::Impl {
       candidates.resize(options.closure_max_submaps_per_scan);
     }
     for (const auto& [distance, j] : candidates) {
-      const Submap& s = *submaps[j];
+      Submap& s = *submaps[j];
+      const registration::GlobalSearcher& searcher = searcher_of(s);
       registration::SearchWindow window;
       window.center = geometry::between(graph.pose(s.node), pose);
       window.x_half = window.y_half = xy;
       window.theta_half = theta;
-      const registration::GlobalSearchResult r = s.searcher->search(points, window);
+      const registration::GlobalSearchResult r = searcher.search(points, window);
       ++stats.closure_searches;
       stats.search_seconds += r.stats.seconds;
       if (!r.found || r.score < options.closure_min_score) continue;
@@ -389,8 +429,7 @@ struct SubmapBackend::Impl {
       Ridge ridge;
       ridge.direction = registration::weakest_translation(refined.normal_matrix);
       ridge.extent = registration::ambiguous_extent(
-          registration::score_profile(s.searcher->fine(), points, refined.pose, ridge.direction,
-                                      xy),
+          registration::score_profile(searcher.fine(), points, refined.pose, ridge.direction, xy),
           options.closure_max_second_ratio);
       add_closure_edge(index, s, refined.pose, points, &refined, ridge);
       last_closure_travel = travel;

@@ -154,6 +154,7 @@ class PrecomputationGrids {
   Point2D origin() const { return origin_; }
   int32_t width() const { return width_; }  // cells of the likelihood grid
   int32_t height() const { return height_; }
+  std::size_t memory_bytes() const;  // of the pyramid's levels
 
  private:
   double resolution_;
@@ -181,6 +182,7 @@ class GlobalSearcher {
   const PrecomputationGrids& coarse() const { return coarse_; }
   const PrecomputationGrids& fine() const { return fine_; }
   const GlobalSearchOptions& options() const { return options_; }
+  std::size_t memory_bytes() const { return coarse_.memory_bytes() + fine_.memory_bytes(); }
 
  private:
   GlobalSearchOptions options_;

@@ -183,6 +183,10 @@ struct BackendOptions {
   // best), never on the threads: more threads than partitions are idle.
   int search_partitions = 1;
   int search_threads = 1;
+  // Finished submaps' search pyramids kept in memory, MB (least recently searched dropped
+  // first, then rebuilt from the submap's scans when a search needs them again: the
+  // answer never depends on it, only memory and time). Intel's 281 pyramids: 146 MB.
+  double search_cache_mb = 64.0;
 
   void validate() const;
 };
@@ -213,6 +217,8 @@ struct BackendStats {
   std::size_t optimizer_iterations = 0;  // solver iterations over all of them
   double optimization_seconds = 0.0;     // wall clock, reports only
   double search_seconds = 0.0;           // wall clock, reports only
+  std::size_t searchers_rebuilt = 0;     // pyramids rebuilt after search_cache_mb dropped them
+  std::size_t searcher_bytes_peak = 0;   // most pyramid bytes held at once
 };
 
 class SubmapBackend {
