@@ -44,6 +44,13 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
       log.string(), carmen.scans.size(), carmen.odometry.size(), input.interpolated,
       input.from_scan_line, input.mounting_source, input.mounting.x, input.mounting.y,
       input.mounting.theta);
+  if (input.odometry_lines_rejected + input.scan_odometry_rejected > 0) {
+    spdlog::warn(
+        "{}: non-finite odometry (first at line {}): {} ODOM lines left out, {} scans given "
+        "the previous scan's odometry",
+        log.string(), input.first_rejected_line, input.odometry_lines_rejected,
+        input.scan_odometry_rejected);
+  }
   if (input.steps_reversed > 0) {
     spdlog::warn(
         "{}: the odometry moves forward in {} of its steps while its velocity says the robot "
@@ -90,6 +97,8 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
   j["mounting_source"] = input.mounting_source;
   j["odometry_interpolated"] = input.interpolated;
   j["odometry_steps_reversed"] = input.steps_reversed;
+  j["odometry_lines_rejected"] = input.odometry_lines_rejected;
+  j["scan_odometry_rejected"] = input.scan_odometry_rejected;
   j["timestamps_increasing"] = r.timestamps_unique;
   std::ofstream(out_dir / "stats.json") << j.dump(2) << '\n';
   return r;

@@ -18,6 +18,14 @@ constexpr double kMaxMountOffset = 1.0;  // m: a laser sits on the robot
 
 bool is_zero(const Pose2D& p) { return p.x == 0.0 && p.y == 0.0 && p.theta == 0.0; }
 
+bool finite(const Pose2D& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
+}
+
+void note_rejected(CarmenInput& in, uint64_t line) {
+  if (in.first_rejected_line == 0) in.first_rejected_line = line;
+}
+
 std::optional<double> param_number(const logs::ScanLog& log, std::string_view name) {
   std::optional<double> value;
   for (const auto& p : log.params) {
@@ -103,12 +111,30 @@ CarmenInput prepare_carmen_input(const logs::ScanLog& log, const Pose2D& configu
   } else {
     in.mounting_source = "none";
   }
-  const bool interpolate = odometry_usable(log.odometry);
+  // A non-finite reading would turn every pose after it into NaN: ODOM lines with one are
+  // left out of the interpolation; a scan line's own odometry with one is replaced by the
+  // previous scan's (the robot taken to stand still; the scan matcher finds the motion).
+  std::vector<logs::OdomRecord> odom;
+  odom.reserve(log.odometry.size());
+  for (const auto& o : log.odometry) {
+    if (finite(o.pose) && std::isfinite(o.tv) && std::isfinite(o.timestamp)) {
+      odom.push_back(o);
+    } else {
+      ++in.odometry_lines_rejected;
+      note_rejected(in, o.line);
+    }
+  }
+  const bool interpolate = odometry_usable(odom);
   in.odometry.reserve(log.scans.size());
-  const auto& odom = log.odometry;
   const std::vector<Pose2D> poses =
       interpolate ? direction_checked(odom, in) : std::vector<Pose2D>{};
   for (const auto& s : log.scans) {
+    Pose2D line_odometry = s.odom_pose;
+    if (!finite(line_odometry)) {
+      line_odometry = in.odometry.empty() ? Pose2D{} : in.odometry.back();
+      ++in.scan_odometry_rejected;
+      note_rejected(in, s.line);
+    }
     if (interpolate && s.timestamp >= odom.front().timestamp &&
         s.timestamp <= odom.back().timestamp) {
       const auto it =
@@ -125,10 +151,10 @@ CarmenInput prepare_carmen_input(const logs::ScanLog& log, const Pose2D& configu
       // pose so that the turned-round chain has no seam.
       const std::size_t k = s.timestamp < odom.front().timestamp ? 0 : odom.size() - 1;
       in.odometry.push_back(
-          geometry::compose(poses[k], geometry::between(odom[k].pose, s.odom_pose)));
+          geometry::compose(poses[k], geometry::between(odom[k].pose, line_odometry)));
       ++in.from_scan_line;
     } else {
-      in.odometry.push_back(s.odom_pose);
+      in.odometry.push_back(line_odometry);
       ++in.from_scan_line;
     }
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "sensornet/geometry/pose2d.hpp"
 
@@ -90,6 +91,35 @@ TEST(CarmenInput, VelocitySignedTheOtherWayRoundLeavesTheOdometryAlone) {
   EXPECT_EQ(in.steps_contradicted, 3U);
   EXPECT_EQ(in.steps_reversed, 0U);
   EXPECT_NEAR(in.odometry[0].x, 1.25, 1e-12);
+}
+
+TEST(CarmenInput, NonFiniteOdometryIsLeftOutAndNamesItsLine) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  logs::ScanLog log;
+  log.odometry = {odom_at(0.0, {0, 0, 0}, 0.5), odom_at(1.0, {nan, 0, 0}, 0.5),
+                  odom_at(2.0, {1.0, 0, 0}, 0.5)};
+  log.odometry[1].line = 7;
+  log.scans = {scan_at(1.0, {}, {})};
+  const CarmenInput in = prepare_carmen_input(log, {});
+  EXPECT_EQ(in.odometry_lines_rejected, 1U);
+  EXPECT_EQ(in.first_rejected_line, 7U);
+  EXPECT_EQ(in.interpolated, 1U);
+  EXPECT_NEAR(in.odometry[0].x, 0.5, 1e-12);  // between the two good lines around it
+
+  // FLASER-only: a scan without usable odometry stands where the previous one was, and
+  // the next good reading carries the motion made meanwhile.
+  logs::ScanLog flaser;
+  flaser.scans = {scan_at(0.0, {}, {0.2, 0.1, 0.0}), scan_at(0.1, {}, {nan, 0.1, 0.0}),
+                  scan_at(0.2, {}, {0.4, 0.1, std::numeric_limits<double>::infinity()}),
+                  scan_at(0.3, {}, {0.5, 0.1, 0.0})};
+  flaser.scans[1].line = 12;
+  const CarmenInput f = prepare_carmen_input(flaser, {});
+  EXPECT_EQ(f.scan_odometry_rejected, 2U);
+  EXPECT_EQ(f.first_rejected_line, 12U);
+  for (const auto& p : f.odometry) EXPECT_TRUE(std::isfinite(p.x) && std::isfinite(p.theta));
+  EXPECT_EQ(f.odometry[1].x, 0.2);
+  EXPECT_EQ(f.odometry[2].x, 0.2);
+  EXPECT_EQ(f.odometry[3].x, 0.5);
 }
 
 TEST(CarmenInput, UnusableOdometryStampsFallBackToTheScanLines) {

@@ -28,6 +28,10 @@
 // is left alone), each contradicted step's translation is reversed: for motion along an
 // arc, (dx, dy, dtheta) backwards is (-dx, -dy, dtheta). The velocity is the encoders'
 // direct reading; the pose is what was integrated from it.
+//
+// Non-finite odometry (NaN, inf) would make every later pose NaN: ODOM lines with a
+// non-finite pose, velocity or stamp are left out, and a scan whose own odometry is
+// non-finite takes the previous scan's (the scan matcher finds the motion from there).
 
 #include <cstdint>
 #include <string>
@@ -47,6 +51,11 @@ struct CarmenInput {
   uint64_t steps_reversed = 0;      // ODOM steps whose translation was turned round (above)
   uint64_t steps_agreeing = 0;      // ODOM steps whose velocity and motion agree in sign
   uint64_t steps_contradicted = 0;  // ... disagree (reversed when a minority)
+  // Non-finite readings: ODOM lines left out; scans whose own odometry (used when no ODOM
+  // covers them) was replaced by the previous scan's.
+  uint64_t odometry_lines_rejected = 0;
+  uint64_t scan_odometry_rejected = 0;
+  uint64_t first_rejected_line = 0;  // 1-based line of the first of either, 0: none
 };
 
 // `configured`: slam.scan.mounting (all zero: not set).
