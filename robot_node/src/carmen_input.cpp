@@ -128,10 +128,13 @@ CarmenInput prepare_carmen_input(const logs::ScanLog& log, const Pose2D& configu
   in.odometry.reserve(log.scans.size());
   const std::vector<Pose2D> poses =
       interpolate ? direction_checked(odom, in) : std::vector<Pose2D>{};
+  Pose2D last_line_odometry;  // the latest finite scan-line odometry, as logged
   for (const auto& s : log.scans) {
     Pose2D line_odometry = s.odom_pose;
-    if (!finite(line_odometry)) {
-      line_odometry = in.odometry.empty() ? Pose2D{} : in.odometry.back();
+    if (finite(line_odometry)) {
+      last_line_odometry = line_odometry;
+    } else {
+      line_odometry = last_line_odometry;
       ++in.scan_odometry_rejected;
       note_rejected(in, s.line);
     }
