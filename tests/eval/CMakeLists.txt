@@ -5,8 +5,10 @@ sensornet_test(eval_test
   association_test.cpp
   metrics_test.cpp
   real_data_test.cpp
-  relations_test.cpp)
-target_link_libraries(eval_test PRIVATE sensornet_eval)
+  relations_test.cpp
+  relations_plot_test.cpp)
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)  # reads the plot back
+target_link_libraries(eval_test PRIVATE sensornet_eval opencv_core opencv_imgcodecs)
 target_compile_definitions(eval_test PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}")
 
 sensornet_test(eval_cli_test cli_test.cpp)

@@ -4,10 +4,11 @@
 // heading RMSE) and RPE per k; optionally writes the same as JSON ("-" for stdout).
 //   sensornet-eval relations TRAJ RELATIONS [--tolerance S] [--json FILE]
 //                            [--max-trans M] [--max-rot DEG] [--min-used N] [--errors FILE]
+//                            [--plot FILE.png]
 // scores TRAJ against a relations file of the SLAM benchmark of Kümmerle et al. 2009
 // (data/benchmark/*.relations): relations used and skipped, mean ± sample std of the
 // absolute and squared translational and rotational errors, min, max; --errors writes every
-// relation's errors with the poses taken for it (the error along the path, for a plot).
+// relation's errors with the poses taken for it; --plot draws where along the path they are.
 // Exit 0 on success, 2 on bad input (the message names the file and line), 1 otherwise.
 
 #include <spdlog/spdlog.h>
@@ -25,6 +26,7 @@
 #include "sensornet/app/logging.hpp"
 #include "sensornet/eval/evaluate.hpp"
 #include "sensornet/eval/relations.hpp"
+#include "sensornet/eval/relations_plot.hpp"
 #include "sensornet/eval/trajectory.hpp"
 #include "sensornet/version.hpp"
 
@@ -88,7 +90,8 @@ void write_errors(const sensornet::eval::RelationsEvaluation& evaluation,
 
 int run_relations(const std::string& traj_file, const std::string& relations_file,
                   const std::string& json, const std::string& errors_file,
-                  const sensornet::eval::RelationsOptions& options, const RelationsBounds& bounds) {
+                  const std::string& plot_file, const sensornet::eval::RelationsOptions& options,
+                  const RelationsBounds& bounds) {
   using namespace sensornet::eval;
   const Trajectory trajectory = read_trajectory(traj_file);
   const Relations relations = read_relations(relations_file);
@@ -97,6 +100,7 @@ int run_relations(const std::string& traj_file, const std::string& relations_fil
   std::fputs(format_report(evaluation).c_str(), stdout);
   write_json(to_json(evaluation), json);
   if (!errors_file.empty()) write_errors(evaluation, trajectory, relations, errors_file);
+  if (!plot_file.empty()) write_relations_plot(trajectory, evaluation, plot_file);
   int rc = 0;
   if (bounds.max_trans > 0.0 && !(evaluation.trans.abs_mean <= bounds.max_trans)) {
     spdlog::error("mean translational error {:.4f} m is above the bound {:.4f} m",
@@ -177,6 +181,11 @@ int main(int argc, char** argv) {
   relations->add_option("--errors", errors_file,
                         "also write every relation's errors to FILE: `t1 t2 trans_m rot_deg x1 "
                         "y1 x2 y2`, the poses taken for t1 and t2");
+  std::string plot_file;
+  relations->add_option("--plot", plot_file,
+                        "also draw FILE.png: the path from above, each relation's second pose "
+                        "coloured by its translational error (green 1 cm, yellow 10 cm, red 1 "
+                        "m and beyond)");
   relations->add_option("--min-used", bounds.min_used,
                         "exit 1 if fewer relations than this could be scored");
 
@@ -195,7 +204,7 @@ int main(int argc, char** argv) {
   try {
     if (*traj) return run_traj(est_file, ref_file, json, options);
     if (*relations) {
-      return run_relations(traj_file, relations_file, relations_json, errors_file,
+      return run_relations(traj_file, relations_file, relations_json, errors_file, plot_file,
                            relations_options, bounds);
     }
     return kBadInput;
