@@ -7,6 +7,9 @@
 # and impossible poses (outside the world, inside a wall, in unknown space) are errors
 # naming the key or the sensor. Paths are relative to this file's directory. Poses are
 # [x, y, theta] in the world frame: metres, radians (counter-clockwise, 0 = +x).
+# `sensornet-scenario FILE --generate NEW.yaml --sensors N --seed S` writes a scenario on
+# FILE's world and path with N sensors placed as a person would mount them (FILE's own
+# sensors may then be left out).
 
 name: rooms-loop
 

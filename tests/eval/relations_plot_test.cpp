@@ -42,7 +42,8 @@ TEST(EvalRelationsPlot, EachRelationIsDrawnAtItsSecondPoseInItsErrorsColour) {
   const Trajectory trajectory = testing::make_trajectory("side.txt", poses);
   Relations relations;
   relations.name = "rel.txt";
-  for (int i = 0; i < 8; ++i) relations.relations.push_back({0.1 * i, 0.1 * (i + 1), 1.0, 0.0, 0.0});
+  for (int i = 0; i < 8; ++i)
+    relations.relations.push_back({0.1 * i, 0.1 * (i + 1), 1.0, 0.0, 0.0});
   const RelationsEvaluation e = evaluate_relations(trajectory, relations);
   ASSERT_EQ(e.errors.size(), 8U);
   testing::TempDir dir;
@@ -55,7 +56,8 @@ TEST(EvalRelationsPlot, EachRelationIsDrawnAtItsSecondPoseInItsErrorsColour) {
   // The lowest pose's row: the bottom margin above the image's last row.
   const auto at = [&](double x, double y) {
     const int px = static_cast<int>(std::lround(x / o.metres_per_pixel)) + o.margin_px;
-    const int py = image.rows - 1 - o.margin_px - static_cast<int>(std::lround(y / o.metres_per_pixel));
+    const int py =
+        image.rows - 1 - o.margin_px - static_cast<int>(std::lround(y / o.metres_per_pixel));
     return image.at<cv::Vec3b>(py, px);
   };
   // Relation 3 -> 4 ends at the displaced pose: off by ~0.5 m; relation 6 -> 7 is exact.
@@ -78,9 +80,9 @@ TEST(EvalRelationsPlot, BadOptionsAndEmptyTrajectoriesAreRefused) {
   o.error_high = o.error_low;
   const Trajectory one = testing::make_trajectory("one.txt", {{0.0, 0.0, 0.0, 0.0}});
   EXPECT_THROW(write_relations_plot(one, {}, dir.path() / "a.png", o), std::invalid_argument);
-  EXPECT_THROW(write_relations_plot(testing::make_trajectory("none.txt", {}), {},
-                                    dir.path() / "b.png"),
-               std::invalid_argument);
+  EXPECT_THROW(
+      write_relations_plot(testing::make_trajectory("none.txt", {}), {}, dir.path() / "b.png"),
+      std::invalid_argument);
   EXPECT_THROW(write_relations_plot(one, {}, dir.path() / "no-such-dir" / "c.png"),
                std::runtime_error);
 }

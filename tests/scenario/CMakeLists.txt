@@ -5,6 +5,13 @@ target_link_libraries(scenario_spec_test PRIVATE sensornet_scenario_spec sensorn
 target_compile_definitions(scenario_spec_test PRIVATE
   SENSORNET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
 
+# Generated placements (sensornet-scenario --generate): checked against the world
+# independently of the generator, spread, seeded, written files load.
+sensornet_test(sensor_placement_test sensor_placement_test.cpp)
+target_link_libraries(sensor_placement_test PRIVATE sensornet_scenario_spec)
+target_compile_definitions(sensor_placement_test PRIVATE
+  SENSORNET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+
 # The runner: scenario (i) end to end in one process (robot FastSLAM, sensor mappers,
 # fusion core), accuracy and bit-identical reruns; the sensornet-scenario binary's outputs.
 sensornet_test(scenario_runner_test scenario_runner_test.cpp)

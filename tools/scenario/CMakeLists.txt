@@ -1,10 +1,10 @@
 # sensornet_scenario_spec: a scenario file (world, robot, sensors, run knobs), read and checked,
 # and the world it names (map_server worlds in any format OpenCV reads).
-add_library(sensornet_scenario_spec STATIC src/scenario_spec.cpp)
+add_library(sensornet_scenario_spec STATIC src/scenario_spec.cpp src/sensor_placement.cpp)
 target_include_directories(sensornet_scenario_spec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sensornet_scenario_spec
   PUBLIC sensornet_worlds sensornet_config sensornet_sim sensornet_robot_sim
-  PRIVATE sensornet_mapio yaml-cpp)
+  PRIVATE sensornet_mapio yaml-cpp fmt::fmt)
 sensornet_warnings(sensornet_scenario_spec)
 
 # sensornet_scenario: the runner (the robot with FastSLAM, sensors with their mappers,

@@ -1,16 +1,21 @@
 // sensornet-scenario: a whole scenario (world, robot with FastSLAM, fixed sensors with their
 // local maps, fusion_server's registration and joining) in one process, deterministically.
 //   sensornet-scenario FILE.yaml --out DIR [--record FILE.mcap]
+//   sensornet-scenario FILE.yaml --generate NEW.yaml [--sensors N] [--seed S]
+// The second writes a new scenario on FILE's world and robot path with N sensors placed as
+// a person would mount them (sensor_placement.hpp) and checks that it loads.
 
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <fstream>
 #include <optional>
 
 #include "sensornet/app/logging.hpp"
 #include "sensornet/config/config_node.hpp"
 #include "sensornet/scenario/scenario_runner.hpp"
+#include "sensornet/scenario/sensor_placement.hpp"
 #include "sensornet/version.hpp"
 
 int main(int argc, char** argv) {
@@ -37,17 +42,59 @@ int main(int argc, char** argv) {
   cli.add_option("--record", record,
                  "also write what the simulated robot and sensors would publish, on the "
                  "simulated clock, to this MCAP file (the same scenario gives the same bytes)");
+  std::filesystem::path generate;
+  scenario::PlacementOptions placement;
+  cli.add_option("--generate", generate,
+                 "write a new scenario to this file instead of running: the scenario's world and "
+                 "robot path with --sensors sensors on walls and in corners, facing into the "
+                 "rooms, near the path, spread over the building, no guesses");
+  cli.add_option("--sensors", placement.count, "sensors to place (--generate)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cli.add_option("--seed", placement.seed, "placement seed (--generate)")->capture_default_str();
   CLI11_PARSE(cli, argc, argv);
   app::setup_logging("sensornet-scenario", log_level);
 
   scenario::ScenarioSpec spec;
   try {
-    spec = scenario::load_scenario(file);
+    spec = scenario::load_scenario(
+        file, generate.empty() ? scenario::SensorList::kRequired : scenario::SensorList::kOptional);
     if (end_time) spec.run.end_time_s = *end_time;
     if (against_world) spec.run.register_against_world = true;
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "sensornet-scenario: %s\n", e.what());
     return 2;
+  }
+  if (!generate.empty()) {
+    try {
+      const auto world = scenario::build_world(spec);
+      const auto placed =
+          scenario::place_sensors(world, scenario::robot_path(spec, world), placement);
+      const auto dir = generate.has_parent_path() ? generate.parent_path() : ".";
+      {
+        std::ofstream f(generate);
+        f << scenario::scenario_yaml(spec, placed, placement, dir);
+        f.close();
+        if (!f) throw std::runtime_error(generate.string() + ": cannot write");
+      }
+      // What was written must load and pass the same checks as a hand-written file.
+      const scenario::ScenarioSpec again = scenario::load_scenario(generate);
+      scenario::validate_scenario(again, *world);
+      for (const auto& s : placed) {
+        std::printf("%-14s %8.3f %8.3f %7.3f  %-6s %4.1f m from the path, %3.0f %% returns\n",
+                    s.spec.id.c_str(), s.spec.pose.x, s.spec.pose.y, s.spec.pose.theta,
+                    s.kind.c_str(), s.path_distance, 100.0 * s.returns);
+      }
+      std::printf("wrote %s (%zu sensors, seed %llu)\n", generate.string().c_str(), placed.size(),
+                  static_cast<unsigned long long>(placement.seed));
+      return 0;
+    } catch (const config::ConfigError& e) {
+      std::fprintf(stderr, "sensornet-scenario: %s\n", e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      spdlog::critical("{}", e.what());
+      return 1;
+    }
   }
   try {
     scenario::RunnerOptions options;

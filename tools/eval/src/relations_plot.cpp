@@ -14,10 +14,9 @@
 namespace sensornet::eval {
 
 Bgr error_colour(double error, const RelationsPlotOptions& options) {
-  const double t =
-      std::clamp(std::log(std::max(error, 1e-12) / options.error_low) /
-                     std::log(options.error_high / options.error_low),
-                 0.0, 1.0);
+  const double t = std::clamp(std::log(std::max(error, 1e-12) / options.error_low) /
+                                  std::log(options.error_high / options.error_low),
+                              0.0, 1.0);
   // Green (0, 190, 0) -> yellow (0, 210, 250) -> red (0, 0, 230): the halves interpolated.
   const auto mix = [](double a, double b, double f) {
     return static_cast<unsigned char>(std::lround(a + (b - a) * f));
@@ -28,10 +27,11 @@ Bgr error_colour(double error, const RelationsPlotOptions& options) {
 
 void write_relations_plot(const Trajectory& trajectory, const RelationsEvaluation& evaluation,
                           const std::filesystem::path& png, const RelationsPlotOptions& options) {
-  if (!(options.metres_per_pixel > 0.0) || options.margin_px < 0 ||
-      !(options.error_low > 0.0) || !(options.error_high > options.error_low)) {
-    throw std::invalid_argument("relations plot: metres_per_pixel and error_low must be > 0, "
-                                "margin_px >= 0, error_high > error_low");
+  if (!(options.metres_per_pixel > 0.0) || options.margin_px < 0 || !(options.error_low > 0.0) ||
+      !(options.error_high > options.error_low)) {
+    throw std::invalid_argument(
+        "relations plot: metres_per_pixel and error_low must be > 0, "
+        "margin_px >= 0, error_high > error_low");
   }
   if (trajectory.poses.empty()) throw std::invalid_argument("relations plot: empty trajectory");
   double min_x = trajectory.poses.front().x, max_x = min_x;
@@ -64,9 +64,9 @@ void write_relations_plot(const Trajectory& trajectory, const RelationsEvaluatio
   cv::Mat image(height, std::max({width, 320, text_width + 2 * m}), CV_8UC3,
                 cv::Scalar(255, 255, 255));
   const auto pixel = [&](double x, double y) {
-    return cv::Point(static_cast<int>(std::lround((x - min_x) / options.metres_per_pixel)) + m,
-                     height - 1 - m -
-                         static_cast<int>(std::lround((y - min_y) / options.metres_per_pixel)));
+    return cv::Point(
+        static_cast<int>(std::lround((x - min_x) / options.metres_per_pixel)) + m,
+        height - 1 - m - static_cast<int>(std::lround((y - min_y) / options.metres_per_pixel)));
   };
   for (std::size_t i = 1; i < trajectory.poses.size(); ++i) {
     const auto& a = trajectory.poses[i - 1];
@@ -76,8 +76,9 @@ void write_relations_plot(const Trajectory& trajectory, const RelationsEvaluatio
   std::vector<const RelationError*> order;
   order.reserve(evaluation.errors.size());
   for (const auto& e : evaluation.errors) order.push_back(&e);
-  std::stable_sort(order.begin(), order.end(),
-                   [](const RelationError* a, const RelationError* b) { return a->trans < b->trans; });
+  std::stable_sort(order.begin(), order.end(), [](const RelationError* a, const RelationError* b) {
+    return a->trans < b->trans;
+  });
   for (const RelationError* e : order) {
     const auto& p = trajectory.poses.at(e->pose2);
     const Bgr c = error_colour(e->trans, options);
@@ -88,8 +89,8 @@ void write_relations_plot(const Trajectory& trajectory, const RelationsEvaluatio
   const int bar_y = height - m + 8;
   const int bar_w = 200;
   for (int k = 0; k < bar_w; ++k) {
-    const double e = options.error_low *
-                     std::pow(options.error_high / options.error_low, k / double(bar_w - 1));
+    const double e =
+        options.error_low * std::pow(options.error_high / options.error_low, k / double(bar_w - 1));
     const Bgr c = error_colour(e, options);
     cv::line(image, {bar_x + k, bar_y}, {bar_x + k, bar_y + 8}, cv::Scalar(c.b, c.g, c.r));
   }

@@ -125,10 +125,14 @@ RobotSpec read_robot(const ConfigNode& root, const std::filesystem::path& base,
   return r;
 }
 
-std::vector<SensorSpec> read_sensors(const ConfigNode& root) {
-  if (!root.has("sensors")) throw root.error("sensors", "is required (a list of sensors)");
+std::vector<SensorSpec> read_sensors(const ConfigNode& root, SensorList sensors_wanted) {
+  const bool optional = sensors_wanted == SensorList::kOptional;
+  if (!root.has("sensors")) {
+    if (optional) return {};
+    throw root.error("sensors", "is required (a list of sensors)");
+  }
   const ConfigNode list = root["sensors"];
-  if (!list.is_sequence() || list.size() == 0) {
+  if (!list.is_sequence() || (list.size() == 0 && !optional)) {
     throw root.error("sensors", "must be a non-empty list of {id, pose, model[, guess]}");
   }
   std::vector<SensorSpec> sensors;
@@ -208,7 +212,7 @@ sim::DeviceModel device_model(const std::string& name) {
 }
 
 ScenarioSpec parse_scenario(const std::string& yaml, const std::string& source_name,
-                            const std::filesystem::path& base_dir) {
+                            const std::filesystem::path& base_dir, SensorList sensors) {
   const ConfigNode root = ConfigNode::load_string(yaml, source_name);
   ScenarioSpec spec;
   spec.source = source_name;
@@ -216,14 +220,14 @@ ScenarioSpec parse_scenario(const std::string& yaml, const std::string& source_n
                        Check<std::string>(not_empty));
   spec.world = read_world(root, base_dir);
   spec.robot = read_robot(root, base_dir, spec.world);
-  spec.sensors = read_sensors(root);
+  spec.sensors = read_sensors(root, sensors);
   spec.run = read_run(root);
   root.reject_unknown();
   return spec;
 }
 
-ScenarioSpec load_scenario(const std::filesystem::path& file) {
-  return parse_scenario(config::read_config_text(file), file.string(), file.parent_path());
+ScenarioSpec load_scenario(const std::filesystem::path& file, SensorList sensors) {
+  return parse_scenario(config::read_config_text(file), file.string(), file.parent_path(), sensors);
 }
 
 std::shared_ptr<sim::World> build_world(const ScenarioSpec& spec) {

@@ -30,6 +30,7 @@ Bgr error_colour(double error, const RelationsPlotOptions& options = {});
 // Throws std::invalid_argument for bad options or an empty trajectory, std::runtime_error
 // naming the file if it cannot be written.
 void write_relations_plot(const Trajectory& trajectory, const RelationsEvaluation& evaluation,
-                          const std::filesystem::path& png, const RelationsPlotOptions& options = {});
+                          const std::filesystem::path& png,
+                          const RelationsPlotOptions& options = {});
 
 }  // namespace sensornet::eval

@@ -101,10 +101,15 @@ struct ScenarioSpec {
 // non-finite numbers, unknown model names and duplicate sensor ids are config::ConfigError
 // naming the file and the key (and the sensor id for sensor entries). Does not build the
 // world: see build_world() and validate_scenario().
-ScenarioSpec load_scenario(const std::filesystem::path& file);
+// kOptional: `sensors` may be left out or empty (a template for sensornet-scenario
+// --generate, which places them).
+enum class SensorList { kRequired, kOptional };
+ScenarioSpec load_scenario(const std::filesystem::path& file,
+                           SensorList sensors = SensorList::kRequired);
 // The same from text; relative paths are taken from base_dir.
 ScenarioSpec parse_scenario(const std::string& yaml, const std::string& source_name,
-                            const std::filesystem::path& base_dir);
+                            const std::filesystem::path& base_dir,
+                            SensorList sensors = SensorList::kRequired);
 
 // The model names a scenario may use: "urg04lx" (URG-04LX-UG01) and "utm30lx" (UTM-30LX).
 // Throws std::invalid_argument for any other name.

@@ -1,0 +1,231 @@
+#include "sensornet/scenario/sensor_placement.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "sensornet/sim/simulated_lidar.hpp"
+
+namespace sensornet::scenario {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr int kProbeRays = 72;       // every 5 deg: the wall distance and its direction
+constexpr double kNearWall = 0.5;    // m: a ray this short meets a wall beside the sensor
+
+double distance_to_path(const Point2D& p, const std::vector<Point2D>& path) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < path.size() || i == 0; ++i) {
+    const Point2D& a = path[i];
+    const Point2D& b = i + 1 < path.size() ? path[i + 1] : path[i];
+    const double dx = b.x - a.x;
+    const double dy = b.y - a.y;
+    const double len2 = dx * dx + dy * dy;
+    const double t =
+        len2 > 0.0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy)));
+    if (i + 1 >= path.size()) break;
+  }
+  return best;
+}
+
+struct Probe {
+  double nearest = 0.0;   // m to the nearest wall
+  double away = 0.0;      // rad: straight away from the walls within kNearWall
+  double wall_span = 0.0;  // rad of directions whose rays meet a wall within kNearWall
+};
+
+Probe probe(const sim::World& world, const Point2D& p) {
+  Probe r;
+  r.nearest = std::numeric_limits<double>::infinity();
+  double sx = 0.0;
+  double sy = 0.0;
+  int near = 0;
+  for (int k = 0; k < kProbeRays; ++k) {
+    const double a = 2.0 * kPi * k / kProbeRays;
+    const double d = world.cast(p.x, p.y, a, kNearWall);
+    r.nearest = std::min(r.nearest, d);
+    if (d < kNearWall) {
+      // Closer walls push harder: a corner's bisector, a wall's normal.
+      const double w = (kNearWall - d) / kNearWall;
+      sx -= w * std::cos(a);
+      sy -= w * std::sin(a);
+      ++near;
+    }
+  }
+  r.away = std::atan2(sy, sx);
+  r.wall_span = 2.0 * kPi * near / kProbeRays;
+  return r;
+}
+
+}  // namespace
+
+void PlacementOptions::validate() const {
+  const auto fail = [](const char* field, const std::string& why) {
+    throw std::invalid_argument(std::string("placement ") + field + ": " + why);
+  };
+  if (count < 1) fail("count", "at least 1 sensor");
+  if (!known_model(model)) fail("model", "unknown model '" + model + "'");
+  if (!(wall_min > 0.0 && wall_max > wall_min && wall_max < kNearWall)) {
+    fail("wall_min/wall_max", "need 0 < wall_min < wall_max < 0.5 m");
+  }
+  if (!(reach > 0.0)) fail("reach", "must be > 0");
+  if (!(min_ahead >= 0.0)) fail("min_ahead", "must be >= 0");
+  if (!(heading_jitter >= 0.0 && heading_jitter <= kPi)) fail("heading_jitter", "must be in [0, pi]");
+  if (!(min_returns >= 0.0 && min_returns <= 1.0)) fail("min_returns", "must be in [0, 1]");
+  if (candidates_per_sensor < 1) fail("candidates_per_sensor", "at least 1");
+  if (!(corner_share >= 0.0 && corner_share <= 1.0)) fail("corner_share", "must be in [0, 1]");
+}
+
+std::vector<Point2D> robot_path(const ScenarioSpec& spec, std::shared_ptr<const sim::World> world) {
+  const robot_sim::SimRobotOptions ro = robot_options(spec, std::move(world));
+  std::vector<Point2D> path = ro.waypoints;
+  for (const auto& p : ro.trajectory) path.push_back({p.pose.x, p.pose.y});
+  return path;
+}
+
+std::vector<PlacedSensor> place_sensors(std::shared_ptr<const sim::World> world,
+                                        const std::vector<Point2D>& path,
+                                        const PlacementOptions& options) {
+  options.validate();
+  if (path.empty()) throw std::invalid_argument("placement: the robot's path is empty");
+  // Candidates are drawn near the path: a box around it, grown by the reach.
+  double min_x = path.front().x, max_x = min_x, min_y = path.front().y, max_y = min_y;
+  for (const auto& p : path) {
+    min_x = std::min(min_x, p.x);
+    max_x = std::max(max_x, p.x);
+    min_y = std::min(min_y, p.y);
+    max_y = std::max(max_y, p.y);
+  }
+  std::mt19937_64 rng(options.seed);
+  std::uniform_real_distribution<double> ux(min_x - options.reach, max_x + options.reach);
+  std::uniform_real_distribution<double> uy(min_y - options.reach, max_y + options.reach);
+  std::uniform_real_distribution<double> jitter(-options.heading_jitter, options.heading_jitter);
+  const sim::DeviceModel model = device_model(options.model);
+  sim::SimulatedLidar lidar(world, model, options.seed, {"placement", "laser", false});
+  const std::size_t wanted = options.count * options.candidates_per_sensor;
+  // Bounded: a building where few places qualify must end with an error, not a hang.
+  const std::size_t max_draws = wanted * 2000;
+  std::vector<PlacedSensor> accepted;
+  for (std::size_t draw = 0; draw < max_draws && accepted.size() < wanted; ++draw) {
+    const Point2D p{ux(rng), uy(rng)};
+    const double heading_noise = jitter(rng);
+    if (!world->inside(p.x, p.y) || world->occupied(p.x, p.y) || world->unknown(p.x, p.y)) continue;
+    const Probe pr = probe(*world, p);
+    if (!(pr.nearest >= options.wall_min && pr.nearest <= options.wall_max)) continue;
+    const double to_path = distance_to_path(p, path);
+    if (to_path > options.reach) continue;
+    const Pose2D pose{p.x, p.y, std::remainder(pr.away + heading_noise, 2.0 * kPi)};
+    if (world->cast(pose.x, pose.y, pose.theta, options.min_ahead) < options.min_ahead) continue;
+    const LaserScan scan = lidar.scan_at(pose, Time{});
+    const auto returned = std::count_if(scan.ranges.begin(), scan.ranges.end(), [&](float r) {
+      return std::isfinite(r) && r > model.range_min && r < model.range_max;
+    });
+    const double fraction = static_cast<double>(returned) / static_cast<double>(model.beams);
+    if (fraction < options.min_returns) continue;
+    PlacedSensor s;
+    s.spec.pose = pose;
+    s.spec.model = options.model;
+    s.kind = pr.wall_span > kPi ? "corner" : "wall";  // a plain wall spans ~0.73 pi
+    s.path_distance = to_path;
+    s.returns = fraction;
+    accepted.push_back(std::move(s));
+  }
+  if (accepted.size() < options.count) {
+    throw std::runtime_error(fmt::format(
+        "placement: only {} acceptable places for {} sensors (walls {}-{} m away, within {} m "
+        "of the path, {:.0f} % of the beams returning)",
+        accepted.size(), options.count, options.wall_min, options.wall_max, options.reach,
+        100.0 * options.min_returns));
+  }
+  // Farthest-point selection: each next sensor is the acceptable place farthest from those
+  // chosen, so the sensors cover the building instead of bunching where places abound. A
+  // third of them (options.corner_share) are taken from the corners while there are any:
+  // a corner overlooks a whole room, and people mount there as often as on a wall.
+  const auto corner_quota = static_cast<std::size_t>(
+      std::ceil(options.corner_share * static_cast<double>(options.count)));
+  std::vector<PlacedSensor> chosen;
+  std::vector<double> gap(accepted.size(), std::numeric_limits<double>::infinity());
+  std::vector<bool> taken(accepted.size(), false);
+  std::size_t corners = 0;
+  for (std::size_t n = 0; n < options.count; ++n) {
+    const bool want_corner = corners < corner_quota;
+    std::size_t pick = accepted.size();
+    for (int pass = 0; pass < 2 && pick == accepted.size(); ++pass) {
+      for (std::size_t i = 0; i < accepted.size(); ++i) {
+        if (taken[i] || (pass == 0 && want_corner && accepted[i].kind != "corner")) continue;
+        if (pick == accepted.size() || gap[i] > gap[pick]) pick = i;
+      }
+    }
+    taken[pick] = true;
+    corners += accepted[pick].kind == "corner";
+    chosen.push_back(accepted[pick]);
+    const Pose2D& c = accepted[pick].spec.pose;
+    for (std::size_t i = 0; i < accepted.size(); ++i) {
+      const Pose2D& q = accepted[i].spec.pose;
+      gap[i] = std::min(gap[i], std::hypot(q.x - c.x, q.y - c.y));
+    }
+  }
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    chosen[i].spec.id = fmt::format("g{:02d}-{}", i, chosen[i].kind);
+  }
+  return chosen;
+}
+
+std::string scenario_yaml(const ScenarioSpec& spec, const std::vector<PlacedSensor>& sensors,
+                          const PlacementOptions& options, const std::filesystem::path& file_dir) {
+  const auto rel = [&](const std::filesystem::path& p) {
+    return std::filesystem::relative(std::filesystem::absolute(p),
+                                     std::filesystem::absolute(file_dir))
+        .generic_string();
+  };
+  std::ostringstream y;
+  y << fmt::format(
+      "# Generated by sensornet-scenario --generate (seed {}): {} {} sensors, each on a wall\n"
+      "# or in a corner {}-{} m off it, facing into the room (within {:.0f} deg of straight\n"
+      "# away from the walls, {} m free ahead), within {} m of the robot's path, at least\n"
+      "# {:.0f} % of its beams returning; spread over the building by farthest-point\n"
+      "# selection, a third in corners; no guesses.\n\n",
+      options.seed, sensors.size(), options.model, options.wall_min, options.wall_max,
+      options.heading_jitter * 180.0 / kPi, options.min_ahead, options.reach,
+      100.0 * options.min_returns);
+  y << "name: " << (spec.name.empty() ? "generated" : spec.name) << "-generated-" << options.seed
+    << "\n\nworld:\n";
+  if (spec.world.kind == WorldSpec::Kind::kCarmen) {
+    y << "  carmen: " << rel(spec.world.carmen) << "\n  resolution: " << spec.world.resolution
+      << "\n";
+  } else {
+    y << "  yaml: " << rel(spec.world.yaml) << "\n";
+  }
+  y << "\nrobot:\n";
+  if (!spec.robot.trajectory.empty()) {
+    y << "  trajectory: "
+      << (spec.world.kind == WorldSpec::Kind::kCarmen && spec.robot.trajectory == spec.world.carmen
+              ? std::string("carmen")
+              : rel(spec.robot.trajectory))
+      << "\n";
+  } else {
+    y << "  waypoints: [";
+    for (std::size_t i = 0; i < spec.robot.waypoints.size(); ++i) {
+      y << (i ? ", " : "")
+        << fmt::format("[{:.3f}, {:.3f}]", spec.robot.waypoints[i].x, spec.robot.waypoints[i].y);
+    }
+    y << "]\n  speed: " << spec.robot.speed << "\n";
+  }
+  y << "  lidar: " << spec.robot.lidar << "\n  seed: " << spec.robot.seed << "\n\nsensors:\n";
+  for (const auto& s : sensors) {
+    y << fmt::format("  - {{id: {}, model: {}, pose: [{:.3f}, {:.3f}, {:.3f}]}}  # {}, {:.1f} m "
+                     "from the path, {:.0f} % returns\n",
+                     s.spec.id, s.spec.model, s.spec.pose.x, s.spec.pose.y, s.spec.pose.theta,
+                     s.kind, s.path_distance, 100.0 * s.returns);
+  }
+  return y.str();
+}
+
+}  // namespace sensornet::scenario
