@@ -41,7 +41,8 @@ Fixture& intel() {
 
 double nearest_wall(const sim::World& w, const Pose2D& p, double max_range) {
   double nearest = sim::kNoHit;
-  for (int k = 0; k < 720; ++k) nearest = std::min(nearest, w.cast(p.x, p.y, k * kPi / 360.0, max_range));
+  for (int k = 0; k < 720; ++k)
+    nearest = std::min(nearest, w.cast(p.x, p.y, k * kPi / 360.0, max_range));
   return nearest;
 }
 
@@ -136,6 +137,23 @@ TEST(SensorPlacement, TheWrittenScenarioLoadsAndValidates) {
   EXPECT_EQ(fs::weakly_canonical(again.world.carmen), fs::weakly_canonical(f.spec.world.carmen));
   EXPECT_FALSE(again.robot.trajectory.empty());
   fs::remove_all(dir);
+}
+
+TEST(SensorPlacement, ATemplateWithoutSensorsIsEnoughToGenerateFrom) {
+  const fs::path t = kDir / "templates/freiburg-101.yaml";
+  EXPECT_THROW(load_scenario(t), config::ConfigError);  // a scenario to run needs sensors
+  const ScenarioSpec spec = load_scenario(t, SensorList::kOptional);
+  EXPECT_TRUE(spec.sensors.empty());
+  const auto world = build_world(spec);
+  PlacementOptions o;
+  o.count = 6;
+  const auto placed = place_sensors(world, robot_path(spec, world), o);
+  ASSERT_EQ(placed.size(), 6U);
+  const fs::path dir = fs::temp_directory_path();
+  const ScenarioSpec written =
+      parse_scenario(scenario_yaml(spec, placed, o, dir), "generated.yaml", dir);
+  EXPECT_NO_THROW(validate_scenario(written, *world));
+  EXPECT_EQ(written.sensors.size(), 6U);
 }
 
 TEST(SensorPlacement, ImpossibleRequestsAreErrorsSayingWhy) {

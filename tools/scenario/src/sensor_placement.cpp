@@ -16,8 +16,8 @@ namespace sensornet::scenario {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr int kProbeRays = 72;       // every 5 deg: the wall distance and its direction
-constexpr double kNearWall = 0.5;    // m: a ray this short meets a wall beside the sensor
+constexpr int kProbeRays = 72;     // every 5 deg: the wall distance and its direction
+constexpr double kNearWall = 0.5;  // m: a ray this short meets a wall beside the sensor
 
 double distance_to_path(const Point2D& p, const std::vector<Point2D>& path) {
   double best = std::numeric_limits<double>::infinity();
@@ -36,8 +36,8 @@ double distance_to_path(const Point2D& p, const std::vector<Point2D>& path) {
 }
 
 struct Probe {
-  double nearest = 0.0;   // m to the nearest wall
-  double away = 0.0;      // rad: straight away from the walls within kNearWall
+  double nearest = 0.0;    // m to the nearest wall
+  double away = 0.0;       // rad: straight away from the walls within kNearWall
   double wall_span = 0.0;  // rad of directions whose rays meet a wall within kNearWall
 };
 
@@ -77,7 +77,8 @@ void PlacementOptions::validate() const {
   }
   if (!(reach > 0.0)) fail("reach", "must be > 0");
   if (!(min_ahead >= 0.0)) fail("min_ahead", "must be >= 0");
-  if (!(heading_jitter >= 0.0 && heading_jitter <= kPi)) fail("heading_jitter", "must be in [0, pi]");
+  if (!(heading_jitter >= 0.0 && heading_jitter <= kPi))
+    fail("heading_jitter", "must be in [0, pi]");
   if (!(min_returns >= 0.0 && min_returns <= 1.0)) fail("min_returns", "must be in [0, 1]");
   if (candidates_per_sensor < 1) fail("candidates_per_sensor", "at least 1");
   if (!(corner_share >= 0.0 && corner_share <= 1.0)) fail("corner_share", "must be in [0, 1]");
@@ -220,10 +221,11 @@ std::string scenario_yaml(const ScenarioSpec& spec, const std::vector<PlacedSens
   }
   y << "  lidar: " << spec.robot.lidar << "\n  seed: " << spec.robot.seed << "\n\nsensors:\n";
   for (const auto& s : sensors) {
-    y << fmt::format("  - {{id: {}, model: {}, pose: [{:.3f}, {:.3f}, {:.3f}]}}  # {}, {:.1f} m "
-                     "from the path, {:.0f} % returns\n",
-                     s.spec.id, s.spec.model, s.spec.pose.x, s.spec.pose.y, s.spec.pose.theta,
-                     s.kind, s.path_distance, 100.0 * s.returns);
+    y << fmt::format(
+        "  - {{id: {}, model: {}, pose: [{:.3f}, {:.3f}, {:.3f}]}}  # {}, {:.1f} m "
+        "from the path, {:.0f} % returns\n",
+        s.spec.id, s.spec.model, s.spec.pose.x, s.spec.pose.y, s.spec.pose.theta, s.kind,
+        s.path_distance, 100.0 * s.returns);
   }
   return y.str();
 }

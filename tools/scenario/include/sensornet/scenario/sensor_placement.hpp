@@ -23,15 +23,15 @@
 namespace sensornet::scenario {
 
 struct PlacementOptions {
-  std::size_t count = 12;      // sensors, >= 1
-  uint64_t seed = 1;           // candidate sampling and headings
+  std::size_t count = 12;  // sensors, >= 1
+  uint64_t seed = 1;       // candidate sampling and headings
   std::string model = "urg04lx";
-  double wall_min = 0.15;      // m: the nearest wall at least this far
-  double wall_max = 0.30;      // m: ... and at most this far (mounted on it)
-  double reach = 3.0;          // m: at most this far from the robot's path
+  double wall_min = 0.15;        // m: the nearest wall at least this far
+  double wall_max = 0.30;        // m: ... and at most this far (mounted on it)
+  double reach = 3.0;            // m: at most this far from the robot's path
   double heading_jitter = 0.52;  // rad: facing within this of straight away from the walls
   double min_ahead = 1.0;        // m of free space straight ahead (into the room, not an alcove)
-  double min_returns = 0.3;    // of the model's beams returning within its range, 0..1
+  double min_returns = 0.3;      // of the model's beams returning within its range, 0..1
   std::size_t candidates_per_sensor = 40;  // acceptable places collected per sensor asked
   double corner_share = 1.0 / 3.0;         // of the sensors taken from corners while any are left
   void validate() const;                   // throws std::invalid_argument naming the field
