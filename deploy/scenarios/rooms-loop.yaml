@@ -28,6 +28,8 @@ robot:
   waypoints: [[0.8, -1.6], [0.8, -0.4], [7.3, -0.4], [7.3, -5.6], [0.8, -5.6], [0.8, -0.4],
               [3.0, -0.4]]
   # trajectory: carmen       # instead of waypoints: the world's CARMEN log's reference path
+  # unordered_stamps: skip   # with trajectory: poses whose stamps do not increase are
+  #                          # dropped (skip) or all kept in file order (by_index)
   speed: 0.5                 # m/s along the legs (a Pioneer 3-DX manages 1.2)
   max_angular_rate: 1.0      # rad/s turning on the spot at each waypoint
   # initial_heading: 1.571   # rad at the first waypoint; default: facing the second

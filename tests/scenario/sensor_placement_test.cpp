@@ -156,6 +156,27 @@ TEST(SensorPlacement, ATemplateWithoutSensorsIsEnoughToGenerateFrom) {
   EXPECT_EQ(written.sensors.size(), 6U);
 }
 
+TEST(SensorPlacement, ALogWhoseStampsAllRepeatIsDrivenInFileOrderWhenAskedTo) {
+  // Örebro's corrected log: every FLASER stamp repeats, so skipping the unordered poses
+  // leaves no path; unordered_stamps: by_index keeps all 237 in file order.
+  const fs::path t = kDir / "templates/orebro.yaml";
+  const ScenarioSpec spec = load_scenario(t, SensorList::kOptional);
+  EXPECT_TRUE(spec.robot.stamps_by_index);
+  const auto world = build_world(spec);
+  EXPECT_EQ(robot_path(spec, world).size(), 237U);
+  ScenarioSpec skipping = spec;
+  skipping.robot.stamps_by_index = false;
+  EXPECT_THROW(robot_path(skipping, world), std::runtime_error);
+  const auto bad = [&](const std::string& robot) {
+    return parse_scenario(
+        "world: {carmen: " + spec.world.carmen.string() + "}\nrobot: " + robot + "\n", "bad.yaml",
+        "/", SensorList::kOptional);
+  };
+  EXPECT_THROW(bad("{trajectory: carmen, unordered_stamps: sometimes}"), config::ConfigError);
+  EXPECT_THROW(bad("{waypoints: [[0, 0], [1, 0]], unordered_stamps: by_index}"),
+               config::ConfigError);
+}
+
 TEST(SensorPlacement, ImpossibleRequestsAreErrorsSayingWhy) {
   Fixture& f = intel();
   PlacementOptions o;

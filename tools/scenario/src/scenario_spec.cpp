@@ -111,6 +111,14 @@ RobotSpec read_robot(const ConfigNode& root, const std::filesystem::path& base,
                                              : "unknown model '" + v + "' (urg04lx, utm30lx)";
                      }));
   r.seed = node.get("seed", r.seed);
+  if (node.has("unordered_stamps")) {
+    if (!trajectory) throw node.error("unordered_stamps", "goes with robot.trajectory");
+    const auto u = node.require<std::string>("unordered_stamps", not_empty);
+    if (u != "skip" && u != "by_index") {
+      throw node.error("unordered_stamps", "must be skip or by_index, not '" + u + "'");
+    }
+    r.stamps_by_index = u == "by_index";
+  }
 
   const ConfigNode noise = node["odometry_noise"];
   auto& n = r.odometry_noise;
@@ -316,7 +324,9 @@ robot_sim::SimRobotOptions robot_options(const ScenarioSpec& spec,
     o.waypoints = r.waypoints;
     o.initial_heading = r.initial_heading;
   } else {
-    o.trajectory = robot_sim::load_carmen_trajectory(r.trajectory);
+    robot_sim::CarmenTrajectoryOptions t;
+    if (r.stamps_by_index) t.unordered = robot_sim::UnorderedStamps::kByIndex;
+    o.trajectory = robot_sim::load_carmen_trajectory(r.trajectory, t);
   }
   o.speed = r.speed;
   o.max_angular_rate = r.max_angular_rate;

@@ -115,14 +115,17 @@ std::vector<PlacedSensor> place_sensors(std::shared_ptr<const sim::World> world,
   const std::size_t max_draws = wanted * 2000;
   std::vector<PlacedSensor> accepted;
   for (std::size_t draw = 0; draw < max_draws && accepted.size() < wanted; ++draw) {
-    const Point2D p{ux(rng), uy(rng)};
+    // On the millimetre lattice the scenario file is written with: the pose checked is
+    // the pose read back.
+    const auto mm = [](double v) { return std::round(v * 1000.0) / 1000.0; };
+    const Point2D p{mm(ux(rng)), mm(uy(rng))};
     const double heading_noise = jitter(rng);
     if (!world->inside(p.x, p.y) || world->occupied(p.x, p.y) || world->unknown(p.x, p.y)) continue;
     const Probe pr = probe(*world, p);
     if (!(pr.nearest >= options.wall_min && pr.nearest <= options.wall_max)) continue;
     const double to_path = distance_to_path(p, path);
     if (to_path > options.reach) continue;
-    const Pose2D pose{p.x, p.y, std::remainder(pr.away + heading_noise, 2.0 * kPi)};
+    const Pose2D pose{p.x, p.y, mm(std::remainder(pr.away + heading_noise, 2.0 * kPi))};
     if (world->cast(pose.x, pose.y, pose.theta, options.min_ahead) < options.min_ahead) continue;
     const LaserScan scan = lidar.scan_at(pose, Time{});
     const auto returned = std::count_if(scan.ranges.begin(), scan.ranges.end(), [&](float r) {
@@ -211,6 +214,7 @@ std::string scenario_yaml(const ScenarioSpec& spec, const std::vector<PlacedSens
               ? std::string("carmen")
               : rel(spec.robot.trajectory))
       << "\n";
+    if (spec.robot.stamps_by_index) y << "  unordered_stamps: by_index\n";
   } else {
     y << "  waypoints: [";
     for (std::size_t i = 0; i < spec.robot.waypoints.size(); ++i) {

@@ -48,8 +48,12 @@ struct WorldSpec {
 struct RobotSpec {
   // The path: exactly one of the two. "trajectory: carmen" is the world's own log (the
   // reference trajectory the log was recorded on); a path names another corrected log.
-  std::filesystem::path trajectory;       // empty: waypoints
-  std::vector<Point2D> waypoints;         // at least two; turn on the spot, drive straight
+  std::filesystem::path trajectory;  // empty: waypoints
+  std::vector<Point2D> waypoints;    // at least two; turn on the spot, drive straight
+  // Trajectory logs whose FLASER stamps do not increase: `unordered_stamps: skip` (default)
+  // drops the poses out of order, `by_index` keeps every pose in file order (Örebro's
+  // corrected log: every stamp repeats). The path is driven in order either way.
+  bool stamps_by_index = false;
   double speed = 0.5;                     // m/s along waypoint legs
   double max_angular_rate = 1.0;          // rad/s turning on the spot
   std::optional<double> initial_heading;  // rad; default: facing waypoints[1]
