@@ -20,17 +20,16 @@ constexpr int kProbeRays = 72;     // every 5 deg: the wall distance and its dir
 constexpr double kNearWall = 0.5;  // m: a ray this short meets a wall beside the sensor
 
 double distance_to_path(const Point2D& p, const std::vector<Point2D>& path) {
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + 1 < path.size() || i == 0; ++i) {
-    const Point2D& a = path[i];
-    const Point2D& b = i + 1 < path.size() ? path[i + 1] : path[i];
+  double best = std::hypot(p.x - path.front().x, p.y - path.front().y);
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Point2D& a = path[i - 1];
+    const Point2D& b = path[i];
     const double dx = b.x - a.x;
     const double dy = b.y - a.y;
     const double len2 = dx * dx + dy * dy;
     const double t =
         len2 > 0.0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
     best = std::min(best, std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy)));
-    if (i + 1 >= path.size()) break;
   }
   return best;
 }
