@@ -12,6 +12,12 @@ target_link_libraries(sensor_placement_test PRIVATE sensornet_scenario_spec)
 target_compile_definitions(sensor_placement_test PRIVATE
   SENSORNET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
 
+# The binary: --generate writes a scenario that then runs (30 simulated s of the rooms
+# loop; how well its sensors lock is issue 13's measure, not this test's).
+add_test(NAME scenario.generate_then_run
+  COMMAND sh -c "set -e; d='${CMAKE_CURRENT_BINARY_DIR}/generated'; rm -rf \"$d\"; mkdir -p \"$d\"; '$<TARGET_FILE:sensornet-scenario>' '${PROJECT_SOURCE_DIR}/deploy/scenarios/rooms-loop.yaml' --generate \"$d/rooms.yaml\" --sensors 3 --seed 2; test \"$(grep -c 'id: g0' \"$d/rooms.yaml\")\" = 3; test ! -e \"$d/rooms.yaml.partial\"; '$<TARGET_FILE:sensornet-scenario>' \"$d/rooms.yaml\" --out \"$d/run\" --end-time 30 --quiet; test \"$(grep -c '^g0' \"$d/run/sensors.csv\")\" = 3")
+set_tests_properties(scenario.generate_then_run PROPERTIES TIMEOUT 120)
+
 # The runner: scenario (i) end to end in one process (robot FastSLAM, sensor mappers,
 # fusion core), accuracy and bit-identical reruns; the sensornet-scenario binary's outputs.
 sensornet_test(scenario_runner_test scenario_runner_test.cpp)

@@ -70,16 +70,22 @@ int main(int argc, char** argv) {
       const auto world = scenario::build_world(spec);
       const auto placed =
           scenario::place_sensors(world, scenario::robot_path(spec, world), placement);
-      const auto dir = generate.has_parent_path() ? generate.parent_path() : ".";
+      const std::filesystem::path dir = generate.has_parent_path() ? generate.parent_path() : ".";
+      const std::string text = scenario::scenario_yaml(spec, placed, placement, dir);
+      // What is written must load and pass the same checks as a hand-written file; it is
+      // written only then, whole (a temporary renamed into place).
+      scenario::validate_scenario(scenario::parse_scenario(text, generate.string(), dir), *world);
+      const std::filesystem::path partial = generate.string() + ".partial";
       {
-        std::ofstream f(generate);
-        f << scenario::scenario_yaml(spec, placed, placement, dir);
+        std::ofstream f(partial);
+        f << text;
         f.close();
-        if (!f) throw std::runtime_error(generate.string() + ": cannot write");
+        if (!f) {
+          std::filesystem::remove(partial);
+          throw std::runtime_error(generate.string() + ": cannot write");
+        }
       }
-      // What was written must load and pass the same checks as a hand-written file.
-      const scenario::ScenarioSpec again = scenario::load_scenario(generate);
-      scenario::validate_scenario(again, *world);
+      std::filesystem::rename(partial, generate);
       for (const auto& s : placed) {
         std::printf("%-14s %8.3f %8.3f %7.3f  %-6s %4.1f m from the path, %3.0f %% returns\n",
                     s.spec.id.c_str(), s.spec.pose.x, s.spec.pose.y, s.spec.pose.theta,
