@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <optional>
 
 #include "sensornet/app/logging.hpp"
@@ -17,6 +18,102 @@
 #include "sensornet/scenario/scenario_runner.hpp"
 #include "sensornet/scenario/sensor_placement.hpp"
 #include "sensornet/version.hpp"
+
+namespace {
+
+using namespace sensornet;
+
+// Exit codes: 2 for a bad scenario (the message names the file and key), 1 for any other
+// failure.
+int exit_code_of(const std::function<void()>& body) {
+  try {
+    body();
+    return 0;
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "sensornet-scenario: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::critical("{}", e.what());
+    return 1;
+  }
+}
+
+// --generate: a new scenario on spec's world and path, written only once it validates.
+void generate_scenario(const scenario::ScenarioSpec& spec, const std::filesystem::path& generate,
+                       const scenario::PlacementOptions& placement) {
+  const auto world = scenario::build_world(spec);
+  const auto placed = scenario::place_sensors(world, scenario::robot_path(spec, world), placement);
+  const std::filesystem::path dir = generate.has_parent_path() ? generate.parent_path() : ".";
+  const std::string text = scenario::scenario_yaml(spec, placed, placement, dir);
+  // What is written must load and pass the same checks as a hand-written file; it is
+  // written only then, whole (a temporary renamed into place).
+  scenario::validate_scenario(scenario::parse_scenario(text, generate.string(), dir), *world);
+  const std::filesystem::path partial = generate.string() + ".partial";
+  {
+    std::ofstream f(partial);
+    f << text;
+    f.close();
+    if (!f) {
+      std::filesystem::remove(partial);
+      throw std::runtime_error(generate.string() + ": cannot write");
+    }
+  }
+  std::filesystem::rename(partial, generate);
+  for (const auto& s : placed) {
+    std::printf("%-14s %8.3f %8.3f %7.3f  %-6s %4.1f m from the path, %3.0f %% returns\n",
+                s.spec.id.c_str(), s.spec.pose.x, s.spec.pose.y, s.spec.pose.theta, s.kind.c_str(),
+                s.path_distance, 100.0 * s.returns);
+  }
+  std::printf("wrote %s (%zu sensors, seed %llu)\n", generate.string().c_str(), placed.size(),
+              static_cast<unsigned long long>(placement.seed));
+}
+
+struct RunArgs {
+  std::filesystem::path out;
+  std::filesystem::path record;
+  bool quiet = false;
+};
+
+void run(const scenario::ScenarioSpec& spec, const RunArgs& args) {
+  scenario::RunnerOptions options;
+  options.record = args.record;
+  if (!args.quiet) {
+    options.progress = [](double f, const std::string& line) {
+      std::fprintf(stderr, "\r%5.1f %%  %s   ", 100.0 * f, line.c_str());
+    };
+  }
+  const scenario::ScenarioResult r = scenario::run_scenario(spec, options);
+  if (!args.quiet) std::fprintf(stderr, "\n");
+  scenario::write_scenario_outputs(args.out, spec, r);
+  std::printf("%-12s %-10s %10s %10s %9s %s\n", "sensor", "state", "error_mm", "heading_deg",
+              "locked_s", "");
+  for (const auto& s : r.sensors) {
+    std::printf("%-12s %-10s ", s.id.c_str(), std::string(to_string(s.state)).c_str());
+    if (s.estimate) {
+      std::printf("%10.1f %10.2f ", 1e3 * s.position_error, s.heading_error * 180.0 / M_PI);
+    } else {
+      std::printf("%10s %10s ", "-", "-");
+    }
+    if (s.locked_after_s) {
+      std::printf("%9.1f", *s.locked_after_s);
+    } else {
+      std::printf("%9s", "-");
+    }
+    if (s.baseline) {
+      std::printf("  (original method, point-to-point ICP from the guess: %.1f mm)",
+                  1e3 * s.baseline_position_error);
+    }
+    std::printf(" %s\n", s.last_rejection.c_str());
+  }
+  std::printf("wrote %s (%.1f s simulated in %.1f s)\n", args.out.string().c_str(), r.simulated_s,
+              r.wall_s);
+  if (!args.record.empty()) {
+    std::printf("recorded %llu messages to %s\n",
+                static_cast<unsigned long long>(r.recorded_messages), args.record.string().c_str());
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace sensornet;
@@ -55,96 +152,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(cli, argc, argv);
   app::setup_logging("sensornet-scenario", log_level);
 
-  scenario::ScenarioSpec spec;
-  try {
-    spec = scenario::load_scenario(
+  return exit_code_of([&] {
+    scenario::ScenarioSpec spec = scenario::load_scenario(
         file, generate.empty() ? scenario::SensorList::kRequired : scenario::SensorList::kOptional);
+    if (!generate.empty()) return generate_scenario(spec, generate, placement);
     if (end_time) spec.run.end_time_s = *end_time;
     if (against_world) spec.run.register_against_world = true;
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "sensornet-scenario: %s\n", e.what());
-    return 2;
-  }
-  if (!generate.empty()) {
-    try {
-      const auto world = scenario::build_world(spec);
-      const auto placed =
-          scenario::place_sensors(world, scenario::robot_path(spec, world), placement);
-      const std::filesystem::path dir = generate.has_parent_path() ? generate.parent_path() : ".";
-      const std::string text = scenario::scenario_yaml(spec, placed, placement, dir);
-      // What is written must load and pass the same checks as a hand-written file; it is
-      // written only then, whole (a temporary renamed into place).
-      scenario::validate_scenario(scenario::parse_scenario(text, generate.string(), dir), *world);
-      const std::filesystem::path partial = generate.string() + ".partial";
-      {
-        std::ofstream f(partial);
-        f << text;
-        f.close();
-        if (!f) {
-          std::filesystem::remove(partial);
-          throw std::runtime_error(generate.string() + ": cannot write");
-        }
-      }
-      std::filesystem::rename(partial, generate);
-      for (const auto& s : placed) {
-        std::printf("%-14s %8.3f %8.3f %7.3f  %-6s %4.1f m from the path, %3.0f %% returns\n",
-                    s.spec.id.c_str(), s.spec.pose.x, s.spec.pose.y, s.spec.pose.theta,
-                    s.kind.c_str(), s.path_distance, 100.0 * s.returns);
-      }
-      std::printf("wrote %s (%zu sensors, seed %llu)\n", generate.string().c_str(), placed.size(),
-                  static_cast<unsigned long long>(placement.seed));
-      return 0;
-    } catch (const config::ConfigError& e) {
-      std::fprintf(stderr, "sensornet-scenario: %s\n", e.what());
-      return 2;
-    } catch (const std::exception& e) {
-      spdlog::critical("{}", e.what());
-      return 1;
-    }
-  }
-  try {
-    scenario::RunnerOptions options;
-    options.record = record;
-    if (!quiet) {
-      options.progress = [](double f, const std::string& line) {
-        std::fprintf(stderr, "\r%5.1f %%  %s   ", 100.0 * f, line.c_str());
-      };
-    }
-    const scenario::ScenarioResult r = scenario::run_scenario(spec, options);
-    if (!quiet) std::fprintf(stderr, "\n");
-    scenario::write_scenario_outputs(out, spec, r);
-    std::printf("%-12s %-10s %10s %10s %9s %s\n", "sensor", "state", "error_mm", "heading_deg",
-                "locked_s", "");
-    for (const auto& s : r.sensors) {
-      std::printf("%-12s %-10s ", s.id.c_str(), std::string(to_string(s.state)).c_str());
-      if (s.estimate) {
-        std::printf("%10.1f %10.2f ", 1e3 * s.position_error, s.heading_error * 180.0 / M_PI);
-      } else {
-        std::printf("%10s %10s ", "-", "-");
-      }
-      if (s.locked_after_s) {
-        std::printf("%9.1f", *s.locked_after_s);
-      } else {
-        std::printf("%9s", "-");
-      }
-      if (s.baseline) {
-        std::printf("  (original method, point-to-point ICP from the guess: %.1f mm)",
-                    1e3 * s.baseline_position_error);
-      }
-      std::printf(" %s\n", s.last_rejection.c_str());
-    }
-    std::printf("wrote %s (%.1f s simulated in %.1f s)\n", out.string().c_str(), r.simulated_s,
-                r.wall_s);
-    if (!record.empty()) {
-      std::printf("recorded %llu messages to %s\n",
-                  static_cast<unsigned long long>(r.recorded_messages), record.string().c_str());
-    }
-    return 0;
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "sensornet-scenario: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    spdlog::critical("{}", e.what());
-    return 1;
-  }
+    run(spec, {out, record, quiet});
+  });
 }
