@@ -31,10 +31,15 @@ fusion:
       max_refinement_turn: 0.09    # rad
       min_overlap: 0.75      # fraction of local walls within overlap_distance of robot walls
       overlap_distance: 0.1  # m
+      max_unmapped: 0.1      # fraction of local walls in robot-map ground never observed: not mapped yet
+      max_contradiction: 0.1 # fraction of local walls in robot free ground, or of robot walls the sensor saw through
       max_rms: 0.06          # m: point-to-line RMS of the aligned walls
       min_degeneracy: 0.005  # smallest / largest eigenvalue of ICP's information (corridors ~0)
+      max_slide: 0.25        # m: along ICP's weakest direction the score stays within max_ambiguity this far
       max_position_sigma: 0.02   # m
       max_heading_sigma: 0.01    # rad
+  lock:                      # when registrations become a lock (and stop being one)
+    votes: 2                 # registrations in a row, against successive robot maps, that agree
   triggers:                  # when an unlocked sensor is tried again
     retry_period: 10.0       # s: at least this often
     motion_holdoff: 2.0      # s: motion in view (the robot passing) triggers at most this often

@@ -25,7 +25,7 @@ std::string exact(double v) {
 }  // namespace
 
 std::string estimates_csv(const fusion::FusionCore& core) {
-  std::string csv = "sensor_id,state,x,y,theta,fit_score,overlap\n";
+  std::string csv = "sensor_id,state,x,y,theta,fit_score,overlap,reason\n";
   for (const auto& [id, r] : core.sensors()) {
     csv += id + ',' + std::string(to_string(r.state)) + ',';
     if (r.has_estimate) {
@@ -34,7 +34,10 @@ std::string estimates_csv(const fusion::FusionCore& core) {
     } else {
       csv += ",,,";
     }
-    csv += exact(r.fit_score) + ',' + exact(r.overlap) + '\n';
+    csv += exact(r.fit_score) + ',' + exact(r.overlap) + ",\"";
+    // RFC 4180: the reason is quoted (it holds commas), its quotes doubled.
+    for (const char c : r.reason) csv += c == '"' ? std::string("\"\"") : std::string(1, c);
+    csv += "\"\n";
   }
   return csv;
 }

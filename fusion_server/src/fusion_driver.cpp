@@ -149,13 +149,13 @@ void FusionDriver::step(double now, const Time& stamp, FusionOutputs& out) {
     } else if (e.state == RegistrationState::kLocked) {
       spdlog::info(
           "{}: locked at ({:.3f}, {:.3f}, {:.2f} deg) score {:.2f} overlap {:.2f} "
-          "[{}; search {:.1f} ms, icp {:.1f} ms]",
+          "[{}: {}; search {:.1f} ms, icp {:.1f} ms]",
           e.sensor_id, e.pose.pose.x, e.pose.pose.y, e.pose.pose.theta * kDeg, e.fit_score,
-          e.overlap, to_string(r.last_trigger), 1e3 * r.last_result.search_seconds,
+          e.overlap, to_string(r.last_trigger), r.reason, 1e3 * r.last_result.search_seconds,
           1e3 * r.last_result.icp_seconds);
     } else {
       spdlog::info("{}: {}{}", e.sensor_id, to_string(e.state),
-                   r.attempts > 0 ? " (last try: " + r.last_result.detail + ")" : std::string());
+                   r.reason.empty() ? std::string() : " (" + r.reason + ")");
     }
     out.estimates.push_back(std::move(e));
   }

@@ -59,14 +59,18 @@ void read_registration(const ConfigNode& n, fusion::RegistrationOptions& o) {
   o.gate.max_refinement_turn = g.get("max_refinement_turn", o.gate.max_refinement_turn, positive);
   o.gate.min_overlap = g.get("min_overlap", o.gate.min_overlap, unit);
   o.gate.overlap_distance = g.get("overlap_distance", o.gate.overlap_distance, positive);
+  o.gate.max_unmapped = g.get("max_unmapped", o.gate.max_unmapped, unit);
+  o.gate.max_contradiction = g.get("max_contradiction", o.gate.max_contradiction, unit);
   o.gate.max_rms = g.get("max_rms", o.gate.max_rms, positive);
   o.gate.min_degeneracy = g.get("min_degeneracy", o.gate.min_degeneracy, unit);
+  o.gate.max_slide = g.get("max_slide", o.gate.max_slide, positive);
   o.gate.max_position_sigma = g.get("max_position_sigma", o.gate.max_position_sigma, positive);
   o.gate.max_heading_sigma = g.get("max_heading_sigma", o.gate.max_heading_sigma, positive);
 }
 
 void read_fusion(const ConfigNode& n, fusion::FusionOptions& o) {
   read_registration(n["registration"], o.registration);
+  o.lock_votes = n["lock"].get("votes", o.lock_votes, int_range(1, 100));
   const ConfigNode t = n["triggers"];
   o.retry_period = t.get("retry_period", o.retry_period, positive);
   o.motion_holdoff = t.get("motion_holdoff", o.motion_holdoff, non_negative);

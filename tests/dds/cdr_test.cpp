@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstring>
 #include <string>
 
@@ -84,9 +86,17 @@ TEST(CdrCodecErrors, RejectsAForeignEncapsulationAndBadEnums) {
   auto xcdr2 = bytes;
   xcdr2[1] = 0x07;  // D_CDR2_LE
   EXPECT_THROW((void)cdr::decode<SensorPoseEstimate>(xcdr2), cdr::DecodeError);
-  // state is the last 4 bytes.
+  // state's 4 bytes: where the encodings of two states differ.
+  SensorPoseEstimate other = fixture<SensorPoseEstimate>();
+  other.state = other.state == RegistrationState::kLocked ? RegistrationState::kSearching
+                                                          : RegistrationState::kLocked;
+  const auto other_bytes = cdr::encode(other);
+  ASSERT_EQ(other_bytes.size(), bytes.size());
+  const auto at = static_cast<std::size_t>(
+      std::mismatch(bytes.begin(), bytes.end(), other_bytes.begin()).first - bytes.begin());
+  ASSERT_LT(at + 4, bytes.size());
   const int32_t bad = 9;
-  std::memcpy(bytes.data() + bytes.size() - 4, &bad, 4);
+  std::memcpy(bytes.data() + (at / 4) * 4, &bad, 4);
   try {
     (void)cdr::decode<SensorPoseEstimate>(bytes);
     FAIL();

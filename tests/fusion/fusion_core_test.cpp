@@ -43,7 +43,7 @@ void feed_maps(FusionCore& core, const std::vector<Placed>& sensors, double t) {
     core.on_local_map(local_map(intel_world(), s.truth, seed++, 30, s.id), t);
 }
 
-TEST(FusionCore, SensorsLockAgainstTheRobotMapAndAreReportedOnce) {
+TEST(FusionCore, SensorsLockWhenRegistrationsAgainstSuccessiveMapsAgree) {
   FusionCore core;
   const auto sensors = four_sensors();
   feed_maps(core, sensors, 0.0);
@@ -54,36 +54,106 @@ TEST(FusionCore, SensorsLockAgainstTheRobotMapAndAreReportedOnce) {
   EXPECT_EQ(core.registrations(), 0U);
 
   core.on_robot_map(intel(), 2.0);
-  const auto changed = core.step(3.0);
+  const auto tried = core.step(3.0);
   EXPECT_EQ(core.registrations(), 4U);
-  int locked = 0;
+  EXPECT_EQ(tried.size(), 4U);  // each is searching now
+  int agreed_once = 0;
   for (const Placed& s : sensors) {
     const SensorRecord& r = core.sensors().at(s.id);
     EXPECT_EQ(r.last_trigger, Trigger::kFirst);
-    const RegistrationResult& x = r.last_result;
-    std::printf(
-        "%s: %s %s err %.1f mm score %.3f second %.3f overlap %.2f rms %.1f mm degeneracy "
-        "%.3f cov %.2g %.2g %.2g\n",
-        s.id.c_str(), std::string(to_string(r.state)).c_str(), x.detail.c_str(),
-        1e3 * position_error(x.pose, s.truth), x.search_score, x.second_score, x.overlap,
-        1e3 * x.rms, x.degeneracy, x.covariance[0], x.covariance[4], x.covariance[8]);
-    if (r.state != RegistrationState::kLocked) continue;
-    ++locked;
-    EXPECT_LE(position_error(r.estimate.pose, s.truth), 0.05) << s.id;
-    EXPECT_LE(std::abs(geometry::wrap_angle(r.estimate.pose.theta - s.truth.theta)), 1.0 * kDeg);
-    EXPECT_DOUBLE_EQ(*r.locked_at, 3.0);
+    EXPECT_EQ(r.state, RegistrationState::kSearching);  // one registration is not a lock
+    if (r.last_result.accepted) {
+      ++agreed_once;
+      EXPECT_EQ(r.reason, "1 of 2 registrations against successive robot maps agree");
+    }
   }
   // The gate sets aside the two corridor views (ambiguous along the corridor).
-  EXPECT_GE(locked, 2);
-  EXPECT_EQ(changed.size(), 4U);  // each changed state once
+  EXPECT_GE(agreed_once, 2);
   // Nothing new: nothing is tried again, nothing is re-reported.
   EXPECT_TRUE(core.step(4.0).empty());
   EXPECT_EQ(core.registrations(), 4U);
+
+  // A newer robot map, and the retry period passed: the second registration agrees.
+  core.on_robot_map(intel(), 13.0);
+  const auto changed = core.step(13.0);
+  int locked = 0;
+  for (const Placed& s : sensors) {
+    const SensorRecord& r = core.sensors().at(s.id);
+    const RegistrationResult& x = r.last_result;
+    std::printf("%s: %s (%s) err %.1f mm score %.3f second %.3f overlap %.2f unmapped %.2f\n",
+                s.id.c_str(), std::string(to_string(r.state)).c_str(), r.reason.c_str(),
+                1e3 * position_error(x.pose, s.truth), x.search_score, x.second_score, x.overlap,
+                x.unmapped);
+    if (r.state != RegistrationState::kLocked) continue;
+    ++locked;
+    EXPECT_EQ(r.reason, "2 registrations against successive robot maps agree");
+    EXPECT_LE(position_error(r.estimate.pose, s.truth), 0.05) << s.id;
+    EXPECT_LE(std::abs(geometry::wrap_angle(r.estimate.pose.theta - s.truth.theta)), 1.0 * kDeg);
+    EXPECT_DOUBLE_EQ(*r.locked_at, 13.0);
+  }
+  EXPECT_EQ(locked, agreed_once);
+  EXPECT_EQ(changed.size(), static_cast<std::size_t>(locked));
+}
+
+// The Intel map inside a larger grid whose added border is observed free floor (the
+// robot's map grew), everything in it moved by `shift`.
+OccupancyGrid grown_and_moved(double pad, const Point2D& shift) {
+  const OccupancyGrid& in = intel();
+  const auto p = static_cast<uint32_t>(std::lround(pad / in.resolution));
+  OccupancyGrid g = in;
+  g.width = in.width + 2 * p;
+  g.height = in.height + 2 * p;
+  g.origin.x = in.origin.x + shift.x - p * in.resolution;
+  g.origin.y = in.origin.y + shift.y - p * in.resolution;
+  g.data.assign(static_cast<std::size_t>(g.width) * g.height, 0);
+  for (uint32_t y = 0; y < in.height; ++y)
+    for (uint32_t x = 0; x < in.width; ++x)
+      g.data[static_cast<std::size_t>(y + p) * g.width + x + p] = in.data[y * in.width + x];
+  return g;
+}
+
+TEST(FusionCore, ALockIsWithdrawnWhenTheGrownMapPutsTheSensorElsewhere) {
+  FusionCore core;
+  const auto sensors = four_sensors();
+  feed_maps(core, sensors, 0.0);
+  core.on_robot_map(intel(), 1.0);
+  core.step(1.0);
+  core.on_robot_map(intel(), 11.0);
+  core.step(11.0);
+  std::vector<Placed> locked;
+  for (const Placed& s : sensors)
+    if (core.sensors().at(s.id).state == RegistrationState::kLocked) locked.push_back(s);
+  ASSERT_GE(locked.size(), 2U);
+  // The robot's map grows, and everything in it now lies 3 m further east: each lock is
+  // checked over the whole map, and a place 3 m from it wins.
+  core.on_robot_map(grown_and_moved(2.0, {3.0, 0.0}), 12.0);
+  const auto withdrawn = core.step(12.0);
+  EXPECT_EQ(withdrawn.size(), locked.size());
+  for (const Placed& s : locked) {
+    const SensorRecord& r = core.sensors().at(s.id);
+    EXPECT_EQ(r.last_trigger, Trigger::kVerify);
+    EXPECT_EQ(r.state, RegistrationState::kSearching);
+    EXPECT_EQ(r.unlocks, 1U);
+    EXPECT_EQ(r.reason.rfind("lock withdrawn: a registration against the grown map puts it 3", 0),
+              0U)
+        << r.reason;
+  }
+  EXPECT_EQ(core.global_map(12.0)->data.size(), grown_and_moved(2.0, {3.0, 0.0}).data.size());
+  // The next grown map agrees with the new place: locked there.
+  core.on_robot_map(grown_and_moved(4.0, {3.0, 0.0}), 13.0);
+  core.step(13.0);
+  for (const Placed& s : locked) {
+    const SensorRecord& r = core.sensors().at(s.id);
+    EXPECT_EQ(r.state, RegistrationState::kLocked) << s.id << ": " << r.reason;
+    const Pose2D moved{s.truth.x + 3.0, s.truth.y, s.truth.theta};
+    EXPECT_LE(position_error(r.estimate.pose, moved), 0.05) << s.id;
+  }
 }
 
 TEST(FusionCore, AtTheEndLockedSensorsAreRefinedOnTheFinalRobotMap) {
   FusionOptions o;
   o.refine_period = 0.0;  // no periodic refinement: only refine_locked() follows the map
+  o.lock_votes = 1;       // locks at once (agreement is the test above)
   FusionCore core(o);
   const auto sensors = four_sensors();
   feed_maps(core, sensors, 0.0);
@@ -118,6 +188,7 @@ TEST(FusionCore, TriggersFireOnMotionOnGrowthAndPeriodically) {
   FusionOptions o;
   o.retry_period = 100.0;
   o.refine_period = 0.0;
+  o.lock_votes = 1;
   FusionCore core(o);
   const Pose2D truth = trajectory_poses(8)[3];
   core.on_local_map(local_map(intel_world(), truth, 4, 30, "s"), 0.0);
@@ -163,6 +234,7 @@ TEST(FusionCore, AMovedSensorIsDetectedAndPlacedAgain) {
   FusionOptions o;
   o.fit_check_period = 0.0;
   o.refine_period = 0.0;
+  o.lock_votes = 1;
   FusionCore core(o);
   core.on_robot_map(intel(), 0.0);
   const std::vector<Pose2D> poses = trajectory_poses(10);
@@ -199,7 +271,9 @@ TEST(FusionCore, StateSurvivesARestartThroughTheStateDirectory) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("sensornet-fusion-state-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
-  FusionCore core;
+  FusionOptions o;
+  o.lock_votes = 1;
+  FusionCore core(o);
   core.set_guess("s3", {1.0, 2.0, 0.5});
   feed_maps(core, four_sensors(), 0.0);
   core.on_robot_map(intel(), 0.0);
@@ -217,15 +291,20 @@ TEST(FusionCore, StateSurvivesARestartThroughTheStateDirectory) {
     ASSERT_TRUE(loaded[i].map);
     EXPECT_EQ(loaded[i].map->data, original[i].map->data);
   }
-  FusionCore resumed;
+  FusionCore resumed(o);
   resumed.restore(loaded, 10.0);
   resumed.on_robot_map(intel(), 10.0);
   const auto published = resumed.step(10.0);
   EXPECT_EQ(published.size(), 4U);  // every restored sensor is announced at once
-  // Locked ones are not searched again; the others are.
-  std::size_t unlocked = 0;
-  for (const auto& p : loaded) unlocked += p.state != RegistrationState::kLocked;
-  EXPECT_EQ(resumed.registrations(), unlocked);
+  // Every one is registered on the first robot map: the locked ones to verify their lock
+  // (which holds), the others to search.
+  EXPECT_EQ(resumed.registrations(), loaded.size());
+  for (const auto& p : loaded) {
+    if (p.state != RegistrationState::kLocked) continue;
+    const SensorRecord& r = resumed.sensors().at(p.id);
+    EXPECT_EQ(r.last_trigger, Trigger::kVerify);
+    EXPECT_EQ(r.state, RegistrationState::kLocked) << r.reason;
+  }
   EXPECT_EQ(resumed.global_map(10.0)->data, core.global_map(10.0)->data);
   std::filesystem::remove_all(dir);
 }
@@ -249,7 +328,9 @@ TEST(FusionCore, ADamagedStateFileIsNamed) {
 }
 
 TEST(FusionCore, TheGlobalMapHoldsTheLockedSensorsMaps) {
-  FusionCore core;
+  FusionOptions o;
+  o.lock_votes = 1;
+  FusionCore core(o);
   feed_maps(core, four_sensors(), 0.0);
   EXPECT_FALSE(core.global_map(0.0));
   core.on_robot_map(intel(), 0.0);

@@ -69,6 +69,7 @@ std::string first_difference(const fs::path& a, const fs::path& b) {
 
 struct EstimateRow {
   std::string state;
+  std::string reason;
   Pose2D pose;
   bool has_pose = false;
 };
@@ -78,15 +79,20 @@ std::map<std::string, EstimateRow> read_estimates(const fs::path& csv) {
   std::istringstream in(testing::read_bytes(csv));
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "sensor_id,state,x,y,theta,fit_score,overlap");
+  EXPECT_EQ(line, "sensor_id,state,x,y,theta,fit_score,overlap,reason");
   while (std::getline(in, line)) {
+    // Seven plain fields, then the quoted reason (which may hold commas).
     std::vector<std::string> f;
     std::stringstream ls(line);
-    for (std::string v; std::getline(ls, v, ',');) f.push_back(v);
+    for (std::string v; f.size() < 7 && std::getline(ls, v, ',');) f.push_back(v);
+    std::string reason;
+    std::getline(ls, reason);
     EXPECT_EQ(f.size(), 7U) << line;
     if (f.size() != 7) continue;
+    EXPECT_TRUE(reason.size() >= 2 && reason.front() == '"' && reason.back() == '"') << line;
     EstimateRow r;
     r.state = f[1];
+    r.reason = reason.size() >= 2 ? reason.substr(1, reason.size() - 2) : reason;
     r.has_pose = !f[2].empty();
     if (r.has_pose)
       r.pose = {std::strtod(f[2].c_str(), nullptr), std::strtod(f[3].c_str(), nullptr),
@@ -113,6 +119,9 @@ TEST(FusionServerOffline, LocksEverySensorAtItsTruePose) {
     ASSERT_EQ(rows.count(s.id), 1U) << s.id;
     const EstimateRow& r = rows.at(s.id);
     ASSERT_EQ(r.state, "locked") << s.id;
+    // Why, in words: the agreement that made the lock (or a check of it since).
+    EXPECT_NE(r.reason.find("registrations against successive robot maps agree"), std::string::npos)
+        << s.id << ": " << r.reason;
     const double error = std::hypot(r.pose.x - s.pose.x, r.pose.y - s.pose.y);
     const double heading = std::abs(std::remainder(r.pose.theta - s.pose.theta, 2.0 * M_PI));
     std::printf("%s: %.1f mm, %.3f deg off\n", s.id.c_str(), 1e3 * error, heading / kDeg);

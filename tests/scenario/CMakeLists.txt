@@ -18,6 +18,24 @@ add_test(NAME scenario.generate_then_run
   COMMAND sh -c "set -e; d='${CMAKE_CURRENT_BINARY_DIR}/generated'; rm -rf \"$d\"; mkdir -p \"$d\"; '$<TARGET_FILE:sensornet-scenario>' '${PROJECT_SOURCE_DIR}/deploy/scenarios/rooms-loop.yaml' --generate \"$d/rooms.yaml\" --sensors 3 --seed 2; test \"$(grep -c 'id: g0' \"$d/rooms.yaml\")\" = 3; test ! -e \"$d/rooms.yaml.partial\"; '$<TARGET_FILE:sensornet-scenario>' \"$d/rooms.yaml\" --out \"$d/run\" --end-time 30 --quiet; test \"$(grep -c '^g0' \"$d/run/sensors.csv\")\" = 3")
 set_tests_properties(scenario.generate_then_run PROPERTIES TIMEOUT 120)
 
+# Issue 13's hard rule on generated scenarios where fusion's old acceptance locked sensors
+# in the wrong place (docs/benchmarks.md): Freiburg 101 seed 2 (two, 28.9 m and 9.3 m
+# off) and Örebro seed 2 (one, 10.5 m off) now end with none wrong.
+foreach(case "freiburg-101;12;2;7" "orebro;10;2;6")
+  list(GET case 0 template)
+  list(GET case 1 sensors)
+  list(GET case 2 seed)
+  list(GET case 3 min_locked)
+  add_test(NAME scenario.generated_${template}_s${seed}_locks_nothing_wrong
+    COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:sensornet-scenario>
+            -DTEMPLATE=${PROJECT_SOURCE_DIR}/deploy/scenarios/templates/${template}.yaml
+            -DSENSORS=${sensors} -DSEED=${seed} -DMIN_LOCKED=${min_locked}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated-${template}-s${seed}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_generated.cmake)
+  set_tests_properties(scenario.generated_${template}_s${seed}_locks_nothing_wrong
+    PROPERTIES TIMEOUT 600)
+endforeach()
+
 # The runner: scenario (i) end to end in one process (robot FastSLAM, sensor mappers,
 # fusion core), accuracy and bit-identical reruns; the sensornet-scenario binary's outputs.
 sensornet_test(scenario_runner_test scenario_runner_test.cpp)

@@ -67,7 +67,7 @@ SENSORNET_CDR_FIELDS(Trajectory, io("header", m.header); io("robot_id", m.robot_
                      io("poses", m.poses);)
 SENSORNET_CDR_FIELDS(SensorPoseEstimate, io("header", m.header); io("sensor_id", m.sensor_id);
                      io("pose", m.pose); io("fit_score", m.fit_score); io("overlap", m.overlap);
-                     io("state", m.state);)
+                     io("state", m.state); io("reason", m.reason);)
 SENSORNET_CDR_FIELDS(Counter, io("name", m.name); io("value", m.value);)
 SENSORNET_CDR_FIELDS(NodeStatus, io("header", m.header); io("node_id", m.node_id);
                      io("role", m.role); io("version", m.version); io("vendor", m.vendor);

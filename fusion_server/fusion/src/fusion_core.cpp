@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "sensornet/geometry/pose2d.hpp"
@@ -50,6 +51,7 @@ std::string_view to_string(Trigger trigger) {
     case Trigger::kCoverage: return "coverage";
     case Trigger::kGrowth: return "growth";
     case Trigger::kPeriodic: return "periodic";
+    case Trigger::kVerify: return "verify";
     case Trigger::kRefine: return "refine";
   }
   return "unknown";
@@ -67,6 +69,7 @@ void FusionOptions::validate() const {
   require(min_map_growth > 0.0, "min_map_growth", "must be > 0");
   require(min_guess_coverage > 0.0 && min_guess_coverage <= 1.0, "min_guess_coverage",
           "must be in (0, 1]");
+  require(lock_votes >= 1, "lock_votes", "must be >= 1");
   require(refine_period >= 0.0, "refine_period", "must be >= 0");
   require(refine_window_xy > 0.0, "refine_window_xy", "must be > 0");
   require(refine_window_theta > 0.0, "refine_window_theta", "must be > 0");
@@ -173,6 +176,14 @@ void FusionCore::check_fit(SensorRecord& s, const LaserScan& scan, double t) {
   if (++s.failed_fits < options_.displaced_checks) return;
   // Moved: set its published map aside and start a fresh one from the next scans.
   s.state = RegistrationState::kDisplaced;
+  {
+    std::ostringstream why;
+    why << options_.displaced_checks << " scan checks in a row: " << s.last_fit
+        << " of the returns fit the robot map at the lock (< " << options_.displaced_fit << ")";
+    s.reason = why.str();
+  }
+  s.candidate.reset();
+  s.candidate_votes = 0;
   ++s.displacements;
   s.failed_fits = 0;
   const OccupancyGrid* basis = s.local_map ? &*s.local_map : nullptr;
@@ -196,6 +207,10 @@ Trigger FusionCore::due(const SensorRecord& s, double t) const {
       robot_version_ != s.attempt_robot_version || map_version != s.attempt_map_version;
   if (!news) return Trigger::kNone;
   if (s.state == RegistrationState::kLocked) {
+    if (robot_known_cells_ > s.verify_known_cells &&
+        static_cast<double>(robot_known_cells_) >=
+            (1.0 + options_.min_map_growth) * static_cast<double>(s.verify_known_cells))
+      return Trigger::kVerify;
     if (options_.refine_period > 0.0 && s.last_attempt &&
         t - *s.last_attempt >= options_.refine_period)
       return Trigger::kRefine;
@@ -244,14 +259,87 @@ void FusionCore::attempt(SensorRecord& s, Trigger trigger, double t) {
   s.attempt_map_version = s.rebuilt ? s.rebuilt_version : s.local_map_version;
   s.attempt_known_cells = robot_known_cells_;
   s.motion_since_attempt = false;
+  if (trigger == Trigger::kRefine) {
+    // A narrow window only follows the lock as the robot map improves: it cannot see a
+    // better place elsewhere, so it neither votes nor withdraws the lock.
+    if (!r.accepted) return;
+    ++s.accepted;
+    const bool moved = s.estimate.pose != r.pose;
+    s.estimate.pose = r.pose;
+    s.estimate.covariance = r.covariance;
+    s.fit_score = r.search_score;
+    s.overlap = r.overlap;
+    s.failed_fits = 0;
+    s.candidate = r.pose;
+    if (moved) changed_.push_back(s.id);
+    return;
+  }
+  s.verify_known_cells = robot_known_cells_;
+  vote(s, r, t);
+}
+
+bool FusionCore::same_solution(const Pose2D& a, const Pose2D& b) const {
+  // The global search's own test of distinct solutions: closer than both is the same one.
+  const registration::GlobalSearchOptions& o = options_.registration.search;
+  return std::hypot(a.x - b.x, a.y - b.y) < o.second_min_distance &&
+         std::abs(geometry::wrap_angle(a.theta - b.theta)) < o.second_min_angle;
+}
+
+void FusionCore::vote(SensorRecord& s, const RegistrationResult& r, double t) {
+  bool withdrawn = false;
+  auto unlock = [&](const std::string& why) {
+    withdrawn = true;
+    s.state = RegistrationState::kSearching;
+    ++s.unlocks;
+    s.reason = "lock withdrawn: " + why;
+    changed_.push_back(s.id);
+  };
+  if (s.state == RegistrationState::kUnregistered) {
+    s.state = RegistrationState::kSearching;
+    changed_.push_back(s.id);
+  }
   if (!r.accepted) {
-    if (s.state == RegistrationState::kUnregistered) {
-      s.state = RegistrationState::kSearching;
-      changed_.push_back(s.id);
+    // A second solution nearly as good as the best: the map does not single one place
+    // out. A lock whose place is still the best stands (it keeps winning; the grown map
+    // has come to hold a look-alike); one whose place is not the best any more falls,
+    // and an unlocked sensor's agreement so far counts for nothing.
+    if (r.reason == RejectReason::kAmbiguous) {
+      const bool lock_still_best = s.state == RegistrationState::kLocked && s.candidate &&
+                                   same_solution(*s.candidate, r.search_pose);
+      if (!lock_still_best) s.candidate_votes = 0;
+      if (s.state == RegistrationState::kLocked && !lock_still_best) {
+        unlock("the grown map's best solution is elsewhere, and ambiguous (" + r.detail + ")");
+        return;
+      }
     }
+    if (s.state != RegistrationState::kLocked) s.reason = "last try: " + r.detail;
     return;
   }
   ++s.accepted;
+  std::ostringstream where;
+  if (s.candidate && same_solution(*s.candidate, r.pose)) {
+    if (robot_version_ != s.candidate_robot_version) ++s.candidate_votes;
+  } else {
+    if (s.state == RegistrationState::kLocked && s.candidate) {
+      where << "a registration against the grown map puts it "
+            << std::hypot(r.pose.x - s.candidate->x, r.pose.y - s.candidate->y) << " m and "
+            << std::abs(geometry::wrap_angle(r.pose.theta - s.candidate->theta)) * 180.0 / M_PI
+            << " deg from the lock";
+      unlock(where.str());
+    }
+    s.candidate_votes = 1;
+  }
+  s.candidate = r.pose;
+  s.candidate_robot_version = robot_version_;
+  if (s.state != RegistrationState::kLocked && s.candidate_votes < options_.lock_votes) {
+    if (!withdrawn) {
+      std::ostringstream why;
+      why << s.candidate_votes << " of " << options_.lock_votes
+          << " registrations against successive robot maps agree";
+      s.reason = why.str();
+    }
+    return;
+  }
   const bool moved = !s.has_estimate || s.estimate.pose != r.pose;
   s.has_estimate = true;
   s.estimate.pose = r.pose;
@@ -262,6 +350,9 @@ void FusionCore::attempt(SensorRecord& s, Trigger trigger, double t) {
   if (s.state != RegistrationState::kLocked) {
     s.state = RegistrationState::kLocked;
     if (!s.locked_at) s.locked_at = t;
+    std::ostringstream why;
+    why << s.candidate_votes << " registrations against successive robot maps agree";
+    s.reason = why.str();
     changed_.push_back(s.id);
   } else if (moved) {
     changed_.push_back(s.id);
@@ -304,6 +395,7 @@ SensorPoseEstimate FusionCore::estimate_of(const SensorRecord& s, double t) cons
   }
   e.fit_score = s.fit_score;
   e.overlap = s.overlap;
+  e.reason = s.reason;
   return e;
 }
 
@@ -356,7 +448,13 @@ void FusionCore::restore(const std::vector<Persisted>& sensors, double t) {
     }
     // A displaced sensor that was never re-placed starts its search over.
     if (s.state == RegistrationState::kDisplaced) s.state = RegistrationState::kSearching;
-    if (s.state == RegistrationState::kLocked) s.last_attempt = t;
+    if (s.state == RegistrationState::kLocked) {
+      // Resumed as it was; the first robot map verifies it like any lock.
+      s.last_attempt = t;
+      s.candidate = s.estimate.pose;
+      s.candidate_votes = options_.lock_votes;
+      s.reason = "resumed from the saved state";
+    }
     changed_.push_back(p.id);
   }
 }

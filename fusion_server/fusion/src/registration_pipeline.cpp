@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "sensornet/geometry/pose2d.hpp"
+#include "sensornet/registration/score_profile.hpp"
 #ifdef SENSORNET_HAVE_PCL
 #include "sensornet/registration/pcl_icp.hpp"
 #endif
@@ -64,9 +65,12 @@ std::string_view to_string(RejectReason reason) {
     case RejectReason::kLowScore: return "low match score";
     case RejectReason::kAmbiguous: return "ambiguous";
     case RejectReason::kIcpFailed: return "icp disagrees";
+    case RejectReason::kUnmapped: return "surroundings unmapped";
+    case RejectReason::kContradicted: return "contradicts the robot map";
     case RejectReason::kLowOverlap: return "low overlap";
     case RejectReason::kHighRms: return "poor fit";
     case RejectReason::kDegenerate: return "degenerate";
+    case RejectReason::kSlides: return "slides";
     case RejectReason::kUncertain: return "uncertain";
   }
   return "unknown";
@@ -81,8 +85,12 @@ void QualityThresholds::validate() const {
   require(max_refinement_turn > 0.0, o, "max_refinement_turn", "must be > 0");
   require(min_overlap >= 0.0 && min_overlap <= 1.0, o, "min_overlap", "must be in [0, 1]");
   require(overlap_distance > 0.0, o, "overlap_distance", "must be > 0");
+  require(max_unmapped >= 0.0 && max_unmapped <= 1.0, o, "max_unmapped", "must be in [0, 1]");
+  require(max_contradiction >= 0.0 && max_contradiction <= 1.0, o, "max_contradiction",
+          "must be in [0, 1]");
   require(max_rms > 0.0, o, "max_rms", "must be > 0");
   require(min_degeneracy >= 0.0 && min_degeneracy <= 1.0, o, "min_degeneracy", "must be in [0, 1]");
+  require(max_slide > 0.0 && std::isfinite(max_slide), o, "max_slide", "must be > 0");
   require(max_position_sigma > 0.0, o, "max_position_sigma", "must be > 0");
   require(max_heading_sigma > 0.0, o, "max_heading_sigma", "must be > 0");
 }
@@ -105,6 +113,7 @@ Registrar::Registrar(const OccupancyGrid& robot_map, const RegistrationOptions& 
     : built_(Clock::now()),
       options_((options.validate(), options)),
       searcher_(robot_map, options.search),
+      robot_map_(robot_map),
       robot_points_(surface_points(robot_map, options.search.occupied_threshold)),
       robot_index_(robot_points_, std::max(robot_map.resolution, 0.05)),
       field_(options.refine_on_field ? LikelihoodField(robot_points_, options.field)
@@ -159,18 +168,20 @@ RegistrationResult Registrar::register_map_in(
     const std::vector<Point2D>* icp_points) const {
   const int occupied = options_.search.occupied_threshold;
   return register_impl(registration::occupied_points(local_map, occupied),
-                       icp_points ? *icp_points : surface_points(local_map, occupied), window);
+                       icp_points ? *icp_points : surface_points(local_map, occupied), window,
+                       &local_map);
 }
 
 RegistrationResult Registrar::register_points(
     const std::vector<Point2D>& points,
     const std::optional<registration::SearchWindow>& window) const {
-  return register_impl(points, points, window);
+  return register_impl(points, points, window, nullptr);
 }
 
-RegistrationResult Registrar::register_impl(
-    const std::vector<Point2D>& points, const std::vector<Point2D>& icp_points,
-    const std::optional<registration::SearchWindow>& window) const {
+RegistrationResult Registrar::register_impl(const std::vector<Point2D>& points,
+                                            const std::vector<Point2D>& icp_points,
+                                            const std::optional<registration::SearchWindow>& window,
+                                            const OccupancyGrid* local_map) const {
   const QualityThresholds& gate = options_.gate;
   RegistrationResult r;
   r.points = points.size();
@@ -239,6 +250,7 @@ RegistrationResult Registrar::register_impl(
         registration::icp_point_to_line(icp_points, target, icp.pose, one);
     icp.covariance = at.covariance;
     icp.degeneracy = at.degeneracy;
+    icp.normal_matrix = at.normal_matrix;
     icp.rms_error = at.rms_error;
 #endif
   }
@@ -280,6 +292,20 @@ RegistrationResult Registrar::register_impl(
   r.overlap = icp_points.empty()
                   ? 0.0
                   : static_cast<double>(on_walls) / static_cast<double>(icp_points.size());
+  measure_consistency(r, icp_points, target, local_map);
+  if (r.unmapped > gate.max_unmapped) {
+    return reject(r, RejectReason::kUnmapped,
+                  figure("walls in unmapped ground", r.unmapped, ">", gate.max_unmapped));
+  }
+  if (r.walls_in_free > gate.max_contradiction) {
+    return reject(
+        r, RejectReason::kContradicted,
+        figure("walls in robot free ground", r.walls_in_free, ">", gate.max_contradiction));
+  }
+  if (r.seen_through > gate.max_contradiction) {
+    return reject(r, RejectReason::kContradicted,
+                  figure("robot walls seen through", r.seen_through, ">", gate.max_contradiction));
+  }
   if (r.overlap < gate.min_overlap) {
     return reject(r, RejectReason::kLowOverlap,
                   figure("overlap", r.overlap, "<", gate.min_overlap));
@@ -290,6 +316,17 @@ RegistrationResult Registrar::register_impl(
   if (r.degeneracy < gate.min_degeneracy) {
     return reject(r, RejectReason::kDegenerate,
                   figure("degeneracy", r.degeneracy, "<", gate.min_degeneracy));
+  }
+  const Point2D weakest = registration::weakest_translation(icp.normal_matrix);
+  r.slide = registration::ambiguous_extent(
+      registration::score_profile(searcher_.fine(), points, r.pose, weakest,
+                                  options_.search.second_min_distance),
+      gate.max_ambiguity);
+  if (r.slide > gate.max_slide) {
+    std::ostringstream out;
+    out << "slides: the score stays >= " << gate.max_ambiguity << " of the best " << r.slide
+        << " m along (" << weakest.x << ", " << weakest.y << ") (> " << gate.max_slide << ")";
+    return reject(r, RejectReason::kSlides, out.str());
   }
   const Eigen::Matrix2d xy{{r.covariance[0], r.covariance[1]}, {r.covariance[3], r.covariance[4]}};
   const double position_sigma =
@@ -306,6 +343,66 @@ RegistrationResult Registrar::register_impl(
   r.accepted = true;
   r.reason = RejectReason::kNone;
   return r;
+}
+
+void Registrar::measure_consistency(RegistrationResult& r, const std::vector<Point2D>& icp_points,
+                                    const std::vector<Point2D>& target,
+                                    const OccupancyGrid* local_map) const {
+  const QualityThresholds& gate = options_.gate;
+  constexpr int kFree = 25;  // surface_points' free threshold
+  const double inv = 1.0 / robot_map_.resolution;
+  std::size_t unmapped = 0, in_free = 0;
+  for (const Point2D& p : icp_points) {
+    const Point2D w = geometry::transform(r.pose, p);
+    if (robot_index_.nearest(w, gate.overlap_distance)) continue;
+    const long x = static_cast<long>(std::floor((w.x - robot_map_.origin.x) * inv));
+    const long y = static_cast<long>(std::floor((w.y - robot_map_.origin.y) * inv));
+    const bool inside = x >= 0 && y >= 0 && x < static_cast<long>(robot_map_.width) &&
+                        y < static_cast<long>(robot_map_.height);
+    const int v = inside ? robot_map_.data[static_cast<std::size_t>(y) * robot_map_.width +
+                                           static_cast<std::size_t>(x)]
+                         : -1;
+    if (v < 0) {
+      ++unmapped;
+    } else if (v <= kFree) {
+      ++in_free;
+    }
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(icp_points.size(), 1));
+  r.unmapped = static_cast<double>(unmapped) / n;
+  r.walls_in_free = static_cast<double>(in_free) / n;
+
+  // Robot walls near the match, in the local map's cells: a wall where the sensor saw open
+  // ground all around (no sensor wall within overlap_distance) is one it looked through.
+  r.seen_through = 0.0;
+  if (local_map == nullptr || !(local_map->resolution > 0.0)) return;
+  const OccupancyGrid& g = *local_map;
+  const long w = g.width, h = g.height;
+  if (g.data.size() != static_cast<std::size_t>(w * h)) return;
+  const long reach = static_cast<long>(std::ceil(gate.overlap_distance / g.resolution));
+  const Pose2D grid_T_world =
+      geometry::compose(geometry::inverse(g.origin), geometry::inverse(r.pose));
+  const double ginv = 1.0 / g.resolution;
+  auto value = [&](long x, long y) {
+    return x < 0 || y < 0 || x >= w || y >= h ? -1 : g.data[static_cast<std::size_t>(y * w + x)];
+  };
+  std::size_t judged = 0, through = 0;
+  for (const Point2D& p : target) {
+    const Point2D q = geometry::transform(grid_T_world, p);
+    const long cx = static_cast<long>(std::floor(q.x * ginv));
+    const long cy = static_cast<long>(std::floor(q.y * ginv));
+    if (value(cx, cy) < 0) continue;
+    ++judged;
+    bool open = true;
+    for (long dy = -reach; dy <= reach && open; ++dy) {
+      for (long dx = -reach; dx <= reach && open; ++dx) {
+        const int v = value(cx + dx, cy + dy);
+        open = v >= 0 && v <= kFree;
+      }
+    }
+    through += open;
+  }
+  if (judged > 0) r.seen_through = static_cast<double>(through) / static_cast<double>(judged);
 }
 
 }  // namespace sensornet::fusion

@@ -141,6 +141,8 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
   double next_registration = start + spec.run.registration_period_s;
   double next_progress = 0.0;
   std::map<std::string, uint64_t> attempts_seen;
+  std::map<std::string, Pose2D> truth_of;
+  for (const FixedSensor& f : sensors) truth_of[f.spec.id] = f.spec.pose;
 
   // Odometry at a scan's stamp: scans wait for the odometry event after them, then the
   // pose is interpolated between the two events around the stamp.
@@ -174,6 +176,14 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
       uint64_t& seen = attempts_seen[id];
       if (r.attempts == seen) continue;
       seen = r.attempts;
+      AttemptRecord a;
+      a.t = t - start;
+      a.sensor = id;
+      a.trigger = std::string(fusion::to_string(r.last_trigger));
+      a.state_after = std::string(to_string(r.state));
+      a.result = r.last_result;
+      a.truth = truth_of.at(id);
+      result.attempts.push_back(std::move(a));
       result.search_ms.push_back(1e3 * r.last_result.search_seconds);
       result.icp_ms.push_back(1e3 * r.last_result.icp_seconds);
       result.registration_ms.push_back(1e3 *
@@ -291,6 +301,8 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
       o.baseline_heading_error = std::abs(geometry::wrap_angle(b.pose.theta - o.truth.theta));
     }
     if (!r.last_result.accepted) o.last_rejection = r.last_result.detail;
+    o.reason = r.reason;
+    o.unlocks = r.unlocks;
     result.sensors.push_back(std::move(o));
   }
   result.wall_s = since(wall_start);
@@ -341,6 +353,39 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
       traj << p.stamp.seconds() << ' ' << p.pose.x << ' ' << p.pose.y << ' ' << p.pose.theta
            << '\n';
   }
+  {
+    std::ofstream log(dir / "registrations.jsonl");
+    for (const AttemptRecord& a : result.attempts) {
+      const fusion::RegistrationResult& r = a.result;
+      auto error = [&](const Pose2D& p) {
+        return nlohmann::json{
+            std::hypot(p.x - a.truth.x, p.y - a.truth.y),
+            std::abs(geometry::wrap_angle(p.theta - a.truth.theta)) * 180.0 / M_PI};
+      };
+      log << nlohmann::json{{"t", a.t},
+                            {"sensor", a.sensor},
+                            {"trigger", a.trigger},
+                            {"state", a.state_after},
+                            {"accepted", r.accepted},
+                            {"reason", std::string(fusion::to_string(r.reason))},
+                            {"detail", r.detail},
+                            {"pose", pose_json(r.pose)},
+                            {"error_m_deg", error(r.pose)},
+                            {"search_error_m_deg", error(r.search_pose)},
+                            {"search_score", r.search_score},
+                            {"second_score", r.second_score},
+                            {"overlap", r.overlap},
+                            {"unmapped", r.unmapped},
+                            {"walls_in_free", r.walls_in_free},
+                            {"seen_through", r.seen_through},
+                            {"rms_m", r.rms},
+                            {"degeneracy", r.degeneracy},
+                            {"slide_m", r.slide},
+                            {"points", r.points}}
+                 .dump()
+          << '\n';
+    }
+  }
   std::map<std::string, fusion::SensorRecord> drawn;
   for (const SensorOutcome& s : result.sensors) {
     if (!s.estimate) continue;
@@ -360,7 +405,9 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
     nlohmann::json j = {{"id", s.id},
                         {"state", std::string(to_string(s.state))},
                         {"truth", pose_json(s.truth)},
-                        {"attempts", s.attempts}};
+                        {"attempts", s.attempts},
+                        {"reason", s.reason},
+                        {"unlocks", s.unlocks}};
     if (s.guess) j["guess"] = pose_json(*s.guess);
     if (s.estimate) {
       j["estimate"] = pose_json(*s.estimate);

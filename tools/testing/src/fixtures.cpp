@@ -109,9 +109,13 @@ Trajectory make_fixture<Trajectory>(const std::string& key, const FixtureOptions
 template <>
 SensorPoseEstimate make_fixture<SensorPoseEstimate>(const std::string& key, const FixtureOptions&) {
   Generator g(key + "/estimate");
-  SensorPoseEstimate e{header(g, "map"), key,
-                       pose_cov(g),      g.uniform(0, 1),
-                       g.uniform(0, 1),  static_cast<RegistrationState>(g.below(4))};
+  SensorPoseEstimate e{header(g, "map"),
+                       key,
+                       pose_cov(g),
+                       g.uniform(0, 1),
+                       g.uniform(0, 1),
+                       static_cast<RegistrationState>(g.below(4)),
+                       "lock withdrawn: \"" + key + "\" moved 1.5 m, 2 deg"};
   return e;
 }
 

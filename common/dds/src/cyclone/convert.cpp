@@ -164,6 +164,7 @@ dds_return_t Wire<SensorPoseEstimate>::write(dds_entity_t writer, const SensorPo
   w.fit_score = s.fit_score;
   w.overlap = s.overlap;
   w.state = static_cast<sensornet_msg_RegistrationState>(s.state);
+  w.reason = view(s.reason);
   return dds_write(writer, &w);
 }
 
@@ -174,6 +175,7 @@ void Wire<SensorPoseEstimate>::read(const Type& w, SensorPoseEstimate& s) {
   s.fit_score = w.fit_score;
   s.overlap = w.overlap;
   s.state = static_cast<RegistrationState>(w.state);
+  s.reason = str(w.reason);
 }
 
 dds_return_t Wire<NodeStatus>::write(dds_entity_t writer, const NodeStatus& s) {

@@ -155,6 +155,7 @@ void to_wire(const SensorPoseEstimate& in, msg::SensorPoseEstimate& out) {
   out.fit_score(in.fit_score);
   out.overlap(in.overlap);
   out.state(static_cast<msg::RegistrationState>(in.state));
+  out.reason(in.reason);
 }
 
 void from_wire(const msg::SensorPoseEstimate& in, SensorPoseEstimate& out) {
@@ -164,6 +165,7 @@ void from_wire(const msg::SensorPoseEstimate& in, SensorPoseEstimate& out) {
   out.fit_score = in.fit_score();
   out.overlap = in.overlap();
   out.state = static_cast<RegistrationState>(in.state());
+  out.reason = in.reason();
 }
 
 void to_wire(const NodeStatus& in, msg::NodeStatus& out) {

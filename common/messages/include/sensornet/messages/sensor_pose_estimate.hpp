@@ -18,6 +18,7 @@ struct SensorPoseEstimate {
   double fit_score = 0.0;
   double overlap = 0.0;
   RegistrationState state = RegistrationState::kUnregistered;
+  std::string reason;  // why it is in this state (the last transition or try)
   bool operator==(const SensorPoseEstimate&) const = default;
 };
 

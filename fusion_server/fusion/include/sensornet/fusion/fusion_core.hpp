@@ -6,7 +6,13 @@
 // States (SensorPoseEstimate.state):
 //   unregistered - known (a status, scan or map arrived), never tried;
 //   searching    - tried, no registration passed the quality gate yet;
-//   locked       - a registration passed; its pose is published and its map joined;
+//   locked       - lock_votes registrations in a row, against successive robot maps,
+//                  passed the gate and agree (the same solution by the global search's own
+//                  test: closer than second_min_distance and second_min_angle); its pose is
+//                  published and its map joined. A lock is checked again by a global
+//                  registration each time the robot map has grown by min_map_growth: one
+//                  that puts the sensor elsewhere, or finds a second solution as good,
+//                  sends it back to searching (the reason says which);
 //   displaced    - was locked, but its scans stopped fitting the robot's map at the
 //                  locked pose: the sensor was moved. Its published local map now mixes
 //                  two places, so it is set aside: a fresh map is built here from the
@@ -24,6 +30,9 @@
 //               robot-map ground);
 //   growth    - the robot map's observed area grew by min_map_growth since the last try;
 //   periodic  - retry_period passed since the last try;
+//   verify    - a locked sensor is registered again over the whole map (its guess window
+//               when it has one) when the robot map grew by min_map_growth since its last
+//               global registration;
 //   refine    - a locked sensor is re-registered in a narrow window around its pose every
 //               refine_period, following the robot map as it improves (loop closures);
 //               a refinement that fails the gate leaves the lock as it was.
@@ -57,10 +66,14 @@ struct FusionOptions {
   RegistrationOptions registration;
   ScanFitOptions fit;
   JoinOptions join;
-  double retry_period = 10.0;         // s
-  double motion_holdoff = 2.0;        // s
-  double min_map_growth = 0.05;       // fraction of the robot map's observed cells
-  double min_guess_coverage = 0.6;    // fraction of a guessed sensor's walls
+  double retry_period = 10.0;       // s
+  double motion_holdoff = 2.0;      // s
+  double min_map_growth = 0.05;     // fraction of the robot map's observed cells
+  double min_guess_coverage = 0.6;  // fraction of a guessed sensor's walls
+  // Registrations in a row, each against a newer robot map, that must agree before a
+  // lock. A look-alike place wins one registration when the true place is not mapped yet
+  // or mapped worse; it keeps winning only while every newer map keeps it so.
+  int lock_votes = 2;
   double refine_period = 30.0;        // s; 0 = never refine a locked sensor
   double refine_window_xy = 0.2;      // m
   double refine_window_theta = 0.09;  // rad
@@ -78,7 +91,7 @@ struct FusionOptions {
   void validate() const;  // std::invalid_argument naming the field
 };
 
-enum class Trigger { kNone, kFirst, kMotion, kCoverage, kGrowth, kPeriodic, kRefine };
+enum class Trigger { kNone, kFirst, kMotion, kCoverage, kGrowth, kPeriodic, kVerify, kRefine };
 std::string_view to_string(Trigger trigger);
 
 struct SensorRecord {
@@ -103,6 +116,14 @@ struct SensorRecord {
   uint64_t displacements = 0;
   Trigger last_trigger = Trigger::kNone;
   RegistrationResult last_result;
+  // Why the sensor is in its state, in words (the last transition, or the last try).
+  std::string reason;
+  // The solution the recent full registrations agree on, and how many in a row did.
+  std::optional<Pose2D> candidate;
+  int candidate_votes = 0;
+  uint64_t candidate_robot_version = 0;
+  uint64_t unlocks = 0;                // locks withdrawn because a later registration disagreed
+  std::size_t verify_known_cells = 0;  // robot map's observed cells at the last full try
   // Trigger bookkeeping.
   std::optional<double> last_attempt;
   uint64_t attempt_robot_version = 0;
@@ -173,6 +194,8 @@ class FusionCore {
   SensorRecord& record(const std::string& id, double t);
   Trigger due(const SensorRecord& s, double t) const;
   void attempt(SensorRecord& s, Trigger trigger, double t);
+  void vote(SensorRecord& s, const RegistrationResult& r, double t);
+  bool same_solution(const Pose2D& a, const Pose2D& b) const;
   void check_fit(SensorRecord& s, const LaserScan& scan, double t);
   void ensure_robot_tools();
 

@@ -18,12 +18,20 @@
 //                 repeated offices): never accept either;
 //   icp         - ICP did not converge, or moved far from the global match (the two
 //                 disagree, so neither is trusted);
-//   overlap     - too few local-map walls lie on robot-map walls after ICP (the robot
-//                 has not mapped enough of the sensor's surroundings yet);
+//   unmapped    - too many of the sensor's walls fall where the robot map knows nothing:
+//                 the robot has not mapped the sensor's surroundings yet, so a place
+//                 that fits may only be the best of the places mapped so far;
+//   contradicted - the pose puts sensor walls in ground the robot saw open, or robot
+//                 walls where the sensor looked through: a look-alike place, not this
+//                 one (the match score only rewards walls on walls, not free on free);
+//   overlap     - too few local-map walls lie on robot-map walls after ICP;
 //   rms         - the aligned walls do not fit well;
 //   degenerate  - the match is unconstrained in some direction (a corridor seen along
 //                 its axis: the global search's 1 m ambiguity radius does not catch a
 //                 slide of half a metre, the ICP information matrix does);
+//   slides      - along the direction ICP constrains least, the correlative score stays
+//                 within max_ambiguity of the best over more than max_slide: the match
+//                 can slide there (a corridor, a row of doors), whatever J^T W J claims;
 //   covariance  - the position or heading standard deviation is too large.
 
 #include <array>
@@ -58,12 +66,27 @@ struct QualityThresholds {
   double max_refinement_shift = 0.25;  // m: ICP's move away from the global match
   double max_refinement_turn = 0.09;   // rad (~5 deg)
   double min_overlap = 0.75;           // fraction of local walls on robot walls after ICP
-  double overlap_distance = 0.1;       // m: "on a robot wall" = a robot point this close
-  double max_rms = 0.06;               // m: point-to-line RMS of ICP's inliers
-  double min_degeneracy = 0.005;       // ICP's lambda_min / lambda_max (scaled)
-  double max_position_sigma = 0.02;    // m: sqrt of the largest xy covariance eigenvalue
-  double max_heading_sigma = 0.01;     // rad
-  void validate() const;               // std::invalid_argument naming the field
+  // Of the sensor's walls: at most this fraction in robot-map cells never observed. The
+  // robot's lidar sees farther than a fixed sensor's from the same ground, so once the
+  // robot has been where the sensor looks, only what it could not see from its path
+  // (behind furniture, into rooms it did not enter) stays unknown.
+  double max_unmapped = 0.1;
+  // At most this fraction of the sensor's walls in robot-known free ground farther than
+  // overlap_distance from a robot wall, and of the robot's walls in the sensor's view in
+  // sensor-known free ground as far from a sensor wall. At the true pose only moving
+  // things and map errors beyond overlap_distance put them there.
+  double max_contradiction = 0.1;
+  double overlap_distance = 0.1;  // m: "on a robot wall" = a robot point this close
+  double max_rms = 0.06;          // m: point-to-line RMS of ICP's inliers
+  double min_degeneracy = 0.005;  // ICP's lambda_min / lambda_max (scaled)
+  // m: the farthest a solution along ICP's weakest direction may lie and still score
+  // max_ambiguity of the best (registration/score_profile.hpp); the profile is read out to
+  // the search's second_min_distance, beyond which the search itself finds a second
+  // solution. As far as ICP may move away from the global match (max_refinement_shift).
+  double max_slide = 0.25;
+  double max_position_sigma = 0.02;  // m: sqrt of the largest xy covariance eigenvalue
+  double max_heading_sigma = 0.01;   // rad
+  void validate() const;             // std::invalid_argument naming the field
 };
 
 enum class RejectReason {
@@ -72,9 +95,12 @@ enum class RejectReason {
   kLowScore,
   kAmbiguous,
   kIcpFailed,
+  kUnmapped,
+  kContradicted,
   kLowOverlap,
   kHighRms,
   kDegenerate,
+  kSlides,
   kUncertain,
 };
 std::string_view to_string(RejectReason reason);
@@ -122,8 +148,14 @@ struct RegistrationResult {
   double second_score = 0.0;           // best distinct other solution (0: none)
   Pose2D search_pose;
   double overlap = 0.0;  // after ICP
+  // At the final pose (see QualityThresholds): sensor walls in unobserved robot ground;
+  // sensor walls in robot free ground; robot walls in the sensor's free ground.
+  double unmapped = 0.0;
+  double walls_in_free = 0.0;
+  double seen_through = 0.0;
   double rms = 0.0;
   double degeneracy = 0.0;
+  double slide = 0.0;        // m: the score's ambiguous extent along ICP's weakest direction
   double field_score = 0.0;  // mean wall likelihood at the final pose (0..1)
   int icp_iterations = 0;
   bool icp_converged = false;
@@ -161,11 +193,16 @@ class Registrar {
  private:
   RegistrationResult register_impl(const std::vector<Point2D>& search_points,
                                    const std::vector<Point2D>& icp_points,
-                                   const std::optional<registration::SearchWindow>& window) const;
+                                   const std::optional<registration::SearchWindow>& window,
+                                   const OccupancyGrid* local_map) const;
+  void measure_consistency(RegistrationResult& r, const std::vector<Point2D>& icp_points,
+                           const std::vector<Point2D>& target,
+                           const OccupancyGrid* local_map) const;
 
   std::chrono::steady_clock::time_point built_;  // first: times the members after it
   RegistrationOptions options_;
   registration::GlobalSearcher searcher_;
+  OccupancyGrid robot_map_;  // its cells: observed or not, free or not
   std::vector<Point2D> robot_points_;
   registration::PointGridIndex robot_index_;
   LikelihoodField field_;

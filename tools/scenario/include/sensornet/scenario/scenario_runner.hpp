@@ -40,10 +40,24 @@ struct SensorOutcome {
   double baseline_position_error = 0.0;
   double baseline_heading_error = 0.0;
   std::string last_rejection;  // the gate's reason at the last failed try
+  std::string reason;          // why it ends in its state (fusion::SensorRecord::reason)
+  uint64_t unlocks = 0;        // locks withdrawn on the way
+};
+
+// One registration attempt as the fusion core made it, with the truth beside it: how a
+// sensor came to be locked (or not), attempt by attempt.
+struct AttemptRecord {
+  double t = 0.0;  // s since the start
+  std::string sensor;
+  std::string trigger;
+  std::string state_after;
+  fusion::RegistrationResult result;
+  Pose2D truth;
 };
 
 struct ScenarioResult {
   std::vector<SensorOutcome> sensors;
+  std::vector<AttemptRecord> attempts;  // in order
   std::vector<TimedPose2D> trajectory;  // FastSLAM's best particle
   std::vector<TimedPose2D> truth;       // the robot's true poses at the same stamps
   OccupancyGrid robot_map;
@@ -74,7 +88,8 @@ struct RunnerOptions {
 // recording asked of a run that stops on wall time (run.max_wall_time_s: not reproducible).
 ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& options = {});
 
-// DIR/sensors.csv, DIR/global.{pgm,yaml,png}, DIR/trajectory.txt, DIR/summary.json.
+// DIR/sensors.csv, DIR/global.{pgm,yaml,png}, DIR/trajectory.txt, DIR/summary.json,
+// DIR/registrations.jsonl (one line per attempt).
 void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec& spec,
                             const ScenarioResult& result);
 
