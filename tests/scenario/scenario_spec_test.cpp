@@ -181,6 +181,28 @@ TEST(ScenarioSpec, RoomsLoopWorldRegeneratesByteIdentically) {
   EXPECT_TRUE(world.unknown(4.0, -3.0));    // inside the central block
 }
 
+TEST(ScenarioSpec, AMirroredWorldIsTheWorldBesideItsMirrorImage) {
+  const std::string sensor = "  - {id: s0, pose: [1, -0.5, 0]}\n";
+  const OccupancyGrid plain = world_grid(parse(rooms_with(sensor)));
+  std::string mirrored_yaml = rooms_with(sensor);
+  mirrored_yaml.replace(mirrored_yaml.find("}\nrobot"), 1, ", mirror: true}");
+  const ScenarioSpec spec = parse(mirrored_yaml);
+  EXPECT_TRUE(spec.world.mirror);
+  const OccupancyGrid m = world_grid(spec);
+  ASSERT_EQ(m.width, 2 * plain.width);
+  ASSERT_EQ(m.height, plain.height);
+  EXPECT_EQ(m.origin, plain.origin);  // the original keeps its coordinates
+  for (uint32_t y = 0; y < plain.height; ++y) {
+    for (uint32_t x = 0; x < plain.width; ++x) {
+      const int8_t v = plain.data[y * plain.width + x];
+      ASSERT_EQ(m.data[y * m.width + x], v);
+      ASSERT_EQ(m.data[y * m.width + m.width - 1 - x], v);
+    }
+  }
+  // Still a valid scenario: the sensors and the path are checked against the whole world.
+  EXPECT_NO_THROW(validate_scenario(spec, sim::World(m)));
+}
+
 TEST(ScenarioSpec, UnknownKeysAreErrorsNamingTheKey) {
   const std::string ok = "  - {id: s0, pose: [1, -0.5, 0]}\n";
   EXPECT_NO_THROW(parse(rooms_with(ok)));

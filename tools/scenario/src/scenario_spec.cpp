@@ -43,6 +43,7 @@ WorldSpec read_world(const ConfigNode& root, const std::filesystem::path& base) 
   if (!root.has("world")) throw root.error("world", "is required");
   const ConfigNode node = root["world"];
   WorldSpec w;
+  w.mirror = node.get("mirror", w.mirror);
   const bool carmen = node.has("carmen");
   const bool yaml = node.has("yaml");
   if (carmen == yaml) {
@@ -242,7 +243,36 @@ std::shared_ptr<sim::World> build_world(const ScenarioSpec& spec) {
   return std::make_shared<sim::World>(world_grid(spec));
 }
 
+namespace {
+
+// The grid beside its mirror image across its right edge: cell (w + i, y) is (w - 1 - i, y).
+OccupancyGrid beside_its_mirror(OccupancyGrid g) {
+  const std::size_t w = g.width;
+  std::vector<int8_t> data(2 * w * g.height);
+  for (std::size_t y = 0; y < g.height; ++y) {
+    for (std::size_t x = 0; x < w; ++x) {
+      const int8_t v = g.data[y * w + x];
+      data[y * 2 * w + x] = v;
+      data[y * 2 * w + 2 * w - 1 - x] = v;
+    }
+  }
+  g.width = static_cast<uint32_t>(2 * w);
+  g.data = std::move(data);
+  return g;
+}
+
+OccupancyGrid unmirrored_world_grid(const ScenarioSpec& spec);
+
+}  // namespace
+
 OccupancyGrid world_grid(const ScenarioSpec& spec) {
+  OccupancyGrid g = unmirrored_world_grid(spec);
+  return spec.world.mirror ? beside_its_mirror(std::move(g)) : g;
+}
+
+namespace {
+
+OccupancyGrid unmirrored_world_grid(const ScenarioSpec& spec) {
   const WorldSpec& w = spec.world;
   if (w.kind == WorldSpec::Kind::kCarmen) {
     worlds::CarmenWorldOptions options;
@@ -269,6 +299,8 @@ OccupancyGrid world_grid(const ScenarioSpec& spec) {
   }
   return mapping::load_map(w.yaml, &mapping::opencv_image_codec());
 }
+
+}  // namespace
 
 void validate_sensor_poses(const ScenarioSpec& spec, const sim::World& world) {
   std::set<std::string> ids;

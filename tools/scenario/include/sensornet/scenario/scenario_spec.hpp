@@ -4,6 +4,7 @@
 // key); sensornet-scenario runs one in a single process.
 //
 //   world: {carmen: PATH-to-corrected-log.gz, resolution: 0.05}  # or {yaml: map.yaml}
+//          (either with mirror: true for the world beside its mirror image)
 //   robot: {trajectory: carmen, lidar: utm30lx, seed: 1}         # or {waypoints: [[x, y], ...]}
 //   sensors:
 //     - {id: s0, pose: [x, y, theta], model: urg04lx}            # true pose, theta in rad
@@ -43,6 +44,10 @@ struct WorldSpec {
   // the file and, when given, must be that same image (a check, not an override).
   std::filesystem::path yaml;
   std::filesystem::path image;
+  // The world beside its own mirror image (reflected across its right edge): a building
+  // whose two wings repeat each other, the layout that makes look-alike places. The
+  // original keeps its coordinates, so a log's path still runs through it.
+  bool mirror = false;
 };
 
 struct RobotSpec {
