@@ -58,7 +58,7 @@ for id in $ids; do
   check "$id sent data to fusion_server ($bytes bytes)" [ "${bytes:-0}" -gt 1000000 ]
 done
 check "the robot map arrived (a sensor locked before the fusion restart)" \
-  grep -q ": locked at .*\[\(first\|growth\|periodic\|motion\|coverage\)" "$LOGS/fusion_server.log"
+  grep -q ": locked at .*\[\(first\|growth\|periodic\|motion\|coverage\|confirm\)" "$LOGS/fusion_server.log"
 check "the global map was written" [ -s "$OUT/map/global.png" ]
 
 # The faults happened.

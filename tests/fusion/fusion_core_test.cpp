@@ -73,9 +73,10 @@ TEST(FusionCore, SensorsLockWhenRegistrationsAgainstSuccessiveMapsAgree) {
   EXPECT_TRUE(core.step(4.0).empty());
   EXPECT_EQ(core.registrations(), 4U);
 
-  // A newer robot map, and the retry period passed: the second registration agrees.
-  core.on_robot_map(intel(), 13.0);
-  const auto changed = core.step(13.0);
+  // A newer robot map: each sensor with one passed registration is asked again at once
+  // (no retry period), and the second agrees.
+  core.on_robot_map(intel(), 5.0);
+  const auto changed = core.step(5.0);
   int locked = 0;
   for (const Placed& s : sensors) {
     const SensorRecord& r = core.sensors().at(s.id);
@@ -86,10 +87,11 @@ TEST(FusionCore, SensorsLockWhenRegistrationsAgainstSuccessiveMapsAgree) {
                 x.unmapped);
     if (r.state != RegistrationState::kLocked) continue;
     ++locked;
+    EXPECT_EQ(r.last_trigger, Trigger::kConfirm);
     EXPECT_EQ(r.reason, "2 registrations against successive robot maps agree");
     EXPECT_LE(position_error(r.estimate.pose, s.truth), 0.05) << s.id;
     EXPECT_LE(std::abs(geometry::wrap_angle(r.estimate.pose.theta - s.truth.theta)), 1.0 * kDeg);
-    EXPECT_DOUBLE_EQ(*r.locked_at, 13.0);
+    EXPECT_DOUBLE_EQ(*r.locked_at, 5.0);
   }
   EXPECT_EQ(locked, agreed_once);
   EXPECT_EQ(changed.size(), static_cast<std::size_t>(locked));

@@ -52,6 +52,7 @@ std::string_view to_string(Trigger trigger) {
     case Trigger::kGrowth: return "growth";
     case Trigger::kPeriodic: return "periodic";
     case Trigger::kVerify: return "verify";
+    case Trigger::kConfirm: return "confirm";
     case Trigger::kRefine: return "refine";
   }
   return "unknown";
@@ -219,6 +220,11 @@ Trigger FusionCore::due(const SensorRecord& s, double t) const {
   if (s.rebuilt && s.rebuilt_scans < static_cast<uint64_t>(options_.rebuild_min_scans))
     return Trigger::kNone;
   if (!s.last_attempt) return Trigger::kFirst;
+  // A registration passed, and a lock waits for the next ones to agree: each newer robot
+  // map is asked at once (a sensor seen only briefly would otherwise wait for a periodic
+  // retry, and its run might end first).
+  if (s.candidate_votes > 0 && robot_version_ != s.candidate_robot_version)
+    return Trigger::kConfirm;
   const double since = t - *s.last_attempt;
   if (s.motion_since_attempt && since >= options_.motion_holdoff) return Trigger::kMotion;
   if (robot_known_cells_ > s.attempt_known_cells &&
@@ -362,9 +368,12 @@ void FusionCore::vote(SensorRecord& s, const RegistrationResult& r, double t) {
 void FusionCore::refine_locked(double t) {
   if (!robot_map_) return;
   for (auto& [id, s] : sensors_) {
-    if (s.state != RegistrationState::kLocked || s.map_for_use() == nullptr) continue;
-    if (s.attempt_robot_version == robot_version_) continue;
-    attempt(s, Trigger::kRefine, t);
+    if (s.map_for_use() == nullptr || s.attempt_robot_version == robot_version_) continue;
+    if (s.state == RegistrationState::kLocked) {
+      attempt(s, Trigger::kRefine, t);
+    } else if (s.candidate_votes > 0 && s.candidate_robot_version != robot_version_) {
+      attempt(s, Trigger::kConfirm, t);  // the final map is one more successive map
+    }
   }
 }
 

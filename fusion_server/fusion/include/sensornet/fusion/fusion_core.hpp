@@ -30,6 +30,8 @@
 //               robot-map ground);
 //   growth    - the robot map's observed area grew by min_map_growth since the last try;
 //   periodic  - retry_period passed since the last try;
+//   confirm   - a sensor with a passed registration that is not a lock yet is registered
+//               again on each newer robot map (and on the final one at the end of a run);
 //   verify    - a locked sensor is registered again over the whole map (its guess window
 //               when it has one) when the robot map grew by min_map_growth since its last
 //               global registration;
@@ -91,7 +93,17 @@ struct FusionOptions {
   void validate() const;  // std::invalid_argument naming the field
 };
 
-enum class Trigger { kNone, kFirst, kMotion, kCoverage, kGrowth, kPeriodic, kVerify, kRefine };
+enum class Trigger {
+  kNone,
+  kFirst,
+  kMotion,
+  kCoverage,
+  kGrowth,
+  kPeriodic,
+  kConfirm,
+  kVerify,
+  kRefine
+};
 std::string_view to_string(Trigger trigger);
 
 struct SensorRecord {
@@ -160,7 +172,8 @@ class FusionCore {
   std::vector<SensorPoseEstimate> step(double t);
   // Refines every locked sensor whose last registration predates the current robot map, now
   // (at the end of a run): the estimates saved with the final global map were made on it,
-  // not on whichever map the last periodic refinement happened to see. The next step()
+  // not on whichever map the last periodic refinement happened to see. A sensor whose lock
+  // waits for agreement is registered on it too (a vote like any other). The next step()
   // returns the estimates that changed.
   void refine_locked(double t);
 
