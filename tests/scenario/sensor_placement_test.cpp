@@ -156,6 +156,36 @@ TEST(SensorPlacement, ATemplateWithoutSensorsIsEnoughToGenerateFrom) {
   EXPECT_EQ(written.sensors.size(), 6U);
 }
 
+TEST(SensorPlacement, TheWrittenScenarioKeepsTheTemplatesMirrorAndRun) {
+  ScenarioSpec spec = load_scenario(kDir / "templates/freiburg-101-mirrored.yaml",
+                                    SensorList::kOptional);
+  ASSERT_TRUE(spec.world.mirror);
+  ASSERT_TRUE(spec.run.register_against_world);
+  spec.run.registration_period_s = 7.5;
+  spec.run.end_time_s = 120.0;
+  const auto world = build_world(spec);
+  PlacementOptions o;
+  o.count = 3;
+  const auto placed = place_sensors(world, robot_path(spec, world), o);
+  const fs::path dir = fs::temp_directory_path();
+  const ScenarioSpec written =
+      parse_scenario(scenario_yaml(spec, placed, o, dir), "generated.yaml", dir);
+  EXPECT_TRUE(written.world.mirror);
+  EXPECT_TRUE(written.run.register_against_world);
+  EXPECT_FALSE(written.run.robot_uses_sensor_maps);
+  EXPECT_EQ(written.run.registration_period_s, 7.5);
+  EXPECT_EQ(written.run.end_time_s, 120.0);
+  EXPECT_EQ(written.run.robot_particles, spec.run.robot_particles);
+  // Every sensor in the wing the robot drives through (the original's coordinates).
+  const OccupancyGrid plain = [&] {
+    ScenarioSpec p = spec;
+    p.world.mirror = false;
+    return world_grid(p);
+  }();
+  for (const SensorSpec& s : written.sensors)
+    EXPECT_LT(s.pose.x, plain.origin.x + plain.width * plain.resolution) << s.id;
+}
+
 TEST(SensorPlacement, ALogWhoseStampsAllRepeatIsDrivenInFileOrderWhenAskedTo) {
   // Örebro's corrected log: every FLASER stamp repeats, so skipping the unordered poses
   // leaves no path; unordered_stamps: by_index keeps all 237 in file order.

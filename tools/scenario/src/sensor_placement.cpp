@@ -206,6 +206,7 @@ std::string scenario_yaml(const ScenarioSpec& spec, const std::vector<PlacedSens
   } else {
     y << "  yaml: " << rel(spec.world.yaml) << "\n";
   }
+  if (spec.world.mirror) y << "  mirror: true\n";
   y << "\nrobot:\n";
   if (!spec.robot.trajectory.empty()) {
     y << "  trajectory: "
@@ -230,6 +231,15 @@ std::string scenario_yaml(const ScenarioSpec& spec, const std::vector<PlacedSens
         s.spec.id, s.spec.model, s.spec.pose.x, s.spec.pose.y, s.spec.pose.theta, s.kind,
         s.path_distance, 100.0 * s.returns);
   }
+  // The template's run, so the scenario runs as the template would.
+  const RunSpec& r = spec.run;
+  y << fmt::format(
+      "\nrun:\n  sensor_scan_period_s: {}\n  registration_period_s: {}\n  robot_particles: {}\n",
+      r.sensor_scan_period_s, r.registration_period_s, r.robot_particles);
+  if (r.end_time_s) y << fmt::format("  end_time_s: {}\n", *r.end_time_s);
+  if (r.max_wall_time_s) y << fmt::format("  max_wall_time_s: {}\n", *r.max_wall_time_s);
+  y << "  register_against_world: " << (r.register_against_world ? "true" : "false")
+    << "\n  robot_uses_sensor_maps: " << (r.robot_uses_sensor_maps ? "true" : "false") << "\n";
   return y.str();
 }
 
