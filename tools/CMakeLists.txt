@@ -16,7 +16,9 @@ add_subdirectory(scenario)
 add_subdirectory(record)
 add_subdirectory(info)
 
-add_executable(sensornet-world world/world_main.cpp)
+find_package(ZLIB REQUIRED)
+add_executable(sensornet-world world/world_main.cpp world/corrected_log.cpp)
 target_link_libraries(sensornet-world PRIVATE sensornet_worlds sensornet_mapio sensornet_app
-  CLI11::CLI11)
+  sensornet_eval sensornet_robot_node sensornet_logs sensornet_geometry ZLIB::ZLIB fmt::fmt
+  spdlog::spdlog CLI11::CLI11)
 sensornet_warnings(sensornet-world)

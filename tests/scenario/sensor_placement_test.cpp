@@ -157,8 +157,8 @@ TEST(SensorPlacement, ATemplateWithoutSensorsIsEnoughToGenerateFrom) {
 }
 
 TEST(SensorPlacement, TheWrittenScenarioKeepsTheTemplatesMirrorAndRun) {
-  ScenarioSpec spec = load_scenario(kDir / "templates/freiburg-101-mirrored.yaml",
-                                    SensorList::kOptional);
+  ScenarioSpec spec =
+      load_scenario(kDir / "templates/freiburg-101-mirrored.yaml", SensorList::kOptional);
   ASSERT_TRUE(spec.world.mirror);
   ASSERT_TRUE(spec.run.register_against_world);
   spec.run.registration_period_s = 7.5;

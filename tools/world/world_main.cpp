@@ -3,6 +3,9 @@
 //   sensornet-world --carmen intel-corrected.log.gz --out DIR [--resolution 0.05]
 //   sensornet-world --rooms-loop --out DIR [--name rooms-loop]   (the original experiment's
 //                                                                 loop of rooms)
+//   sensornet-world --carmen RAW.log.gz --trajectory TRAJ.txt --corrected FILE.log.gz --out DIR
+//     (a raw log's scans at robot_node's optimised poses: a corrected log, then its world;
+//      tools/world/corrected_log.hpp)
 
 #include <spdlog/spdlog.h>
 
@@ -10,9 +13,11 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "corrected_log.hpp"
 #include "sensornet/app/logging.hpp"
 #include "sensornet/mapping/map_io.hpp"
 #include "sensornet/mapping/map_render.hpp"
+#include "sensornet/robot_node/carmen_input.hpp"
 #include "sensornet/version.hpp"
 #include "sensornet/worlds/carmen_world.hpp"
 #include "sensornet/worlds/rooms_loop_world.hpp"
@@ -35,6 +40,18 @@ int main(int argc, char** argv) {
                                  "generate the loop of rooms of the original experiment "
                                  "(deploy/scenarios/worlds/rooms-loop.*)");
   carmen_opt->excludes(rooms_opt);
+  std::filesystem::path trajectory;
+  std::filesystem::path corrected;
+  auto* traj_opt = cli.add_option("--trajectory", trajectory,
+                                  "with --carmen RAW: the robot's pose at each scan (robot_node's "
+                                  "trajectory.txt); the world is RAW's scans at these poses")
+                       ->check(CLI::ExistingFile)
+                       ->needs(carmen_opt);
+  cli.add_option("--corrected", corrected,
+                 "with --trajectory: write RAW's scans at its poses here as a corrected CARMEN "
+                 "log (.log or .log.gz), the file a scenario's world.carmen takes")
+      ->needs(traj_opt)
+      ->required(false);
   cli.add_option("--out", out, "output directory");
   cli.add_option("--name", name, "file stem: NAME.pgm, NAME.yaml, NAME.png");
   cli.add_option("--resolution", options.resolution, "m per cell (--carmen)")
@@ -54,6 +71,24 @@ int main(int argc, char** argv) {
       map = worlds::rooms_loop_grid();
     } else {
       options.progress = [](double f) { std::fprintf(stderr, "\rmapping %5.1f %%", 100.0 * f); };
+      if (!trajectory.empty()) {
+        if (corrected.empty()) corrected = out / (name + "-corrected.log.gz");
+        std::filesystem::create_directories(std::filesystem::absolute(corrected).parent_path());
+        logs::ReaderOptions read;
+        read.read_params = true;
+        const logs::ScanLog raw = logs::read_log(log, read);
+        // The laser's mounting as robot_node found it (config aside): the trajectory is
+        // the robot's.
+        const robot_node::CarmenInput in = robot_node::prepare_carmen_input(raw, Pose2D{});
+        const worlds::CorrectedLogStats st = worlds::write_corrected_log(
+            raw, eval::read_trajectory(trajectory), in.mounting, corrected);
+        spdlog::info(
+            "{}: {} scans at the trajectory's poses ({} without one), mounting ({}) {:.3f} "
+            "{:.3f} {:.4f}",
+            corrected.string(), st.scans, st.without_pose, in.mounting_source, in.mounting.x,
+            in.mounting.y, in.mounting.theta);
+        log = corrected;
+      }
       map = worlds::map_carmen_log(log, options);
       std::fprintf(stderr, "\n");
     }
