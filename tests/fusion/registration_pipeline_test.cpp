@@ -167,13 +167,19 @@ TEST(RegistrationPipeline, AWrongGuessWindowFindsNothingAcceptable) {
   EXPECT_FALSE(r.accepted);
 }
 
-// A straight corridor with no features: anywhere along it fits as well as anywhere else.
-OccupancyGrid corridor() {
+// 30 m x 4 m of free floor in 5 cm cells.
+OccupancyGrid open_floor() {
   OccupancyGrid g;
   g.resolution = 0.05;
   g.width = 600;
   g.height = 80;
   g.data.assign(std::size_t{g.width} * g.height, OccupancyGrid::kFree);
+  return g;
+}
+
+// A straight corridor with no features: anywhere along it fits as well as anywhere else.
+OccupancyGrid corridor() {
+  OccupancyGrid g = open_floor();
   for (uint32_t x = 0; x < g.width; ++x) {
     for (uint32_t y : {20U, 21U, 58U, 59U}) g.data[y * g.width + x] = OccupancyGrid::kOccupied;
   }
@@ -200,11 +206,7 @@ TEST(RegistrationPipeline, TheScoreProfileCatchesACorridorSlideTheOtherChecksMis
   // A corridor with a door jamb every 3 m (10 cm of wall standing 5 cm out; walls one cell
   // thick): ICP is pinned by the jambs near it, but the score cannot tell one jamb from
   // the next.
-  OccupancyGrid g;
-  g.resolution = 0.05;
-  g.width = 600;
-  g.height = 80;
-  g.data.assign(std::size_t{g.width} * g.height, OccupancyGrid::kFree);
+  OccupancyGrid g = open_floor();
   for (uint32_t x = 0; x < g.width; ++x) {
     g.data[20 * g.width + x] = OccupancyGrid::kOccupied;
     g.data[59 * g.width + x] = OccupancyGrid::kOccupied;

@@ -20,8 +20,9 @@ set_tests_properties(scenario.generate_then_run PROPERTIES TIMEOUT 120)
 
 # Issue 13's hard rule on generated scenarios where fusion's old acceptance locked sensors
 # in the wrong place (docs/benchmarks.md): Freiburg 101 seed 2 (two, 28.9 m and 9.3 m
-# off) and Örebro seed 2 (one, 10.5 m off) now end with none wrong.
-foreach(case "freiburg-101;12;2;7" "orebro;10;2;6")
+# off), Örebro seed 2 (one, 10.5 m off) and the mirrored Freiburg 101 seed 3 (g05-wall
+# 82 m off, in the mirror wing) now end with none wrong.
+foreach(case "freiburg-101;12;2;7" "orebro;10;2;6" "freiburg-101-mirrored;12;3;8")
   list(GET case 0 template)
   list(GET case 1 sensors)
   list(GET case 2 seed)

@@ -14,7 +14,8 @@ namespace sensornet::worlds {
 namespace {
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 // Writes plain or gzip text; every failure (open, write, close: a full disk shows at
@@ -55,9 +56,8 @@ CorrectedLogStats write_corrected_log(const logs::ScanLog& log, const eval::Traj
   std::sort(poses.begin(), poses.end(),
             [](const eval::StampedPose& a, const eval::StampedPose& b) { return a.t < b.t; });
   const auto pose_at = [&](double t) -> const eval::StampedPose* {
-    const auto it = std::lower_bound(
-        poses.begin(), poses.end(), t,
-        [](const eval::StampedPose& p, double v) { return p.t < v; });
+    const auto it = std::lower_bound(poses.begin(), poses.end(), t,
+                                     [](const eval::StampedPose& p, double v) { return p.t < v; });
     const eval::StampedPose* best = nullptr;
     for (auto c = it == poses.begin() ? it : it - 1; c != poses.end() && c <= it; ++c) {
       if (std::abs(c->t - t) <= stamp_tolerance &&

@@ -357,7 +357,11 @@ void FusionCore::vote(SensorRecord& s, const RegistrationResult& r, double t) {
     s.state = RegistrationState::kLocked;
     if (!s.locked_at) s.locked_at = t;
     std::ostringstream why;
-    why << s.candidate_votes << " registrations against successive robot maps agree";
+    if (s.candidate_votes == 1) {
+      why << "1 registration passed (lock.votes 1)";
+    } else {
+      why << s.candidate_votes << " registrations against successive robot maps agree";
+    }
     s.reason = why.str();
     changed_.push_back(s.id);
   } else if (moved) {
