@@ -128,7 +128,8 @@ int main(int argc, char** argv) {
   std::filesystem::path record;
   cli.add_option("scenario", file, "scenario YAML")->required()->check(CLI::ExistingFile);
   cli.add_option("--out", out,
-                 "output directory (sensors.csv, global.*, trajectory.txt, summary.json)");
+                 "output directory (sensors.csv, global.*, trajectory.txt, summary.json, "
+                 "registrations.jsonl)");
   cli.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   cli.add_flag("--quiet", quiet, "no progress line");
   cli.add_option("--end-time", end_time,
