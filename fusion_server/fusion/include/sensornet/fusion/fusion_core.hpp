@@ -6,9 +6,10 @@
 // States (SensorPoseEstimate.state):
 //   unregistered - known (a status, scan or map arrived), never tried;
 //   searching    - tried, no registration passed the quality gate yet;
-//   locked       - lock_votes registrations in a row, against successive robot maps,
-//                  passed the gate and agree (the same solution by the global search's own
-//                  test: closer than second_min_distance and second_min_angle); its pose is
+//   locked       - lock_votes registrations against successive robot maps passed the
+//                  gate and agree (the same solution by the global search's own test:
+//                  closer than second_min_distance and second_min_angle), with no
+//                  ambiguous one between them; its pose is
 //                  published and its map joined. A lock is checked again by a global
 //                  registration each time the robot map has grown by min_map_growth: one
 //                  that puts the sensor elsewhere, or finds a second solution as good,
@@ -72,9 +73,10 @@ struct FusionOptions {
   double motion_holdoff = 2.0;      // s
   double min_map_growth = 0.05;     // fraction of the robot map's observed cells
   double min_guess_coverage = 0.6;  // fraction of a guessed sensor's walls
-  // Registrations in a row, each against a newer robot map, that must agree before a
-  // lock. A look-alike place wins one registration when the true place is not mapped yet
-  // or mapped worse; it keeps winning only while every newer map keeps it so.
+  // Passed registrations, each against a newer robot map, that must agree before a lock
+  // (an ambiguous one resets the count; other rejections do not). A look-alike place wins one
+  // registration when the true place is not mapped yet or mapped worse; it keeps winning only while
+  // every newer map keeps it so.
   int lock_votes = 2;
   double refine_period = 30.0;        // s; 0 = never refine a locked sensor
   double refine_window_xy = 0.2;      // m
