@@ -13,17 +13,12 @@
 namespace sensornet::worlds {
 namespace {
 
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 // Writes plain or gzip text; every failure (open, write, close: a full disk shows at
 // close) is an error naming the file.
 class TextOut {
  public:
   explicit TextOut(const std::filesystem::path& path) : path_(path.string()) {
-    file_ = gzopen(path_.c_str(), ends_with(path_, ".gz") ? "wb9" : "wbT");
+    file_ = gzopen(path_.c_str(), path_.ends_with(".gz") ? "wb9" : "wbT");
     if (file_ == nullptr) throw std::runtime_error(path_ + ": cannot open for writing");
   }
   TextOut(const TextOut&) = delete;

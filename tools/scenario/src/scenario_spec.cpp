@@ -261,17 +261,6 @@ OccupancyGrid beside_its_mirror(OccupancyGrid g) {
   return g;
 }
 
-OccupancyGrid unmirrored_world_grid(const ScenarioSpec& spec);
-
-}  // namespace
-
-OccupancyGrid world_grid(const ScenarioSpec& spec) {
-  OccupancyGrid g = unmirrored_world_grid(spec);
-  return spec.world.mirror ? beside_its_mirror(std::move(g)) : g;
-}
-
-namespace {
-
 OccupancyGrid unmirrored_world_grid(const ScenarioSpec& spec) {
   const WorldSpec& w = spec.world;
   if (w.kind == WorldSpec::Kind::kCarmen) {
@@ -301,6 +290,11 @@ OccupancyGrid unmirrored_world_grid(const ScenarioSpec& spec) {
 }
 
 }  // namespace
+
+OccupancyGrid world_grid(const ScenarioSpec& spec) {
+  OccupancyGrid g = unmirrored_world_grid(spec);
+  return spec.world.mirror ? beside_its_mirror(std::move(g)) : g;
+}
 
 void validate_sensor_poses(const ScenarioSpec& spec, const sim::World& world) {
   std::set<std::string> ids;
