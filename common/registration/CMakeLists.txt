@@ -5,7 +5,7 @@
 # ICRA 2008).
 find_package(Eigen3 REQUIRED)
 add_library(sensornet_registration STATIC src/point_grid_index.cpp src/icp.cpp
-  src/global_search.cpp src/score_profile.cpp)
+  src/global_search.cpp src/score_profile.cpp src/match_covariance.cpp)
 target_include_directories(sensornet_registration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sensornet_registration PUBLIC sensornet_messages sensornet_geometry
   PRIVATE Eigen3::Eigen sensornet_parallel)

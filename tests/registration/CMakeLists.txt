@@ -5,7 +5,8 @@ find_package(ZLIB REQUIRED)
 target_link_libraries(icp_test PRIVATE sensornet_registration sensornet_logs ZLIB::ZLIB)
 target_compile_definitions(icp_test PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}")
 
-sensornet_test(global_search_test global_search_test.cpp score_profile_test.cpp)
+sensornet_test(global_search_test global_search_test.cpp score_profile_test.cpp
+  match_covariance_test.cpp)
 target_link_libraries(global_search_test PRIVATE sensornet_registration sensornet_sensor_node
                       sensornet_sim sensornet_worlds sensornet_logs)
 target_compile_definitions(global_search_test PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}")

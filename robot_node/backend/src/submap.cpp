@@ -40,21 +40,27 @@ void Submap::finish(const std::vector<FrontEndScan>& all_scans, const BackendOpt
   target.reset();
 }
 
-void Submap::build_searcher(const std::vector<FrontEndScan>& all_scans,
-                            const BackendOptions& options) {
+mapping::LogOddsGrid Submap::grid(const std::vector<FrontEndScan>& all_scans,
+                                  const BackendOptions& options) const {
   Box box;
   for (std::size_t i = 0; i < scans.size(); ++i) {
     add_rays(box, all_scans[scans[i]], scan_poses[i], options.max_range);
   }
-  mapping::LogOddsGrid grid(geometry_for(box, options.resolution));
+  mapping::LogOddsGrid g(geometry_for(box, options.resolution));
   for (std::size_t i = 0; i < scans.size(); ++i) {
-    insert_rays(grid, all_scans[scans[i]], scan_poses[i], options.max_range);
+    insert_rays(g, all_scans[scans[i]], scan_poses[i], options.max_range);
   }
+  return g;
+}
+
+void Submap::build_searcher(const std::vector<FrontEndScan>& all_scans,
+                            const BackendOptions& options) {
   registration::GlobalSearchOptions search;
   search.min_score = options.search_min_score;
   search.threads = options.search_threads;
   search.partitions = options.search_partitions;
-  searcher = std::make_unique<registration::GlobalSearcher>(grid.to_occupancy_grid(), search);
+  searcher = std::make_unique<registration::GlobalSearcher>(
+      grid(all_scans, options).to_occupancy_grid(), search);
 }
 
 }  // namespace sensornet::backend

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sensornet/backend/submap_backend.hpp"
+#include "sensornet/mapping/log_odds_grid.hpp"
 #include "sensornet/pose_graph/pose_graph.hpp"
 #include "sensornet/registration/global_search.hpp"
 #include "sensornet/registration/icp.hpp"
@@ -43,6 +44,10 @@ struct Submap {
   // The same searcher again, bit for bit, after it was dropped: only scans and scan_poses,
   // which a finished submap never changes, go into it.
   void build_searcher(const std::vector<FrontEndScan>& all_scans, const BackendOptions& options);
+  // The scans' rays (at scan_poses) in a log-odds grid, submap frame: what the searcher
+  // searches.
+  mapping::LogOddsGrid grid(const std::vector<FrontEndScan>& all_scans,
+                            const BackendOptions& options) const;
 
  private:
   std::unordered_set<int64_t> cells_;

@@ -12,12 +12,13 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "robust_solve.hpp"
 #include "scan_grid.hpp"
 #include "sensornet/geometry/pose2d.hpp"
 #include "sensornet/mapping/log_odds_grid.hpp"
 #include "sensornet/pose_graph/pose_graph.hpp"
+#include "sensornet/pose_graph/robust_solve.hpp"
 #include "sensornet/registration/icp.hpp"
+#include "sensornet/registration/match_covariance.hpp"
 #include "sensornet/registration/score_profile.hpp"
 #include "submap.hpp"
 
@@ -27,8 +28,8 @@ namespace {
 using pose_graph::EdgeId;
 using pose_graph::NodeId;
 
-constexpr pose_graph::NodeKind kScanNode = 1;
-constexpr pose_graph::NodeKind kSubmapNode = 2;
+constexpr pose_graph::NodeKind kScanNode = SubmapBackend::kScanNode;
+constexpr pose_graph::NodeKind kSubmapNode = SubmapBackend::kSubmapNode;
 
 // Variances (x/y, theta) of one scan match, the model of BackendOptions
 // (points_per_independent), the sigmas multiplied by `factor`.
@@ -303,30 +304,15 @@ struct SubmapBackend::Impl {
   // nullopt when the ICP has no usable normal equations.
   std::optional<Eigen::Matrix3d> shaped_covariance(const registration::IcpResult& r,
                                                    double factor) const {
-    Eigen::Matrix3d h;
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) h(i, j) = r.normal_matrix[static_cast<std::size_t>(3 * i + j)];
-    }
-    if (!h.allFinite() || h.trace() <= 0.0) return std::nullopt;
-    const double point_variance = point_residual_variance(options) * factor * factor;
-    const double max_xy = options.window_xy_max * options.window_xy_max;
-    const double max_theta = M_PI * M_PI;
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(0.5 * (h + h.transpose()));
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d u = es.eigenvectors().col(k);
-      // The cap of an eigen-direction: its mix of metres and radians.
-      const double cap = max_xy * (u(0) * u(0) + u(1) * u(1)) + max_theta * u(2) * u(2);
-      const double ev = es.eigenvalues()(k);
-      const double var = ev > 0.0 ? std::min(cap, point_variance / ev) : cap;
-      cov += var * u * u.transpose();
-    }
-    const double floor_xy = options.min_translation_sigma * options.min_translation_sigma;
-    const double floor_theta = options.min_rotation_sigma * options.min_rotation_sigma;
-    cov(0, 0) += floor_xy;
-    cov(1, 1) += floor_xy;
-    cov(2, 2) += floor_theta;
-    return cov;
+    registration::MatchCovarianceModel m;
+    m.point_variance = point_residual_variance(options) * factor * factor;
+    m.max_translation_variance = options.window_xy_max * options.window_xy_max;
+    m.floor_translation_variance = options.min_translation_sigma * options.min_translation_sigma;
+    m.floor_rotation_variance = options.min_rotation_sigma * options.min_rotation_sigma;
+    const auto c = registration::shaped_covariance(r.normal_matrix, m);
+    if (!c) return std::nullopt;
+    return Eigen::Matrix3d(
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(c->data()));
   }
 
   // A finished submap's searcher, rebuilt if search_cache_mb dropped it; valid until the
@@ -441,7 +427,7 @@ struct SubmapBackend::Impl {
     p.apply_at = index + options.optimize_latency_scans;
     auto solve = [snapshot = graph, factors = options.gnc_scale_factors, iterations,
                   first_new = edges_at_last_solve] {
-      return robust_solve(snapshot, factors, iterations, first_new);
+      return pose_graph::robust_solve(snapshot, factors, iterations, first_new);
     };
     edges_at_last_solve = static_cast<EdgeId>(graph.edges());
     p.future = std::async(options.background ? std::launch::async : std::launch::deferred,
@@ -544,8 +530,8 @@ struct SubmapBackend::Impl {
     // (each round drops at least one edge, or ends).
     for (int round = 0;; ++round) {
       const int strikes = round < options.final_outlier_rounds ? 1 : 0;
-      const pose_graph::OptimizeResult result =
-          robust_solve(graph, options.gnc_scale_factors, options.final_optimizer_iterations);
+      const pose_graph::OptimizeResult result = pose_graph::robust_solve(
+          graph, options.gnc_scale_factors, options.final_optimizer_iterations);
       if (apply(result, strikes) == 0) break;
     }
   }
@@ -574,10 +560,21 @@ void SubmapBackend::add_closure(std::size_t scan, std::size_t submap, const Pose
 void SubmapBackend::finish() { impl_->finish(); }
 
 std::vector<TimedPose2D> SubmapBackend::trajectory() const {
+  std::vector<Pose2D> poses;
+  poses.reserve(impl_->graph.nodes());
+  for (const pose_graph::Node& n : impl_->graph.node_list()) poses.push_back(n.pose);
+  return trajectory(poses);
+}
+
+std::vector<TimedPose2D> SubmapBackend::trajectory(const std::vector<Pose2D>& node_poses) const {
+  if (node_poses.size() < impl_->graph.nodes()) {
+    throw std::invalid_argument("SubmapBackend::trajectory: fewer node poses than graph nodes");
+  }
   std::vector<TimedPose2D> t;
   t.reserve(impl_->scans.size());
   for (std::size_t i = 0; i < impl_->scans.size(); ++i) {
-    t.push_back({impl_->scans[i].stamp, impl_->pose_of(i)});
+    t.push_back({impl_->scans[i].stamp,
+                 geometry::compose(node_poses[impl_->scan_nodes[i]], impl_->scan_offsets[i])});
   }
   return t;
 }
@@ -589,19 +586,49 @@ Pose2D SubmapBackend::latest_pose() const {
 std::size_t SubmapBackend::scans() const { return impl_->scans.size(); }
 
 OccupancyGrid SubmapBackend::map() const {
+  std::vector<Pose2D> poses;
+  poses.reserve(impl_->graph.nodes());
+  for (const pose_graph::Node& n : impl_->graph.node_list()) poses.push_back(n.pose);
+  return map(poses);
+}
+
+OccupancyGrid SubmapBackend::map(const std::vector<Pose2D>& node_poses) const {
+  const std::vector<TimedPose2D> path = trajectory(node_poses);
   const double range = impl_->options.max_range;
   Box box;
   for (std::size_t i = 0; i < impl_->scans.size(); ++i) {
-    add_rays(box, impl_->scans[i], impl_->pose_of(i), range);
+    add_rays(box, impl_->scans[i], path[i].pose, range);
   }
   mapping::LogOddsGrid grid(geometry_for(box, impl_->options.resolution));
   for (std::size_t i = 0; i < impl_->scans.size(); ++i) {
-    insert_rays(grid, impl_->scans[i], impl_->pose_of(i), range);
+    insert_rays(grid, impl_->scans[i], path[i].pose, range);
   }
   OccupancyGrid map = grid.to_occupancy_grid();
   map.header.frame_id = "map";
   if (!impl_->scans.empty()) map.header.stamp = impl_->scans.back().stamp;
   return map;
+}
+
+pose_graph::PoseGraph SubmapBackend::graph() const { return impl_->graph; }
+
+std::size_t SubmapBackend::submap_count() const { return impl_->submaps.size(); }
+
+std::size_t SubmapBackend::finished_submap_count() const {
+  std::size_t n = 0;
+  while (n < impl_->submaps.size() && impl_->submaps[n]->finished) ++n;
+  return n;
+}
+
+pose_graph::NodeId SubmapBackend::submap_node(std::size_t submap) const {
+  return impl_->submaps.at(submap)->node;
+}
+
+OccupancyGrid SubmapBackend::submap_grid(std::size_t submap) const {
+  const Submap& s = *impl_->submaps.at(submap);
+  if (!s.finished) throw std::out_of_range("SubmapBackend::submap_grid: submap not finished");
+  OccupancyGrid g = s.grid(impl_->scans, impl_->options).to_occupancy_grid();
+  g.header.frame_id = "submap";
+  return g;
 }
 
 BackendStats SubmapBackend::stats() const { return impl_->stats; }

@@ -33,6 +33,7 @@
 
 #include "sensornet/messages/common.hpp"
 #include "sensornet/messages/occupancy_grid.hpp"
+#include "sensornet/pose_graph/pose_graph.hpp"
 
 namespace sensornet::backend {
 
@@ -249,6 +250,28 @@ class SubmapBackend {
   OccupancyGrid map() const;
   BackendStats stats() const;
   const BackendOptions& options() const;
+
+  // --- for map joining: fusion's joint graph puts the fixed sensors into this graph ---
+  // The pose graph as it stands (a copy): scan nodes (kind kScanNode; the first one fixed,
+  // the gauge) and submap nodes (kSubmapNode, a submap's frame), with every edge.
+  pose_graph::PoseGraph graph() const;
+  static constexpr pose_graph::NodeKind kScanNode = 1;
+  static constexpr pose_graph::NodeKind kSubmapNode = 2;
+  // Submaps in order of creation; the finished ones come first and never change in their
+  // own frame again.
+  std::size_t submap_count() const;
+  std::size_t finished_submap_count() const;
+  pose_graph::NodeId submap_node(std::size_t submap) const;
+  // A finished submap's grid in its own frame (resolution cells, -1 unknown, 0..100), built
+  // from its scans as its search grid is. Throws std::out_of_range for a submap that is not
+  // finished.
+  OccupancyGrid submap_grid(std::size_t submap) const;
+  // trajectory() and map() with the graph's nodes at `node_poses` (by NodeId, e.g. an
+  // optimisation's result over graph() with more nodes added): the scans between nodes
+  // keep their offsets. Throws std::invalid_argument if node_poses has fewer entries than
+  // the graph has nodes.
+  std::vector<TimedPose2D> trajectory(const std::vector<Pose2D>& node_poses) const;
+  OccupancyGrid map(const std::vector<Pose2D>& node_poses) const;
 
  private:
   struct Impl;

@@ -1,12 +1,14 @@
 #pragma once
-// The back end's solve: sparse pose adjustment (sensornet_pose_graph) under graduated
-// non-convexity of the closures' Cauchy loss (see BackendOptions::gnc_scale_factors).
+// A robust solve: sparse pose adjustment (optimize.hpp) under graduated non-convexity of
+// the Cauchy edges' loss (H. Yang, P. Antonante, V. Tzoumas, L. Carlone, "Graduated
+// non-convexity for robust spatial perception", RA-L 2020). robot_node's back end solves its
+// loop closures with it, fusion_server's joint graph its sensor edges.
 
 #include <vector>
 
 #include "sensornet/pose_graph/pose_graph.hpp"
 
-namespace sensornet::backend {
+namespace sensornet::pose_graph {
 
 // Solves `graph` once per factor, the Cauchy edges' scale multiplied by it, each stage
 // starting from the previous one's poses. The stages start at the smallest factor that
@@ -14,8 +16,7 @@ namespace sensornet::backend {
 // poses (0: every edge). The result is the last stage's, on `graph` as it is (its
 // diagnostics judge the edges by their own losses); summary.seconds and iterations add up
 // every stage. `factors` must be decreasing and end with 1.
-pose_graph::OptimizeResult robust_solve(const pose_graph::PoseGraph& graph,
-                                        const std::vector<double>& factors, int iterations,
-                                        pose_graph::EdgeId first_new_edge = 0);
+OptimizeResult robust_solve(const PoseGraph& graph, const std::vector<double>& factors,
+                            int iterations, EdgeId first_new_edge = 0);
 
-}  // namespace sensornet::backend
+}  // namespace sensornet::pose_graph
