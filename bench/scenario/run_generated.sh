@@ -7,6 +7,10 @@
 # registrations.jsonl).
 #   bench/scenario/run_generated.sh BUILD_DIR [SENSORS] [SEEDS] [TEMPLATE...]
 #   e.g. bench/scenario/run_generated.sh build 14 "1 2 3 4 5" deploy/scenarios/intel-20.yaml
+# SCENARIO_FLAGS is passed to each run, e.g. SCENARIO_FLAGS=--joint-graph: the robot maps with
+# its back end and, at the end, the locked sensors go into its graph (fusion/joint_graph.hpp);
+# each line then also gives the figures out of that graph and the robot's ATE with and
+# without it.
 set -euo pipefail
 BUILD=$(realpath "${1:-build}")
 SENSORS=${2:-14}
@@ -31,7 +35,14 @@ def r(k): if . == null then "-" else (. * k | round) / k end;
   + ", error mean \(if ($l | length) > 0 then ([$l[].position_error_m] | add / length * 1000 | r(1)) else "-" end) mm"
   + " max \([$l[].position_error_m] | max | if . == null then null else . * 1000 end | r(1)) mm"
   + ", median lock \([$l[].locked_after_s] | median | r(1)) s"
-  + ", registration median \(.timings.registration_ms.median | r(10)) ms; \($t)"
+  + ", registration median \(.timings.registration_ms.median | r(10)) ms"
+  + ", robot ATE \(.robot.ate_rmse_m * 1000 | r(1)) mm"
+  + (if .joint == null then "" else
+      "; joint graph: wrong \(.joint.locked_wrong), within 50 mm/1 deg \(.joint.locked_within_50mm_1deg)"
+      + ", error mean \(.joint.position_error_m.mean | if . == null then null else . * 1000 end | r(1)) mm"
+      + " max \(.joint.position_error_m.max | if . == null then null else . * 1000 end | r(1)) mm"
+      + ", robot ATE \(.joint.robot.ate_rmse_m * 1000 | r(1)) mm, \(.joint.sensor_edges) edges" end)
+  + "; \($t)"
 JQ
 total_locked=0
 total_wrong=0
@@ -41,7 +52,8 @@ for t in "${TEMPLATES[@]}"; do
     yaml="$OUT/$name-s$seed.yaml"
     "$BUILD/tools/scenario/sensornet-scenario" "$t" --generate "$yaml" --sensors "$SENSORS" \
       --seed "$seed" > "$OUT/$name-s$seed.placement.txt"
-    /usr/bin/time -f "%e s wall" "$BUILD/tools/scenario/sensornet-scenario" "$yaml" \
+    # shellcheck disable=SC2086
+    /usr/bin/time -f "%e s wall" "$BUILD/tools/scenario/sensornet-scenario" "$yaml" ${SCENARIO_FLAGS:-} \
       --out "$OUT/$name-s$seed" --quiet > "$OUT/$name-s$seed.txt" 2> "$OUT/$name-s$seed.time"
     s="$OUT/$name-s$seed/summary.json"
     locked=$(jq -r '.locked' "$s")

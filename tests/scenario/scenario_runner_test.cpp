@@ -10,10 +10,12 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "sensornet/mapping/map_io.hpp"
@@ -49,6 +51,56 @@ TEST(ScenarioRunner, RoomsLoopLocksEverySensorWithinTheTargets) {
   EXPECT_LE(sum / 4.0, 0.045);
   EXPECT_GT(r.motion_events, 0U);  // the sensors saw the robot pass
   EXPECT_GT(r.registration_ms.size(), 3U);
+}
+
+// The rooms loop with the robot mapping by robot_node's back end, and the locked sensors put
+// into its graph at the end (run.joint_graph). Measured: the back end's path 6 mm ATE (the
+// particle filter's: 19 mm), the joint graph's the same, every locked sensor within 50 mm
+// out of either.
+TEST(ScenarioRunner, TheJointGraphOfTheBackEndAndTheSensorsIsSolvedAndWritten) {
+  ScenarioSpec spec = load_scenario(kRooms);
+  spec.run.robot_backend = true;
+  spec.run.joint_graph = true;
+  const ScenarioResult r = run_scenario(spec);
+  ASSERT_TRUE(r.joint.has_value());
+  EXPECT_GT(r.joint->submaps, 5U);
+  EXPECT_GT(r.joint->matches_tried, 0U);
+  ASSERT_EQ(r.joint->trajectory.size(), r.trajectory.size());
+  std::size_t locked = 0;
+  for (const SensorOutcome& s : r.sensors) {
+    if (s.state != RegistrationState::kLocked) {
+      EXPECT_FALSE(s.joint.has_value()) << s.id;
+      continue;
+    }
+    ++locked;
+    ASSERT_TRUE(s.joint.has_value()) << s.id;
+    EXPECT_LE(s.position_error, 0.05) << s.id;
+    EXPECT_LE(s.joint_position_error, 0.05) << s.id;
+    EXPECT_LE(s.joint_heading_error, 1.0 * kDeg) << s.id;
+  }
+  EXPECT_GE(locked, 3U);
+  const fs::path dir =
+      fs::temp_directory_path() / ("sensornet-joint-" + std::to_string(::getpid()));
+  write_scenario_outputs(dir, spec, r);
+  for (const char* f :
+       {"joint_global.pgm", "joint_global.yaml", "joint_global.png", "joint_trajectory.txt"}) {
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  }
+  std::ifstream in(dir / "summary.json");
+  const std::string summary((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(summary.find("\"joint\""), std::string::npos);
+  // The robot's path out of the back end and out of the joint graph, against the truth.
+  auto ate = [&](const std::vector<TimedPose2D>& path) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      sum += std::pow(path[i].pose.x - r.truth[i].pose.x, 2) +
+             std::pow(path[i].pose.y - r.truth[i].pose.y, 2);
+    }
+    return std::sqrt(sum / static_cast<double>(path.size()));
+  };
+  EXPECT_LE(ate(r.trajectory), 0.015);
+  EXPECT_LE(ate(r.joint->trajectory), 0.015);
+  fs::remove_all(dir);
 }
 
 TEST(ScenarioRunner, TheSameScenarioGivesBitIdenticalResults) {

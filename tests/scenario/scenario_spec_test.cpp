@@ -309,6 +309,28 @@ TEST(ScenarioSpec, GuessesRunKnobsAndRobotAreRead) {
   EXPECT_EQ(spec.run.max_wall_time_s, 60.0);
 }
 
+TEST(ScenarioSpec, TheRobotsBackEndAndTheJointGraphAreRunKnobsThatNeedEachOther) {
+  const std::string base =
+      "world: {yaml: b.yaml}\nrobot: {waypoints: [[0, 0], [1, 0]]}\n"
+      "sensors: [{id: s0, pose: [0, 0, 0]}]\n";
+  const auto plain = parse(base);
+  EXPECT_FALSE(plain.run.robot_backend);
+  EXPECT_TRUE(plain.run.robot_loop_closure);
+  EXPECT_FALSE(plain.run.joint_graph);
+  const auto on =
+      parse(base + "run: {robot_backend: true, robot_loop_closure: false, joint_graph: true}\n");
+  EXPECT_TRUE(on.run.robot_backend);
+  EXPECT_FALSE(on.run.robot_loop_closure);
+  EXPECT_TRUE(on.run.joint_graph);
+  auto m = message_of([&] { parse(base + "run: {joint_graph: true}\n"); });
+  EXPECT_TRUE(contains(m, "run.joint_graph: needs run.robot_backend")) << m;
+  m = message_of([&] { parse(base + "run: {robot_loop_closure: false}\n"); });
+  EXPECT_TRUE(contains(m, "run.robot_loop_closure")) << m;
+  m = message_of(
+      [&] { parse(base + "run: {robot_backend: true, robot_uses_sensor_maps: true}\n"); });
+  EXPECT_TRUE(contains(m, "run.robot_uses_sensor_maps")) << m;
+}
+
 TEST(ScenarioSpec, WorldAndRobotChoicesAreExclusive) {
   const std::string sensors = "sensors: [{id: s0, pose: [0, 0, 0]}]\n";
   const std::string robot = "robot: {waypoints: [[0, 0], [1, 0]]}\n";

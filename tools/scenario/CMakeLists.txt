@@ -15,7 +15,7 @@ add_library(sensornet_scenario STATIC src/scenario_runner.cpp src/scenario_recor
 target_include_directories(sensornet_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sensornet_scenario
   PUBLIC sensornet_scenario_spec sensornet_fusion
-  PRIVATE sensornet_slam sensornet_sensor_node sensornet_eval sensornet_mapio sensornet_recording
+  PRIVATE sensornet_slam sensornet_robot_node sensornet_sensor_node sensornet_eval sensornet_mapio sensornet_recording
           nlohmann_json::nlohmann_json)
 sensornet_warnings(sensornet_scenario)
 

@@ -103,7 +103,15 @@ void run(const scenario::ScenarioSpec& spec, const RunArgs& args) {
       std::printf("  (original method, point-to-point ICP from the guess: %.1f mm)",
                   1e3 * s.baseline_position_error);
     }
+    if (s.joint) {
+      std::printf("  joint graph: %.1f mm %.2f deg (%zu submaps)", 1e3 * s.joint_position_error,
+                  s.joint_heading_error * 180.0 / M_PI, s.joint->edges);
+    }
     std::printf(" %s\n", s.last_rejection.c_str());
+  }
+  if (r.joint) {
+    std::printf("joint graph: %zu sensor-submap edges of %zu matches tried, %zu finished submaps\n",
+                r.joint->sensor_edges, r.joint->matches_tried, r.joint->submaps);
   }
   std::printf("wrote %s (%.1f s simulated in %.1f s)\n", args.out.string().c_str(), r.simulated_s,
               r.wall_s);
@@ -125,6 +133,9 @@ int main(int argc, char** argv) {
   bool quiet = false;
   std::optional<double> end_time;
   bool against_world = false;
+  bool robot_backend = false;
+  bool joint_graph = false;
+  bool no_loop_closure = false;
   std::filesystem::path record;
   cli.add_option("scenario", file, "scenario YAML")->required()->check(CLI::ExistingFile);
   cli.add_option("--out", out,
@@ -137,6 +148,15 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   cli.add_flag("--against-world", against_world,
                "register against the true world, not the robot's map (run.register_against_world)");
+  cli.add_flag("--robot-backend", robot_backend,
+               "the robot maps with robot_node's back end (submaps, pose graph, loop closure) on "
+               "its odometry (run.robot_backend)");
+  cli.add_flag("--joint-graph", joint_graph,
+               "at the end, solve the back end's graph with the locked sensors in it and report "
+               "both (run.joint_graph; implies --robot-backend)");
+  cli.add_flag("--no-loop-closure", no_loop_closure,
+               "the back end searches no loop closure (run.robot_loop_closure: false; implies "
+               "--robot-backend)");
   cli.add_option("--record", record,
                  "also write what the simulated robot and sensors would publish, on the "
                  "simulated clock, to this MCAP file (the same scenario gives the same bytes)");
@@ -159,6 +179,16 @@ int main(int argc, char** argv) {
     if (!generate.empty()) return generate_scenario(spec, generate, placement);
     if (end_time) spec.run.end_time_s = *end_time;
     if (against_world) spec.run.register_against_world = true;
+    if (robot_backend || joint_graph || no_loop_closure) {
+      if (spec.run.robot_uses_sensor_maps) {
+        throw config::ConfigError(spec.source.string() +
+                                  ": run.robot_uses_sensor_maps weighs the particle filter, which "
+                                  "--robot-backend does not run");
+      }
+      spec.run.robot_backend = true;
+    }
+    if (joint_graph) spec.run.joint_graph = true;
+    if (no_loop_closure) spec.run.robot_loop_closure = false;
     run(spec, {out, record, quiet});
   });
 }

@@ -8,16 +8,20 @@
 #include <deque>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <memory>
 #include <sstream>
 
 #include "scenario_recorder.hpp"
 #include "sensornet/config/config_node.hpp"
 #include "sensornet/eval/metrics.hpp"
+#include "sensornet/fusion/joint_graph.hpp"
+#include "sensornet/fusion/map_joiner.hpp"
 #include "sensornet/fusion/map_outputs.hpp"
 #include "sensornet/geometry/pose2d.hpp"
 #include "sensornet/registration/global_search.hpp"
 #include "sensornet/registration/icp.hpp"
+#include "sensornet/robot_node/slam_pipeline.hpp"
 #include "sensornet/robot_sim/simulated_robot.hpp"
 #include "sensornet/sensor_node/local_mapper.hpp"
 #include "sensornet/sim/simulated_lidar.hpp"
@@ -77,6 +81,48 @@ slam::FastSlamOptions slam_options(const ScenarioSpec& spec) {
   return o;
 }
 
+robot_node::BackendSection backend_section(const ScenarioSpec& spec) {
+  robot_node::BackendSection b;
+  b.enabled = spec.run.robot_backend;
+  if (!spec.run.robot_loop_closure) {
+    b.options.closure_search_travel = std::numeric_limits<double>::max();
+  }
+  return b;
+}
+
+// The back end's graph with the locked sensors in it, solved (fusion/joint_graph.hpp).
+JointOutcome solve_joint(const backend::SubmapBackend& back, const fusion::FusionCore& core,
+                         std::map<std::string, fusion::JointSensorResult>& sensors) {
+  JointOutcome out;
+  std::vector<fusion::JointSubmap> submaps;
+  out.submaps = back.finished_submap_count();
+  for (std::size_t i = 0; i < out.submaps; ++i) {
+    submaps.push_back({back.submap_node(i), std::make_shared<OccupancyGrid>(back.submap_grid(i))});
+  }
+  std::vector<fusion::JointSensor> locked;
+  for (const auto& [id, r] : core.sensors()) {
+    const OccupancyGrid* m = r.map_for_use();
+    if (r.state == RegistrationState::kLocked && m != nullptr)
+      locked.push_back({id, r.estimate.pose, m});
+  }
+  fusion::JointGraph joint;
+  const fusion::JointResult j = joint.solve(back.graph(), submaps, locked);
+  out.sensor_edges = j.sensor_edges;
+  out.matches_tried = j.matches_tried;
+  out.match_s = j.match_seconds;
+  out.solve_s = j.summary.seconds;
+  out.solver_iterations = j.summary.iterations;
+  out.trajectory = back.trajectory(j.node_poses);
+  OccupancyGrid robot_map = back.map(j.node_poses);
+  robot_map.map_id = "robot";
+  std::vector<fusion::PlacedMap> placed;
+  for (const fusion::JointSensor& s : locked)
+    placed.push_back({s.local_map, j.sensors.at(s.id).pose});
+  out.global_map = fusion::join_maps(robot_map, placed);
+  sensors = j.sensors;
+  return out;
+}
+
 }  // namespace
 
 ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& options) {
@@ -106,7 +152,21 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
   // costs a 1081-beam ray cast.
   ro.scan_every = 4;
   robot_sim::SimulatedRobot robot(ro);
-  slam::FastSlam slam(slam_options(spec));
+  robot_node::SlamPipeline slam(slam_options(spec), backend_section(spec));
+  // The back end renders its map from every scan: once per answer, not per registration.
+  std::optional<OccupancyGrid> robot_map;
+  uint64_t robot_map_revision = 0;
+  auto current_robot_map = [&]() -> const OccupancyGrid& {
+    if (!robot_map || slam.revision() != robot_map_revision) {
+      robot_map = slam.map();
+      robot_map_revision = slam.revision();
+    }
+    return *robot_map;
+  };
+  // The particle filter has a map after its first step, the back end after its first scan.
+  auto robot_has_map = [&] {
+    return spec.run.robot_backend ? slam.stats().scans > 0 : slam.stats().steps > 0;
+  };
   fusion::FusionCore core;
 
   std::vector<FixedSensor> sensors;
@@ -151,8 +211,7 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
 
   auto register_now = [&](double t) {
     const auto t0 = Clock::now();
-    OccupancyGrid map = slam.map();
-    if (spec.run.register_against_world) map = truth_grid;
+    OccupancyGrid map = spec.run.register_against_world ? truth_grid : current_robot_map();
     map.map_id = "robot";
     map.header.frame_id = "map";
     for (FixedSensor& f : sensors) {
@@ -168,9 +227,9 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
         if (r.state == RegistrationState::kLocked && m != nullptr)
           placed.push_back({*m, r.estimate.pose});
       }
-      slam.set_sensor_evidence(
-          placed.empty() ? nullptr
-                         : std::make_shared<slam::SensorEvidence>(slam.options().map, placed));
+      slam.set_sensor_evidence(placed.empty() ? nullptr
+                                              : std::make_shared<slam::SensorEvidence>(
+                                                    slam.front_end().options().map, placed));
     }
     for (const auto& [id, r] : core.sensors()) {
       uint64_t& seen = attempts_seen[id];
@@ -241,7 +300,7 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
       scan_sensors(next_sensor_scan, robot.true_pose_at(Time::from_seconds(next_sensor_scan)));
       next_sensor_scan += spec.run.sensor_scan_period_s;
     }
-    if (t >= next_registration && slam.stats().steps > 0) {
+    if (t >= next_registration && robot_has_map()) {
       register_now(t);
       next_registration = t + spec.run.registration_period_s;
     }
@@ -265,12 +324,20 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
     recorder->finish(start + result.simulated_s, mappers, robot);
     result.recorded_messages = recorder->messages();
   }
-  // The final map: one last round, then the locked sensors refined against it.
+  // The final map: the back end's last optimisation, one last round, then the locked
+  // sensors refined against it.
+  slam.finish();
   register_now(start + result.simulated_s + spec.run.registration_period_s);
 
+  std::map<std::string, fusion::JointSensorResult> joint_sensors;
+  if (spec.run.joint_graph) {
+    const auto t0 = Clock::now();
+    result.joint = solve_joint(*slam.back_end(), core, joint_sensors);
+    result.fusion_s += since(t0);
+  }
   // FastSLAM's path has one pose per scan: the truth list was filled in the same order.
   result.trajectory = slam.trajectory();
-  result.robot_map = slam.map();
+  result.robot_map = current_robot_map();
   result.robot_map.map_id = "robot";
   result.global_map = *core.global_map(start + result.simulated_s);
   const std::vector<Point2D> robot_walls = registration::occupied_points(result.robot_map);
@@ -303,6 +370,11 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
     if (!r.last_result.accepted) o.last_rejection = r.last_result.detail;
     o.reason = r.reason;
     o.unlocks = r.unlocks;
+    if (const auto it = joint_sensors.find(f.spec.id); it != joint_sensors.end()) {
+      o.joint = it->second;
+      o.joint_position_error = std::hypot(o.joint->pose.x - o.truth.x, o.joint->pose.y - o.truth.y);
+      o.joint_heading_error = std::abs(geometry::wrap_angle(o.joint->pose.theta - o.truth.theta));
+    }
     result.sensors.push_back(std::move(o));
   }
   result.wall_s = since(wall_start);
@@ -325,6 +397,53 @@ nlohmann::json stats(std::vector<double> v) {
 
 nlohmann::json pose_json(const Pose2D& p) { return {p.x, p.y, p.theta}; }
 
+void write_trajectory(const std::filesystem::path& file, const std::vector<TimedPose2D>& path) {
+  std::ofstream traj(file);
+  traj << std::setprecision(9);
+  for (const TimedPose2D& p : path)
+    traj << p.stamp.seconds() << ' ' << p.pose.x << ' ' << p.pose.y << ' ' << p.pose.theta << '\n';
+}
+
+// The robot's path against the truth (one pose per scan in both, in the same order).
+nlohmann::json robot_figures(const std::vector<TimedPose2D>& path,
+                             const std::vector<TimedPose2D>& truth) {
+  std::vector<eval::StampedPose> est, ref;
+  const std::size_t n = std::min(path.size(), truth.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const TimedPose2D& e = path[i];
+    const TimedPose2D& r = truth[i];
+    est.push_back({e.stamp.seconds(), e.pose.x, e.pose.y, e.pose.theta});
+    ref.push_back({r.stamp.seconds(), r.pose.x, r.pose.y, r.pose.theta});
+  }
+  nlohmann::json robot = {{"scans", path.size()}};
+  if (n >= 3) {
+    const eval::AteResult ate = eval::compute_ate(est, ref);
+    robot["ate_rmse_m"] = ate.rmse;
+    robot["ate_max_m"] = ate.max;
+    robot["unaligned_rmse_m"] = ate.unaligned_rmse;
+  }
+  return robot;
+}
+
+// Mean and max of `v`, null when empty.
+nlohmann::json mean_max(const std::vector<double>& v) {
+  if (v.empty()) return nullptr;
+  double sum = 0.0, mx = 0.0;
+  for (double x : v) {
+    sum += x;
+    mx = std::max(mx, x);
+  }
+  return {{"mean", sum / static_cast<double>(v.size())}, {"max", mx}};
+}
+
+// Issue 13's rules for a locked sensor: wrong beyond 0.3 m or 5 deg, good within 50 mm and 1 deg.
+bool wrong_lock(double position_error, double heading_error) {
+  return position_error > 0.3 || heading_error > 5.0 * M_PI / 180.0;
+}
+bool good_lock(double position_error, double heading_error) {
+  return position_error <= 0.05 && heading_error <= M_PI / 180.0;
+}
+
 }  // namespace
 
 void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec& spec,
@@ -346,13 +465,7 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
       csv << '\n';
     }
   }
-  {
-    std::ofstream traj(dir / "trajectory.txt");
-    traj << std::setprecision(9);
-    for (const TimedPose2D& p : result.trajectory)
-      traj << p.stamp.seconds() << ' ' << p.pose.x << ' ' << p.pose.y << ' ' << p.pose.theta
-           << '\n';
-  }
+  write_trajectory(dir / "trajectory.txt", result.trajectory);
   {
     std::ofstream log(dir / "registrations.jsonl");
     for (const AttemptRecord& a : result.attempts) {
@@ -397,10 +510,18 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
     drawn[s.id] = std::move(r);
   }
   fusion::write_global_map_files(dir, result.global_map, drawn);
+  if (result.joint) {
+    for (const SensorOutcome& s : result.sensors) {
+      if (s.joint) drawn[s.id].estimate.pose = s.joint->pose;
+    }
+    fusion::write_global_map_files(dir, result.joint->global_map, drawn, "joint_global");
+    write_trajectory(dir / "joint_trajectory.txt", result.joint->trajectory);
+  }
 
   nlohmann::json sensors = nlohmann::json::array();
   std::vector<double> locked_errors, locked_heading, baseline_errors, baseline_heading;
-  std::size_t locked = 0, wrong = 0;
+  std::vector<double> joint_errors, joint_heading;
+  std::size_t locked = 0, wrong = 0, good = 0, joint_wrong = 0, joint_good = 0;
   for (const SensorOutcome& s : result.sensors) {
     nlohmann::json j = {{"id", s.id},
                         {"state", std::string(to_string(s.state))},
@@ -437,6 +558,13 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
         {"icp_converged", s.last.icp_converged},
         {"points", s.last.points}};
     if (!s.last_rejection.empty()) j["last_rejection"] = s.last_rejection;
+    if (s.joint) {
+      j["joint"] = {{"estimate", pose_json(s.joint->pose)},
+                    {"position_error_m", s.joint_position_error},
+                    {"heading_error_deg", s.joint_heading_error * 180.0 / M_PI},
+                    {"edges", s.joint->edges},
+                    {"outliers", s.joint->outliers}};
+    }
     if (s.baseline) {
       baseline_errors.push_back(s.baseline_position_error);
       baseline_heading.push_back(s.baseline_heading_error * 180.0 / M_PI);
@@ -445,45 +573,30 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
       ++locked;
       locked_errors.push_back(s.position_error);
       locked_heading.push_back(s.heading_error * 180.0 / M_PI);
-      wrong += s.position_error > 0.3;
+      wrong += wrong_lock(s.position_error, s.heading_error);
+      good += good_lock(s.position_error, s.heading_error);
+      if (s.joint) {
+        joint_errors.push_back(s.joint_position_error);
+        joint_heading.push_back(s.joint_heading_error * 180.0 / M_PI);
+        joint_wrong += wrong_lock(s.joint_position_error, s.joint_heading_error);
+        joint_good += good_lock(s.joint_position_error, s.joint_heading_error);
+      }
     }
     sensors.push_back(std::move(j));
   }
-  auto summarize = [](const std::vector<double>& v) -> nlohmann::json {
-    if (v.empty()) return nullptr;
-    double sum = 0.0, mx = 0.0;
-    for (double x : v) {
-      sum += x;
-      mx = std::max(mx, x);
-    }
-    return {{"mean", sum / static_cast<double>(v.size())}, {"max", mx}};
-  };
-  std::vector<eval::StampedPose> est, ref;
-  const std::size_t n = std::min(result.trajectory.size(), result.truth.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    const TimedPose2D& e = result.trajectory[i];
-    const TimedPose2D& r = result.truth[i];
-    est.push_back({e.stamp.seconds(), e.pose.x, e.pose.y, e.pose.theta});
-    ref.push_back({r.stamp.seconds(), r.pose.x, r.pose.y, r.pose.theta});
-  }
-  nlohmann::json robot = {{"scans", result.robot_scans}};
-  if (n >= 3) {
-    const eval::AteResult ate = eval::compute_ate(est, ref);
-    robot["ate_rmse_m"] = ate.rmse;
-    robot["ate_max_m"] = ate.max;
-    robot["unaligned_rmse_m"] = ate.unaligned_rmse;
-  }
-  const nlohmann::json summary = {
+  const nlohmann::json robot = robot_figures(result.trajectory, result.truth);
+  nlohmann::json summary = {
       {"scenario", spec.name},
       {"sensors", sensors},
       {"locked", locked},
       {"total", result.sensors.size()},
       {"locked_wrong", wrong},
-      {"position_error_m", summarize(locked_errors)},
-      {"heading_error_deg", summarize(locked_heading)},
+      {"locked_within_50mm_1deg", good},
+      {"position_error_m", mean_max(locked_errors)},
+      {"heading_error_deg", mean_max(locked_heading)},
       {"baseline_point_to_point_icp",
-       {{"position_error_m", summarize(baseline_errors)},
-        {"heading_error_deg", summarize(baseline_heading)}}},
+       {{"position_error_m", mean_max(baseline_errors)},
+        {"heading_error_deg", mean_max(baseline_heading)}}},
       {"robot", robot},
       {"timings",
        {{"simulated_s", result.simulated_s},
@@ -495,6 +608,21 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
         {"search_ms", stats(result.search_ms)},
         {"icp_ms", stats(result.icp_ms)}}},
       {"counts", {{"sensor_scans", result.sensor_scans}, {"motion_events", result.motion_events}}}};
+  if (result.joint) {
+    const JointOutcome& jo = *result.joint;
+    summary["joint"] = {{"sensors", joint_errors.size()},
+                        {"locked_wrong", joint_wrong},
+                        {"locked_within_50mm_1deg", joint_good},
+                        {"position_error_m", mean_max(joint_errors)},
+                        {"heading_error_deg", mean_max(joint_heading)},
+                        {"robot", robot_figures(jo.trajectory, result.truth)},
+                        {"submaps", jo.submaps},
+                        {"sensor_edges", jo.sensor_edges},
+                        {"matches_tried", jo.matches_tried},
+                        {"match_s", jo.match_s},
+                        {"solve_s", jo.solve_s},
+                        {"solver_iterations", jo.solver_iterations}};
+  }
   std::ofstream(dir / "summary.json") << summary.dump(2) << '\n';
 }
 

@@ -184,6 +184,20 @@ RunSpec read_run(const ConfigNode& root) {
   }
   r.register_against_world = node.get("register_against_world", r.register_against_world);
   r.robot_uses_sensor_maps = node.get("robot_uses_sensor_maps", r.robot_uses_sensor_maps);
+  r.robot_backend = node.get("robot_backend", r.robot_backend);
+  r.joint_graph = node.get("joint_graph", r.joint_graph);
+  r.robot_loop_closure = node.get("robot_loop_closure", r.robot_loop_closure);
+  if (!r.robot_loop_closure && !r.robot_backend) {
+    throw node.error("robot_loop_closure", "is the back end's; needs run.robot_backend: true");
+  }
+  if (r.joint_graph && !r.robot_backend) {
+    throw node.error("joint_graph", "needs run.robot_backend: true (the graph is the back end's)");
+  }
+  if (r.robot_backend && r.robot_uses_sensor_maps) {
+    throw node.error("robot_uses_sensor_maps",
+                     "the sensor maps weigh the particle filter's particles, which "
+                     "run.robot_backend does not run; use one or the other");
+  }
   return r;
 }
 

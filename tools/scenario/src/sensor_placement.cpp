@@ -239,7 +239,10 @@ std::string scenario_yaml(const ScenarioSpec& spec, const std::vector<PlacedSens
   if (r.end_time_s) y << fmt::format("  end_time_s: {}\n", *r.end_time_s);
   if (r.max_wall_time_s) y << fmt::format("  max_wall_time_s: {}\n", *r.max_wall_time_s);
   y << "  register_against_world: " << (r.register_against_world ? "true" : "false")
-    << "\n  robot_uses_sensor_maps: " << (r.robot_uses_sensor_maps ? "true" : "false") << "\n";
+    << "\n  robot_uses_sensor_maps: " << (r.robot_uses_sensor_maps ? "true" : "false")
+    << "\n  robot_backend: " << (r.robot_backend ? "true" : "false")
+    << "\n  robot_loop_closure: " << (r.robot_loop_closure ? "true" : "false")
+    << "\n  joint_graph: " << (r.joint_graph ? "true" : "false") << "\n";
   return y.str();
 }
 

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "sensornet/fusion/fusion_core.hpp"
+#include "sensornet/fusion/joint_graph.hpp"
 #include "sensornet/scenario/scenario_spec.hpp"
 
 namespace sensornet::scenario {
@@ -42,6 +43,24 @@ struct SensorOutcome {
   std::string last_rejection;  // the gate's reason at the last failed try
   std::string reason;          // why it ends in its state (fusion::SensorRecord::reason)
   uint64_t unlocks = 0;        // locks withdrawn on the way
+  // With run.joint_graph, a locked sensor's pose out of the joint graph of the robot's
+  // submaps and the sensors (fusion/joint_graph.hpp).
+  std::optional<fusion::JointSensorResult> joint;
+  double joint_position_error = 0.0;
+  double joint_heading_error = 0.0;
+};
+
+// run.joint_graph: the robot's back-end graph with the locked sensors added, solved once at
+// the end of the run, beside the figures without it.
+struct JointOutcome {
+  std::vector<TimedPose2D> trajectory;  // the robot's scans at the joint solve's poses
+  OccupancyGrid global_map;             // the robot map at those poses, joined with the sensors'
+  std::size_t submaps = 0;              // finished submaps offered
+  std::size_t sensor_edges = 0;
+  std::size_t matches_tried = 0;
+  double match_s = 0.0;
+  double solve_s = 0.0;
+  int solver_iterations = 0;
 };
 
 // One registration attempt as the fusion core made it, with the truth beside it: how a
@@ -73,6 +92,7 @@ struct ScenarioResult {
   uint64_t sensor_scans = 0;
   uint64_t motion_events = 0;
   uint64_t recorded_messages = 0;  // into RunnerOptions::record
+  std::optional<JointOutcome> joint;
 };
 
 struct RunnerOptions {
@@ -89,7 +109,8 @@ struct RunnerOptions {
 ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& options = {});
 
 // DIR/sensors.csv, DIR/global.{pgm,yaml,png}, DIR/trajectory.txt, DIR/summary.json,
-// DIR/registrations.jsonl (one line per attempt).
+// DIR/registrations.jsonl (one line per attempt); with the joint graph also
+// DIR/joint_global.{pgm,yaml,png} and DIR/joint_trajectory.txt.
 void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec& spec,
                             const ScenarioResult& result);
 

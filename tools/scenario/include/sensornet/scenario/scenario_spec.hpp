@@ -95,6 +95,17 @@ struct RunSpec {
   // The robot's FastSLAM also weighs its particles by the locked sensors' maps placed at
   // their estimates (slam.use_sensor_maps: the original system's "mutual" correction).
   bool robot_uses_sensor_maps = false;
+  // The robot maps with robot_node's back end (submaps, pose graph, loop closure) on its
+  // odometry instead of the particle filter alone (robot_node --backend on).
+  bool robot_backend = false;
+  // Off: the back end searches no loop closure, a robot that never recognises where it has
+  // been (what the joint graph's sensors alone then close; a measurement, not a setting).
+  bool robot_loop_closure = true;
+  // At the end of the run, the locked sensors are put into the back end's pose graph, tied
+  // to the finished submaps they register against, and the whole is solved (map joining,
+  // fusion/joint_graph.hpp); summary.json gives the figures with and without. Needs
+  // robot_backend.
+  bool joint_graph = false;
 };
 
 struct ScenarioSpec {
