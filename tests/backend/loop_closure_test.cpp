@@ -209,6 +209,47 @@ TEST(SubmapBackendLoop, MotionEdgesKeepTheLoopClosed) {
   EXPECT_LT(max_error(drive, poses_of(forced.trajectory)), kMatchedBound);
 }
 
+// map() keeps its last rendering and inserts only the scans added since, until a solve
+// moves the graph: asked after every scan of the loop (solves in between), it gives the
+// same bytes as a rendering of every scan at the graph's poses, and the graph of submaps
+// and the path at given poses are what the back end itself reports.
+TEST(SubmapBackendLoop, TheKeptMapIsTheWholeRenderingAndTheGraphIsTheBackEnds) {
+  const auto drive = testing::drive_loop(kBias, kTurnError);
+  SubmapBackend backend(test_options(false, true, true));
+  auto poses_now = [&] {
+    const pose_graph::PoseGraph g = backend.graph();
+    std::vector<Pose2D> poses;
+    for (const pose_graph::Node& n : g.node_list()) poses.push_back(n.pose);
+    return poses;
+  };
+  std::size_t compared = 0;
+  for (std::size_t k = 0; k < drive.scans.size(); ++k) {
+    backend.add_scan(drive.scans[k]);
+    const OccupancyGrid kept = backend.map();
+    if (k % 50 == 49) {
+      ASSERT_EQ(kept, backend.map(poses_now())) << "after scan " << k;
+      ++compared;
+    }
+  }
+  backend.finish();
+  EXPECT_EQ(backend.map(), backend.map(poses_now()));
+  EXPECT_GT(compared, 3U);
+  EXPECT_GT(backend.stats().optimizations, 1U);  // the kept map was thrown away on the way
+  // The graph's view: submap nodes of the submap kind, the path at the graph's own poses.
+  const pose_graph::PoseGraph g = backend.graph();
+  ASSERT_EQ(backend.finished_submap_count(), backend.submap_count());  // finish() ends them
+  for (std::size_t i = 0; i < backend.submap_count(); ++i) {
+    EXPECT_EQ(g.node(backend.submap_node(i)).kind, SubmapBackend::kSubmapNode);
+    const OccupancyGrid grid = backend.submap_grid(i);
+    EXPECT_GT(grid.width * grid.height, 0U);
+  }
+  const auto a = backend.trajectory();
+  const auto b = backend.trajectory(poses_now());
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].pose.x, b[i].pose.x);
+  EXPECT_THROW(backend.trajectory({}), std::invalid_argument);
+}
+
 TEST(SubmapBackendLoop, RunsAreBitIdentical) {
   const auto drive = testing::drive_loop(kBias, kTurnError);
   const BackendRun a = run_backend(drive, true);

@@ -18,15 +18,17 @@ using testing::kIntel;
 using testing::local_map;
 
 double distance(const Pose2D& a, const Pose2D& b) { return std::hypot(a.x - b.x, a.y - b.y); }
-double turn(const Pose2D& a, const Pose2D& b) { return std::abs(geometry::wrap_angle(a.theta - b.theta)); }
+double turn(const Pose2D& a, const Pose2D& b) {
+  return std::abs(geometry::wrap_angle(a.theta - b.theta));
+}
 
 // Two "submaps" of the robot's, taken a metre apart on the Intel lab's path (grids in their
 // own frames), and the robot's graph between them with a chain that drifted: B's pose is
 // off by 0.15 m and 2 deg, and the chain claims only 0.1 m / 3 deg of precision (a long
 // loop the robot did not close).
 struct DriftedPair {
-  Pose2D a, b;       // the submaps' true frames
-  Pose2D sensor;     // a fixed sensor between them, true pose
+  Pose2D a, b;    // the submaps' true frames
+  Pose2D sensor;  // a fixed sensor between them, true pose
   pose_graph::PoseGraph graph;
   pose_graph::NodeId node_a = 0, node_b = 0;
   std::vector<JointSubmap> submaps;
@@ -59,7 +61,8 @@ struct DriftedPair {
       for (long y = 0; y < 2 * r; ++y) {
         for (long x = 0; x < 2 * r; ++x) {
           const long wx = cx - r + x, wy = cy - r + y;
-          if (wx < 0 || wy < 0 || wx >= static_cast<long>(w.width) || wy >= static_cast<long>(w.height))
+          if (wx < 0 || wy < 0 || wx >= static_cast<long>(w.width) ||
+              wy >= static_cast<long>(w.height))
             continue;
           g->data[static_cast<std::size_t>(y * 2 * r + x)] =
               w.data[static_cast<std::size_t>(wy) * w.width + static_cast<std::size_t>(wx)];

@@ -30,13 +30,14 @@ TEST(PoseGraphRobustSolve, AClosureFarOffTheDriftedLoopClosesIt) {
 TEST(PoseGraphRobustSolve, TheGraduatedLossStillDropsAFalseClosure) {
   auto loop = testing::drifting_square(Loss::cauchy(5.0));
   const std::vector<Pose2D> closed = robust_solve(loop.graph, kFactors, 50).poses;
-  for (std::size_t i = 0; i < closed.size(); ++i) loop.graph.set_pose(static_cast<NodeId>(i), closed[i]);
+  for (std::size_t i = 0; i < closed.size(); ++i)
+    loop.graph.set_pose(static_cast<NodeId>(i), closed[i]);
   Pose2D wrong = geometry::between(loop.truth[60], loop.truth[10]);
   wrong.x += 3.0;
   wrong.y -= 2.0;
   wrong.theta += 0.3;
-  const EdgeId e = loop.graph.add_edge(60, 10, wrong, testing::closure_information(),
-                                       Loss::cauchy(5.0));
+  const EdgeId e =
+      loop.graph.add_edge(60, 10, wrong, testing::closure_information(), Loss::cauchy(5.0));
   // Only the new edge decides where the stages start: it needs the widest.
   const OptimizeResult r = robust_solve(loop.graph, kFactors, 50, e);
   EXPECT_TRUE(r.edges[e].outlier);

@@ -77,7 +77,8 @@ const JointGraph::Prepared& JointGraph::prepared(const JointSubmap& submap) {
     p->grid_T_submap = geometry::inverse(submap.grid->origin);
     const std::vector<Point2D> walls = surface_points(*submap.grid);
     p->target = std::make_unique<registration::IcpTarget>(walls, options_.icp);
-    if (options_.refine_on_field) p->field = std::make_unique<LikelihoodField>(walls, options_.field);
+    if (options_.refine_on_field)
+      p->field = std::make_unique<LikelihoodField>(walls, options_.field);
     slot = std::move(p);
   }
   return *slot;
@@ -87,7 +88,8 @@ JointResult JointGraph::solve(const pose_graph::PoseGraph& robot,
                               const std::vector<JointSubmap>& submaps,
                               const std::vector<JointSensor>& sensors) {
   for (const JointSubmap& s : submaps) {
-    if (s.node >= robot.nodes()) throw std::invalid_argument("JointGraph: submap node not in graph");
+    if (s.node >= robot.nodes())
+      throw std::invalid_argument("JointGraph: submap node not in graph");
     if (!s.grid || !(s.grid->resolution > 0.0) ||
         s.grid->data.size() != static_cast<std::size_t>(s.grid->width) * s.grid->height) {
       throw std::invalid_argument("JointGraph: submap without a valid grid");
@@ -131,17 +133,20 @@ JointResult JointGraph::solve(const pose_graph::PoseGraph& robot,
       const double r = p.grid->resolution;
       registration::MatchCovarianceModel model;
       model.point_variance = r * r / 12.0 * options_.points_per_independent;
-      model.floor_translation_variance = options_.min_translation_sigma * options_.min_translation_sigma;
+      model.floor_translation_variance =
+          options_.min_translation_sigma * options_.min_translation_sigma;
       model.floor_rotation_variance = options_.min_rotation_sigma * options_.min_rotation_sigma;
       const auto cov = registration::shaped_covariance(icp.normal_matrix, model);
       if (!cov) continue;
-      const Eigen::Matrix3d c = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(cov->data());
+      const Eigen::Matrix3d c =
+          Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(cov->data());
       Eigen::Matrix3d info = c.inverse();
       info = 0.5 * (info + info.transpose());
       auto [it, fresh] = node_of.try_emplace(sensor.id, 0);
       if (fresh) it->second = graph.add_node(sensor.estimate, kSensorNode);
-      edge_sensor.emplace_back(sensor.id, graph.add_edge(submap.node, it->second, measured, info,
-                                                         pose_graph::Loss::cauchy(options_.loss_scale)));
+      edge_sensor.emplace_back(sensor.id,
+                               graph.add_edge(submap.node, it->second, measured, info,
+                                              pose_graph::Loss::cauchy(options_.loss_scale)));
       ++out.edges;
     }
   }

@@ -119,6 +119,19 @@ struct SubmapBackend::Impl {
   registration::IcpResult last_local_icp;  // of the latest scan's local match, if it had one
   Pose2D motion_since_node;                // the input motions since the latest node scan
   bool finished = false;
+  // map()'s last rendering: scans [0, scans) at their poses after `optimizations` applied
+  // solves, in a grid of the geometry their rays needed. While no solve moves the nodes and
+  // the new scans' rays fit the same geometry, the next map() only inserts the new scans:
+  // the same cells in the same order as rendering all of them, so the same bytes. A
+  // simulated Intel run renders at every registration round, and from scratch that grew
+  // with the square of the path.
+  struct MapCache {
+    std::optional<mapping::LogOddsGrid> grid;
+    Box box;
+    std::size_t scans = 0;
+    std::size_t optimizations = 0;
+  };
+  MapCache map_cache;
 
   explicit Impl(const BackendOptions& o) : options(o), icp(icp_options(o)) {}
 
@@ -586,10 +599,36 @@ Pose2D SubmapBackend::latest_pose() const {
 std::size_t SubmapBackend::scans() const { return impl_->scans.size(); }
 
 OccupancyGrid SubmapBackend::map() const {
-  std::vector<Pose2D> poses;
-  poses.reserve(impl_->graph.nodes());
-  for (const pose_graph::Node& n : impl_->graph.node_list()) poses.push_back(n.pose);
-  return map(poses);
+  Impl& m = *impl_;
+  Impl::MapCache& cache = m.map_cache;
+  const double range = m.options.max_range;
+  const std::size_t n = m.scans.size();
+  auto same_geometry = [](const mapping::GridGeometry& a, const mapping::GridGeometry& b) {
+    return a.resolution() == b.resolution() && a.width() == b.width() && a.height() == b.height() &&
+           a.origin().x == b.origin().x && a.origin().y == b.origin().y &&
+           a.origin().theta == b.origin().theta;
+  };
+  bool extend = cache.grid && cache.optimizations == m.stats.optimizations && cache.scans <= n;
+  if (extend) {
+    Box box = cache.box;
+    for (std::size_t i = cache.scans; i < n; ++i) add_rays(box, m.scans[i], m.pose_of(i), range);
+    extend = same_geometry(geometry_for(box, m.options.resolution), cache.grid->geometry());
+    if (extend) cache.box = box;
+  }
+  if (!extend) {
+    cache = {};
+    for (std::size_t i = 0; i < n; ++i) add_rays(cache.box, m.scans[i], m.pose_of(i), range);
+    cache.grid.emplace(geometry_for(cache.box, m.options.resolution));
+    cache.optimizations = m.stats.optimizations;
+  }
+  for (std::size_t i = cache.scans; i < n; ++i) {
+    insert_rays(*cache.grid, m.scans[i], m.pose_of(i), range);
+  }
+  cache.scans = n;
+  OccupancyGrid map = cache.grid->to_occupancy_grid();
+  map.header.frame_id = "map";
+  if (n > 0) map.header.stamp = m.scans.back().stamp;
+  return map;
 }
 
 OccupancyGrid SubmapBackend::map(const std::vector<Pose2D>& node_poses) const {

@@ -100,9 +100,9 @@ struct JointSensor {
 };
 
 struct JointSensorResult {
-  Pose2D pose;                // optimised; the estimate given when it has no edge
-  std::size_t edges = 0;      // submaps it was matched against
-  std::size_t outliers = 0;   // of those, deactivated as outliers
+  Pose2D pose;               // optimised; the estimate given when it has no edge
+  std::size_t edges = 0;     // submaps it was matched against
+  std::size_t outliers = 0;  // of those, deactivated as outliers
 };
 
 struct JointResult {

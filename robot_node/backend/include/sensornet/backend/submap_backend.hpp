@@ -247,6 +247,8 @@ class SubmapBackend {
   Pose2D latest_pose() const;
   std::size_t scans() const;
   // Every scan re-inserted at its pose: resolution cells, -1 unknown, 0..100, frame "map".
+  // Kept between calls: while no optimisation has moved the graph, only the scans added
+  // since are inserted (same bytes as rendering them all). Not for concurrent calls.
   OccupancyGrid map() const;
   BackendStats stats() const;
   const BackendOptions& options() const;
