@@ -51,7 +51,9 @@ int main(int argc, char** argv) {
             ->check(CLI::ExistingFile);
     input->excludes("--carmen");
     cli.add_option("--robot-id", robot_id, "whose odometry to use (overrides live.robot_id)");
-    cli.add_option("--out", out, "offline output directory");
+    cli.add_option("--out", out,
+                   "offline output directory: trajectory.txt, map.pgm/.yaml/.png, stats.json; "
+                   "with the back end also graph.g2o (its pose graph)");
     shared.config();
     cli.add_option("--particles", particles, "number of particles (overrides slam.particles)")
         ->check(CLI::Range(1, 10000));

@@ -7,6 +7,7 @@
 
 #include "sensornet/mapping/map_io.hpp"
 #include "sensornet/mapping/map_render.hpp"
+#include "sensornet/pose_graph/g2o_file.hpp"
 
 namespace sensornet::robot_node {
 
@@ -32,6 +33,14 @@ void write_slam_outputs(const std::filesystem::path& out_dir, const SlamPipeline
   write_trajectory(out_dir / "trajectory.txt", slam.trajectory());
   if (slam.back_end() != nullptr && slam.front_end_running()) {
     write_trajectory(out_dir / "frontend_trajectory.txt", slam.front_end().trajectory());
+  }
+  if (const backend::SubmapBackend* back = slam.back_end()) {
+    // The back end's pose graph, for g2o's tools and for joining it with the sensors.
+    const std::filesystem::path file = out_dir / "graph.g2o";
+    std::ofstream g2o(file);
+    pose_graph::write_g2o(back->graph(), g2o);
+    g2o.close();
+    if (!g2o) throw std::runtime_error("cannot write " + file.string());
   }
   OccupancyGrid map = slam.map();
   map.map_id = map_id;

@@ -80,6 +80,20 @@ void PoseGraph::set_fixed(NodeId id, bool fixed) {
   nodes_[id].fixed = fixed;
 }
 
+void PoseGraph::set_kind(NodeId id, NodeKind kind) {
+  check_node(id, "set_kind");
+  nodes_[id].kind = kind;
+}
+
+void PoseGraph::set_edge_loss(EdgeId id, Loss loss) {
+  edge(id);  // throws on an unknown id
+  if (loss.robust() && !(std::isfinite(loss.scale) && loss.scale > 0.0)) {
+    throw std::invalid_argument(
+        "PoseGraph::set_edge_loss: robust loss scale must be finite and positive");
+  }
+  edges_[id].loss = loss;
+}
+
 void PoseGraph::set_edge_active(EdgeId id, bool active) {
   edge(id);  // throws on an unknown id
   edges_[id].active = active;

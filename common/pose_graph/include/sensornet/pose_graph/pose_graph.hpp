@@ -76,6 +76,9 @@ class PoseGraph {
 
   void set_pose(NodeId id, const Pose2D& pose);
   void set_fixed(NodeId id, bool fixed);
+  void set_kind(NodeId id, NodeKind kind);
+  // Throws std::invalid_argument as add_edge does for a robust loss's scale.
+  void set_edge_loss(EdgeId id, Loss loss);
   // E.g. to drop a loop closure the last optimisation reported as an outlier.
   void set_edge_active(EdgeId id, bool active);
 
