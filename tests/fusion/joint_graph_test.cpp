@@ -81,7 +81,11 @@ struct DriftedPair {
     info(0, 0) = info(1, 1) = 1.0 / (0.1 * 0.1);
     info(2, 2) = 1.0 / (0.05 * 0.05);
     graph.add_edge(node_a, node_b, drifted, info);
-    submaps = {{node_a, grid_at(a)}, {node_b, grid_at(b)}};
+    // Between the two passes, a submap far from the sensor (the robot elsewhere), which
+    // gets no edge.
+    const pose_graph::NodeId elsewhere = graph.add_node(geometry::compose(a, Pose2D{60.0, 0.0, 0.0}), 2);
+    graph.add_edge(node_a, elsewhere, Pose2D{60.0, 0.0, 0.0}, info);
+    submaps = {{node_a, grid_at(a)}, {elsewhere, grid_at(graph.pose(elsewhere))}, {node_b, grid_at(b)}};
     sensor_map = local_map(intel_world(), sensor, 13);
   }
 };
@@ -95,7 +99,7 @@ TEST(JointGraph, ASensorSeenFromTwoSubmapsPullsADriftedChainBackAndKeepsItsOwnPo
   ASSERT_EQ(r.sensor_edges, 2U);
   EXPECT_EQ(r.sensors.at("s").edges, 2U);
   EXPECT_EQ(r.sensors.at("s").outliers, 0U);
-  ASSERT_EQ(r.node_poses.size(), 2U);
+  ASSERT_EQ(r.node_poses.size(), 3U);
   // The fixed submap stays; the drifted one comes back from 0.16 m to within 2 cm.
   EXPECT_EQ(r.node_poses[p.node_a].x, p.a.x);
   EXPECT_GT(distance(p.graph.pose(p.node_b), p.b), 0.15);
@@ -111,7 +115,7 @@ TEST(JointGraph, WithoutSensorsTheRobotGraphIsLeftAsItIs) {
   JointGraph joint;
   const JointResult r = joint.solve(p.graph, p.submaps, {});
   EXPECT_EQ(r.sensor_edges, 0U);
-  ASSERT_EQ(r.node_poses.size(), 2U);
+  ASSERT_EQ(r.node_poses.size(), 3U);
   EXPECT_EQ(r.node_poses[p.node_b].x, p.graph.pose(p.node_b).x);
   EXPECT_EQ(r.node_poses[p.node_b].theta, p.graph.pose(p.node_b).theta);
 }
