@@ -62,3 +62,7 @@ run:                         # the runner's knobs (these are the defaults)
   # max_wall_time_s: 600     # stop after this many wall seconds (default: no limit)
   register_against_world: false  # diagnostic: register against the true world, not the SLAM map
   robot_uses_sensor_maps: false  # FastSLAM also weighs particles by the locked sensors' maps
+  robot_backend: false       # the robot maps with robot_node's back end (--backend on) instead
+  robot_loop_closure: true   # with robot_backend: false = its back end closes no loop
+  joint_graph: false         # with robot_backend: at the end, the back end's graph with the
+                             # locked sensors in it, solved (fusion/joint_graph.hpp)

@@ -110,6 +110,20 @@ TEST(JointGraph, ASensorSeenFromTwoSubmapsPullsADriftedChainBackAndKeepsItsOwnPo
   EXPECT_LT(turn(s, p.sensor), 0.5 * M_PI / 180.0);
 }
 
+TEST(JointGraph, ASensorMatchedOnceIsALeafAndKeepsItsEstimate) {
+  DriftedPair p;
+  const Pose2D estimate = geometry::compose(p.sensor, Pose2D{0.04, -0.03, 0.01});
+  const std::vector<JointSubmap> only_a = {p.submaps[0]};
+  const JointResult r = JointGraph().solve(p.graph, only_a, {{"s", estimate, &p.sensor_map}});
+  EXPECT_EQ(r.matches_tried, 1U);
+  EXPECT_EQ(r.sensor_edges, 0U);
+  EXPECT_EQ(r.sensors.at("s").pose.x, estimate.x);
+  // Asked for one match, the same sensor gets its edge.
+  JointGraphOptions o;
+  o.min_edges = 1;
+  EXPECT_EQ(JointGraph(o).solve(p.graph, only_a, {{"s", estimate, &p.sensor_map}}).sensor_edges, 1U);
+}
+
 TEST(JointGraph, WithoutSensorsTheRobotGraphIsLeftAsItIs) {
   DriftedPair p;
   JointGraph joint;

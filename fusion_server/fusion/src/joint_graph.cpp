@@ -37,6 +37,7 @@ bool known(const OccupancyGrid& g, const Pose2D& grid_T_frame, const Point2D& p)
 void JointGraphOptions::validate() const {
   require(min_known > 0.0 && min_known <= 1.0, "min_known", "must be in (0, 1]");
   require(min_inliers >= 3, "min_inliers", "must be >= 3");
+  require(min_edges >= 1, "min_edges", "must be >= 1");
   require(max_rms > 0.0, "max_rms", "must be > 0");
   require(max_shift > 0.0, "max_shift", "must be > 0");
   require(max_turn > 0.0, "max_turn", "must be > 0");
@@ -110,6 +111,12 @@ JointResult JointGraph::solve(const pose_graph::PoseGraph& robot,
     out.pose = sensor.estimate;
     const std::vector<Point2D> walls = surface_points(*sensor.local_map);
     if (walls.empty()) continue;
+    struct Match {
+      pose_graph::NodeId submap;
+      Pose2D measured;
+      Eigen::Matrix3d information;
+    };
+    std::vector<Match> matches;
     for (const JointSubmap& submap : submaps) {
       const Pose2D& submap_pose = robot.pose(submap.node);
       const Pose2D initial = geometry::between(submap_pose, sensor.estimate);
@@ -141,14 +148,17 @@ JointResult JointGraph::solve(const pose_graph::PoseGraph& robot,
       const Eigen::Matrix3d c =
           Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(cov->data());
       Eigen::Matrix3d info = c.inverse();
-      info = 0.5 * (info + info.transpose());
-      auto [it, fresh] = node_of.try_emplace(sensor.id, 0);
-      if (fresh) it->second = graph.add_node(sensor.estimate, kSensorNode);
-      edge_sensor.emplace_back(sensor.id,
-                               graph.add_edge(submap.node, it->second, measured, info,
-                                              pose_graph::Loss::cauchy(options_.loss_scale)));
-      ++out.edges;
+      matches.push_back({submap.node, measured, 0.5 * (info + info.transpose())});
     }
+    if (matches.size() < options_.min_edges) continue;
+    const pose_graph::NodeId node = graph.add_node(sensor.estimate, kSensorNode);
+    node_of[sensor.id] = node;
+    for (const Match& m : matches) {
+      edge_sensor.emplace_back(sensor.id,
+                               graph.add_edge(m.submap, node, m.measured, m.information,
+                                              pose_graph::Loss::cauchy(options_.loss_scale)));
+    }
+    out.edges = matches.size();
   }
   result.match_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

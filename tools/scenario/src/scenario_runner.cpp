@@ -335,7 +335,7 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
     result.joint = solve_joint(*slam.back_end(), core, joint_sensors);
     result.fusion_s += since(t0);
   }
-  // FastSLAM's path has one pose per scan: the truth list was filled in the same order.
+  // The SLAM's path has one pose per scan: the truth list was filled in the same order.
   result.trajectory = slam.trajectory();
   result.robot_map = current_robot_map();
   result.robot_map.map_id = "robot";

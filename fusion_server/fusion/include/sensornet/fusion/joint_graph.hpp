@@ -49,6 +49,12 @@ struct JointGraphOptions {
   // sensor is locked, so its estimate is already that close. A match that is wrong
   // nonetheless disagrees with the others and the robust loss drops it.
   std::size_t min_inliers = 60;
+  // A sensor goes into the graph only with at least this many matches. With one, it is a
+  // leaf: it adds nothing to the robot's graph (no loop through it) and its pose would rest
+  // on one match against a few metres of path instead of its registration against the
+  // whole map (Freiburg 079: the one-match sensors came out 15-20 mm worse). So it keeps
+  // its estimate.
+  std::size_t min_edges = 2;
   double max_rms = 0.06;
   double max_shift = 0.25;
   double max_turn = 0.09;
@@ -101,7 +107,7 @@ struct JointSensor {
 
 struct JointSensorResult {
   Pose2D pose;               // optimised; the estimate given when it has no edge
-  std::size_t edges = 0;     // submaps it was matched against
+  std::size_t edges = 0;     // submaps it was matched against (0 below min_edges)
   std::size_t outliers = 0;  // of those, deactivated as outliers
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // A whole scenario in one process, deterministically, through the code the nodes run: the
-// simulated robot (robot_sim) feeding robot_node's FastSLAM, simulated fixed sensors
+// simulated robot (robot_sim) feeding robot_node's SLAM (FastSLAM, or with run.robot_backend
+// its back end), simulated fixed sensors
 // feeding sensor_node's LocalMapper, and fusion_server's FusionCore registering them
 // against the robot's map as it grows and joining the maps. Simulated time drives
 // everything, so the same scenario gives the same result on every run and any machine.
@@ -77,13 +78,13 @@ struct AttemptRecord {
 struct ScenarioResult {
   std::vector<SensorOutcome> sensors;
   std::vector<AttemptRecord> attempts;  // in order
-  std::vector<TimedPose2D> trajectory;  // FastSLAM's best particle
+  std::vector<TimedPose2D> trajectory;  // FastSLAM's best particle's, or the back end's
   std::vector<TimedPose2D> truth;       // the robot's true poses at the same stamps
   OccupancyGrid robot_map;
   OccupancyGrid global_map;
   double simulated_s = 0.0;
   double wall_s = 0.0;
-  double slam_s = 0.0;                    // wall time in FastSLAM
+  double slam_s = 0.0;                    // wall time in the robot's SLAM
   double sensors_s = 0.0;                 // wall time simulating and mapping the sensors
   double fusion_s = 0.0;                  // wall time in the fusion core (all of it)
   std::vector<double> registration_ms;    // each registration: global search + ICP
