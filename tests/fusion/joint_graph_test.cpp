@@ -83,9 +83,11 @@ struct DriftedPair {
     graph.add_edge(node_a, node_b, drifted, info);
     // Between the two passes, a submap far from the sensor (the robot elsewhere), which
     // gets no edge.
-    const pose_graph::NodeId elsewhere = graph.add_node(geometry::compose(a, Pose2D{60.0, 0.0, 0.0}), 2);
+    const pose_graph::NodeId elsewhere =
+        graph.add_node(geometry::compose(a, Pose2D{60.0, 0.0, 0.0}), 2);
     graph.add_edge(node_a, elsewhere, Pose2D{60.0, 0.0, 0.0}, info);
-    submaps = {{node_a, grid_at(a)}, {elsewhere, grid_at(graph.pose(elsewhere))}, {node_b, grid_at(b)}};
+    submaps = {
+        {node_a, grid_at(a)}, {elsewhere, grid_at(graph.pose(elsewhere))}, {node_b, grid_at(b)}};
     sensor_map = local_map(intel_world(), sensor, 13);
   }
 };
@@ -121,7 +123,8 @@ TEST(JointGraph, ASensorMatchedOnceIsALeafAndKeepsItsEstimate) {
   // Asked for one match, the same sensor gets its edge.
   JointGraphOptions o;
   o.min_edges = 1;
-  EXPECT_EQ(JointGraph(o).solve(p.graph, only_a, {{"s", estimate, &p.sensor_map}}).sensor_edges, 1U);
+  EXPECT_EQ(JointGraph(o).solve(p.graph, only_a, {{"s", estimate, &p.sensor_map}}).sensor_edges,
+            1U);
 }
 
 TEST(JointGraph, WithoutSensorsTheRobotGraphIsLeftAsItIs) {

@@ -54,7 +54,8 @@ TEST(PoseGraphG2o, AGraphReadsBackBitForBit) {
   }
   // Optimising the copy gives the original's answer.
   PoseGraph copy = back;
-  EXPECT_EQ(optimize(copy, OptimizerOptions{}).poses, optimize(loop.graph, OptimizerOptions{}).poses);
+  EXPECT_EQ(optimize(copy, OptimizerOptions{}).poses,
+            optimize(loop.graph, OptimizerOptions{}).poses);
 }
 
 TEST(PoseGraphG2o, BadLinesAreNamed) {
@@ -65,13 +66,15 @@ TEST(PoseGraphG2o, BadLinesAreNamed) {
             std::string::npos);
   EXPECT_NE(message_of(v + "EDGE_SE2 0 7 1 0 0 1 0 0 1 0 1\n").find("g.g2o:3:"), std::string::npos);
   // An information matrix that is not positive definite.
-  EXPECT_NE(message_of(v + "EDGE_SE2 0 1 1 0 0 -1 0 0 1 0 1\n").find("g.g2o:3:"), std::string::npos);
+  EXPECT_NE(message_of(v + "EDGE_SE2 0 1 1 0 0 -1 0 0 1 0 1\n").find("g.g2o:3:"),
+            std::string::npos);
   EXPECT_NE(message_of(v + "VERTEX_XYZ 2 0 0 0\n").find("unknown record 'VERTEX_XYZ'"),
             std::string::npos);
   EXPECT_NE(message_of(v + "FIX 9\n").find("FIX 9: no such vertex"), std::string::npos);
-  EXPECT_NE(message_of(v + "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n# sensornet edge_loss 0 tukey 1 active\n")
-                .find("unknown loss 'tukey'"),
-            std::string::npos);
+  EXPECT_NE(
+      message_of(v + "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n# sensornet edge_loss 0 tukey 1 active\n")
+          .find("unknown loss 'tukey'"),
+      std::string::npos);
   EXPECT_EQ(message_of(v + "# any other comment\n"), "(no error)");
 }
 
