@@ -7,7 +7,8 @@
 # registrations.jsonl).
 #   bench/scenario/run_generated.sh BUILD_DIR [SENSORS] [SEEDS] [TEMPLATE...]
 #   e.g. bench/scenario/run_generated.sh build 14 "1 2 3 4 5" deploy/scenarios/intel-20.yaml
-# SCENARIO_FLAGS is passed to each run, e.g. SCENARIO_FLAGS=--joint-graph: the robot maps with
+# GENERATE_FLAGS is passed to each --generate (e.g. "--jamb-share 0.25"), SCENARIO_FLAGS to
+# each run, e.g. SCENARIO_FLAGS=--joint-graph: the robot maps with
 # its back end and, at the end, the locked sensors go into its graph (fusion/joint_graph.hpp);
 # each line then also gives the figures out of that graph and the robot's ATE with and
 # without it.
@@ -51,7 +52,7 @@ for t in "${TEMPLATES[@]}"; do
   for seed in $SEEDS; do
     yaml="$OUT/$name-s$seed.yaml"
     "$BUILD/tools/scenario/sensornet-scenario" "$t" --generate "$yaml" --sensors "$SENSORS" \
-      --seed "$seed" > "$OUT/$name-s$seed.placement.txt"
+      --seed "$seed" ${GENERATE_FLAGS:-} > "$OUT/$name-s$seed.placement.txt"
     # shellcheck disable=SC2086
     /usr/bin/time -f "%e s wall" "$BUILD/tools/scenario/sensornet-scenario" "$yaml" ${SCENARIO_FLAGS:-} \
       --out "$OUT/$name-s$seed" --quiet > "$OUT/$name-s$seed.txt" 2> "$OUT/$name-s$seed.time"

@@ -77,6 +77,50 @@ TEST(SensorPlacement, EverySensorIsWhereAPersonWouldMountIt) {
   EXPECT_LT(corners, 16);
 }
 
+// Beside a door jamb: checked with ray casts, not the generator's cell samples. Along the
+// wall, within half a metre plus half a door of the sensor on one side, a ray cast back
+// towards the wall passes through its line (the opening), while straight behind the sensor
+// the wall is there. Without jamb_share no sensor is called one.
+TEST(SensorPlacement, JambsAreBesideAnOpeningInTheWall) {
+  Fixture& f = intel();
+  PlacementOptions o;
+  o.count = 12;
+  o.seed = 1;
+  o.jamb_share = 0.25;
+  const auto placed = place_sensors(f.world, f.path, o);
+  int jambs = 0;
+  for (const auto& s : placed) {
+    if (s.kind != "jamb") continue;
+    ++jambs;
+    const Pose2D& p = s.spec.pose;
+    // The wall behind: the direction the nearest wall is in, at the sensor's distance.
+    double nearest = sim::kNoHit, behind = 0.0;
+    for (int k = 0; k < 720; ++k) {
+      const double a = k * kPi / 360.0;
+      const double d = f.world->cast(p.x, p.y, a, 1.0);
+      if (d < nearest) {
+        nearest = d;
+        behind = a;
+      }
+    }
+    ASSERT_LE(nearest, o.wall_max) << s.spec.id;
+    const double tx = -std::sin(behind), ty = std::cos(behind);
+    bool opening = false;
+    for (double side : {1.0, -1.0}) {
+      for (double t = 0.1; t <= 0.5 + 0.4 && !opening; t += 0.05) {
+        const double x = p.x + side * t * tx, y = p.y + side * t * ty;
+        opening = f.world->cast(x, y, behind, nearest + 0.3) > nearest + 0.25;
+      }
+    }
+    EXPECT_TRUE(opening) << s.spec.id << " at (" << p.x << ", " << p.y << "): no opening beside it";
+  }
+  EXPECT_EQ(jambs, 3) << "ceil(0.25 x 12) jambs asked";  // the building has more than enough
+  o.jamb_share = 0.0;
+  for (const auto& s : place_sensors(f.world, f.path, o)) EXPECT_NE(s.kind, "jamb") << s.spec.id;
+  o.jamb_share = 1.5;
+  EXPECT_THROW(place_sensors(f.world, f.path, o), std::invalid_argument);
+}
+
 TEST(SensorPlacement, SensorsAreSpreadOverTheBuilding) {
   Fixture& f = intel();
   PlacementOptions o;

@@ -1,7 +1,7 @@
 // sensornet-scenario: a whole scenario (world, robot with FastSLAM, fixed sensors with their
 // local maps, fusion_server's registration and joining) in one process, deterministically.
 //   sensornet-scenario FILE.yaml --out DIR [--record FILE.mcap]
-//   sensornet-scenario FILE.yaml --generate NEW.yaml [--sensors N] [--seed S]
+//   sensornet-scenario FILE.yaml --generate NEW.yaml [--sensors N] [--seed S] [--jamb-share F]
 // The second writes a new scenario on FILE's world and robot path with N sensors placed as
 // a person would mount them (sensor_placement.hpp) and checks that it loads.
 
@@ -170,6 +170,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   cli.add_option("--seed", placement.seed, "placement seed (--generate)")->capture_default_str();
+  cli.add_option("--jamb-share", placement.jamb_share,
+                 "share of the sensors placed beside door jambs, after the corners (--generate; "
+                 "0: none looked for)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   CLI11_PARSE(cli, argc, argv);
   app::setup_logging("sensornet-scenario", log_level);
 

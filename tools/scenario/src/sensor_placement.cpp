@@ -18,6 +18,11 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr int kProbeRays = 72;     // every 5 deg: the wall distance and its direction
 constexpr double kNearWall = 0.5;  // m: a ray this short meets a wall beside the sensor
+// A jamb: the wall behind the sensor ends within kNearWall along it, and the opening beyond
+// is at least a door wide (0.8 m: a standard interior door's clear width is 0.8-0.9 m),
+// while the wall goes on for kNearWall the other way.
+constexpr double kDoorWidth = 0.8;
+constexpr double kStep = 0.05;  // m between samples along the wall
 
 double distance_to_path(const Point2D& p, const std::vector<Point2D>& path) {
   double best = std::hypot(p.x - path.front().x, p.y - path.front().y);
@@ -63,6 +68,45 @@ Probe probe(const sim::World& world, const Point2D& p) {
   return r;
 }
 
+// Whether the place `p`, `nearest` from a plain wall and facing `away` from it, is beside a
+// door jamb (see kDoorWidth). Looked at in strips across the wall, each kStep further along
+// it: a strip has the wall when a ray from the sensor's line back towards the wall meets it
+// within a few centimetres of `nearest` (walls drawn from scans waver by a cell or two), and
+// is open when everything from there to kNearWall beyond the wall's line is observed free
+// space (a doorway leads into another room, not into unknown ground).
+bool beside_jamb(const sim::World& world, const Point2D& p, double nearest, double away) {
+  const double ux = std::cos(away), uy = std::sin(away);  // into the room
+  const double tx = -uy, ty = ux;                         // along the wall
+  const double back = std::atan2(-uy, -ux);
+  auto wall_at = [&](double s) {
+    return world.cast(p.x + tx * s, p.y + ty * s, back, nearest + 3.0 * kStep) <
+           nearest + 3.0 * kStep;
+  };
+  auto open_at = [&](double s) {
+    for (double d = 0.0; d <= nearest + kNearWall; d += kStep) {
+      const double x = p.x + tx * s - ux * d, y = p.y + ty * s - uy * d;
+      if (!world.inside(x, y) || world.occupied(x, y) || world.unknown(x, y)) return false;
+    }
+    return true;
+  };
+  for (const double side : {1.0, -1.0}) {
+    double end = -1.0;
+    for (double s = 0.0; s <= kNearWall; s += kStep) {
+      if (!wall_at(side * s)) {
+        end = s;
+        break;
+      }
+    }
+    if (end < 0.0) continue;
+    bool opening = true;
+    for (double s = end; s <= end + kDoorWidth && opening; s += kStep) opening = open_at(side * s);
+    bool goes_on = true;
+    for (double s = 0.0; s <= kNearWall && goes_on; s += kStep) goes_on = wall_at(-side * s);
+    if (opening && goes_on) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 void PlacementOptions::validate() const {
@@ -81,6 +125,7 @@ void PlacementOptions::validate() const {
   if (!(min_returns >= 0.0 && min_returns <= 1.0)) fail("min_returns", "must be in [0, 1]");
   if (candidates_per_sensor < 1) fail("candidates_per_sensor", "at least 1");
   if (!(corner_share >= 0.0 && corner_share <= 1.0)) fail("corner_share", "must be in [0, 1]");
+  if (!(jamb_share >= 0.0 && jamb_share <= 1.0)) fail("jamb_share", "must be in [0, 1]");
 }
 
 std::vector<Point2D> robot_path(const ScenarioSpec& spec, std::shared_ptr<const sim::World> world) {
@@ -136,6 +181,10 @@ std::vector<PlacedSensor> place_sensors(std::shared_ptr<const sim::World> world,
     s.spec.pose = pose;
     s.spec.model = options.model;
     s.kind = pr.wall_span > kPi ? "corner" : "wall";  // a plain wall spans ~0.73 pi
+    if (s.kind == "wall" && options.jamb_share > 0.0 &&
+        beside_jamb(*world, p, pr.nearest, pr.away)) {
+      s.kind = "jamb";
+    }
     s.path_distance = to_path;
     s.returns = fraction;
     accepted.push_back(std::move(s));
@@ -153,21 +202,29 @@ std::vector<PlacedSensor> place_sensors(std::shared_ptr<const sim::World> world,
   // a corner overlooks a whole room, and people mount there as often as on a wall.
   const auto corner_quota = static_cast<std::size_t>(
       std::ceil(options.corner_share * static_cast<double>(options.count)));
+  const auto jamb_quota =
+      static_cast<std::size_t>(std::ceil(options.jamb_share * static_cast<double>(options.count)));
+  std::size_t jambs = 0;
   std::vector<PlacedSensor> chosen;
   std::vector<double> gap(accepted.size(), std::numeric_limits<double>::infinity());
   std::vector<bool> taken(accepted.size(), false);
   std::size_t corners = 0;
   for (std::size_t n = 0; n < options.count; ++n) {
     const bool want_corner = corners < corner_quota;
+    const bool want_jamb = !want_corner && jambs < jamb_quota;
     std::size_t pick = accepted.size();
     for (int pass = 0; pass < 2 && pick == accepted.size(); ++pass) {
       for (std::size_t i = 0; i < accepted.size(); ++i) {
-        if (taken[i] || (pass == 0 && want_corner && accepted[i].kind != "corner")) continue;
+        if (taken[i] || (pass == 0 && want_corner && accepted[i].kind != "corner") ||
+            (pass == 0 && want_jamb && accepted[i].kind != "jamb")) {
+          continue;
+        }
         if (pick == accepted.size() || gap[i] > gap[pick]) pick = i;
       }
     }
     taken[pick] = true;
     corners += accepted[pick].kind == "corner";
+    jambs += accepted[pick].kind == "jamb";
     chosen.push_back(accepted[pick]);
     const Pose2D& c = accepted[pick].spec.pose;
     for (std::size_t i = 0; i < accepted.size(); ++i) {
@@ -194,10 +251,17 @@ std::string scenario_yaml(const ScenarioSpec& spec, const std::vector<PlacedSens
       "# or in a corner {}-{} m off it, facing into the room (within {:.0f} deg of straight\n"
       "# away from the walls, {} m free ahead), within {} m of the robot's path, at least\n"
       "# {:.0f} % of its beams returning; spread over the building by farthest-point\n"
-      "# selection, a third in corners; no guesses.\n\n",
+      "# selection, a third in corners; no guesses.\n",
       options.seed, sensors.size(), options.model, options.wall_min, options.wall_max,
       options.heading_jitter * 180.0 / kPi, options.min_ahead, options.reach,
       100.0 * options.min_returns);
+  if (options.jamb_share > 0.0) {
+    y << fmt::format(
+        "# {:.0f} % of them beside door jambs, after the corners: the wall ends within 0.5 m\n"
+        "# of the sensor at an opening at least 0.8 m wide (a door, or a wider passage).\n",
+        100.0 * options.jamb_share);
+  }
+  y << "\n";
   y << "name: " << (spec.name.empty() ? "generated" : spec.name) << "-generated-" << options.seed
     << "\n\nworld:\n";
   if (spec.world.kind == WorldSpec::Kind::kCarmen) {

@@ -34,12 +34,18 @@ struct PlacementOptions {
   double min_returns = 0.3;      // of the model's beams returning within its range, 0..1
   std::size_t candidates_per_sensor = 40;  // acceptable places collected per sensor asked
   double corner_share = 1.0 / 3.0;         // of the sensors taken from corners while any are left
-  void validate() const;                   // throws std::invalid_argument naming the field
+  // Of the sensors taken from door jambs (after the corners) while any are left: on a wall
+  // that ends within 0.5 m beside the sensor at an opening at least a door wide (a door, or
+  // a wider passage: the sensor sees through it into the next space). Jambs are
+  // looked for only when this is above 0, so the generated benchmarks keep their places and
+  // names.
+  double jamb_share = 0.0;
+  void validate() const;  // throws std::invalid_argument naming the field
 };
 
 struct PlacedSensor {
   SensorSpec spec;           // id, true pose, model; no guess
-  std::string kind;          // "wall" or "corner" (walls on both sides within 0.5 m)
+  std::string kind;          // "wall", "corner" (walls on both sides within 0.5 m) or "jamb"
   double path_distance = 0;  // m to the nearest point of the robot's path
   double returns = 0;        // fraction of the beams that returned
 };
