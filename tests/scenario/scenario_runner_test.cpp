@@ -18,6 +18,7 @@
 #include <iterator>
 #include <sstream>
 
+#include "sensornet/config/config_node.hpp"
 #include "sensornet/mapping/map_io.hpp"
 
 namespace sensornet::scenario {
@@ -101,6 +102,17 @@ TEST(ScenarioRunner, TheJointGraphOfTheBackEndAndTheSensorsIsSolvedAndWritten) {
   EXPECT_LE(ate(r.trajectory), 0.015);
   EXPECT_LE(ate(r.joint->trajectory), 0.015);
   fs::remove_all(dir);
+}
+
+TEST(ScenarioRunner, AJointGraphWithoutTheBackEndIsRefused) {
+  ScenarioSpec spec = load_scenario(kRooms);
+  spec.run.joint_graph = true;  // as a caller might set it, without the file's check
+  try {
+    run_scenario(spec);
+    FAIL() << "no error";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("run.robot_backend"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ScenarioRunner, TheSameScenarioGivesBitIdenticalResults) {
