@@ -216,12 +216,7 @@ TEST(SubmapBackendLoop, MotionEdgesKeepTheLoopClosed) {
 TEST(SubmapBackendLoop, TheKeptMapIsTheWholeRenderingAndTheGraphIsTheBackEnds) {
   const auto drive = testing::drive_loop(kBias, kTurnError);
   SubmapBackend backend(test_options(false, true, true));
-  auto poses_now = [&] {
-    const pose_graph::PoseGraph g = backend.graph();
-    std::vector<Pose2D> poses;
-    for (const pose_graph::Node& n : g.node_list()) poses.push_back(n.pose);
-    return poses;
-  };
+  auto poses_now = [&] { return backend.graph().poses(); };
   std::size_t compared = 0;
   for (std::size_t k = 0; k < drive.scans.size(); ++k) {
     backend.add_scan(drive.scans[k]);

@@ -93,10 +93,6 @@ inline double max_heading_gap(const std::vector<Pose2D>& a, const std::vector<Po
   return gap;
 }
 
-inline std::vector<Pose2D> poses_of(const PoseGraph& graph) {
-  std::vector<Pose2D> poses;
-  for (const Node& n : graph.node_list()) poses.push_back(n.pose);
-  return poses;
-}
+inline std::vector<Pose2D> poses_of(const PoseGraph& graph) { return graph.poses(); }
 
 }  // namespace sensornet::pose_graph::testing

@@ -184,14 +184,7 @@ int main(int argc, char** argv) {
     if (!generate.empty()) return generate_scenario(spec, generate, placement);
     if (end_time) spec.run.end_time_s = *end_time;
     if (against_world) spec.run.register_against_world = true;
-    if (robot_backend || joint_graph || no_loop_closure) {
-      if (spec.run.robot_uses_sensor_maps) {
-        throw config::ConfigError(spec.source.string() +
-                                  ": run.robot_uses_sensor_maps weighs the particle filter, which "
-                                  "--robot-backend does not run");
-      }
-      spec.run.robot_backend = true;
-    }
+    if (robot_backend || joint_graph || no_loop_closure) spec.run.robot_backend = true;
     if (joint_graph) spec.run.joint_graph = true;
     if (no_loop_closure) spec.run.robot_loop_closure = false;
     run(spec, {out, record, quiet});

@@ -80,6 +80,13 @@ void PoseGraph::set_fixed(NodeId id, bool fixed) {
   nodes_[id].fixed = fixed;
 }
 
+std::vector<Pose2D> PoseGraph::poses() const {
+  std::vector<Pose2D> p;
+  p.reserve(nodes_.size());
+  for (const Node& n : nodes_) p.push_back(n.pose);
+  return p;
+}
+
 void PoseGraph::set_kind(NodeId id, NodeKind kind) {
   check_node(id, "set_kind");
   nodes_[id].kind = kind;

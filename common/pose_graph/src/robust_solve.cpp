@@ -35,9 +35,7 @@ OptimizeResult robust_solve(const PoseGraph& graph, const std::vector<double>& f
   // millimetre in graphs of thousands of nodes, and the stricter 1e-10 cost twice the steps.
   o.function_tolerance = 1e-6;
   o.parameter_tolerance = 1e-8;
-  std::vector<Pose2D> poses;
-  poses.reserve(graph.nodes());
-  for (const Node& n : graph.node_list()) poses.push_back(n.pose);
+  std::vector<Pose2D> poses = graph.poses();
   // Yang et al. 2020 start GNC at the widest scale the largest residual needs for the
   // surrogate to be convex (a Cauchy loss is convex within its scale), not wider: stages
   // above that only repeat the one below. Most solves add a few closures near the graph's

@@ -169,9 +169,7 @@ JointResult JointGraph::solve(const pose_graph::PoseGraph& robot,
       const pose_graph::OptimizeResult solved = pose_graph::robust_solve(
           graph, options_.gnc_scale_factors, options_.iterations, first_sensor_edge);
       result.summary = solved.summary;
-      for (std::size_t i = 0; i < solved.poses.size(); ++i) {
-        graph.set_pose(static_cast<pose_graph::NodeId>(i), solved.poses[i]);
-      }
+      graph.apply(solved);
       if (round >= options_.outlier_rounds) break;
       std::size_t dropped = 0;
       for (const auto& [id, e] : edge_sensor) {
@@ -184,10 +182,8 @@ JointResult JointGraph::solve(const pose_graph::PoseGraph& robot,
       if (dropped == 0) break;
     }
   }
-  result.node_poses.reserve(robot.nodes());
-  for (std::size_t i = 0; i < robot.nodes(); ++i) {
-    result.node_poses.push_back(graph.pose(static_cast<pose_graph::NodeId>(i)));
-  }
+  result.node_poses = graph.poses();
+  result.node_poses.resize(robot.nodes());  // the robot's nodes; the sensors' come after
   for (const auto& [id, node] : node_of) result.sensors[id].pose = graph.pose(node);
   return result;
 }

@@ -573,10 +573,7 @@ void SubmapBackend::add_closure(std::size_t scan, std::size_t submap, const Pose
 void SubmapBackend::finish() { impl_->finish(); }
 
 std::vector<TimedPose2D> SubmapBackend::trajectory() const {
-  std::vector<Pose2D> poses;
-  poses.reserve(impl_->graph.nodes());
-  for (const pose_graph::Node& n : impl_->graph.node_list()) poses.push_back(n.pose);
-  return trajectory(poses);
+  return trajectory(impl_->graph.poses());
 }
 
 std::vector<TimedPose2D> SubmapBackend::trajectory(const std::vector<Pose2D>& node_poses) const {
@@ -603,16 +600,11 @@ OccupancyGrid SubmapBackend::map() const {
   Impl::MapCache& cache = m.map_cache;
   const double range = m.options.max_range;
   const std::size_t n = m.scans.size();
-  auto same_geometry = [](const mapping::GridGeometry& a, const mapping::GridGeometry& b) {
-    return a.resolution() == b.resolution() && a.width() == b.width() && a.height() == b.height() &&
-           a.origin().x == b.origin().x && a.origin().y == b.origin().y &&
-           a.origin().theta == b.origin().theta;
-  };
   bool extend = cache.grid && cache.optimizations == m.stats.optimizations && cache.scans <= n;
   if (extend) {
     Box box = cache.box;
     for (std::size_t i = cache.scans; i < n; ++i) add_rays(box, m.scans[i], m.pose_of(i), range);
-    extend = same_geometry(geometry_for(box, m.options.resolution), cache.grid->geometry());
+    extend = geometry_for(box, m.options.resolution) == cache.grid->geometry();
     if (extend) cache.box = box;
   }
   if (!extend) {

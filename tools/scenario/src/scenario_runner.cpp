@@ -130,11 +130,7 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
   const OccupancyGrid truth_grid = world_grid(spec);
   const auto world = std::make_shared<sim::World>(truth_grid);
   validate_scenario(spec, *world);
-  if ((spec.run.joint_graph || !spec.run.robot_loop_closure) && !spec.run.robot_backend) {
-    throw config::ConfigError(spec.source.string() +
-                              ": run.joint_graph and run.robot_loop_closure need "
-                              "run.robot_backend: true");
-  }
+  check_run(spec);
 
   robot_sim::SimRobotOptions ro = robot_options(spec, world);
   if (!ro.trajectory.empty()) {

@@ -187,17 +187,6 @@ RunSpec read_run(const ConfigNode& root) {
   r.robot_backend = node.get("robot_backend", r.robot_backend);
   r.joint_graph = node.get("joint_graph", r.joint_graph);
   r.robot_loop_closure = node.get("robot_loop_closure", r.robot_loop_closure);
-  if (!r.robot_loop_closure && !r.robot_backend) {
-    throw node.error("robot_loop_closure", "is the back end's; needs run.robot_backend: true");
-  }
-  if (r.joint_graph && !r.robot_backend) {
-    throw node.error("joint_graph", "needs run.robot_backend: true (the graph is the back end's)");
-  }
-  if (r.robot_backend && r.robot_uses_sensor_maps) {
-    throw node.error("robot_uses_sensor_maps",
-                     "the sensor maps weigh the particle filter's particles, which "
-                     "run.robot_backend does not run; use one or the other");
-  }
   return r;
 }
 
@@ -246,6 +235,7 @@ ScenarioSpec parse_scenario(const std::string& yaml, const std::string& source_n
   spec.sensors = read_sensors(root, sensors);
   spec.run = read_run(root);
   root.reject_unknown();
+  check_run(spec);
   return spec;
 }
 
@@ -347,6 +337,25 @@ void validate_waypoints(const ScenarioSpec& spec, const sim::World& world) {
       throw fail(i, "the leg from waypoint " + std::to_string(i - 1) + " crosses a wall " +
                         fmt(hit) + " m along it");
     }
+  }
+}
+
+void check_run(const ScenarioSpec& spec) {
+  const std::string source = spec.source.empty() ? "scenario" : spec.source.string();
+  const RunSpec& r = spec.run;
+  auto fail = [&](const char* key, const std::string& what) {
+    throw ConfigError(source + ": run." + key + ": " + what);
+  };
+  if (!r.robot_loop_closure && !r.robot_backend) {
+    fail("robot_loop_closure", "is the back end's; needs run.robot_backend: true");
+  }
+  if (r.joint_graph && !r.robot_backend) {
+    fail("joint_graph", "needs run.robot_backend: true (the graph is the back end's)");
+  }
+  if (r.robot_backend && r.robot_uses_sensor_maps) {
+    fail("robot_uses_sensor_maps",
+         "the sensor maps weigh the particle filter's particles, which run.robot_backend does "
+         "not run; use one or the other");
   }
 }
 

@@ -89,6 +89,8 @@ class PoseGraph {
   std::size_t edges() const { return edges_.size(); }
   const std::vector<Node>& node_list() const { return nodes_; }
   const std::vector<Edge>& edge_list() const { return edges_; }
+  // Every node's pose, by NodeId.
+  std::vector<Pose2D> poses() const;
 
   // Optimises in place: pose_graph::optimize(*this, options), then apply().
   OptimizeResult optimize(const OptimizerOptions& options);

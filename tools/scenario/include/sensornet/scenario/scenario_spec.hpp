@@ -153,6 +153,11 @@ void validate_sensor_poses(const ScenarioSpec& spec, const sim::World& world);
 // or unknown cell, or when the straight leg to it crosses a wall cell. Trajectory paths are not
 // checked (a reference trajectory was driven by a real robot).
 void validate_waypoints(const ScenarioSpec& spec, const sim::World& world);
+// Throws config::ConfigError naming the run knob whose companion is missing or in conflict
+// (run.joint_graph or run.robot_loop_closure: false without run.robot_backend; the back end
+// with run.robot_uses_sensor_maps). parse_scenario and run_scenario call it, so a spec
+// changed in code (command-line overrides) is held to the file's rule.
+void check_run(const ScenarioSpec& spec);
 // Both of the above.
 void validate_scenario(const ScenarioSpec& spec, const sim::World& world);
 
