@@ -70,8 +70,10 @@ backend:                     # submap pose graph with loop closure behind FastSL
   local_max_rotation: 0.2    # rad
   local_min_inlier_fraction: 0.1   # of the scan's points with a correspondence
   local_max_rms: 0.05        # m: RMS point-to-line distance of an accepted match
-  local_motion_prior: false  # true: where a scan constrains its match less than the input motion's sigma (the
+  local_motion_prior: true   # where a scan constrains its match less than the input motion's sigma (the
                              # motion_* model below) does, the motion decides (docs/benchmarks.md)
+  local_heading_slip: 3.0    # a turning scan is also matched from headings within +- this x the logged
+                             # rotation (odometry that leaves out part of a spin); 0: from the prediction only
   points_per_independent: 16.0  # returns per independent one in a match's information
   min_translation_sigma: 0.005  # m: floor of a consecutive constraint's sigma
   min_rotation_sigma: 0.002  # rad

@@ -69,6 +69,7 @@ void add_slam_stats(nlohmann::json& j, const SlamPipeline& pipeline, bool timing
     k["submaps"] = b.submaps;
     k["nodes"] = b.nodes;
     k["local_matches_used"] = b.local_matches_used;
+    k["local_heading_switches"] = b.local_heading_switches;
     k["closure_searches"] = b.closure_searches;
     k["closures_accepted"] = b.closures_accepted;
     k["closures_ambiguous"] = b.closures_ambiguous;

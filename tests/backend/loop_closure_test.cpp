@@ -245,6 +245,30 @@ TEST(SubmapBackendLoop, TheKeptMapIsTheWholeRenderingAndTheGraphIsTheBackEnds) {
   EXPECT_THROW(backend.trajectory({}), std::invalid_argument);
 }
 
+// Spins logged at a quarter of the turn (skid steering's slip; FR079's spins are logged
+// at 1/2 to 1/5): each 0.3 rad step on the spot is logged as 0.075, 13 deg short. Local
+// matching alone (no closures, so nothing else repairs a bent submap): the slip widens the
+// headings tried and the correction allowed, and every pose ends within the exact scans'
+// few millimetres. Without it (`local_heading_slip: 0`) the corrections are refused as
+// beyond local_max_rotation, the logged turns are taken, and the path ends metres off.
+TEST(SubmapBackendLoop, SpinsTheOdometryUnderReportsAreMatchedWithinTheSlip) {
+  const auto drive = testing::drive_loop(0.0, -0.75, 0.3);
+  auto run = [&](double slip) {
+    BackendOptions o = test_options(false, false, true);
+    o.local_heading_slip = slip;
+    SubmapBackend backend(o);
+    for (const auto& scan : drive.scans) backend.add_scan(scan);
+    backend.finish();
+    return max_error(drive, poses_of(backend.trajectory()));
+  };
+  const double error = run(BackendOptions{}.local_heading_slip);
+  const double error_without = run(0.0);
+  RecordProperty("max_error_m", std::to_string(error));
+  RecordProperty("max_error_without_slip_m", std::to_string(error_without));
+  EXPECT_LT(error, kMatchedBound);
+  EXPECT_GT(error_without, 1.0);
+}
+
 TEST(SubmapBackendLoop, RunsAreBitIdentical) {
   const auto drive = testing::drive_loop(kBias, kTurnError);
   const BackendRun a = run_backend(drive, true);

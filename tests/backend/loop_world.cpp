@@ -13,7 +13,7 @@ namespace {
 
 // The lanes of rooms_loop_world.hpp: north y = -0.4, east x = 7.3, south y = -5.6,
 // west x = 0.8, driven clockwise.
-std::vector<Pose2D> loop_path() {
+std::vector<Pose2D> loop_path(double turn_step) {
   const Point2D corners[] = {{0.8, -0.4}, {7.3, -0.4}, {7.3, -5.6},
                              {0.8, -5.6}, {0.8, -0.4}, {4.8, -0.4}};
   std::vector<Pose2D> path;
@@ -21,10 +21,10 @@ std::vector<Pose2D> loop_path() {
   path.push_back(p);
   for (std::size_t k = 1; k < std::size(corners); ++k) {
     const double heading = std::atan2(corners[k].y - p.y, corners[k].x - p.x);
-    // Turn on the spot in 0.1 rad steps, then drive in 0.1 m steps.
+    // Turn on the spot in turn_step steps, then drive in 0.1 m steps.
     while (std::abs(geometry::wrap_angle(heading - p.theta)) > 1e-9) {
       const double d = geometry::wrap_angle(heading - p.theta);
-      p.theta = geometry::wrap_angle(p.theta + std::clamp(d, -0.1, 0.1));
+      p.theta = geometry::wrap_angle(p.theta + std::clamp(d, -turn_step, turn_step));
       path.push_back(p);
     }
     const double length = std::hypot(corners[k].x - p.x, corners[k].y - p.y);
@@ -58,10 +58,10 @@ FrontEndScan scan_at(const sim::World& world, const Pose2D& pose) {
 
 }  // namespace
 
-LoopDrive drive_loop(double bias_per_metre, double turn_scale_error) {
+LoopDrive drive_loop(double bias_per_metre, double turn_scale_error, double turn_step) {
   const sim::World world(worlds::rooms_loop_grid());
   LoopDrive drive;
-  drive.truth = loop_path();
+  drive.truth = loop_path(turn_step);
   for (std::size_t k = 0; k < drive.truth.size(); ++k) {
     FrontEndScan scan = scan_at(world, drive.truth[k]);
     scan.stamp = Time::from_nanoseconds(static_cast<int64_t>(k) * 100'000'000);

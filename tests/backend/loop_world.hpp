@@ -14,9 +14,9 @@ struct LoopDrive {
   std::vector<Pose2D> dead_reckoning;  // the motions chained from truth[0]
 };
 
-// Once around the loop (23.4 m) and 4 m beyond the start, 0.1 m and 0.1 rad steps; each
+// Once around the loop (23.4 m) and 4 m beyond the start, 0.1 m and turn_step rad steps; each
 // motion's heading gets bias_per_metre * its translation + turn_scale_error * its turn added
 // (a gyro's bias and scale error).
-LoopDrive drive_loop(double bias_per_metre, double turn_scale_error);
+LoopDrive drive_loop(double bias_per_metre, double turn_scale_error, double turn_step = 0.1);
 
 }  // namespace sensornet::backend::testing

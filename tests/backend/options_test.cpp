@@ -38,6 +38,11 @@ TEST(BackendOptions, BadFieldsAreNamed) {
   o.search_min_score = o.closure_min_score + 0.1;
   EXPECT_NE(error_of(o).find("search_min_score"), std::string::npos);
   o = {};
+  o.local_heading_slip = -1.0;
+  EXPECT_NE(error_of(o).find("local_heading_slip"), std::string::npos);
+  o.local_heading_slip = std::nan("");
+  EXPECT_NE(error_of(o).find("local_heading_slip"), std::string::npos);
+  o = {};
   o.node_travel = -0.1;
   EXPECT_NE(error_of(o).find("node_travel"), std::string::npos);
   o = {};

@@ -327,6 +327,25 @@ TEST(IcpTarget, OptionsMustMatchTheTargets) {
   }
 }
 
+// The likelihood is 1 where every source point sits on a target point, exp(-1/2) where
+// each sits one sigma off, 0 beyond three sigmas, and the share of points that land: the
+// correlative score of a pose, whatever ICP says of it.
+TEST(IcpTarget, LikelihoodScoresHowWellTheSourceLiesOnTheTarget) {
+  const IcpTarget target(room(), IcpOptions{});
+  const auto source = room();
+  EXPECT_DOUBLE_EQ(target.likelihood(source, {}, 0.05), 1.0);
+  // Shifted 2 cm along y: the points of the x walls lie 2 cm off them, those of the y
+  // walls 2 cm from their neighbours along them (points every 5 cm).
+  EXPECT_NEAR(target.likelihood(source, {0.0, 0.02, 0.0}, 0.05), std::exp(-0.5 * 0.16), 0.01);
+  // Far off: nothing within three sigmas.
+  EXPECT_DOUBLE_EQ(target.likelihood(source, {20.0, 20.0, 0.0}, 0.05), 0.0);
+  EXPECT_DOUBLE_EQ(target.likelihood({}, {}, 0.05), 0.0);
+  EXPECT_THROW((void)target.likelihood(source, {}, 0.0), std::invalid_argument);
+  // A rotation by a few degrees scores below the true pose: what the back end's heading
+  // starts are told apart by.
+  EXPECT_LT(target.likelihood(source, {0.0, 0.0, 0.05}, 0.05), 0.5);
+}
+
 TEST(Icp, CovarianceGrowsWithNoise) {
   const auto target = room();
   const Pose2D truth{0.05, -0.05, 0.05};

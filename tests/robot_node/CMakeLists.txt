@@ -48,29 +48,22 @@ set(SENSORNET_BENCHMARK_DIR "${SENSORNET_DATA_DIR}/benchmark")
 set(_eval "$<TARGET_FILE:sensornet-eval>")
 set(_robot "$<TARGET_FILE:robot_node>")
 set(_out "${CMAKE_CURRENT_BINARY_DIR}/benchmark")
-# Measured with the back end on (--backend on, docs/benchmarks.md): Intel 0.018 m / 0.22 deg,
-# FR079 0.152 m / 1.32 deg (one stretch of FR079 off by a metre: with node_travel moved
-# +-15 % the same code scores 0.018-0.043 m on Intel and 0.032-0.152 m on FR079, so the
-# bounds sit above the worst of those); the front end alone: Intel 0.218, FR079 0.049 m.
-# Peak memory: at most the issue's 300 MB (Intel 238 MB, FR079 197 MB with the default
+# Measured with the back end on (--backend on, docs/benchmarks.md): Intel 0.0228 m / 0.27 deg,
+# FR079 0.031 m / 0.44 deg; with node_travel moved +-15 % the same code scores 0.018-0.023 m
+# on Intel and 0.031 m on FR079 in all seven runs, so the bounds sit at about twice the worst
+# of those; the front end alone: Intel 0.218, FR079 0.049 m.
+# Peak memory: at most the issue's 300 MB (Intel 238 MB, FR079 204 MB with the default
 # search_cache_mb; 320 MB when every search pyramid was kept).
-set(_bound_intel 0.1)
-set(_rot_intel 1.0)
-set(_bound_fr079 0.25)
-set(_rot_fr079 2.0)
+set(_bound_intel 0.05)
+set(_rot_intel 0.6)
+set(_bound_fr079 0.06)
+set(_rot_fr079 1.0)
 foreach(log intel fr079)
   add_test(NAME robot_node.benchmark_${log}
     COMMAND sh -c "rm -rf '${_out}/${log}' && '${_robot}' --carmen '${SENSORNET_BENCHMARK_DIR}/${log}-raw.log.gz' --out '${_out}/${log}' --backend on --quiet --log-level warn && '${_eval}' relations '${_out}/${log}/trajectory.txt' '${SENSORNET_BENCHMARK_DIR}/${log}.relations' --min-used 1000 --max-trans ${_bound_${log}} --max-rot ${_rot_${log}} && awk -F': *' '/\"peak_rss_mb\"/ { found = 1; if ($2 + 0 > 300) { print \"peak RSS \" $2 \" MB > 300 MB\"; bad = 1 } } END { exit bad || !found }' '${_out}/${log}/stats.json'")
   # The whole Intel log: a minute or two of background optimisation (docs/benchmarks.md).
   set_tests_properties(robot_node.benchmark_${log} PROPERTIES TIMEOUT 900)
 endforeach()
-# The back end with the local matches' motion prior (backend.local_motion_prior, off by
-# default): Intel 0.0185-0.0228 m over seven node_travel runs, 0.0228 at the default
-# (docs/benchmarks.md); the bound about twice that, below the 0.043 m worst of those runs
-# without the prior.
-add_test(NAME robot_node.benchmark_intel_motion_prior
-  COMMAND sh -c "set -e; d='${_out}/intel-prior'; rm -rf \"$d\"; mkdir -p \"$d\"; printf 'backend:\\n  local_motion_prior: true\\n' > \"$d/prior.yaml\"; '${_robot}' --config \"$d/prior.yaml\" --carmen '${SENSORNET_BENCHMARK_DIR}/intel-raw.log.gz' --out \"$d/out\" --backend on --quiet --log-level warn; '${_eval}' relations \"$d/out/trajectory.txt\" '${SENSORNET_BENCHMARK_DIR}/intel.relations' --min-used 1000 --max-trans 0.04 --max-rot 0.5")
-set_tests_properties(robot_node.benchmark_intel_motion_prior PROPERTIES TIMEOUT 900)
 
 # CARMEN variants on slices of the raw logs (the first 3000 lines: ~1000 scans, ~200 s):
 # - Unix timestamps written to the microsecond: scored against the benchmark's relations,

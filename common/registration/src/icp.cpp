@@ -566,6 +566,23 @@ void IcpTarget::add(const std::vector<Point2D>& points) {
 
 const std::vector<Point2D>& IcpTarget::points() const { return impl_->index.points(); }
 
+double IcpTarget::likelihood(const std::vector<Point2D>& source, const Pose2D& pose,
+                             double sigma) const {
+  if (!(std::isfinite(sigma) && sigma > 0.0)) {
+    throw std::invalid_argument("IcpTarget::likelihood: sigma must be finite and > 0");
+  }
+  if (source.empty()) return 0.0;
+  const geometry::PointTransform to_target(pose);
+  const double reach = 3.0 * sigma;
+  double sum = 0.0;
+  for (const Point2D& p : source) {
+    if (const auto n = impl_->index.nearest(to_target(p), reach)) {
+      sum += std::exp(-0.5 * n->squared_distance / (sigma * sigma));
+    }
+  }
+  return sum / static_cast<double>(source.size());
+}
+
 const PointNormals& IcpTarget::normals() const { return impl_->normals.all(); }
 
 void IcpTarget::check_compatible(const IcpOptions& o) const {

@@ -38,6 +38,9 @@ void BackendOptions::validate() const {
   check(local_min_inlier_fraction >= 0.0 && local_min_inlier_fraction <= 1.0,
         "local_min_inlier_fraction", "must be in [0, 1]", local_min_inlier_fraction);
   positive(local_max_rms, "local_max_rms");
+  check(
+      std::isfinite(local_heading_slip) && local_heading_slip >= 0.0 && local_heading_slip <= 100.0,
+      "local_heading_slip", "must be in [0, 100]", local_heading_slip);
   check(std::isfinite(points_per_independent) && points_per_independent >= 1.0,
         "points_per_independent", "must be finite and >= 1", points_per_independent);
   positive(min_translation_sigma, "min_translation_sigma");

@@ -117,7 +117,8 @@ struct SubmapBackend::Impl {
   std::size_t searcher_bytes = 0;          // pyramids of the finished submaps held now
   uint64_t search_clock = 0;               // orders the searchers' uses, for dropping the oldest
   registration::IcpResult last_local_icp;  // of the latest scan's local match, if it had one
-  Pose2D motion_since_node;                // the input motions since the latest node scan
+  double heading_carry = 0.0;  // heading correction of the latest scan's local match (0: none)
+  Pose2D motion_since_node;    // the input motions since the latest node scan
   bool finished = false;
   // map()'s last rendering: scans [0, scans) at their poses after `optimizations` applied
   // solves, in a grid of the geometry their rays needed. While no solve moves the nodes and
@@ -166,19 +167,77 @@ struct SubmapBackend::Impl {
     return o;
   }
 
+  // ICP of a scan against an active submap from `initial`, the prediction after `motion`.
+  // Spinning on the spot, wheel odometry can log a fraction of the turn (skid steering
+  // most of all: the wheels slip sideways; FR079's spins are logged at 1/2 to 1/10), and
+  // one ICP from such a heading converges in the basin of the wrong wall: FR079's scan
+  // 4634, 5 deg short, landed 9 deg the other way and bent the rest of the log. So more
+  // headings, a basin apart (the rotation that moves the scan's RMS return by ICP's
+  // correspondence floor), are scored at the predicted position (the likelihood of
+  // IcpTarget: Olson 2009's correlative search, over the heading only):
+  // - within +-local_heading_slip x the logged rotation;
+  // - out to `carry`, the previous scan's heading correction: slip lasts through a spin,
+  //   so the last correction predicts the next, as a pose extrapolator that trusts the
+  //   matched motion over the odometry does (Hess 2016); FR079's scan 4649 logged 1 deg of
+  //   an 11 deg turn, the scan before it 1 deg of 5;
+  // - at least the two neighbouring basins (FR079's scan 4538 logged 0.8 deg of 4).
+  // If one scores above the prediction, ICP runs from it too, and its answer wins if it
+  // is another one and the scan lies better there.
+  registration::IcpResult local_icp(const std::vector<Point2D>& points,
+                                    const registration::IcpTarget& target, const Pose2D& initial,
+                                    const Pose2D& motion, double carry) {
+    const registration::IcpOptions o = local_icp_options(motion);
+    const registration::IcpResult first =
+        registration::icp_point_to_line(points, target, initial, o);
+    const double step = o.min_correspondence_distance / rms_range(points);
+    const double window = options.local_heading_slip * std::abs(motion.theta);
+    const int low =
+        std::min(-1, static_cast<int>(std::floor((std::min(0.0, carry) - window) / step)));
+    const int high =
+        std::max(1, static_cast<int>(std::ceil((std::max(0.0, carry) + window) / step)));
+    const double sigma = options.resolution;
+    Pose2D start = initial;
+    double start_score = target.likelihood(points, initial, sigma);
+    for (int k = low; k <= high; ++k) {
+      if (k == 0) continue;
+      Pose2D p = initial;
+      p.theta += k * step;
+      const double score = target.likelihood(points, p, sigma);
+      if (score > start_score) {
+        start_score = score;
+        start = p;
+      }
+    }
+    if (start.theta == initial.theta) return first;
+    const registration::IcpResult other = registration::icp_point_to_line(points, target, start, o);
+    // The same basin (within half a step, or two cells): not another answer. Taking it for
+    // a last-bit better score would make the result depend on the rounding of each run.
+    const Pose2D d = geometry::between(first.pose, other.pose);
+    if (std::abs(d.theta) <= 0.5 * step && std::hypot(d.x, d.y) <= 2.0 * options.resolution) {
+      return first;
+    }
+    if (target.likelihood(points, other.pose, sigma) <=
+        target.likelihood(points, first.pose, sigma)) {
+      return first;
+    }
+    ++stats.local_heading_switches;
+    return other;
+  }
+
   // The front end's prediction (after `motion`) refined against the older active submap;
   // nullopt when the match is not trusted.
   std::optional<Pose2D> local_match(const Pose2D& predicted, const Pose2D& motion,
                                     const std::vector<Point2D>& points, const Submap*& matched) {
     matched = nullptr;
     const std::vector<Submap*> a = active();
+    const double carry = heading_carry;
+    heading_carry = 0.0;
     if (!options.local_matching || a.empty() || points.size() < 10) return std::nullopt;
     const Submap& target = *a.front();
     if (target.points.size() < 20) return std::nullopt;
     const Pose2D origin = graph.pose(target.node);
     const Pose2D initial = geometry::between(origin, predicted);
-    const registration::IcpResult r =
-        registration::icp_point_to_line(points, *target.target, initial, local_icp_options(motion));
+    const registration::IcpResult r = local_icp(points, *target.target, initial, motion, carry);
     const Pose2D d = geometry::between(initial, r.pose);
     // Not `converged`: ICP often stops at its iteration cap a tenth of a millimetre from
     // the answer; the residual says whether the match is good.
@@ -186,11 +245,14 @@ struct SubmapBackend::Impl {
         static_cast<double>(r.inliers) <
             options.local_min_inlier_fraction * static_cast<double>(points.size()) ||
         std::hypot(d.x, d.y) > options.local_max_correction ||
-        std::abs(d.theta) > options.local_max_rotation) {
+        std::abs(d.theta) >
+            options.local_max_rotation + options.local_heading_slip * std::abs(motion.theta)) {
+      heading_carry = 0.0;
       return std::nullopt;
     }
     matched = &target;
     last_local_icp = r;
+    heading_carry = d.theta;
     return geometry::compose(origin, r.pose);
   }
 

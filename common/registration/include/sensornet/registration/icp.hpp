@@ -141,6 +141,13 @@ class IcpTarget {
 
   const std::vector<Point2D>& points() const;
   const PointNormals& normals() const;
+  // How well `source` at `pose` lies on the target: the mean over the source points of
+  // exp(-d^2 / 2 sigma^2), d the distance to the nearest target point (0 beyond 3 sigma).
+  // 1: every point on a target point. The correlative score of Olson 2009 ("Real-time
+  // correlative scan matching") with a Gaussian of the target's own point spacing, for
+  // telling apart ICP results that started in different basins (ICP's inlier count and
+  // RMS reward a match that pairs few points well).
+  double likelihood(const std::vector<Point2D>& source, const Pose2D& pose, double sigma) const;
   // Throws std::invalid_argument when options differ from the target's in a field above.
   void check_compatible(const IcpOptions& options) const;
 

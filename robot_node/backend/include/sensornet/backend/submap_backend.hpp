@@ -83,11 +83,19 @@ struct BackendOptions {
   // room seen through a door) the pose stays where the motion put it (IcpOptions::
   // prior_information). Without it ICP slid along such directions, up to
   // local_max_correction, from predictions that were right (Intel's noisy log: 0.27 m while
-  // turning on the spot, where odometry was 5 mm off). Off by default: on, Intel's raw log
-  // scores 0.0185-0.0228 m in all of seven node_travel runs (off: 0.033 median, 0.043
-  // worst), but FR079 0.148-0.168 m (off: 0.047 median), where the wheel odometry is wrong
-  // for stretches (docs/benchmarks.md).
-  bool local_motion_prior = false;
+  // turning on the spot, where odometry was 5 mm off). On the raw logs, over seven
+  // node_travel runs: Intel 0.018-0.023 m (off: 0.025-0.043), FR079 0.031 in all (off: the
+  // same); before local_icp's heading starts, FR079 failed with it (0.148-0.168 m), its
+  // spins logged short (docs/benchmarks.md).
+  bool local_motion_prior = true;
+  // The share of a turn that wheel odometry may leave out (skid steering spinning on the
+  // spot worst): a scan that turned by the motion's rotation r is also matched from the
+  // headings within +-local_heading_slip x |r| of the prediction (and always from the two
+  // neighbouring ICP basins; see local_icp in submap_backend.cpp), and its correction may
+  // reach local_max_rotation + local_heading_slip x |r|. On the raw logs 3 and 6 give the
+  // same paths; 0 (neighbouring basins only) fails FR079 in one of seven runs
+  // (docs/benchmarks.md).
+  double local_heading_slip = 3.0;
 
   // --- consecutive constraints ---
   // A scan matcher on a grid of `resolution` puts each point within +-resolution/2 of its
@@ -206,8 +214,10 @@ struct FrontEndScan {
 struct BackendStats {
   std::size_t scans = 0;
   std::size_t submaps = 0;
-  std::size_t nodes = 0;                 // scans with a graph node of their own
-  std::size_t local_matches_used = 0;    // ICP corrections kept
+  std::size_t nodes = 0;               // scans with a graph node of their own
+  std::size_t local_matches_used = 0;  // ICP corrections kept
+  std::size_t local_heading_switches =
+      0;                                 // local matches won by a start other than the prediction's
   std::size_t closure_searches = 0;      // (scan, submap) searches run
   std::size_t closures_accepted = 0;     // edges added
   std::size_t closures_ambiguous = 0;    // rejected by the second-best check
