@@ -246,7 +246,7 @@ TEST(SubmapBackendLoop, TheKeptMapIsTheWholeRenderingAndTheGraphIsTheBackEnds) {
 }
 
 // Spins logged at a quarter of the turn (skid steering's slip; FR079's spins are logged
-// at 1/2 to 1/5): each 0.3 rad step on the spot is logged as 0.075, 13 deg short. Local
+// at 1/2 to 1/10): each 0.3 rad step on the spot is logged as 0.075, 13 deg short. Local
 // matching alone (no closures, so nothing else repairs a bent submap): the slip widens the
 // headings tried and the correction allowed, and every pose ends within the exact scans'
 // few millimetres. Without it (`local_heading_slip: 0`) the corrections are refused as

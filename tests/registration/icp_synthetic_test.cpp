@@ -327,9 +327,9 @@ TEST(IcpTarget, OptionsMustMatchTheTargets) {
   }
 }
 
-// The likelihood is 1 where every source point sits on a target point, exp(-1/2) where
-// each sits one sigma off, 0 beyond three sigmas, and the share of points that land: the
-// correlative score of a pose, whatever ICP says of it.
+// The likelihood is 1 where every source point sits on a target point, exp(-d^2 / 2
+// sigma^2) where each sits d off, 0 beyond three sigmas: the correlative score of a pose,
+// whatever ICP says of it.
 TEST(IcpTarget, LikelihoodScoresHowWellTheSourceLiesOnTheTarget) {
   const IcpTarget target(room(), IcpOptions{});
   const auto source = room();

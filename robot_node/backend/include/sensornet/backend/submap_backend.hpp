@@ -84,7 +84,7 @@ struct BackendOptions {
   // prior_information). Without it ICP slid along such directions, up to
   // local_max_correction, from predictions that were right (Intel's noisy log: 0.27 m while
   // turning on the spot, where odometry was 5 mm off). On the raw logs, over seven
-  // node_travel runs: Intel 0.018-0.023 m (off: 0.025-0.043), FR079 0.031 in all (off: the
+  // node_travel runs: Intel 0.018-0.023 m (off: 0.018-0.043), FR079 0.031 in all (off: the
   // same); before local_icp's heading starts, FR079 failed with it (0.148-0.168 m), its
   // spins logged short (docs/benchmarks.md).
   bool local_motion_prior = true;
@@ -214,22 +214,21 @@ struct FrontEndScan {
 struct BackendStats {
   std::size_t scans = 0;
   std::size_t submaps = 0;
-  std::size_t nodes = 0;               // scans with a graph node of their own
-  std::size_t local_matches_used = 0;  // ICP corrections kept
-  std::size_t local_heading_switches =
-      0;                                 // local matches won by a start other than the prediction's
-  std::size_t closure_searches = 0;      // (scan, submap) searches run
-  std::size_t closures_accepted = 0;     // edges added
-  std::size_t closures_ambiguous = 0;    // rejected by the second-best check
-  std::size_t closures_unrefined = 0;    // dropped: ICP did not settle near the match
-  std::size_t closures_widened = 0;      // added, variance widened along a score ridge
-  std::size_t closures_outliers = 0;     // deactivated after the optimiser flagged them
-  std::size_t optimizations = 0;         // including the final one
-  std::size_t optimizer_iterations = 0;  // solver iterations over all of them
-  double optimization_seconds = 0.0;     // wall clock, reports only
-  double search_seconds = 0.0;           // wall clock, reports only
-  std::size_t searchers_rebuilt = 0;     // pyramids rebuilt after search_cache_mb dropped them
-  std::size_t searcher_bytes_peak = 0;   // most pyramid bytes held at once
+  std::size_t nodes = 0;                   // scans with a graph node of their own
+  std::size_t local_matches_used = 0;      // ICP corrections kept
+  std::size_t local_heading_switches = 0;  // local matches won by another heading's start
+  std::size_t closure_searches = 0;        // (scan, submap) searches run
+  std::size_t closures_accepted = 0;       // edges added
+  std::size_t closures_ambiguous = 0;      // rejected by the second-best check
+  std::size_t closures_unrefined = 0;      // dropped: ICP did not settle near the match
+  std::size_t closures_widened = 0;        // added, variance widened along a score ridge
+  std::size_t closures_outliers = 0;       // deactivated after the optimiser flagged them
+  std::size_t optimizations = 0;           // including the final one
+  std::size_t optimizer_iterations = 0;    // solver iterations over all of them
+  double optimization_seconds = 0.0;       // wall clock, reports only
+  double search_seconds = 0.0;             // wall clock, reports only
+  std::size_t searchers_rebuilt = 0;       // pyramids rebuilt after search_cache_mb dropped them
+  std::size_t searcher_bytes_peak = 0;     // most pyramid bytes held at once
 };
 
 class SubmapBackend {
