@@ -247,7 +247,6 @@ struct SubmapBackend::Impl {
         std::hypot(d.x, d.y) > options.local_max_correction ||
         std::abs(d.theta) >
             options.local_max_rotation + options.local_heading_slip * std::abs(motion.theta)) {
-      heading_carry = 0.0;
       return std::nullopt;
     }
     matched = &target;

@@ -257,9 +257,9 @@ std::string scenario_yaml(const ScenarioSpec& spec, const std::vector<PlacedSens
       100.0 * options.min_returns);
   if (options.jamb_share > 0.0) {
     y << fmt::format(
-        "# {:.0f} % of them beside door jambs, after the corners: the wall ends within 0.5 m\n"
-        "# of the sensor at an opening at least 0.8 m wide (a door, or a wider passage).\n",
-        100.0 * options.jamb_share);
+        "# {:.0f} % of them beside door jambs, after the corners: the wall ends within {} m\n"
+        "# of the sensor at an opening at least {} m wide (a door, or a wider passage).\n",
+        100.0 * options.jamb_share, kNearWall, kDoorWidth);
   }
   y << "\n";
   y << "name: " << (spec.name.empty() ? "generated" : spec.name) << "-generated-" << options.seed
