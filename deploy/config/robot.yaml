@@ -113,9 +113,10 @@ backend:                     # submap pose graph with loop closure behind FastSL
 
 live:                        # DDS mode (robot_node --config FILE)
   robot_id: robot            # Odometry.robot_id to follow; key of the pose, path and map
-  map_rate_hz: 1.0           # map at most this often (<= 1)
-  pose_rate_hz: 10.0
-  trajectory_rate_hz: 1.0
+  map_rate_hz: 1.0           # map at most this often (<= 1), per second of the scans' stamps: a replay
+                             # at any pace (or a backlog) gives the maps a live run would
+  pose_rate_hz: 10.0         # per second of the node's clock
+  trajectory_rate_hz: 1.0    # per second of the scans' stamps, like the map
   status_rate_hz: 1.0
 
 dds:

@@ -134,8 +134,30 @@ void FusionDriver::on_robot_map(const OccupancyGrid& map, double now) {
   });
 }
 
+void FusionDriver::log_attempts() const {
+  // State changes are logged at info; the tries between them (a searching sensor's
+  // rejections, a lock's refinements) only here, so a lock that never comes can be read.
+  if (!spdlog::should_log(spdlog::level::debug)) return;
+  for (const std::string& id : core_.attempted()) {
+    const fusion::SensorRecord& r = core_.sensors().at(id);
+    const fusion::RegistrationResult& x = r.last_result;
+    if (x.accepted) {
+      spdlog::debug(
+          "{}: {} try on robot map {}: passed at ({:.3f}, {:.3f}, {:.2f} deg) score "
+          "{:.2f} overlap {:.2f}",
+          id, to_string(r.last_trigger), core_.robot_map_version(), x.pose.x, x.pose.y,
+          x.pose.theta * kDeg, x.search_score, x.overlap);
+    } else {
+      spdlog::debug("{}: {} try on robot map {}: rejected ({})", id, to_string(r.last_trigger),
+                    core_.robot_map_version(), x.detail);
+    }
+  }
+}
+
 void FusionDriver::step(double now, const Time& stamp, FusionOutputs& out) {
-  for (SensorPoseEstimate& e : core_.step(now)) {
+  std::vector<SensorPoseEstimate> changed = core_.step(now);
+  log_attempts();
+  for (SensorPoseEstimate& e : changed) {
     e.header.stamp = stamp;  // the core stamps its own clock (s since start)
     ++estimates_published_;
     state_dirty_ = true;
@@ -203,8 +225,12 @@ void FusionDriver::status(double now, const Time& stamp, FusionOutputs& out) {
 
 FusionOutputs FusionDriver::tick(double now, const Time& stamp) {
   FusionOutputs out;
-  if (now >= next_step_) {
+  // A new robot map is registered on at once, not at the next step: a replay faster than
+  // life (or a robot working off a backlog) sends its maps closer together than the step
+  // period, and a step that skipped some would register on other maps than a live run.
+  if (now >= next_step_ || core_.robot_map_version() != stepped_robot_version_) {
     next_step_ = now + 1.0 / options_.server.step_rate_hz;
+    stepped_robot_version_ = core_.robot_map_version();
     step(now, stamp, out);
   }
   if (now >= next_map_) {
@@ -230,6 +256,7 @@ double FusionDriver::next_due() const {
 FusionOutputs FusionDriver::finish(double now, const Time& stamp) {
   FusionOutputs out;
   core_.refine_locked(now);
+  log_attempts();
   step(now, stamp, out);
   global_map(now, stamp, out);
   status(now, stamp, out);

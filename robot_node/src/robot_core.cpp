@@ -28,8 +28,6 @@ RobotCore::RobotCore(const RobotNodeOptions& options, std::string vendor, double
       odometry_(kOdometryKept),
       started_(now),
       next_evidence_(now),
-      next_map_(now),
-      next_trajectory_(now),
       next_status_(now),
       next_pose_(now) {}
 
@@ -75,7 +73,24 @@ void RobotCore::process_ready_scans(std::size_t max_scans) {
     const OdometryBuffer& buffer = odometry_;
     slam_.add_scan(scan, *odom, [&buffer, odom](double t) { return buffer.at(t).value_or(*odom); });
     pending_.pop_front();
+    last_scan_time_ = t0;
+    // The map (or path) after this scan is due: published before the next scan changes it.
+    if (map_due(t0) || trajectory_due(t0)) return;
   }
+}
+
+bool RobotCore::map_due(double data_time) const {
+  // A stamp far behind the next due time: the scans' clock was reset (a new log, a robot
+  // whose clock jumped), and the period starts again.
+  const double period = 1.0 / options_.live.map_rate_hz;
+  return slam_.revision() > last_revision_published_ &&
+         (data_time >= next_map_ || data_time < next_map_ - 2.0 * period);
+}
+
+bool RobotCore::trajectory_due(double data_time) const {
+  const double period = 1.0 / options_.live.trajectory_rate_hz;
+  return slam_.revision() > last_revision_trajectory_ &&
+         (data_time >= next_trajectory_ || data_time < next_trajectory_ - 2.0 * period);
 }
 
 void RobotCore::rebuild_sensor_evidence() {
@@ -102,6 +117,12 @@ RobotOutputs RobotCore::tick(double now, const Time& stamp, std::size_t max_scan
 }
 
 RobotOutputs RobotCore::finish(double now, const Time& stamp) {
+  // Scans odometry covers that a due map held back (the map is the final one anyway).
+  while (true) {
+    const std::size_t before = pending_.size();
+    process_ready_scans(std::numeric_limits<std::size_t>::max());
+    if (pending_.empty() || pending_.size() == before) break;
+  }
   slam_.finish();  // the back end's final optimisation
   return due(now, stamp, true);
 }
@@ -118,17 +139,17 @@ RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
     p.pose.pose = slam_.pose();
   }
   // The path and the map only when a filter step or an optimisation changed them.
-  const bool changed = slam_.revision() > last_revision_published_;
   // revision() > 0: a first filter step or a first submap, something to publish.
-  if (slam_.revision() > 0 && (force || (changed && now >= next_trajectory_))) {
-    next_trajectory_ = now + 1.0 / live.trajectory_rate_hz;
+  if (slam_.revision() > 0 && (force || trajectory_due(last_scan_time_))) {
+    next_trajectory_ = last_scan_time_ + 1.0 / live.trajectory_rate_hz;
+    last_revision_trajectory_ = slam_.revision();
     Trajectory& t = out.trajectory.emplace();
     t.header = {stamp, "map"};
     t.robot_id = live.robot_id;
     t.poses = slam_.trajectory();
   }
-  if (slam_.revision() > 0 && (force || (changed && now >= next_map_))) {
-    next_map_ = now + 1.0 / live.map_rate_hz;
+  if (slam_.revision() > 0 && (force || map_due(last_scan_time_))) {
+    next_map_ = last_scan_time_ + 1.0 / live.map_rate_hz;
     OccupancyGrid& m = out.map.emplace(slam_.map());
     m.header = {stamp, "map"};
     m.map_id = live.robot_id;

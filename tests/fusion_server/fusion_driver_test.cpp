@@ -247,6 +247,26 @@ TEST(FusionDriver, StepsMapsAndStatusesFallDueAtTheirRatesInMessageTime) {
   EXPECT_TRUE(d.tick(kT0 + 11.0, Time::from_seconds(kT0 + 11.0)).global_map.has_value());
 }
 
+TEST(FusionDriver, EachNewRobotMapIsRegisteredOnAtOnceNotAtTheNextStep) {
+  // Robot maps 0.1 s apart (a replay at 10x of a robot publishing once a second), each
+  // 10 % larger than the last: the searching sensor is due on every one (growth), and the
+  // tick after each map registers on it, although the steps are 0.5 s apart.
+  FusionDriver d(options(), setup(), kT0);
+  d.on_local_map(grid("s1"), kT0);
+  for (int k = 0; k < 8; ++k) {
+    OccupancyGrid robot = grid("robot");
+    robot.width = 40U + 4U * static_cast<uint32_t>(k) * static_cast<uint32_t>(k + 1) / 2U;
+    robot.data.assign(std::size_t{robot.width} * robot.height, OccupancyGrid::kFree);
+    for (uint32_t x = 0; x < robot.width; ++x) robot.data[x] = OccupancyGrid::kOccupied;
+    const double t = kT0 + 0.1 * (k + 1);
+    d.on_robot_map(robot, t);
+    d.tick(t, Time::from_seconds(t));
+    EXPECT_EQ(d.core().sensors().at("s1").attempt_robot_version, d.core().robot_map_version())
+        << "map " << k;
+  }
+  EXPECT_EQ(d.core().registrations(), 8U);
+}
+
 TEST(FusionDriver, TicksBetweenDueTimesDoNothing) {
   FusionDriver d(options(), setup(), kT0);
   EXPECT_TRUE(d.tick(kT0, Time::from_seconds(kT0)).status.has_value());

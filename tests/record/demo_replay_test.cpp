@@ -34,23 +34,23 @@ const char* kPathMetres = "110";
 // The first two sensors of the demo's list (deploy/lib/topology.sh), as it places them.
 const std::map<std::string, Pose2D> kTruth = {{"s-corridor", {5.22, -18.23, -2.53}},
                                               {"w-room-m", {-9.18, -12.97, -1.75}}};
-// Between the replays: every one gets every recorded sample, robot_node's FastSLAM runs on
-// their stamps and fusion_server refines on the final map, so the pace hardly shows:
-// measured 0.0-8.5 mm apart (the registrations' timing still differs: fusion_server
-// registers on its own clock, so a replay at another pace refines from other maps). In
-// heading that timing spread is the one between a replay and the live run (below): one CI
-// run of 2026-12-23 measured 0.215 deg between 10x and max (w-room-m: 0.257 deg from live
-// at 10x, 0.04 at max), over a 0.2 deg bound. The bound is the replay-to-live one until
-// fusion_server's registrations follow the samples' clock (issue 15's timing races).
-constexpr double kPaceTolerance = 0.02;  // m
-constexpr double kPaceHeadingTolerance = 0.5 * kDeg;
-// Between a replay and the live run: measured 0.0-13.2 mm, <= 0.05 deg over four runs
-// (before the simulated robot's discovery grace, a live robot_node could miss the first
-// odometry and end 48-169 mm away; the replays, which had it, agreed with each other).
+// Between the replays: every one gets every recorded sample, robot_node publishes its maps
+// on the scans' clock (the map after the first scan past each second) and fusion_server
+// registers on each map as it comes, so the pace hardly shows: two runs of 2026-12-24 (one
+// with a core kept busy) measured 0.0-0.5 mm and 0.000 deg apart. What is left is when the
+// sensors' scans came relative to the maps (the scan medians the registrations use). Before
+// that, maps came once a second of the node's own clock, a 10x replay had one map for the
+// live run's ten, and one CI run saw w-room-m miss the few maps on which it registers (it
+// scores 0.50-0.65 against the gate's 0.6 as the map grows) and stay unlocked.
+constexpr double kPaceTolerance = 0.01;  // m
+constexpr double kPaceHeadingTolerance = 0.25 * kDeg;
+// Between a replay and the live run: measured 0.0-2.5 mm, <= 0.14 deg over the two runs
+// above (0.0-13.2 mm, <= 0.26 deg before; before the simulated robot's discovery grace, a
+// live robot_node could miss the first odometry and end 48-169 mm away).
 constexpr double kReplayTolerance = 0.05;  // m
 constexpr double kReplayHeadingTolerance = 0.5 * kDeg;
 // The global maps, cell by cell (free or occupied where both know the cell), and the known
-// areas' ratio: measured 99.84-99.91 % and 0.999-1.001 over four runs (96.0 % against a live
+// areas' ratio: measured 99.84-99.91 % and 0.999-1.001 over six runs (96.0 % against a live
 // map that had missed the first odometry).
 constexpr double kMapAgreement = 0.99;
 constexpr double kKnownAreaTolerance = 0.02;

@@ -1,13 +1,15 @@
 // RobotCore, the logic the live node and the run over recordings share: a scan waits until
 // odometry covers its last beam, one that odometry can no longer place is dropped and
-// counted, odometry of another robot is ignored, and the outputs come at the live rates of
-// the caller's clock.
+// counted, odometry of another robot is ignored, the pose and the status come at the live
+// rates of the caller's clock, and the map and the path on the scans' clock, whatever the
+// pace.
 
 #include "sensornet/robot_node/robot_core.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace sensornet::robot_node {
 namespace {
@@ -105,6 +107,66 @@ TEST(RobotCore, PublishesAtTheLiveRatesOfTheCallersClock) {
   EXPECT_TRUE(last.pose && last.trajectory && last.map && last.status);
   EXPECT_EQ(last.map->map_id, "robot");
   EXPECT_EQ(last.trajectory->poses.size(), 1U);
+}
+
+// A robot driving 0.5 m/s for 6 s, a scan every 0.1 s, odometry every 0.05 s.
+struct Drive {
+  std::vector<Odometry> odometry;
+  std::vector<LaserScan> scans;
+};
+Drive drive() {
+  Drive d;
+  for (int k = 0; k <= 130; ++k) d.odometry.push_back(odom_at(0.05 * k, 0.025 * k));
+  for (int k = 0; k < 60; ++k) d.scans.push_back(scan_at(0.1 * k));
+  return d;
+}
+
+TEST(RobotCore, PublishesTheMapAndThePathOnTheScansClockWhateverThePace) {
+  RobotNodeOptions o = small_options();
+  o.live.map_rate_hz = 1.0;
+  o.live.trajectory_rate_hz = 2.0;
+  const Drive d = drive();
+  struct Published {
+    std::vector<std::vector<int8_t>> maps;
+    std::vector<std::size_t> paths;  // poses in each
+  };
+  auto take = [](Published& p, const RobotOutputs& out) {
+    if (out.map) p.maps.push_back(out.map->data);
+    if (out.trajectory) p.paths.push_back(out.trajectory->poses.size());
+  };
+  // Live: each scan once odometry covers it, the caller's clock keeping time with the stamps.
+  Published live;
+  {
+    RobotCore core(o, "test", 0.0);
+    std::size_t next_odom = 0;
+    for (const LaserScan& s : d.scans) {
+      const double t = s.header.stamp.seconds();
+      while (next_odom < d.odometry.size() &&
+             d.odometry[next_odom].header.stamp.seconds() <= t + 0.15)
+        core.on_odometry(d.odometry[next_odom++]);
+      core.on_scan(s);
+      take(live, core.tick(t + 0.15, Time::from_seconds(t + 0.15), 4));
+    }
+  }
+  // A backlog: everything at once, worked off 4 scans per pass within 0.1 s of the
+  // caller's clock (a replay far faster than the node).
+  Published backlog;
+  {
+    RobotCore core(o, "test", 0.0);
+    for (const Odometry& m : d.odometry) core.on_odometry(m);
+    for (const LaserScan& s : d.scans) core.on_scan(s);
+    for (int pass = 0; core.pending_scans() > 0 && pass < 100; ++pass)
+      take(backlog, core.tick(0.001 * pass, Time::from_seconds(0.001 * pass), 4));
+    EXPECT_EQ(core.pending_scans(), 0U);
+  }
+  // 6 s of scans: a map per second at most; the filter steps every 0.5 m (once a second
+  // here), and the path, due twice a second, comes with each step.
+  std::printf("%zu maps, %zu paths\n", live.maps.size(), live.paths.size());
+  EXPECT_GE(live.maps.size(), 5U);
+  EXPECT_LE(live.maps.size(), 6U);
+  EXPECT_GE(live.paths.size(), live.maps.size());
+  EXPECT_EQ(backlog.maps, live.maps);  // the same maps, cell for cell
+  EXPECT_EQ(backlog.paths, live.paths);
 }
 
 }  // namespace

@@ -258,6 +258,7 @@ void FusionCore::attempt(SensorRecord& s, Trigger trigger, double t) {
       registrar_->register_map_in(map, window, median.empty() ? nullptr : &median);
   ++registrations_;
   ++s.attempts;
+  attempted_.push_back(s.id);
   s.last_trigger = trigger;
   s.last_result = r;
   s.last_attempt = t;
@@ -370,6 +371,7 @@ void FusionCore::vote(SensorRecord& s, const RegistrationResult& r, double t) {
 }
 
 void FusionCore::refine_locked(double t) {
+  attempted_.clear();
   if (!robot_map_) return;
   for (auto& [id, s] : sensors_) {
     if (s.map_for_use() == nullptr || s.attempt_robot_version == robot_version_) continue;
@@ -382,6 +384,7 @@ void FusionCore::refine_locked(double t) {
 }
 
 std::vector<SensorPoseEstimate> FusionCore::step(double t) {
+  attempted_.clear();
   for (auto& [id, s] : sensors_) {
     const Trigger trigger = due(s, t);
     if (trigger != Trigger::kNone) attempt(s, trigger, t);

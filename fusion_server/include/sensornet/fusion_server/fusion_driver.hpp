@@ -1,10 +1,10 @@
 #pragma once
 // fusion_server's logic around FusionCore, without DDS: every input checked (a malformed
 // one is counted in rejected_inputs and logged, never passed on), registrations stepped at
-// server.step_rate_hz, the global map at most at server.global_map_rate_hz and the status
-// at server.status_rate_hz, all on the caller's clock. The live node (DDS, the steady
-// clock) and the run over recordings (MCAP, log time) both drive this one class, so the
-// two cannot drift apart.
+// server.step_rate_hz and on each new robot map, the global map at most at
+// server.global_map_rate_hz and the status at server.status_rate_hz, all on the caller's clock. The
+// live node (DDS, the steady clock) and the run over recordings (MCAP, log time) both drive this
+// one class, so the two cannot drift apart.
 
 #include <cstdint>
 #include <functional>
@@ -61,6 +61,7 @@ class FusionDriver {
 
  private:
   void step(double now, const Time& stamp, FusionOutputs& out);
+  void log_attempts() const;
   void global_map(double now, const Time& stamp, FusionOutputs& out);
   void status(double now, const Time& stamp, FusionOutputs& out);
   void save(double now);
@@ -73,6 +74,7 @@ class FusionDriver {
   double next_step_, next_map_, next_status_, next_save_;
   uint64_t robot_maps_ = 0, global_maps_ = 0, estimates_published_ = 0, rejected_inputs_ = 0;
   uint64_t map_version_published_ = 0;
+  uint64_t stepped_robot_version_ = 0;  // the robot map the last step saw
   bool state_dirty_ = false;
   std::string last_error_;
   std::string save_error_;

@@ -5,8 +5,9 @@
 //
 // Scans are held until odometry covers their last beam (odometry is reliable, scans best
 // effort: a scan may come before the odometry that brackets it), then placed by
-// interpolated odometry, motion-corrected beam by beam, and fed to FastSLAM. Publication
-// periods (LiveOptions' rates) are measured on the caller's clock.
+// interpolated odometry, motion-corrected beam by beam, and fed to FastSLAM. The pose and
+// the status are due on the caller's clock, the map and the path on the scans' stamps
+// (LiveOptions' rates).
 
 #include <cstdint>
 #include <deque>
@@ -34,7 +35,8 @@ struct RobotOutputs {
 class RobotCore {
  public:
   // `vendor`: what the status names as the transport ("fastdds", "cyclonedds", "offline").
-  // `now`: the caller's clock (s) at start; uptime and every period are measured on it.
+  // `now`: the caller's clock (s) at start; uptime, the pose's and the status's periods are
+  // measured on it.
   RobotCore(const RobotNodeOptions& options, std::string vendor, double now);
 
   // Odometry of another robot is ignored.
@@ -65,6 +67,8 @@ class RobotCore {
   void process_ready_scans(std::size_t max_scans);
   void rebuild_sensor_evidence();
   RobotOutputs due(double now, const Time& stamp, bool force);
+  bool map_due(double data_time) const;
+  bool trajectory_due(double data_time) const;
 
   RobotNodeOptions options_;
   std::string vendor_;
@@ -76,11 +80,17 @@ class RobotCore {
   bool evidence_dirty_ = false;
   double started_;
   double next_evidence_;
-  double next_map_;
-  double next_trajectory_;
+  // The map and the path are due on the scans' clock, not the caller's: a replay at any
+  // pace, or a node working off a backlog, publishes the maps a live run would (the map
+  // after the first scan past each period), so what fusion_server registers on does not
+  // depend on the pace.
+  double last_scan_time_ = 0.0;
+  double next_map_ = -std::numeric_limits<double>::infinity();
+  double next_trajectory_ = -std::numeric_limits<double>::infinity();
   double next_status_;
   double next_pose_;
-  uint64_t last_revision_published_ = 0;  // SlamPipeline::revision() of the last map sent
+  uint64_t last_revision_published_ = 0;   // SlamPipeline::revision() of the last map sent
+  uint64_t last_revision_trajectory_ = 0;  // ... and of the last path
   uint64_t scans_dropped_ = 0;
   uint64_t maps_published_ = 0;
 };

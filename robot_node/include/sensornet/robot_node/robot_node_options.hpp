@@ -15,7 +15,10 @@ namespace sensornet::robot_node {
 struct LiveOptions {
   std::string robot_id = "robot";
   config::DdsSection dds;
-  double map_rate_hz = 1.0;  // at most
+  // At most, per second of the scans' stamps (the map and the path: a replay at any pace
+  // publishes the maps a live run would); the pose and the status per second of the node's
+  // clock.
+  double map_rate_hz = 1.0;
   double pose_rate_hz = 10.0;
   double trajectory_rate_hz = 1.0;
   double status_rate_hz = 1.0;

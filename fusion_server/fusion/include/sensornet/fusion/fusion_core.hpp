@@ -188,6 +188,9 @@ class FusionCore {
   uint64_t robot_map_version() const { return robot_version_; }
   const FusionOptions& options() const { return options_; }
   uint64_t registrations() const { return registrations_; }
+  // The sensors registered by the last step() or refine_locked(), in order (their records
+  // hold the trigger and the result): what a debug log reports of every try.
+  const std::vector<std::string>& attempted() const { return attempted_; }
 
   // Persistence: what a restart needs (estimates, states, the maps used).
   struct Persisted {
@@ -224,6 +227,7 @@ class FusionCore {
   uint64_t tools_version_ = 0;
   uint64_t registrations_ = 0;
   std::vector<std::string> changed_;  // ids whose estimate or state changed since step()
+  std::vector<std::string> attempted_;
 };
 
 }  // namespace sensornet::fusion
