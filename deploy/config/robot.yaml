@@ -74,6 +74,9 @@ backend:                     # submap pose graph with loop closure behind FastSL
                              # motion_* model below) does, the motion decides (docs/benchmarks.md)
   local_heading_slip: 3.0    # a turning scan is also matched from headings within +- this x the logged
                              # rotation (odometry that leaves out part of a spin); 0: from the prediction only
+  local_search: true         # where the motion's 3 sigma (motion_* below) reaches past ICP's 0.1 m basin,
+                             # a correlative search over that window gives ICP a second start (scans far
+                             # apart with rough odometry); a robot logging every scan hardly reaches it
   points_per_independent: 16.0  # returns per independent one in a match's information
   min_translation_sigma: 0.005  # m: floor of a consecutive constraint's sigma
   min_rotation_sigma: 0.002  # rad

@@ -88,6 +88,7 @@ void read_backend(const ConfigNode& n, BackendSection& section) {
       n.get("local_min_inlier_fraction", o.local_min_inlier_fraction, config::in_range(0, 1));
   o.local_max_rms = n.get("local_max_rms", o.local_max_rms, positive);
   o.local_motion_prior = n.get("local_motion_prior", o.local_motion_prior);
+  o.local_search = n.get("local_search", o.local_search);
   o.local_heading_slip =
       n.get("local_heading_slip", o.local_heading_slip, config::in_range(0, 100));
   o.points_per_independent = n.get("points_per_independent", o.points_per_independent, positive);

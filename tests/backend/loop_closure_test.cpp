@@ -269,6 +269,45 @@ TEST(SubmapBackendLoop, SpinsTheOdometryUnderReportsAreMatchedWithinTheSlip) {
   EXPECT_GT(error_without, 1.0);
 }
 
+// Scans 0.5 m apart with odometry off by 0.2 m sideways and 0.25 rad at every step, in
+// turn to either side (a robot logging every fifth scan on rough wheels; the noisy logs'
+// scans are 0.5-3 m apart), within the motion model's 3 sigma (0.29 m / rad here). Local
+// matching alone, no closures. ICP from the prediction lands one step in the wrong basin
+// and the path ends 0.17 m off; the correlative search over the 3-sigma window gives ICP
+// the start that finds it (one switch), and every pose is within the exact scans' mm.
+// (Odometry off by more than the model says, 0.3 m sideways, is not what it is for: the
+// search then finds a wrong place inside the window, 0.71 m against 0.49 m without it.)
+TEST(SubmapBackendLoop, FarApartScansWithRoughOdometryAreFoundByTheLocalSearch) {
+  const auto dense = testing::drive_loop(0.0, 0.0);
+  testing::LoopDrive drive;
+  for (std::size_t k = 0; k < dense.scans.size(); k += 5) {
+    FrontEndScan scan = dense.scans[k];
+    if (!drive.truth.empty()) {
+      Pose2D m = geometry::between(drive.truth.back(), dense.truth[k]);
+      const double side = drive.scans.size() % 2 == 0 ? 1.0 : -1.0;
+      m.y += 0.2 * side;
+      m.theta += 0.25 * side;
+      scan.motion = m;
+    }
+    drive.truth.push_back(dense.truth[k]);
+    drive.scans.push_back(std::move(scan));
+  }
+  auto run = [&](bool search) {
+    BackendOptions o = test_options(false, false, true);
+    o.local_search = search;
+    SubmapBackend backend(o);
+    for (const auto& scan : drive.scans) backend.add_scan(scan);
+    backend.finish();
+    return max_error(drive, poses_of(backend.trajectory()));
+  };
+  const double error = run(true);
+  const double error_without = run(false);
+  RecordProperty("max_error_m", std::to_string(error));
+  RecordProperty("max_error_without_search_m", std::to_string(error_without));
+  EXPECT_LT(error, kMatchedBound);
+  EXPECT_GT(error_without, 0.1);
+}
+
 TEST(SubmapBackendLoop, RunsAreBitIdentical) {
   const auto drive = testing::drive_loop(kBias, kTurnError);
   const BackendRun a = run_backend(drive, true);

@@ -17,6 +17,7 @@
 #include "sensornet/mapping/log_odds_grid.hpp"
 #include "sensornet/pose_graph/pose_graph.hpp"
 #include "sensornet/pose_graph/robust_solve.hpp"
+#include "sensornet/registration/global_search.hpp"
 #include "sensornet/registration/icp.hpp"
 #include "sensornet/registration/match_covariance.hpp"
 #include "sensornet/registration/score_profile.hpp"
@@ -183,19 +184,35 @@ struct SubmapBackend::Impl {
   // - at least the two neighbouring basins (FR079's scan 4538 logged 0.8 deg of 4).
   // If one scores above the prediction, ICP runs from it too, and its answer wins if it
   // is another one and the scan lies better there.
-  registration::IcpResult local_icp(const std::vector<Point2D>& points,
-                                    const registration::IcpTarget& target, const Pose2D& initial,
-                                    const Pose2D& motion, double carry) {
+  registration::IcpResult local_icp(const std::vector<Point2D>& points, const Submap& submap,
+                                    const Pose2D& initial, const Pose2D& motion, double carry) {
+    const registration::IcpTarget& target = *submap.target;
     const registration::IcpOptions o = local_icp_options(motion);
-    const registration::IcpResult first =
-        registration::icp_point_to_line(points, target, initial, o);
+    registration::IcpResult best = registration::icp_point_to_line(points, target, initial, o);
     const double step = o.min_correspondence_distance / rms_range(points);
+    const double sigma = options.resolution;
+    double best_score = -1.0;  // the likelihood at best.pose, once needed
+    // ICP from `start` too; its answer replaces the best if it is another basin (not within
+    // half a heading step and two cells: taking a last-bit better score would make the
+    // result depend on each run's rounding) and the scan lies better there.
+    auto try_start = [&](const Pose2D& start) {
+      const registration::IcpResult other =
+          registration::icp_point_to_line(points, target, start, o);
+      const Pose2D d = geometry::between(best.pose, other.pose);
+      if (std::abs(d.theta) <= 0.5 * step && std::hypot(d.x, d.y) <= 2.0 * options.resolution)
+        return false;
+      if (best_score < 0.0) best_score = target.likelihood(points, best.pose, sigma);
+      const double score = target.likelihood(points, other.pose, sigma);
+      if (score <= best_score) return false;
+      best = other;
+      best_score = score;
+      return true;
+    };
     const double window = options.local_heading_slip * std::abs(motion.theta);
     const int low =
         std::min(-1, static_cast<int>(std::floor((std::min(0.0, carry) - window) / step)));
     const int high =
         std::max(1, static_cast<int>(std::ceil((std::max(0.0, carry) + window) / step)));
-    const double sigma = options.resolution;
     Pose2D start = initial;
     double start_score = target.likelihood(points, initial, sigma);
     for (int k = low; k <= high; ++k) {
@@ -208,20 +225,24 @@ struct SubmapBackend::Impl {
         start = p;
       }
     }
-    if (start.theta == initial.theta) return first;
-    const registration::IcpResult other = registration::icp_point_to_line(points, target, start, o);
-    // The same basin (within half a step, or two cells): not another answer. Taking it for
-    // a last-bit better score would make the result depend on the rounding of each run.
-    const Pose2D d = geometry::between(first.pose, other.pose);
-    if (std::abs(d.theta) <= 0.5 * step && std::hypot(d.x, d.y) <= 2.0 * options.resolution) {
-      return first;
+    if (start.theta != initial.theta && try_start(start)) ++stats.local_heading_switches;
+    const double reach = 3.0 * motion_sigma(motion);
+    if (options.local_search && reach > o.min_correspondence_distance) {
+      registration::GlobalSearchOptions so;
+      so.min_score = 0.05;
+      so.threads = 1;
+      so.partitions = 1;
+      const registration::GlobalSearcher searcher(submap.grid(scans, options).to_occupancy_grid(),
+                                                  so);
+      registration::SearchWindow w;
+      w.center = initial;
+      w.x_half = w.y_half = reach;
+      w.theta_half = std::min(reach, M_PI);
+      ++stats.local_searches;
+      const registration::GlobalSearchResult found = searcher.search(points, w);
+      if (found.found && try_start(found.pose)) ++stats.local_search_switches;
     }
-    if (target.likelihood(points, other.pose, sigma) <=
-        target.likelihood(points, first.pose, sigma)) {
-      return first;
-    }
-    ++stats.local_heading_switches;
-    return other;
+    return best;
   }
 
   // The front end's prediction (after `motion`) refined against the older active submap;
@@ -237,7 +258,7 @@ struct SubmapBackend::Impl {
     if (target.points.size() < 20) return std::nullopt;
     const Pose2D origin = graph.pose(target.node);
     const Pose2D initial = geometry::between(origin, predicted);
-    const registration::IcpResult r = local_icp(points, *target.target, initial, motion, carry);
+    const registration::IcpResult r = local_icp(points, target, initial, motion, carry);
     const Pose2D d = geometry::between(initial, r.pose);
     // Not `converged`: ICP often stops at its iteration cap a tenth of a millimetre from
     // the answer; the residual says whether the match is good.

@@ -96,6 +96,13 @@ struct BackendOptions {
   // same paths; 0 (neighbouring basins only) fails FR079 in one of seven runs
   // (docs/benchmarks.md).
   double local_heading_slip = 3.0;
+  // Where the input motion's 3 sigma (the motion_* model below) reaches past ICP's basin (its
+  // correspondence floor), the prediction may lie in another wall's basin: a correlative
+  // search (branch and bound, Olson 2009; Hess 2016's real-time scan matcher) over that
+  // window on the submap's grid gives ICP a second start, kept if the scan lies better
+  // there. Scans far apart with rough odometry (the noisy logs: 0.5-3 m) need it; a robot
+  // logging every scan never reaches the window.
+  bool local_search = true;
 
   // --- consecutive constraints ---
   // A scan matcher on a grid of `resolution` puts each point within +-resolution/2 of its
@@ -217,6 +224,8 @@ struct BackendStats {
   std::size_t nodes = 0;                   // scans with a graph node of their own
   std::size_t local_matches_used = 0;      // ICP corrections kept
   std::size_t local_heading_switches = 0;  // local matches won by another heading's start
+  std::size_t local_searches = 0;          // correlative searches of local matches (local_search)
+  std::size_t local_search_switches = 0;   // local matches won by the search's start
   std::size_t closure_searches = 0;        // (scan, submap) searches run
   std::size_t closures_accepted = 0;       // edges added
   std::size_t closures_ambiguous = 0;      // rejected by the second-best check
