@@ -71,6 +71,7 @@ void add_slam_stats(nlohmann::json& j, const SlamPipeline& pipeline, bool timing
     k["local_matches_used"] = b.local_matches_used;
     k["local_heading_switches"] = b.local_heading_switches;
     k["local_searches"] = b.local_searches;
+    k["map_renders"] = b.map_renders;
     k["local_search_switches"] = b.local_search_switches;
     k["closure_searches"] = b.closure_searches;
     k["closures_accepted"] = b.closures_accepted;

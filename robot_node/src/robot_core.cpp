@@ -150,7 +150,7 @@ RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
   }
   if (slam_.revision() > 0 && (force || map_due(last_scan_time_))) {
     next_map_ = last_scan_time_ + 1.0 / live.map_rate_hz;
-    OccupancyGrid& m = out.map.emplace(slam_.map());
+    OccupancyGrid& m = out.map.emplace(force ? slam_.map() : slam_.live_map());
     m.header = {stamp, "map"};
     m.map_id = live.robot_id;
     ++maps_published_;

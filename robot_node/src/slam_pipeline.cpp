@@ -74,6 +74,8 @@ std::vector<TimedPose2D> SlamPipeline::trajectory() const {
 
 OccupancyGrid SlamPipeline::map() const { return back_ ? back_->map() : front_.map(); }
 
+OccupancyGrid SlamPipeline::live_map() const { return back_ ? back_->live_map() : front_.map(); }
+
 uint64_t SlamPipeline::revision() const { return revision_; }
 
 slam::FastSlamStats SlamPipeline::stats() const {

@@ -308,6 +308,35 @@ TEST(SubmapBackendLoop, FarApartScansWithRoughOdometryAreFoundByTheLocalSearch) 
   EXPECT_GT(error_without, 0.1);
 }
 
+// live_map(), asked after every scan as a running node would: a solve's re-rendering waits
+// for a tenth more scans, so it renders from scratch far less often than map() asked as
+// often (which renders again after every solve), and the final map is the same bytes.
+TEST(SubmapBackendLoop, TheLiveMapRendersASolveAgainOnlyAfterATenthMoreScans) {
+  const auto drive = testing::drive_loop(kBias, kTurnError);
+  auto run = [&](bool live) {
+    SubmapBackend backend(test_options(false, true, true));
+    for (const auto& scan : drive.scans) {
+      backend.add_scan(scan);
+      (void)(live ? backend.live_map() : backend.map());
+    }
+    const BackendStats before_finish = backend.stats();
+    backend.finish();
+    const OccupancyGrid final_map = backend.map();
+    EXPECT_EQ(final_map, backend.map(backend.graph().poses()));
+    return std::make_pair(before_finish, final_map);
+  };
+  const auto [live, live_final] = run(true);
+  const auto [exact, exact_final] = run(false);
+  RecordProperty("renders_live", std::to_string(live.map_renders));
+  RecordProperty("renders_exact", std::to_string(exact.map_renders));
+  // Measured: 4 solves; 5 renderings from scratch for map(), 3 for live_map() (the first,
+  // the solves' that came after a tenth more scans, the blocks' growth).
+  ASSERT_GE(exact.optimizations, 3U);
+  EXPECT_GE(exact.map_renders, exact.optimizations);
+  EXPECT_LT(live.map_renders, exact.map_renders);
+  EXPECT_EQ(live_final, exact_final);
+}
+
 TEST(SubmapBackendLoop, RunsAreBitIdentical) {
   const auto drive = testing::drive_loop(kBias, kTurnError);
   const BackendRun a = run_backend(drive, true);

@@ -69,6 +69,46 @@ mapping::GridGeometry geometry_for(const Box& box, double resolution) {
   return mapping::GridGeometry(resolution, {x0, y0, 0.0}, w, h);
 }
 
+mapping::GridGeometry block_geometry_for(const Box& box, double resolution, int block) {
+  const mapping::GridGeometry tight = geometry_for(box, resolution);
+  if (box.empty()) return tight;
+  // Cell indices on the lattice: the tight grid's origin is a whole number of cells.
+  const auto x0 = static_cast<int64_t>(std::llround(tight.origin().x / resolution));
+  const auto y0 = static_cast<int64_t>(std::llround(tight.origin().y / resolution));
+  auto down = [block](int64_t v) {
+    const int64_t b = block;
+    return (v >= 0 ? v / b : -((-v + b - 1) / b)) * b;
+  };
+  auto up = [&down](int64_t v) { return -down(-v); };
+  const int64_t bx0 = down(x0), by0 = down(y0);
+  const int64_t bx1 = up(x0 + tight.width()), by1 = up(y0 + tight.height());
+  return mapping::GridGeometry(
+      resolution,
+      {static_cast<double>(bx0) * resolution, static_cast<double>(by0) * resolution, 0.0},
+      static_cast<int>(bx1 - bx0), static_cast<int>(by1 - by0));
+}
+
+OccupancyGrid crop(const OccupancyGrid& grid, const mapping::GridGeometry& tight) {
+  const auto dx =
+      static_cast<std::size_t>(std::llround((tight.origin().x - grid.origin.x) / grid.resolution));
+  const auto dy =
+      static_cast<std::size_t>(std::llround((tight.origin().y - grid.origin.y) / grid.resolution));
+  OccupancyGrid out;
+  out.header = grid.header;
+  out.map_id = grid.map_id;
+  out.resolution = grid.resolution;
+  out.width = static_cast<uint32_t>(tight.width());
+  out.height = static_cast<uint32_t>(tight.height());
+  out.origin = tight.origin();
+  out.data.resize(std::size_t{out.width} * out.height);
+  for (std::size_t y = 0; y < out.height; ++y) {
+    const auto from = grid.data.begin() + static_cast<std::ptrdiff_t>((y + dy) * grid.width + dx);
+    std::copy(from, from + out.width,
+              out.data.begin() + static_cast<std::ptrdiff_t>(y * out.width));
+  }
+  return out;
+}
+
 void insert_rays(mapping::LogOddsGrid& grid, const FrontEndScan& scan, const Pose2D& pose,
                  double max_range) {
   const mapping::GridGeometry& g = grid.geometry();

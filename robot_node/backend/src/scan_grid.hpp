@@ -28,6 +28,14 @@ void add_rays(Box& box, const FrontEndScan& scan, const Pose2D& pose, double max
 
 // A grid of `resolution` cells covering the box with one cell of margin.
 mapping::GridGeometry geometry_for(const Box& box, double resolution);
+// The grid the whole map is rendered in: geometry_for(box)'s cells, widened to whole blocks
+// of `block` cells on the resolution lattice. It changes only when the box crosses a block's
+// edge, so a kept rendering can take the next scans in the same grid (the same cell edges,
+// the same rounding) instead of being rendered again whenever the box grows a cell.
+mapping::GridGeometry block_geometry_for(const Box& box, double resolution, int block);
+// `grid` cut to `tight`, a geometry on the same lattice inside it (geometry_for's inside
+// block_geometry_for's): the cells themselves, nothing rendered again.
+OccupancyGrid crop(const OccupancyGrid& grid, const mapping::GridGeometry& tight);
 
 // Inserts the scan's rays with the robot at `pose` (grid's world frame). Rays longer than
 // max_range are cut there and mark no hit.

@@ -80,6 +80,14 @@ registration::IcpOptions icp_options(const BackendOptions& o) {
   return icp;
 }
 
+// The whole map's rendering grid grows in blocks of this many cells (12.8 m at 5 cm): a
+// kept rendering is redone only when the path leaves its blocks or a solve moves the graph
+// (block_geometry_for), not each time the box grows a cell, which into new ground is at
+// nearly every map a live node publishes.
+constexpr int kRenderBlock = 256;
+// live_map() renders a moved graph again after at least this many new scans (and a tenth).
+constexpr std::size_t kMinRerenderScans = 50;
+
 // Where a closure's score cannot tell poses apart: along `direction` (unit), over
 // +-extent metres from the match (see search_closures).
 struct Ridge {
@@ -122,8 +130,8 @@ struct SubmapBackend::Impl {
   Pose2D motion_since_node;    // the input motions since the latest node scan
   bool finished = false;
   // map()'s last rendering: scans [0, scans) at their poses after `optimizations` applied
-  // solves, in a grid of the geometry their rays needed. While no solve moves the nodes and
-  // the new scans' rays fit the same geometry, the next map() only inserts the new scans:
+  // solves, in the blocks their rays needed (block_geometry_for). While no solve moves the
+  // nodes and the new scans' rays fit the same blocks, the next map() only inserts the new scans:
   // the same cells in the same order as rendering all of them, so the same bytes. A
   // simulated Intel run renders at every registration round, and from scratch that grew
   // with the square of the path.
@@ -132,8 +140,10 @@ struct SubmapBackend::Impl {
     Box box;
     std::size_t scans = 0;
     std::size_t optimizations = 0;
+    std::size_t whole_scans = 0;  // scans at the last rendering from scratch
   };
   MapCache map_cache;
+  OccupancyGrid render(bool defer_solves);
 
   explicit Impl(const BackendOptions& o) : options(o), icp(icp_options(o)) {}
 
@@ -677,29 +687,39 @@ Pose2D SubmapBackend::latest_pose() const {
 
 std::size_t SubmapBackend::scans() const { return impl_->scans.size(); }
 
-OccupancyGrid SubmapBackend::map() const {
-  Impl& m = *impl_;
+OccupancyGrid SubmapBackend::map() const { return impl_->render(false); }
+
+OccupancyGrid SubmapBackend::live_map() const { return impl_->render(true); }
+
+OccupancyGrid SubmapBackend::Impl::render(bool defer_solves) {
+  Impl& m = *this;
   Impl::MapCache& cache = m.map_cache;
   const double range = m.options.max_range;
   const std::size_t n = m.scans.size();
-  bool extend = cache.grid && cache.optimizations == m.stats.optimizations && cache.scans <= n;
+  const double res = m.options.resolution;
+  const bool solved = cache.optimizations != m.stats.optimizations;
+  const bool deferred = defer_solves && cache.grid && solved && cache.scans <= n &&
+                        n - cache.whole_scans < std::max<std::size_t>(kMinRerenderScans, n / 10);
+  bool extend = cache.grid && (!solved || deferred) && cache.scans <= n;
   if (extend) {
     Box box = cache.box;
     for (std::size_t i = cache.scans; i < n; ++i) add_rays(box, m.scans[i], m.pose_of(i), range);
-    extend = geometry_for(box, m.options.resolution) == cache.grid->geometry();
+    extend = block_geometry_for(box, res, kRenderBlock) == cache.grid->geometry();
     if (extend) cache.box = box;
   }
   if (!extend) {
     cache = {};
     for (std::size_t i = 0; i < n; ++i) add_rays(cache.box, m.scans[i], m.pose_of(i), range);
-    cache.grid.emplace(geometry_for(cache.box, m.options.resolution));
+    cache.grid.emplace(block_geometry_for(cache.box, res, kRenderBlock));
     cache.optimizations = m.stats.optimizations;
+    cache.whole_scans = n;
+    ++m.stats.map_renders;
   }
   for (std::size_t i = cache.scans; i < n; ++i) {
     insert_rays(*cache.grid, m.scans[i], m.pose_of(i), range);
   }
   cache.scans = n;
-  OccupancyGrid map = cache.grid->to_occupancy_grid();
+  OccupancyGrid map = crop(cache.grid->to_occupancy_grid(), geometry_for(cache.box, res));
   map.header.frame_id = "map";
   if (n > 0) map.header.stamp = m.scans.back().stamp;
   return map;
@@ -712,11 +732,12 @@ OccupancyGrid SubmapBackend::map(const std::vector<Pose2D>& node_poses) const {
   for (std::size_t i = 0; i < impl_->scans.size(); ++i) {
     add_rays(box, impl_->scans[i], path[i].pose, range);
   }
-  mapping::LogOddsGrid grid(geometry_for(box, impl_->options.resolution));
+  const double res = impl_->options.resolution;
+  mapping::LogOddsGrid grid(block_geometry_for(box, res, kRenderBlock));
   for (std::size_t i = 0; i < impl_->scans.size(); ++i) {
     insert_rays(grid, impl_->scans[i], path[i].pose, range);
   }
-  OccupancyGrid map = grid.to_occupancy_grid();
+  OccupancyGrid map = crop(grid.to_occupancy_grid(), geometry_for(box, res));
   map.header.frame_id = "map";
   if (!impl_->scans.empty()) map.header.stamp = impl_->scans.back().stamp;
   return map;

@@ -39,6 +39,9 @@ class SlamPipeline {
   Pose2D pose() const;  // the latest scan's pose
   std::vector<TimedPose2D> trajectory() const;
   OccupancyGrid map() const;
+  // The map a running node publishes (the back end's live_map(): a solve's re-rendering
+  // deferred until a tenth more scans came); map() at the end.
+  OccupancyGrid live_map() const;
   // Grows whenever the published answer changes as a whole (a filter step, an applied
   // optimisation): the live node republishes the path and the map then.
   uint64_t revision() const;

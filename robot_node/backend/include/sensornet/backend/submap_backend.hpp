@@ -224,20 +224,21 @@ struct BackendStats {
   std::size_t nodes = 0;                   // scans with a graph node of their own
   std::size_t local_matches_used = 0;      // ICP corrections kept
   std::size_t local_heading_switches = 0;  // local matches won by another heading's start
-  std::size_t local_searches = 0;          // correlative searches of local matches (local_search)
-  std::size_t local_search_switches = 0;   // local matches won by the search's start
-  std::size_t closure_searches = 0;        // (scan, submap) searches run
-  std::size_t closures_accepted = 0;       // edges added
-  std::size_t closures_ambiguous = 0;      // rejected by the second-best check
-  std::size_t closures_unrefined = 0;      // dropped: ICP did not settle near the match
-  std::size_t closures_widened = 0;        // added, variance widened along a score ridge
-  std::size_t closures_outliers = 0;       // deactivated after the optimiser flagged them
-  std::size_t optimizations = 0;           // including the final one
-  std::size_t optimizer_iterations = 0;    // solver iterations over all of them
-  double optimization_seconds = 0.0;       // wall clock, reports only
-  double search_seconds = 0.0;             // wall clock, reports only
-  std::size_t searchers_rebuilt = 0;       // pyramids rebuilt after search_cache_mb dropped them
-  std::size_t searcher_bytes_peak = 0;     // most pyramid bytes held at once
+  std::size_t map_renders = 0;     // map() / live_map() renderings of every scan from scratch
+  std::size_t local_searches = 0;  // correlative searches of local matches (local_search)
+  std::size_t local_search_switches = 0;  // local matches won by the search's start
+  std::size_t closure_searches = 0;       // (scan, submap) searches run
+  std::size_t closures_accepted = 0;      // edges added
+  std::size_t closures_ambiguous = 0;     // rejected by the second-best check
+  std::size_t closures_unrefined = 0;     // dropped: ICP did not settle near the match
+  std::size_t closures_widened = 0;       // added, variance widened along a score ridge
+  std::size_t closures_outliers = 0;      // deactivated after the optimiser flagged them
+  std::size_t optimizations = 0;          // including the final one
+  std::size_t optimizer_iterations = 0;   // solver iterations over all of them
+  double optimization_seconds = 0.0;      // wall clock, reports only
+  double search_seconds = 0.0;            // wall clock, reports only
+  std::size_t searchers_rebuilt = 0;      // pyramids rebuilt after search_cache_mb dropped them
+  std::size_t searcher_bytes_peak = 0;    // most pyramid bytes held at once
 };
 
 class SubmapBackend {
@@ -268,6 +269,12 @@ class SubmapBackend {
   // Kept between calls: while no optimisation has moved the graph, only the scans added
   // since are inserted (same bytes as rendering them all). Not for concurrent calls.
   OccupancyGrid map() const;
+  // map() for a running node to publish: after a solve that moved the graph the whole map
+  // is rendered again only once the scans since the last whole rendering reach a tenth of
+  // all of them (the scans between go in at their current poses), so rendering costs stay
+  // linear in the scans, not in scans x solves (a simulated Intel demo: 56 solves, 34 of
+  // 46 s in rendering). Shares map()'s kept rendering.
+  OccupancyGrid live_map() const;
   BackendStats stats() const;
   const BackendOptions& options() const;
 
