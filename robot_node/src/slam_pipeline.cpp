@@ -46,15 +46,17 @@ void SlamPipeline::add_scan(const LaserScan& scan, const Pose2D& odometry,
     if (front_.stats().steps != steps) ++revision_;
     return;
   }
-  // Without the front end's steps, a new submap (every submap_travel of path) marks a new
-  // answer for the live node to publish.
+  // Without the front end's steps, a new graph node (every node_travel of path, as a filter
+  // step is every linear_update), a new submap or an applied solve marks a new answer for
+  // the live node to publish; a robot standing still publishes nothing new.
   const backend::BackendStats b = back_->stats();
   if (b.optimizations != last_optimizations_ || b.submaps != last_submaps_ ||
-      (run_front_end_ && front_.stats().steps != steps)) {
+      b.nodes != last_nodes_ || (run_front_end_ && front_.stats().steps != steps)) {
     ++revision_;
   }
   last_optimizations_ = b.optimizations;
   last_submaps_ = b.submaps;
+  last_nodes_ = b.nodes;
 }
 
 void SlamPipeline::finish() {

@@ -9,7 +9,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 
 namespace sensornet::robot_node {
 namespace {
@@ -121,8 +120,13 @@ Drive drive() {
   return d;
 }
 
-TEST(RobotCore, PublishesTheMapAndThePathOnTheScansClockWhateverThePace) {
+class RobotCoreOnTheScansClock : public ::testing::TestWithParam<bool> {};
+
+// The front end (a filter step every 0.5 m) and the back end (a graph node every 0.2 m, a
+// new answer to publish at each) alike.
+TEST_P(RobotCoreOnTheScansClock, PublishesTheMapAndThePathWhateverThePace) {
   RobotNodeOptions o = small_options();
+  o.backend.enabled = GetParam();
   o.live.map_rate_hz = 1.0;
   o.live.trajectory_rate_hz = 2.0;
   const Drive d = drive();
@@ -160,14 +164,19 @@ TEST(RobotCore, PublishesTheMapAndThePathOnTheScansClockWhateverThePace) {
     EXPECT_EQ(core.pending_scans(), 0U);
   }
   // 6 s of scans: a map per second at most; the filter steps every 0.5 m (once a second
-  // here), and the path, due twice a second, comes with each step.
-  std::printf("%zu maps, %zu paths\n", live.maps.size(), live.paths.size());
+  // here), and the path, due twice a second, comes with each step (the back end's nodes
+  // come more often: a path twice a second).
   EXPECT_GE(live.maps.size(), 5U);
   EXPECT_LE(live.maps.size(), 6U);
   EXPECT_GE(live.paths.size(), live.maps.size());
   EXPECT_EQ(backlog.maps, live.maps);  // the same maps, cell for cell
   EXPECT_EQ(backlog.paths, live.paths);
 }
+
+INSTANTIATE_TEST_SUITE_P(FrontAndBackEnd, RobotCoreOnTheScansClock, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& i) {
+                           return i.param ? "BackEnd" : "FrontEnd";
+                         });
 
 }  // namespace
 }  // namespace sensornet::robot_node

@@ -33,10 +33,12 @@ struct LiveOptions {
 enum class BackendInput { kOdometry, kFrontEnd };
 
 struct BackendSection {
-  // Off by default until it is better than the front end alone on every input
-  // (docs/benchmarks.md): on the benchmark's raw logs it is (medians over node_travel
-  // 0.17-0.23: FR079 0.047 against 0.550 m, Intel 0.033 against 0.163 m), on the noisy logs
-  // not on all three with one input.
+  // Off by default for now. On every log it is better than the front end alone
+  // (docs/benchmarks.md): the benchmark's raw logs (FR079 0.031 against 0.550 m, Intel 0.023
+  // against 0.163 m) and, with the local search, the three noisy logs (0.078 / 0.051 / 0.199
+  // against 0.082 / 0.066 / 0.257 m ATE). Not yet on the simulated robot the demo and the
+  // scenarios drive: on rooms-loop one sensor's heading comes out 0.71 deg off on its map,
+  // 0.07 on the front end's.
   // `robot_node --backend on` or backend.enabled.
   bool enabled = false;
   BackendInput input = BackendInput::kOdometry;

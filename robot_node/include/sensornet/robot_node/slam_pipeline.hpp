@@ -64,6 +64,7 @@ class SlamPipeline {
   std::unique_ptr<backend::SubmapBackend> back_;
   std::size_t last_optimizations_ = 0;
   std::size_t last_submaps_ = 0;
+  std::size_t last_nodes_ = 0;
   BackendInput input_;
   bool run_front_end_;
   slam::PreprocessOptions preprocess_;
