@@ -46,6 +46,24 @@ TEST(ConfigNode, BadValuesNameTheKeyAndWhatIsWrong) {
       std::string::npos);
 }
 
+// Issue 17: `? [x, y]` then `: 1` aborted three binaries (an uncaught conversion of the
+// key); a bare value or a list ran on the defaults.
+TEST(ConfigNode, AKeyThatIsNotANameAndATopLevelThatIsNotAMappingAreErrors) {
+  auto root = ConfigNode::load_string("a: 1\nmap:\n  ? [x, y]\n  : 1\n", "k.yaml");
+  (void)root.get("a", 0);
+  (void)root["map"];
+  EXPECT_EQ(error_of([&] { root.reject_unknown(); }),
+            "k.yaml: map: a key must be a plain name, not a list (line 3, column 5)");
+  auto top = ConfigNode::load_string("? {x: 1}\n: 2\n", "t.yaml");
+  EXPECT_EQ(error_of([&] { top.reject_unknown(); }),
+            "t.yaml: (top level): a key must be a plain name, not a mapping (line 1, column 3)");
+  EXPECT_EQ(error_of([] { (void)ConfigNode::load_string("just a value\n", "s.yaml"); }),
+            "s.yaml: the top level must be a mapping of keys, not a single value (line 1)");
+  EXPECT_EQ(error_of([] { (void)ConfigNode::load_string("- a\n- b\n", "l.yaml"); }),
+            "l.yaml: the top level must be a mapping of keys, not a list (line 1)");
+  EXPECT_EQ(error_of([] { (void)ConfigNode::load_string("", "e.yaml"); }), "");  // defaults
+}
+
 TEST(ConfigNode, FileErrorsNameTheFile) {
   EXPECT_NE(error_of([] {
               (void)ConfigNode::load_file("/nonexistent/x.yaml");

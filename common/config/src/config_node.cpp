@@ -1,27 +1,45 @@
 #include "sensornet/config/config_node.hpp"
 
 namespace sensornet::config {
+namespace {
+
+// A configuration is a mapping of keys (or empty: every default). A bare scalar or a list
+// would otherwise run on the defaults as if it were empty.
+YAML::Node checked_top(YAML::Node root, const std::string& source) {
+  if (root.IsDefined() && !root.IsNull() && !root.IsMap()) {
+    throw ConfigError(source + ": the top level must be a mapping of keys, not a " +
+                      (root.IsSequence() ? "list" : "single value") + " (line " +
+                      std::to_string(root.Mark().line + 1) + ")");
+  }
+  return root;
+}
+
+}  // namespace
 
 ConfigNode ConfigNode::load_file(const std::filesystem::path& path) {
   auto shared = std::make_shared<Shared>();
   shared->source = path.string();
+  YAML::Node root;
   try {
-    return ConfigNode(YAML::LoadFile(path.string()), "", shared);
+    root = YAML::LoadFile(path.string());
   } catch (const YAML::BadFile&) {
     throw ConfigError(path.string() + ": cannot open the file");
   } catch (const YAML::Exception& e) {
     throw ConfigError(path.string() + ": not valid YAML: " + e.what());
   }
+  return ConfigNode(checked_top(root, shared->source), "", shared);
 }
 
 ConfigNode ConfigNode::load_string(const std::string& text, const std::string& source_name) {
   auto shared = std::make_shared<Shared>();
   shared->source = source_name;
+  YAML::Node root;
   try {
-    return ConfigNode(YAML::Load(text), "", shared);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(source_name + ": not valid YAML: " + e.what());
   }
+  return ConfigNode(checked_top(root, source_name), "", shared);
 }
 
 ConfigNode ConfigNode::operator[](const std::string& key) const {
@@ -51,6 +69,13 @@ void ConfigNode::collect_unknown(const YAML::Node& node, const std::string& path
                                  std::vector<std::string>& out) const {
   if (node.IsMap()) {
     for (const auto& kv : node) {
+      if (!kv.first.IsScalar()) {
+        throw ConfigError(shared_->source + ": " + (path.empty() ? "(top level)" : path) +
+                          ": a key must be a plain name, not a " +
+                          (kv.first.IsSequence() ? "list" : "mapping") + " (line " +
+                          std::to_string(kv.first.Mark().line + 1) + ", column " +
+                          std::to_string(kv.first.Mark().column + 1) + ")");
+      }
       const std::string key = kv.first.as<std::string>();
       const std::string p = path.empty() ? key : path + "." + key;
       if (!shared_->read.contains(p)) {
