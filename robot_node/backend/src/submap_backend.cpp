@@ -193,7 +193,10 @@ struct SubmapBackend::Impl {
   //   an 11 deg turn, the scan before it 1 deg of 5;
   // - at least the two neighbouring basins (FR079's scan 4538 logged 0.8 deg of 4).
   // If one scores above the prediction, ICP runs from it too, and its answer wins if it
-  // is another one and the scan lies better there.
+  // is another one and the scan lies better there. With local_search, where the motion's
+  // 3 sigma reaches past ICP's basin, the best pose of a branch-and-bound search over that
+  // window on the submap's grid is one more start, by the same rule (the noisy logs' scans,
+  // 0.5-3 m apart: Örebro 0.58 -> 0.20 m).
   registration::IcpResult local_icp(const std::vector<Point2D>& points, const Submap& submap,
                                     const Pose2D& initial, const Pose2D& motion, double carry) {
     const registration::IcpTarget& target = *submap.target;
@@ -239,7 +242,7 @@ struct SubmapBackend::Impl {
     const double reach = 3.0 * motion_sigma(motion);
     if (options.local_search && reach > o.min_correspondence_distance) {
       registration::GlobalSearchOptions so;
-      so.min_score = 0.05;
+      so.min_score = 0.05;  // any place at all: the likelihood against the best decides
       so.threads = 1;
       so.partitions = 1;
       const registration::GlobalSearcher searcher(submap.grid(scans, options).to_occupancy_grid(),
