@@ -269,6 +269,31 @@ TEST(FusionCore, AMovedSensorIsDetectedAndPlacedAgain) {
   EXPECT_LE(position_error(r.estimate.pose, after), 0.05);
 }
 
+// Issue 17: a finite but absurd guess (1e30 m, or far outside the robot map) was accepted
+// at load and killed fusion_server at the first registration. The search window is the
+// robot map narrowed by the guess's, so such a guess leaves nothing to search: the sensor
+// stays searching, the reason says the guess is outside the robot map (it said "score 0"),
+// and the core carries on with the others.
+TEST(FusionCore, AGuessFarOutsideTheRobotMapIsRejectedNotFatal) {
+  FusionCore core;
+  const auto sensors = four_sensors();
+  core.set_guess("s0", {1e30, -1e30, 0.0});
+  core.set_guess("s1", {5e3, 0.0, 0.0});
+  feed_maps(core, sensors, 0.0);
+  core.on_robot_map(intel(), 1.0);
+  (void)core.step(2.0);
+  core.on_robot_map(intel(), 3.0);
+  (void)core.step(4.0);
+  for (const char* id : {"s0", "s1"}) {
+    const SensorRecord& r = core.sensors().at(id);
+    EXPECT_EQ(r.state, RegistrationState::kSearching) << id;
+    EXPECT_GE(r.attempts, 1U) << id;
+    EXPECT_NE(r.reason.find("lies outside the robot map"), std::string::npos)
+        << id << ": " << r.reason;
+  }
+  EXPECT_EQ(core.sensors().at("s2").state, RegistrationState::kLocked);
+}
+
 TEST(FusionCore, StateSurvivesARestartThroughTheStateDirectory) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("sensornet-fusion-state-" + std::to_string(::getpid()));

@@ -191,6 +191,21 @@ RegistrationResult Registrar::register_impl(const std::vector<Point2D>& points,
                          static_cast<double>(gate.min_points)));
   }
 
+  if (window) {
+    // A guess whose window misses the robot map (one far off, or in another frame): there
+    // is nothing to search, and saying so beats "score 0".
+    const Point2D& lo = searcher_.map_min();
+    const Point2D& hi = searcher_.map_max();
+    const registration::SearchWindow& w = *window;
+    if (!(w.center.x + w.x_half >= lo.x && w.center.x - w.x_half <= hi.x &&
+          w.center.y + w.y_half >= lo.y && w.center.y - w.y_half <= hi.y)) {
+      std::ostringstream out;
+      out << "the guess window around (" << w.center.x << ", " << w.center.y
+          << ") lies outside the robot map (x " << lo.x << " .. " << hi.x << ", y " << lo.y
+          << " .. " << hi.y << ")";
+      return reject(r, RejectReason::kUnmapped, out.str());
+    }
+  }
   const auto search_start = Clock::now();
   const registration::GlobalSearchResult found = searcher_.search(points, window);
   r.search_seconds = seconds_since(search_start);

@@ -182,6 +182,9 @@ class GlobalSearcher {
   const PrecomputationGrids& coarse() const { return coarse_; }
   const PrecomputationGrids& fine() const { return fine_; }
   const GlobalSearchOptions& options() const { return options_; }
+  // The robot map's world extent: where a sensor origin can be found.
+  const Point2D& map_min() const { return map_min_; }
+  const Point2D& map_max() const { return map_max_; }
   std::size_t memory_bytes() const { return coarse_.memory_bytes() + fine_.memory_bytes(); }
 
  private:
