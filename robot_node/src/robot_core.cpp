@@ -79,18 +79,21 @@ void RobotCore::process_ready_scans(std::size_t max_scans) {
   }
 }
 
-bool RobotCore::map_due(double data_time) const {
+bool RobotCore::due_on_scans(double data_time, double next, double rate_hz,
+                             uint64_t revision_sent) const {
   // A stamp far behind the next due time: the scans' clock was reset (a new log, a robot
   // whose clock jumped), and the period starts again.
-  const double period = 1.0 / options_.live.map_rate_hz;
-  return slam_.revision() > last_revision_published_ &&
-         (data_time >= next_map_ || data_time < next_map_ - 2.0 * period);
+  return slam_.revision() > revision_sent &&
+         (data_time >= next || data_time < next - 2.0 * (1.0 / rate_hz));
+}
+
+bool RobotCore::map_due(double data_time) const {
+  return due_on_scans(data_time, next_map_, options_.live.map_rate_hz, last_revision_published_);
 }
 
 bool RobotCore::trajectory_due(double data_time) const {
-  const double period = 1.0 / options_.live.trajectory_rate_hz;
-  return slam_.revision() > last_revision_trajectory_ &&
-         (data_time >= next_trajectory_ || data_time < next_trajectory_ - 2.0 * period);
+  return due_on_scans(data_time, next_trajectory_, options_.live.trajectory_rate_hz,
+                      last_revision_trajectory_);
 }
 
 void RobotCore::rebuild_sensor_evidence() {

@@ -70,6 +70,14 @@ std::vector<Pose2D> poses_of(const std::vector<TimedPose2D>& t) {
   return p;
 }
 
+// The largest position error of the back end with options `o` over the drive (inline).
+double max_error_with(const testing::LoopDrive& drive, const BackendOptions& o) {
+  SubmapBackend backend(o);
+  for (const auto& scan : drive.scans) backend.add_scan(scan);
+  backend.finish();
+  return max_error(drive, poses_of(backend.trajectory()));
+}
+
 // Honest bound. The scans are exact, so the search lattice (5 cm, ICP-refined) is not
 // what limits; the submaps are. Without local matching each submap is built at the poses
 // the biased motions chain, so it is bent inside, and closures move submaps but cannot
@@ -256,10 +264,7 @@ TEST(SubmapBackendLoop, SpinsTheOdometryUnderReportsAreMatchedWithinTheSlip) {
   auto run = [&](double slip) {
     BackendOptions o = test_options(false, false, true);
     o.local_heading_slip = slip;
-    SubmapBackend backend(o);
-    for (const auto& scan : drive.scans) backend.add_scan(scan);
-    backend.finish();
-    return max_error(drive, poses_of(backend.trajectory()));
+    return max_error_with(drive, o);
   };
   const double error = run(BackendOptions{}.local_heading_slip);
   const double error_without = run(0.0);
@@ -295,10 +300,7 @@ TEST(SubmapBackendLoop, FarApartScansWithRoughOdometryAreFoundByTheLocalSearch) 
   auto run = [&](bool search) {
     BackendOptions o = test_options(false, false, true);
     o.local_search = search;
-    SubmapBackend backend(o);
-    for (const auto& scan : drive.scans) backend.add_scan(scan);
-    backend.finish();
-    return max_error(drive, poses_of(backend.trajectory()));
+    return max_error_with(drive, o);
   };
   const double error = run(true);
   const double error_without = run(false);

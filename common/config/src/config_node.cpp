@@ -14,6 +14,11 @@ YAML::Node checked_top(YAML::Node root, const std::string& source) {
   return root;
 }
 
+// "source: where: what", the top level named as such.
+ConfigError located(const std::string& source, const std::string& where, const std::string& what) {
+  return ConfigError(source + ": " + (where.empty() ? "(top level)" : where) + ": " + what);
+}
+
 }  // namespace
 
 ConfigNode ConfigNode::load_file(const std::filesystem::path& path) {
@@ -60,9 +65,7 @@ ConfigNode ConfigNode::at(std::size_t index) const {
 }
 
 ConfigError ConfigNode::error(const std::string& key, const std::string& what) const {
-  const std::string where = key.empty() ? path_ : child_path(key);
-  return ConfigError(shared_->source + ": " + (where.empty() ? "(top level)" : where) + ": " +
-                     what);
+  return located(shared_->source, key.empty() ? path_ : child_path(key), what);
 }
 
 void ConfigNode::collect_unknown(const YAML::Node& node, const std::string& path,
@@ -70,8 +73,8 @@ void ConfigNode::collect_unknown(const YAML::Node& node, const std::string& path
   if (node.IsMap()) {
     for (const auto& kv : node) {
       if (!kv.first.IsScalar()) {
-        throw ConfigError(shared_->source + ": " + (path.empty() ? "(top level)" : path) +
-                          ": a key must be a plain name, not a " +
+        throw located(shared_->source, path,
+                      std::string("a key must be a plain name, not a ") +
                           (kv.first.IsSequence() ? "list" : "mapping") + " (line " +
                           std::to_string(kv.first.Mark().line + 1) + ", column " +
                           std::to_string(kv.first.Mark().column + 1) + ")");

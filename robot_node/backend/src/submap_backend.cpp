@@ -701,9 +701,9 @@ OccupancyGrid SubmapBackend::Impl::render(bool defer_solves) {
   const std::size_t n = m.scans.size();
   const double res = m.options.resolution;
   const bool solved = cache.optimizations != m.stats.optimizations;
-  const bool deferred = defer_solves && cache.grid && solved && cache.scans <= n &&
-                        n - cache.whole_scans < std::max<std::size_t>(kMinRerenderScans, n / 10);
-  bool extend = cache.grid && (!solved || deferred) && cache.scans <= n;
+  const bool deferred =
+      defer_solves && n - cache.whole_scans < std::max<std::size_t>(kMinRerenderScans, n / 10);
+  bool extend = cache.grid && cache.scans <= n && (!solved || deferred);
   if (extend) {
     Box box = cache.box;
     for (std::size_t i = cache.scans; i < n; ++i) add_rays(box, m.scans[i], m.pose_of(i), range);

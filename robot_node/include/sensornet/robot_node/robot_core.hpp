@@ -67,6 +67,8 @@ class RobotCore {
   void process_ready_scans(std::size_t max_scans);
   void rebuild_sensor_evidence();
   RobotOutputs due(double now, const Time& stamp, bool force);
+  // Something with `revision_sent` and due at `next` on the scans' clock (rate_hz) is due.
+  bool due_on_scans(double data_time, double next, double rate_hz, uint64_t revision_sent) const;
   bool map_due(double data_time) const;
   bool trajectory_due(double data_time) const;
 
