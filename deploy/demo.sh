@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The live multi-node demo: the whole system on one machine as separate processes over
 # loopback DDS. A simulated robot drives the Intel lab (the first ~250 m of the log's path,
-# 6x real time) with robot_node's FastSLAM mapping it; eight sensor_nodes with simulated
+# 6x real time) with robot_node's SLAM mapping it; eight sensor_nodes with simulated
 # URG-04LX lidars stand where intel-20 mounts them (half on Fast DDS, half on Cyclone
 # DDS); fusion_server finds each sensor's pose with no initial guess and joins the maps.
 # Ends with the global map (PNG, PGM + YAML) and each sensor's estimated pose against its

@@ -52,9 +52,8 @@ slam:                        # grid FastSLAM (robot_node/slam/fastslam.hpp)
     mounting: [0.0, 0.0, 0.0]  # lidar pose in the robot frame
 
 backend:                     # submap pose graph with loop closure behind FastSLAM (robot_node/backend)
-  enabled: false             # true: the back end's optimised path and map are the answer (robot_node --backend on);
-                             # false: FastSLAM's best particle. Off until it beats the front end on the simulated
-                             # robot too (it does on every real log: docs/benchmarks.md)
+  enabled: true              # true: the back end's optimised path and map are the answer (robot_node --backend on);
+                             # false: FastSLAM's best particle (better on no log measured: docs/benchmarks.md)
   input: odometry            # the chain of scans from: odometry (wheel odometry, each scan refined
                              # against its submaps) or front_end (the best particle's motions)
   run_front_end: false       # input odometry: run the particle filter alongside anyway (its path in

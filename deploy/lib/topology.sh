@@ -57,7 +57,7 @@ $dds_line
 YAML
 }
 
-# sn_write_robot FILE DDS_LINE: robot_node, live FastSLAM.
+# sn_write_robot FILE DDS_LINE: robot_node, live SLAM (its default: the back end).
 sn_write_robot() {
   printf 'log_level: warn\n%s\n' "$2" > "$1"
 }

@@ -21,8 +21,13 @@ LiveNode::LiveNode(const RobotNodeOptions& options)
           app::participant_options(options.live.dds, "robot_node/" + options.live.robot_id)),
       started_(Clock::now()),
       core_(options, std::string(dds::to_string(participant_.vendor())), 0.0),
-      odom_reader_(participant_.create_reader(topics::kRobotOdometry, {.queue_capacity = 1000})),
-      scan_reader_(participant_.create_reader(topics::kRobotScan, {.queue_capacity = 200})),
+      // The hand-off queues cover the node's longest pass away from them: the back end's
+      // full re-rendering of the map after a solve. A 10x replay of the demo (a 40 Hz lidar,
+      // 50 Hz odometry: 400 scans and 500 odometry samples a second) overflowed a 200-scan
+      // queue by 212 scans, a pass of over half a second. 4 000 scans of a UTM-30LX are
+      // 17 MB, held only while the node is behind.
+      odom_reader_(participant_.create_reader(topics::kRobotOdometry, {.queue_capacity = 10000})),
+      scan_reader_(participant_.create_reader(topics::kRobotScan, {.queue_capacity = 4000})),
       pose_writer_(participant_.create_writer(topics::kRobotPose)),
       trajectory_writer_(participant_.create_writer(topics::kRobotTrajectory)),
       map_writer_(participant_.create_writer(topics::kRobotMap)),
@@ -53,9 +58,15 @@ void LiveNode::publish(const RobotOutputs& out) {
 }
 
 void LiveNode::run(const std::atomic<bool>& stop) {
-  spdlog::info("robot {}: FastSLAM with {} particles, on {} domain {}", options_.live.robot_id,
-               options_.slam.particles, dds::to_string(participant_.vendor()),
-               options_.live.dds.domain);
+  if (options_.backend.enabled) {
+    spdlog::info("robot {}: the back end (submaps, pose graph, loop closure), on {} domain {}",
+                 options_.live.robot_id, dds::to_string(participant_.vendor()),
+                 options_.live.dds.domain);
+  } else {
+    spdlog::info("robot {}: FastSLAM with {} particles, on {} domain {}", options_.live.robot_id,
+                 options_.slam.particles, dds::to_string(participant_.vendor()),
+                 options_.live.dds.domain);
+  }
   while (!stop.load()) {
     // With a backlog, only a glance at the queues between passes.
     participant_.spin_once(core_.pending_scans() > 0 ? 1ms : 50ms);

@@ -5,7 +5,7 @@
 // fusion_server resumes the locks from that state with no robot map at all.
 //
 // The robot's map frame is the world frame: the simulated robot's odometry starts at the
-// path's first pose and FastSLAM starts there, so the estimates are compared with the
+// path's first pose and robot_node's SLAM starts there, so the estimates are compared with the
 // sensors' true poses directly (and the robot's first path pose is checked to be that
 // pose).
 

@@ -4,8 +4,9 @@
 // The live run is deploy/demo.sh itself (with sensornet-record in it), shortened: the first
 // SENSORNET_DEMO_PATH_M of the Intel path and its first three sensors. The replays publish
 // only what the live robot_node and fusion_server received (odometry, the robot's scans,
-// the sensors' scans, maps and motion); robot_node's FastSLAM runs on the recorded stamps,
-// so its map, and the estimates on it, depend on the samples, not on the pace.
+// the sensors' scans, maps and motion); robot_node's SLAM (its back end) runs on the
+// recorded stamps, so its map, and the estimates on it, depend on the samples, not on the
+// pace.
 
 #include <gtest/gtest.h>
 

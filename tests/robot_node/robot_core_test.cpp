@@ -48,10 +48,10 @@ TEST(RobotCore, AScanWaitsForOdometryCoveringItsLastBeam) {
   core.on_scan(scan_at(0.0));
   core.on_odometry(odom_at(0.05, 0.01));
   core.tick(0.05, Time::from_seconds(0.05));
-  EXPECT_EQ(core.slam().stats().scans, 0U);  // its last beam is at 0.1 s
+  EXPECT_EQ(core.pipeline().stats().scans, 0U);  // its last beam is at 0.1 s
   core.on_odometry(odom_at(0.1, 0.02));
   core.tick(0.1, Time::from_seconds(0.1));
-  EXPECT_EQ(core.slam().stats().scans, 1U);
+  EXPECT_EQ(core.pipeline().stats().scans, 1U);
   EXPECT_EQ(core.scans_dropped(), 0U);
 }
 
@@ -61,7 +61,7 @@ TEST(RobotCore, AScanOdometryCannotPlaceIsDroppedAndCounted) {
   core.on_odometry(odom_at(5.1, 0.01));
   core.on_scan(scan_at(1.0));  // before the odometry held
   core.tick(0.0, Time::from_seconds(5.1));
-  EXPECT_EQ(core.slam().stats().scans, 0U);
+  EXPECT_EQ(core.pipeline().stats().scans, 0U);
   EXPECT_EQ(core.scans_dropped(), 1U);
 }
 
@@ -71,7 +71,7 @@ TEST(RobotCore, OdometryOfAnotherRobotIsIgnored) {
   core.on_odometry(odom_at(0.2, 0.0, "other"));
   core.on_scan(scan_at(0.0));
   core.tick(0.2, Time::from_seconds(0.2));
-  EXPECT_EQ(core.slam().stats().scans, 0U);  // still waiting for its own odometry
+  EXPECT_EQ(core.pipeline().stats().scans, 0U);  // still waiting for its own odometry
 }
 
 TEST(RobotCore, PublishesAtTheLiveRatesOfTheCallersClock) {

@@ -70,14 +70,17 @@ nlohmann::json stats_of(const fs::path& dir) {
 
 TEST(RobotNodeOffline, TwoRunsWriteTheSameBytes) {
   const auto files = testing::files_under(kDir / "robot_a");
-  EXPECT_EQ(files, (std::vector<std::string>{"map.pgm", "map.png", "map.yaml", "robot.mcap",
-                                             "stats.json", "trajectory.txt"}));
+  // The back end (on by default) adds its pose graph.
+  EXPECT_EQ(files, (std::vector<std::string>{"graph.g2o", "map.pgm", "map.png", "map.yaml",
+                                             "robot.mcap", "stats.json", "trajectory.txt"}));
   EXPECT_EQ(first_difference(kDir / "robot_a", kDir / "robot_b"), "");
 }
 
 TEST(RobotNodeOffline, TheThreadCountDoesNotChangeABit) {
   // FastSLAM updates each particle on whichever worker is free, from its own random stream
-  // (seed, step, particle): the result must not depend on how many workers there are.
+  // (seed, step, particle): the result must not depend on how many workers there are. The
+  // back end (the default, robot_a) runs no particle filter; FastSLAM alone is
+  // `--backend off`.
   for (const char* threads : {"1", "3"}) {
     const fs::path out = scratch(std::string("threads") + threads);
     const auto r =
@@ -86,6 +89,17 @@ TEST(RobotNodeOffline, TheThreadCountDoesNotChangeABit) {
     fs::remove(out / "stderr.txt");
     EXPECT_EQ(first_difference(kDir / "robot_a", out), "") << threads << " threads";
   }
+  std::vector<fs::path> front_end;
+  for (const char* threads : {"1", "3"}) {
+    const fs::path out = scratch(std::string("front_end_threads") + threads);
+    const auto r =
+        run(robot_node({kRecording}, out, std::string("--backend off --threads ") + threads),
+            out / "stderr.txt");
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    fs::remove(out / "stderr.txt");
+    front_end.push_back(out);
+  }
+  EXPECT_EQ(first_difference(front_end[0], front_end[1]), "") << "FastSLAM, 1 and 3 threads";
 }
 
 TEST(RobotNodeOffline, FollowsTheTruePath) {

@@ -138,9 +138,10 @@ int main(int argc, char** argv) {
   bool no_loop_closure = false;
   std::filesystem::path record;
   cli.add_option("scenario", file, "scenario YAML")->required()->check(CLI::ExistingFile);
-  cli.add_option("--out", out,
-                 "output directory (sensors.csv, global.*, trajectory.txt, summary.json, "
-                 "registrations.jsonl)");
+  cli.add_option(
+      "--out", out,
+      "output directory (sensors.csv, global.*, robot_map.*, trajectory.txt, summary.json, "
+      "registrations.jsonl)");
   cli.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   cli.add_flag("--quiet", quiet, "no progress line");
   cli.add_option("--end-time", end_time,

@@ -511,6 +511,8 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
     drawn[s.id] = std::move(r);
   }
   fusion::write_global_map_files(dir, result.global_map, drawn);
+  // The map the sensors were registered against, apart: a wrong lock is read off it.
+  fusion::write_global_map_files(dir, result.robot_map, drawn, "robot_map");
   if (result.joint) {
     for (const SensorOutcome& s : result.sensors) {
       if (s.joint) drawn[s.id].estimate.pose = s.joint->pose;

@@ -56,7 +56,6 @@ class RobotCore {
   RobotOutputs finish(double now, const Time& stamp);
   std::size_t pending_scans() const { return pending_.size(); }
 
-  const slam::FastSlam& slam() const { return slam_.front_end(); }
   const SlamPipeline& pipeline() const { return slam_; }
   uint64_t scans_dropped() const { return scans_dropped_; }
   uint64_t odometry_out_of_order() const { return odometry_.dropped(); }

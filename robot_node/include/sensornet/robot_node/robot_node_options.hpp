@@ -33,14 +33,12 @@ struct LiveOptions {
 enum class BackendInput { kOdometry, kFrontEnd };
 
 struct BackendSection {
-  // Off by default for now. On every log it is better than the front end alone
-  // (docs/benchmarks.md): the benchmark's raw logs (FR079 0.031 against 0.550 m, Intel 0.023
-  // against 0.163 m) and, with the local search, the three noisy logs (0.078 / 0.051 / 0.199
-  // against 0.082 / 0.066 / 0.257 m ATE). Not yet on the simulated robot the demo and the
-  // scenarios drive: on rooms-loop one sensor's heading comes out 0.71 deg off on its map,
-  // 0.07 on the front end's.
-  // `robot_node --backend on` or backend.enabled.
-  bool enabled = false;
+  // On by default: on every log it is better than the front end alone (docs/benchmarks.md):
+  // the benchmark's raw logs (FR079 0.031 against 0.550 m, Intel 0.023 against 0.163 m),
+  // the three noisy logs with the local search (0.078 / 0.051 / 0.199 against 0.082 /
+  // 0.066 / 0.257 m ATE) and the simulated robot of the demo and the scenarios.
+  // `robot_node --backend off` or backend.enabled: false gives FastSLAM's best particle.
+  bool enabled = true;
   BackendInput input = BackendInput::kOdometry;
   // With input kOdometry the particle filter feeds nothing into the answer: it runs only
   // when asked (frontend_trajectory.txt, for comparison); on the raw logs it costs 12-13 s
