@@ -70,18 +70,31 @@ FusionDriver::FusionDriver(const FusionServerOptions& options, DriverSetup setup
       next_status_(now),
       next_save_(now) {
   for (const auto& [id, guess] : options_.server.guesses) core_.set_guess(id, guess);
-  if (setup_.resume && !options_.server.state_dir.empty()) {
-    try {
-      const auto restored = fusion::load_state(options_.server.state_dir);
-      core_.restore(restored, now);
-      if (!restored.empty()) {
-        spdlog::info("resumed {} sensors from {}", restored.size(),
-                     options_.server.state_dir.string());
-      }
-    } catch (const std::exception& e) {
-      last_error_ = e.what();
-      spdlog::error("state not resumed: {}", e.what());
+  if (setup_.resume && !options_.server.state_dir.empty()) resume(now);
+}
+
+void FusionDriver::resume(double now) {
+  try {
+    const fusion::LoadedState loaded = fusion::load_state(options_.server.state_dir);
+    core_.restore(loaded.sensors, now);
+    if (!loaded.sensors.empty()) {
+      spdlog::info("resumed {} sensors from {}", loaded.sensors.size(),
+                   options_.server.state_dir.string());
     }
+    for (const std::string& p : loaded.problems) spdlog::error("state: {}", p);
+    if (!loaded.set_aside.empty())
+      spdlog::warn("the damaged state files are kept in {}", loaded.set_aside.string());
+    state_problems_ = loaded.problems.size();
+    if (!loaded.problems.empty()) {
+      last_error_ = "state: " + loaded.problems.front();
+      if (loaded.problems.size() > 1)
+        last_error_ += " (and " + std::to_string(loaded.problems.size() - 1) + " more)";
+      if (!loaded.set_aside.empty()) last_error_ += "; kept in " + loaded.set_aside.string();
+    }
+  } catch (const std::exception& e) {
+    ++state_problems_;
+    last_error_ = e.what();
+    spdlog::error("state not resumed: {}", e.what());
   }
 }
 
@@ -220,7 +233,8 @@ void FusionDriver::status(double now, const Time& stamp, FusionOutputs& out) {
                  {"robot_maps", robot_maps_},
                  {"global_maps", global_maps_},
                  {"estimates_published", estimates_published_},
-                 {"rejected_inputs", rejected_inputs_}};
+                 {"rejected_inputs", rejected_inputs_},
+                 {"state_problems", state_problems_}};
 }
 
 FusionOutputs FusionDriver::tick(double now, const Time& stamp) {

@@ -307,7 +307,7 @@ TEST(FusionCore, StateSurvivesARestartThroughTheStateDirectory) {
   core.step(1.0);
   save_state(dir, core.snapshot());
 
-  const auto loaded = load_state(dir);
+  const auto loaded = load_state(dir).sensors;
   const auto original = core.snapshot();
   ASSERT_EQ(loaded.size(), original.size());
   for (std::size_t i = 0; i < loaded.size(); ++i) {
@@ -344,13 +344,11 @@ TEST(FusionCore, ADamagedStateFileIsNamed) {
     std::ofstream f(dir / "state.yaml");
     f << "format: sensornet-fusion-state-1\nsensors:\n  - {id: s9, state: locked, pose: [1, 2]}\n";
   }
-  try {
-    load_state(dir);
-    FAIL();
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("s9"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("pose"), std::string::npos) << e.what();
-  }
+  const LoadedState loaded = load_state(dir);
+  EXPECT_TRUE(loaded.sensors.empty());
+  ASSERT_EQ(loaded.problems.size(), 1U);
+  EXPECT_NE(loaded.problems[0].find("s9"), std::string::npos) << loaded.problems[0];
+  EXPECT_NE(loaded.problems[0].find("pose"), std::string::npos) << loaded.problems[0];
   std::filesystem::remove_all(dir);
 }
 

@@ -61,7 +61,7 @@ double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
 
 std::map<std::string, fusion::FusionCore::Persisted> estimates(const fs::path& state) {
   std::map<std::string, fusion::FusionCore::Persisted> out;
-  for (auto& p : fusion::load_state(state)) out[p.id] = p;
+  for (auto& p : fusion::load_state(state).sensors) out[p.id] = p;
   return out;
 }
 

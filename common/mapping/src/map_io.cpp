@@ -125,6 +125,7 @@ void write_binary_pgm(const fs::path& file, int width, int height,
   out << "P5\n" << width << ' ' << height << "\n255\n";
   out.write(reinterpret_cast<const char*>(pixels.data()),
             static_cast<std::streamsize>(pixels.size()));
+  out.close();  // the last buffer is written here: its failure too must be seen
   if (!out) fail(file, "write failed");
 }
 
@@ -193,6 +194,7 @@ void save_map(const OccupancyGrid& grid, const fs::path& yaml_path, const MapSav
       << "occupied_thresh: 0.65\n"
       << "free_thresh: 0.196\n"
       << kEncodingKey << ": " << kEncodingValue << "\n";
+  out.close();
   if (!out) fail(yaml_path, "write failed");
 }
 

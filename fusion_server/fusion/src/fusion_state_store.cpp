@@ -1,9 +1,21 @@
 #include "sensornet/fusion/fusion_state_store.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <chrono>
 #include <cmath>
+#include <cstring>
+#include <ctime>
 #include <fstream>
+#include <iterator>
+#include <map>
+#include <optional>
+#include <set>
 #include <stdexcept>
 #include <system_error>
 
@@ -14,13 +26,83 @@ namespace fs = std::filesystem;
 namespace sensornet::fusion {
 namespace {
 
-RegistrationState state_from(const std::string& s, const std::string& where) {
-  for (RegistrationState st : {RegistrationState::kUnregistered, RegistrationState::kSearching,
-                               RegistrationState::kLocked, RegistrationState::kDisplaced}) {
-    if (to_string(st) == s) return st;
-  }
-  throw std::runtime_error(where + ": unknown state '" + s + "'");
+constexpr const char* kFormat = "sensornet-fusion-state-1";
+constexpr const char* kCurrent = "state.yaml";
+constexpr const char* kPrevious = "state.prev.yaml";
+constexpr const char* kTmp = ".tmp";
+constexpr const char* kGenPrefix = "gen-";
+
+// ---- I/O: every call checked, every failure naming its file.
+
+[[noreturn]] void fail(const fs::path& file, const std::string& what, int err) {
+  throw std::runtime_error(file.string() + ": " + what + ": " + std::strerror(err));
 }
+
+[[noreturn]] void fail(const fs::path& file, const std::string& what, const std::error_code& ec) {
+  throw std::runtime_error(file.string() + ": " + what + ": " + ec.message());
+}
+
+void close_checked(int fd, const fs::path& file) {
+  // No retry on EINTR: Linux has closed the descriptor anyway.
+  if (::close(fd) != 0) fail(file, "cannot close", errno);
+}
+
+void fsync_path(const fs::path& p, bool directory) {
+  const int fd = ::open(p.c_str(), (directory ? O_RDONLY | O_DIRECTORY : O_RDONLY) | O_CLOEXEC);
+  if (fd < 0) fail(p, "cannot open to fsync", errno);
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    fail(p, "fsync failed", err);
+  }
+  close_checked(fd, p);
+}
+
+// The bytes are on the disk when this returns (the name is not: see rename_durably).
+void write_durably(const fs::path& file, const std::string& bytes) {
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail(file, "cannot create", errno);
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      fail(file, "write failed", err);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    fail(file, "fsync failed", err);
+  }
+  close_checked(fd, file);
+}
+
+void rename_durably(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  fs::rename(from, to, ec);
+  if (ec) fail(to, "cannot rename " + from.string() + " to it", ec);
+  fsync_path(to.parent_path(), true);
+}
+
+void remove_checked(const fs::path& p) {
+  std::error_code ec;
+  fs::remove_all(p, ec);
+  if (ec) fail(p, "cannot remove", ec);
+}
+
+std::optional<std::string> read_bytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) return std::nullopt;
+  return bytes;
+}
+
+// ---- Names.
 
 // Ids become file names: keep them to a safe alphabet.
 std::string file_stem(const std::string& id) {
@@ -33,13 +115,34 @@ std::string file_stem(const std::string& id) {
   return out.empty() ? "_" : out;
 }
 
-YAML::Node pose_node(const Pose2D& p) {
-  YAML::Node n(YAML::NodeType::Sequence);
-  n.push_back(p.x);
-  n.push_back(p.y);
-  n.push_back(p.theta);
-  n.SetStyle(YAML::EmitterStyle::Flow);
+std::string gen_name(uint64_t n) { return kGenPrefix + std::to_string(n); }
+
+// The N of "gen-N" (not of "gen-N.tmp").
+std::optional<uint64_t> gen_number(const std::string& name) {
+  const std::string_view prefix = kGenPrefix;
+  if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0)
+    return std::nullopt;
+  uint64_t n = 0;
+  const char* first = name.data() + prefix.size();
+  const char* last = name.data() + name.size();
+  const auto res = std::from_chars(first, last, n);
+  if (res.ec != std::errc{} || res.ptr != last || n == 0) return std::nullopt;
   return n;
+}
+
+// Generation 0 is the layout from before generations: maps directly under maps/.
+fs::path maps_of(const fs::path& dir, uint64_t generation) {
+  return generation == 0 ? dir / "maps" : dir / "maps" / gen_name(generation);
+}
+
+// ---- Reading one generation.
+
+RegistrationState state_from(const std::string& s, const std::string& where) {
+  for (RegistrationState st : {RegistrationState::kUnregistered, RegistrationState::kSearching,
+                               RegistrationState::kLocked, RegistrationState::kDisplaced}) {
+    if (to_string(st) == s) return st;
+  }
+  throw std::runtime_error(where + ": unknown state '" + s + "'");
 }
 
 Pose2D read_pose(const YAML::Node& n, const std::string& where) {
@@ -51,107 +154,413 @@ Pose2D read_pose(const YAML::Node& n, const std::string& where) {
   return p;
 }
 
-void replace_file(const fs::path& tmp, const fs::path& final_path) {
+std::string entry_where(const fs::path& file, std::size_t i, const YAML::Node& n) {
+  std::string where = file.string() + ": sensors[" + std::to_string(i) + "]";
+  if (n.IsMap() && n["id"] && n["id"].IsScalar()) where += " (" + n["id"].Scalar() + ")";
+  return where;
+}
+
+FusionCore::Persisted read_entry(const fs::path& dir, const YAML::Node& n,
+                                 const std::string& where) {
+  if (!n.IsMap()) throw std::runtime_error(where + ": not a mapping");
+  FusionCore::Persisted p;
+  if (!n["id"] || !n["id"].IsScalar() || n["id"].Scalar().empty())
+    throw std::runtime_error(where + ": no id");
+  p.id = n["id"].Scalar();
+  if (!n["state"]) throw std::runtime_error(where + ": no state");
+  p.state = state_from(n["state"].as<std::string>(), where + ".state");
+  if (n["pose"]) {
+    p.has_estimate = true;
+    p.estimate.pose = read_pose(n["pose"], where + ".pose");
+    const YAML::Node cov = n["covariance"];
+    if (!cov || !cov.IsSequence() || cov.size() != 9)
+      throw std::runtime_error(where + ".covariance: expected 9 numbers");
+    for (std::size_t k = 0; k < 9; ++k) {
+      p.estimate.covariance[k] = cov[k].as<double>();
+      if (!std::isfinite(p.estimate.covariance[k]))
+        throw std::runtime_error(where + ".covariance: not finite");
+    }
+  }
+  p.fit_score = n["fit_score"] ? n["fit_score"].as<double>() : 0.0;
+  p.overlap = n["overlap"] ? n["overlap"].as<double>() : 0.0;
+  if (n["locked_at"]) p.locked_at = n["locked_at"].as<double>();
+  if (n["guess"]) p.guess = read_pose(n["guess"], where + ".guess");
+  if (n["map"]) {
+    try {
+      p.map = mapping::load_map(dir / n["map"].as<std::string>());
+    } catch (const mapping::MapFileError& e) {
+      throw std::runtime_error(where + ".map: " + e.what());
+    }
+    p.map->map_id = p.id;
+  }
+  return p;
+}
+
+struct Damage {
+  std::string id;  // empty when the entry has none
+  std::string what;
+};
+
+struct Generation {
+  fs::path file;
+  bool exists = false;
+  std::string problem;  // the whole file is unreadable: why
+  // Its number: read, or (in an unreadable file) found in the text.
+  std::optional<uint64_t> number;
+  std::vector<FusionCore::Persisted> sensors;  // the readable entries
+  std::vector<Damage> damaged;                 // the others
+  bool clean() const { return exists && problem.empty() && damaged.empty(); }
+};
+
+// A file cut short may still hold its "generation: N" line: its maps can then go aside too.
+std::optional<uint64_t> generation_in_text(const std::string& text) {
+  const std::string key = "\ngeneration: ";
+  const auto at = text.find(key);
+  if (at == std::string::npos) return std::nullopt;
+  const std::size_t from = at + key.size();
+  const std::size_t to = text.find('\n', from);
+  if (to == std::string::npos) return std::nullopt;
+  uint64_t n = 0;
+  const auto res = std::from_chars(text.data() + from, text.data() + to, n);
+  if (res.ec != std::errc{} || res.ptr != text.data() + to) return std::nullopt;
+  return n;
+}
+
+// The top level, checked; nullopt and g.problem set when the file cannot be used at all.
+std::optional<YAML::Node> read_top(Generation& g) {
+  const std::string name = g.file.string();
+  const auto text = read_bytes(g.file);
+  if (!text) {
+    g.problem = name + ": cannot read";
+    return std::nullopt;
+  }
+  g.number = generation_in_text(*text);
+  YAML::Node root;
+  try {
+    root = YAML::Load(*text);
+  } catch (const YAML::Exception& e) {
+    g.problem = name + ": not YAML: " + e.what();
+    return std::nullopt;
+  }
+  const YAML::Node& top = root;  // const: operator[] must not insert keys
+  if (top.IsNull()) {
+    g.problem = name + ": empty";
+    return std::nullopt;
+  }
+  const YAML::Node format = top.IsMap() ? top["format"] : YAML::Node();
+  if (!format || !format.IsScalar() || format.Scalar() != kFormat) {
+    g.problem = name + ": not a sensornet fusion state (no 'format: " + kFormat + "')";
+    return std::nullopt;
+  }
+  g.number = 0;
+  if (const YAML::Node n = top["generation"]) {
+    const auto number = n.IsScalar() ? gen_number(kGenPrefix + n.Scalar()) : std::nullopt;
+    if (!number) {
+      g.problem = name + ": generation: expected a whole number >= 1";
+      return std::nullopt;
+    }
+    g.number = number;
+  }
+  if (!top["sensors"] || !top["sensors"].IsSequence()) {
+    g.problem = name + ": sensors: expected a list";
+    return std::nullopt;
+  }
+  return root;
+}
+
+Generation read_generation(const fs::path& file) {
+  Generation g;
+  g.file = file;
   std::error_code ec;
-  fs::rename(tmp, final_path, ec);
-  if (ec) throw std::runtime_error(final_path.string() + ": cannot write: " + ec.message());
+  g.exists = fs::exists(file, ec) || ec;  // a file that cannot even be looked at is damage
+  if (!g.exists) return g;
+  const auto root = read_top(g);
+  if (!root) return g;
+  const YAML::Node& top = *root;
+  const YAML::Node list = top["sensors"];
+  // Written last: without it the file was cut short, within its last entry (which may
+  // still parse, with a number cut to fewer digits).
+  std::size_t whole = list.size();
+  if (*g.number > 0) {
+    const YAML::Node count = top["sensor_count"];
+    if (!count) {
+      whole = list.size() == 0 ? 0 : list.size() - 1;
+    } else if (!count.IsScalar() || count.Scalar() != std::to_string(list.size())) {
+      g.problem = file.string() + ": sensor_count " + (count.IsScalar() ? count.Scalar() : "?") +
+                  " but " + std::to_string(list.size()) + " entries";
+      return g;
+    }
+  }
+  const fs::path dir = file.parent_path();
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node n = list[i];
+    const std::string where = entry_where(file, i, n);
+    const std::string id = n.IsMap() && n["id"] && n["id"].IsScalar() ? n["id"].Scalar() : "";
+    try {
+      if (i >= whole) throw std::runtime_error(where + ": the file ends within it (cut short)");
+      if (!seen.insert(id).second) throw std::runtime_error(where + ": a second entry for it");
+      g.sensors.push_back(read_entry(dir, n, where));
+    } catch (const YAML::Exception& e) {
+      g.damaged.push_back({id, where + ": " + e.what()});
+    } catch (const std::runtime_error& e) {
+      g.damaged.push_back({id, e.what()});
+    }
+  }
+  return g;
+}
+
+// What save_state needs of the files it rotates: their number, or nullopt when unreadable.
+std::optional<uint64_t> readable_number(const fs::path& file) {
+  Generation g;
+  g.file = file;
+  return read_top(g) ? g.number : std::nullopt;
+}
+
+// ---- Setting aside.
+
+std::string utc_now() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
+  return buf;
+}
+
+fs::path make_aside_dir(const fs::path& dir) {
+  const std::string base = "damaged-" + utc_now();
+  for (int k = 1;; ++k) {
+    const fs::path p = dir / (k == 1 ? base : base + "-" + std::to_string(k));
+    std::error_code ec;
+    if (fs::create_directory(p, ec)) return p;
+    if (ec) fail(p, "cannot create", ec);
+  }
+}
+
+void move_into(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  fs::create_directories(to.parent_path(), ec);
+  if (ec) fail(to.parent_path(), "cannot create", ec);
+  rename_durably(from, to);
+}
+
+// Moves the files and their maps into `aside` (made on first use), keeping the layout.
+void set_aside(const fs::path& dir,
+               const std::vector<std::pair<fs::path, std::optional<uint64_t>>>& gens,
+               fs::path& aside) {
+  std::set<uint64_t> moved;
+  for (const auto& [file, number] : gens) {
+    if (aside.empty()) aside = make_aside_dir(dir);
+    move_into(file, aside / file.filename());
+    if (!number || !moved.insert(*number).second) continue;
+    const fs::path maps = maps_of(dir, *number);
+    std::error_code ec;
+    if (*number > 0) {
+      if (fs::is_directory(maps, ec)) move_into(maps, aside / "maps" / maps.filename());
+      continue;
+    }
+    for (const auto& e : fs::directory_iterator(maps, ec)) {
+      if (e.is_regular_file()) move_into(e.path(), aside / "maps" / e.path().filename());
+    }
+  }
+}
+
+// ---- Writing one generation.
+
+YAML::Node pose_node(const Pose2D& p) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  n.push_back(p.x);
+  n.push_back(p.y);
+  n.push_back(p.theta);
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+
+YAML::Node entry_node(const FusionCore::Persisted& p) {
+  YAML::Node n;
+  n["id"] = p.id;
+  n["state"] = std::string(to_string(p.state));
+  if (p.has_estimate) {
+    n["pose"] = pose_node(p.estimate.pose);
+    YAML::Node cov(YAML::NodeType::Sequence);
+    for (double v : p.estimate.covariance) cov.push_back(v);
+    cov.SetStyle(YAML::EmitterStyle::Flow);
+    n["covariance"] = cov;
+  }
+  n["fit_score"] = p.fit_score;
+  n["overlap"] = p.overlap;
+  if (p.locked_at) n["locked_at"] = *p.locked_at;
+  if (p.guess) n["guess"] = pose_node(*p.guess);
+  return n;
+}
+
+// Writes the maps into maps/gen-N.tmp and renames it whole; returns each sensor's map path
+// (relative to dir; empty for a sensor without a map).
+std::vector<std::string> write_maps(const fs::path& dir, uint64_t number,
+                                    const std::vector<FusionCore::Persisted>& sensors) {
+  const fs::path final_dir = maps_of(dir, number);
+  const fs::path tmp = final_dir.string() + kTmp;
+  std::error_code ec;
+  fs::create_directories(tmp, ec);
+  if (ec) fail(tmp, "cannot create", ec);
+  std::vector<std::string> names;
+  std::set<std::string> stems;
+  for (const FusionCore::Persisted& p : sensors) {
+    if (!p.map) {
+      names.emplace_back();
+      continue;
+    }
+    // Two ids may sanitise to one stem ("a/b", "a_b"): number the later ones.
+    std::string stem = file_stem(p.id);
+    for (int k = 2; !stems.insert(stem).second; ++k)
+      stem = file_stem(p.id) + "-" + std::to_string(k);
+    mapping::save_map(*p.map, tmp / (stem + ".yaml"));
+    fsync_path(tmp / (stem + ".yaml"), false);
+    fsync_path(tmp / (stem + ".pgm"), false);
+    names.push_back("maps/" + gen_name(number) + "/" + stem + ".yaml");
+  }
+  fsync_path(tmp, true);
+  rename_durably(tmp, final_dir);
+  return names;
+}
+
+std::string state_text(uint64_t number, const std::vector<FusionCore::Persisted>& sensors,
+                       const std::vector<std::string>& map_names) {
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "format" << YAML::Value << kFormat;
+  out << YAML::Key << "generation" << YAML::Value << number;
+  out << YAML::Key << "sensors" << YAML::Value << YAML::BeginSeq;
+  for (std::size_t i = 0; i < sensors.size(); ++i) {
+    YAML::Node n = entry_node(sensors[i]);
+    if (!map_names[i].empty()) n["map"] = map_names[i];
+    out << n;
+  }
+  out << YAML::EndSeq;
+  out << YAML::Key << "sensor_count" << YAML::Value << sensors.size() << YAML::EndMap;
+  if (!out.good()) throw std::runtime_error("state.yaml: cannot format: " + out.GetLastError());
+  return std::string(out.c_str()) + "\n";
+}
+
+// What a crash mid-save leaves: temporaries, and maps of a generation never named.
+void remove_leftovers(const fs::path& dir) {
+  for (const char* f : {kCurrent, kPrevious}) remove_checked(dir / (std::string(f) + kTmp));
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir / "maps", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() > 4 && name.ends_with(kTmp)) remove_checked(e.path());
+  }
+  if (ec) fail(dir / "maps", "cannot list", ec);
+}
+
+uint64_t highest_map_generation(const fs::path& dir) {
+  uint64_t n = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir / "maps", ec))
+    n = std::max(n, gen_number(e.path().filename().string()).value_or(0));
+  if (ec) fail(dir / "maps", "cannot list", ec);
+  return n;
+}
+
+// Everything under maps/ but the two kept generations' maps.
+void prune(const fs::path& dir, const std::set<uint64_t>& keep) {
+  std::error_code ec;
+  std::vector<fs::path> doomed;
+  for (const auto& e : fs::directory_iterator(dir / "maps", ec)) {
+    const auto number = gen_number(e.path().filename().string());
+    const bool legacy_file = !number && e.is_regular_file();
+    if ((number && keep.count(*number) == 0) || (legacy_file && keep.count(0) == 0))
+      doomed.push_back(e.path());
+  }
+  if (ec) fail(dir / "maps", "cannot list", ec);
+  for (const fs::path& p : doomed) remove_checked(p);
 }
 
 }  // namespace
 
 void save_state(const fs::path& dir, const std::vector<FusionCore::Persisted>& sensors) {
-  fs::create_directories(dir / "maps");
-  YAML::Emitter out;
-  out << YAML::BeginMap << YAML::Key << "format" << YAML::Value << "sensornet-fusion-state-1";
-  out << YAML::Key << "sensors" << YAML::Value << YAML::BeginSeq;
-  for (const FusionCore::Persisted& p : sensors) {
-    YAML::Node n;
-    n["id"] = p.id;
-    n["state"] = std::string(to_string(p.state));
-    if (p.has_estimate) {
-      n["pose"] = pose_node(p.estimate.pose);
-      YAML::Node cov(YAML::NodeType::Sequence);
-      for (double v : p.estimate.covariance) cov.push_back(v);
-      cov.SetStyle(YAML::EmitterStyle::Flow);
-      n["covariance"] = cov;
-    }
-    n["fit_score"] = p.fit_score;
-    n["overlap"] = p.overlap;
-    if (p.locked_at) n["locked_at"] = *p.locked_at;
-    if (p.guess) n["guess"] = pose_node(*p.guess);
-    if (p.map) {
-      const std::string stem = file_stem(p.id);
-      // map_io writes <stem>.pgm next to the YAML: both under temporary names first.
-      const fs::path tmp_yaml = dir / "maps" / (stem + ".tmp.yaml");
-      mapping::save_map(*p.map, tmp_yaml);
-      replace_file(dir / "maps" / (stem + ".tmp.pgm"), dir / "maps" / (stem + ".pgm"));
-      std::ifstream in(tmp_yaml);
-      std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-      in.close();
-      const std::string from = stem + ".tmp.pgm";
-      if (const auto at = yaml.find(from); at != std::string::npos)
-        yaml.replace(at, from.size(), stem + ".pgm");
-      {
-        std::ofstream fixed(tmp_yaml, std::ios::trunc);
-        fixed << yaml;
-      }
-      replace_file(tmp_yaml, dir / "maps" / (stem + ".yaml"));
-      n["map"] = "maps/" + stem + ".yaml";
-    }
-    out << n;
+  std::error_code ec;
+  fs::create_directories(dir / "maps", ec);
+  if (ec) fail(dir / "maps", "cannot create", ec);
+  remove_leftovers(dir);
+
+  // A file that does not read as a state is someone's evidence: moved aside, not rotated.
+  const fs::path current = dir / kCurrent;
+  const fs::path previous = dir / kPrevious;
+  std::optional<uint64_t> cur = readable_number(current);
+  std::optional<uint64_t> prev = readable_number(previous);
+  std::vector<std::pair<fs::path, std::optional<uint64_t>>> unreadable;
+  if (!cur && fs::exists(current)) unreadable.emplace_back(current, std::nullopt);
+  if (!prev && fs::exists(previous)) unreadable.emplace_back(previous, std::nullopt);
+  fs::path aside;
+  set_aside(dir, unreadable, aside);
+
+  const uint64_t number =
+      1 + std::max({cur.value_or(0), prev.value_or(0), highest_map_generation(dir)});
+  const std::vector<std::string> map_names = write_maps(dir, number, sensors);
+  const fs::path tmp = dir / (std::string(kCurrent) + kTmp);
+  write_durably(tmp, state_text(number, sensors, map_names));
+  if (cur) {
+    const auto bytes = read_bytes(current);
+    if (!bytes) throw std::runtime_error(current.string() + ": cannot read");
+    const fs::path prev_tmp = dir / (std::string(kPrevious) + kTmp);
+    write_durably(prev_tmp, *bytes);
+    rename_durably(prev_tmp, previous);
+    prev = cur;
   }
-  out << YAML::EndSeq << YAML::EndMap;
-  const fs::path tmp = dir / "state.yaml.tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    f << out.c_str() << "\n";
-    if (!f) throw std::runtime_error(tmp.string() + ": cannot write");
-  }
-  replace_file(tmp, dir / "state.yaml");
+  rename_durably(tmp, current);
+
+  std::set<uint64_t> keep{number};
+  if (prev) keep.insert(*prev);
+  prune(dir, keep);
 }
 
-std::vector<FusionCore::Persisted> load_state(const fs::path& dir) {
-  const fs::path file = dir / "state.yaml";
-  std::vector<FusionCore::Persisted> out;
-  if (!fs::exists(file)) return out;
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file.string());
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(file.string() + ": " + e.what());
+LoadedState load_state(const fs::path& dir) {
+  LoadedState out;
+  const Generation cur = read_generation(dir / kCurrent);
+  if (cur.clean()) {
+    out.sensors = cur.sensors;
+    return out;
   }
-  if (!root["format"] || root["format"].as<std::string>() != "sensornet-fusion-state-1")
-    throw std::runtime_error(file.string() + ": not a sensornet fusion state (format key)");
-  const YAML::Node list = root["sensors"];
-  for (std::size_t i = 0; list && i < list.size(); ++i) {
-    const YAML::Node n = list[i];
-    const std::string where = file.string() + ": sensors[" + std::to_string(i) + "]" +
-                              (n["id"] ? " (" + n["id"].as<std::string>() + ")" : std::string());
-    try {
-      FusionCore::Persisted p;
-      if (!n["id"]) throw std::runtime_error(where + ": no id");
-      p.id = n["id"].as<std::string>();
-      p.state = state_from(n["state"].as<std::string>(), where);
-      if (n["pose"]) {
-        p.has_estimate = true;
-        p.estimate.pose = read_pose(n["pose"], where + ".pose");
-        const YAML::Node cov = n["covariance"];
-        if (!cov || cov.size() != 9)
-          throw std::runtime_error(where + ".covariance: expected 9 numbers");
-        for (std::size_t k = 0; k < 9; ++k) p.estimate.covariance[k] = cov[k].as<double>();
-      }
-      p.fit_score = n["fit_score"] ? n["fit_score"].as<double>() : 0.0;
-      p.overlap = n["overlap"] ? n["overlap"].as<double>() : 0.0;
-      if (n["locked_at"]) p.locked_at = n["locked_at"].as<double>();
-      if (n["guess"]) p.guess = read_pose(n["guess"], where + ".guess");
-      if (n["map"]) p.map = mapping::load_map(dir / n["map"].as<std::string>());
-      if (p.map) p.map->map_id = p.id;
-      out.push_back(std::move(p));
-    } catch (const YAML::Exception& e) {
-      throw std::runtime_error(where + ": " + e.what());
-    } catch (const mapping::MapFileError& e) {
-      throw std::runtime_error(where + ": " + e.what());
+  const Generation prev = read_generation(dir / kPrevious);
+  if (!cur.exists && !prev.exists) return out;
+
+  // Each sensor from the newest generation with a readable entry for it.
+  std::map<std::string, fs::path> source;
+  for (const Generation* g : {&cur, &prev}) {
+    for (const FusionCore::Persisted& p : g->sensors) {
+      if (!source.emplace(p.id, g->file).second) continue;
+      out.sensors.push_back(p);
     }
+  }
+  auto fate = [&](const std::string& id) {
+    const auto it = source.find(id);
+    if (id.empty() || it == source.end()) return std::string(" (lost)");
+    return " (" + id + " taken from " + it->second.string() + ")";
+  };
+  std::size_t from_prev = 0;
+  for (const auto& [id, file] : source) from_prev += file == prev.file;
+  const std::string fallback =
+      prev.exists && prev.problem.empty()
+          ? " (" + std::to_string(from_prev) + " sensors taken from " + prev.file.string() + ")"
+          : " (no readable previous generation)";
+
+  std::vector<std::pair<fs::path, std::optional<uint64_t>>> damaged;
+  for (const Generation* g : {&cur, &prev}) {
+    if (!g->exists || g->clean()) continue;
+    if (!g->problem.empty()) out.problems.push_back(g->problem + (g == &cur ? fallback : ""));
+    for (const Damage& d : g->damaged) out.problems.push_back(d.what + fate(d.id));
+    // Maps a clean generation also names stay (both files may name one generation after a
+    // crash between the two renames of a save).
+    const Generation& other = g == &cur ? prev : cur;
+    const bool shared = other.clean() && other.number == g->number;
+    damaged.emplace_back(g->file, shared ? std::nullopt : g->number);
+  }
+  if (!cur.exists) out.problems.push_back(cur.file.string() + ": missing" + fallback);
+  try {
+    set_aside(dir, damaged, out.set_aside);
+  } catch (const std::runtime_error& e) {
+    out.problems.push_back(std::string("not set aside, a save may replace it: ") + e.what());
   }
   return out;
 }

@@ -26,8 +26,9 @@ struct FusionOutputs {
 
 struct DriverSetup {
   std::string vendor;  // what the status names as the transport
-  // Restore a state found in server.state_dir (a damaged one is reported and set aside,
-  // never silently half-used).
+  // Restore a state found in server.state_dir: what is readable of it; each loss is logged,
+  // counted in state_problems and named in last_error, and the damaged files are moved
+  // aside (fusion_state_store.hpp) before any save.
   bool resume = true;
   // The state (server.state_dir) and the map files (server.output_dir) at most every
   // server.save_period_s while running, when something changed; always at finish().
@@ -55,11 +56,14 @@ class FusionDriver {
 
   const fusion::FusionCore& core() const { return core_; }
   uint64_t rejected_inputs() const { return rejected_inputs_; }
+  // What resuming could not restore (a damaged entry or file each).
+  uint64_t state_problems() const { return state_problems_; }
   // Why the last save failed; empty when it succeeded (a live node carries on and says so in
   // its status, an offline run has failed).
   const std::string& save_error() const { return save_error_; }
 
  private:
+  void resume(double now);
   void step(double now, const Time& stamp, FusionOutputs& out);
   void log_attempts() const;
   void global_map(double now, const Time& stamp, FusionOutputs& out);
@@ -73,6 +77,7 @@ class FusionDriver {
   double started_;
   double next_step_, next_map_, next_status_, next_save_;
   uint64_t robot_maps_ = 0, global_maps_ = 0, estimates_published_ = 0, rejected_inputs_ = 0;
+  uint64_t state_problems_ = 0;
   uint64_t map_version_published_ = 0;
   uint64_t stepped_robot_version_ = 0;  // the robot map the last step saw
   bool state_dirty_ = false;
