@@ -5,11 +5,17 @@
 #include "sensornet/fusion_server/fusion_driver.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <vector>
+
+#include "sensornet/fusion/fusion_state_store.hpp"
 
 namespace sensornet::fusion_server {
 namespace {
@@ -288,6 +294,74 @@ TEST(FusionDriver, FinishPublishesTheGlobalMapAndStatus) {
   EXPECT_EQ(counter(*out.status, "robot_maps"), 1U);
   EXPECT_EQ(counter(*out.status, "global_maps"), 1U);
   EXPECT_EQ(d.save_error(), "");
+}
+
+// Issue 17: a damaged state used to give "state not resumed", and the next save wrote
+// `sensors: []` over it.
+TEST(FusionDriver, ADamagedStateIsResumedInPartNamedAndKeptAside) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("sensornet-driver-state-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  std::vector<fusion::FusionCore::Persisted> saved;
+  for (const char* id : {"s0", "s1"}) {
+    fusion::FusionCore::Persisted p;
+    p.id = id;
+    p.state = RegistrationState::kLocked;
+    p.has_estimate = true;
+    p.estimate.pose = {1.0 / 3.0, 0.25, 0.1};
+    p.locked_at = 1.0;
+    p.map = grid(id);
+    saved.push_back(p);
+  }
+  fusion::save_state(dir, saved);
+  std::string text;
+  {
+    std::ifstream in(dir / "state.yaml");
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const auto at = text.find("pose: [", text.find("id: s1")) + 7;
+  text.replace(at, text.find(',', at) - at, ".nan");
+  {
+    std::ofstream out(dir / "state.yaml", std::ios::trunc);
+    out << text;
+  }
+
+  FusionServerOptions o = options();
+  o.server.state_dir = dir;
+  DriverSetup s = setup();
+  s.resume = true;
+  FusionDriver d(o, s, kT0);
+  EXPECT_EQ(d.state_problems(), 1U);
+  EXPECT_EQ(d.core().sensors().count("s0"), 1U);
+  EXPECT_EQ(d.core().sensors().count("s1"), 0U);
+  const FusionOutputs out = d.tick(kT0, Time::from_seconds(kT0));
+  ASSERT_TRUE(out.status.has_value());
+  EXPECT_EQ(counter(*out.status, "state_problems"), 1U);
+  EXPECT_EQ(out.status->health, HealthLevel::kWarn);
+  const std::string& error = out.status->last_error;
+  EXPECT_NE(error.find((dir / "state.yaml").string() + ": sensors[1] (s1).pose: not finite"),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("kept in " + (dir / "damaged-").string()), std::string::npos) << error;
+
+  (void)d.finish(kT0 + 1.0, Time::from_seconds(kT0 + 1.0));  // saves
+  EXPECT_EQ(d.save_error(), "");
+  std::vector<fs::path> aside;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().rfind("damaged-", 0) == 0) aside.push_back(e.path());
+  ASSERT_EQ(aside.size(), 1U);
+  {
+    std::ifstream in(aside[0] / "state.yaml");
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()),
+              text);
+  }
+  const fusion::LoadedState again = fusion::load_state(dir);
+  EXPECT_TRUE(again.problems.empty());
+  ASSERT_EQ(again.sensors.size(), 1U);
+  EXPECT_EQ(again.sensors[0].id, "s0");
+  EXPECT_EQ(again.sensors[0].estimate.pose, saved[0].estimate.pose);
+  fs::remove_all(dir);
 }
 
 }  // namespace

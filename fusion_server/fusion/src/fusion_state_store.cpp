@@ -535,7 +535,8 @@ LoadedState load_state(const fs::path& dir) {
   }
   auto fate = [&](const std::string& id) {
     const auto it = source.find(id);
-    if (id.empty() || it == source.end()) return std::string(" (lost)");
+    if (id.empty()) return std::string(" (lost)");
+    if (it == source.end()) return " (" + id + " lost)";
     return " (" + id + " taken from " + it->second.string() + ")";
   };
   std::size_t from_prev = 0;
