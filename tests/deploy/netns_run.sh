@@ -52,7 +52,7 @@ check "the pose table lists 8 sensors" [ "$n" -eq 8 ]
 # Discovery and data flow.
 for id in $ids; do
   check "fusion_server learnt $id" grep -q " $id: " "$LOGS/fusion_server.log"
-  check "$id's map is in the persisted state" [ -f "$OUT/state/maps/$id.yaml" ]
+  check "$id's map is in the persisted state" sh -c 'ls "$1"/state/maps/gen-*/"$2".yaml > /dev/null 2>&1' - "$OUT" "$id"
   bytes=$(awk -F, -v id="$id" '$1 == id { print $2 }' "$OUT/traffic.csv")
   # A sensor's scans alone are ~30 kB/s: over a ~2 min run, megabytes.
   check "$id sent data to fusion_server ($bytes bytes)" [ "${bytes:-0}" -gt 1000000 ]

@@ -104,8 +104,9 @@ std::map<std::string, EstimateRow> read_estimates(const fs::path& csv) {
 
 TEST(FusionServerOffline, TwoRunsWriteTheSameBytes) {
   const auto files = testing::files_under(kDir / "fusion_a");
-  for (const char* f : {"estimates.csv", "fusion.mcap", "global.pgm", "global.png", "global.yaml",
-                        "state/state.yaml", "state/maps/s0.pgm", "state/maps/s3.yaml"}) {
+  for (const char* f :
+       {"estimates.csv", "fusion.mcap", "global.pgm", "global.png", "global.yaml",
+        "state/state.yaml", "state/maps/gen-1/s0.pgm", "state/maps/gen-1/s3.yaml"}) {
     EXPECT_NE(std::find(files.begin(), files.end(), f), files.end()) << f;
   }
   EXPECT_EQ(first_difference(kDir / "fusion_a", kDir / "fusion_b"), "");
