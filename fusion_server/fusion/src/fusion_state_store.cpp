@@ -196,7 +196,7 @@ FusionCore::Persisted read_entry(const fs::path& dir, const YAML::Node& n,
   return p;
 }
 
-struct Damage {
+struct EntryDamage {
   std::string id;  // empty when the entry has none
   std::string what;
 };
@@ -208,7 +208,7 @@ struct Generation {
   // Its number: read, or (in an unreadable file) found in the text.
   std::optional<uint64_t> number;
   std::vector<FusionCore::Persisted> sensors;  // the readable entries
-  std::vector<Damage> damaged;                 // the others
+  std::vector<EntryDamage> damaged;            // the others
   bool clean() const { return exists && problem.empty() && damaged.empty(); }
 };
 
@@ -283,8 +283,12 @@ Generation read_generation(const fs::path& file) {
   std::size_t whole = list.size();
   if (*g.number > 0) {
     const YAML::Node count = top["sensor_count"];
+    if (!count && list.size() == 0) {
+      g.problem = file.string() + ": cut short (no sensor_count)";
+      return g;
+    }
     if (!count) {
-      whole = list.size() == 0 ? 0 : list.size() - 1;
+      whole = list.size() - 1;
     } else if (!count.IsScalar() || count.Scalar() != std::to_string(list.size())) {
       g.problem = file.string() + ": sensor_count " + (count.IsScalar() ? count.Scalar() : "?") +
                   " but " + std::to_string(list.size()) + " entries";
@@ -299,7 +303,8 @@ Generation read_generation(const fs::path& file) {
     const std::string id = n.IsMap() && n["id"] && n["id"].IsScalar() ? n["id"].Scalar() : "";
     try {
       if (i >= whole) throw std::runtime_error(where + ": the file ends within it (cut short)");
-      if (!seen.insert(id).second) throw std::runtime_error(where + ": a second entry for it");
+      if (!id.empty() && !seen.insert(id).second)
+        throw std::runtime_error(where + ": a second entry for it");
       g.sensors.push_back(read_entry(dir, n, where));
     } catch (const YAML::Exception& e) {
       g.damaged.push_back({id, where + ": " + e.what()});
@@ -345,12 +350,15 @@ void move_into(const fs::path& from, const fs::path& to) {
   rename_durably(from, to);
 }
 
+struct Damaged {
+  fs::path file;
+  std::optional<uint64_t> maps;  // the generation whose maps go with it; none: the file alone
+};
+
 // Moves the files and their maps into `aside` (made on first use), keeping the layout.
-void set_aside(const fs::path& dir,
-               const std::vector<std::pair<fs::path, std::optional<uint64_t>>>& gens,
-               fs::path& aside) {
+void set_aside(const fs::path& dir, const std::vector<Damaged>& damaged, fs::path& aside) {
   std::set<uint64_t> moved;
-  for (const auto& [file, number] : gens) {
+  for (const auto& [file, number] : damaged) {
     if (aside.empty()) aside = make_aside_dir(dir);
     move_into(file, aside / file.filename());
     if (!number || !moved.insert(*number).second) continue;
@@ -360,9 +368,10 @@ void set_aside(const fs::path& dir,
       if (fs::is_directory(maps, ec)) move_into(maps, aside / "maps" / maps.filename());
       continue;
     }
-    for (const auto& e : fs::directory_iterator(maps, ec)) {
-      if (e.is_regular_file()) move_into(e.path(), aside / "maps" / e.path().filename());
-    }
+    std::vector<fs::path> files;  // listed first: nothing moves out of a directory being read
+    for (const auto& e : fs::directory_iterator(maps, ec))
+      if (e.is_regular_file()) files.push_back(e.path());
+    for (const fs::path& f : files) move_into(f, aside / "maps" / f.filename());
   }
 }
 
@@ -489,9 +498,9 @@ void save_state(const fs::path& dir, const std::vector<FusionCore::Persisted>& s
   const fs::path previous = dir / kPrevious;
   std::optional<uint64_t> cur = readable_number(current);
   std::optional<uint64_t> prev = readable_number(previous);
-  std::vector<std::pair<fs::path, std::optional<uint64_t>>> unreadable;
-  if (!cur && fs::exists(current)) unreadable.emplace_back(current, std::nullopt);
-  if (!prev && fs::exists(previous)) unreadable.emplace_back(previous, std::nullopt);
+  std::vector<Damaged> unreadable;
+  if (!cur && fs::exists(current)) unreadable.push_back({current, std::nullopt});
+  if (!prev && fs::exists(previous)) unreadable.push_back({previous, std::nullopt});
   fs::path aside;
   set_aside(dir, unreadable, aside);
 
@@ -546,16 +555,16 @@ LoadedState load_state(const fs::path& dir) {
           ? " (" + std::to_string(from_prev) + " sensors taken from " + prev.file.string() + ")"
           : " (no readable previous generation)";
 
-  std::vector<std::pair<fs::path, std::optional<uint64_t>>> damaged;
+  std::vector<Damaged> damaged;
   for (const Generation* g : {&cur, &prev}) {
     if (!g->exists || g->clean()) continue;
     if (!g->problem.empty()) out.problems.push_back(g->problem + (g == &cur ? fallback : ""));
-    for (const Damage& d : g->damaged) out.problems.push_back(d.what + fate(d.id));
+    for (const EntryDamage& d : g->damaged) out.problems.push_back(d.what + fate(d.id));
     // Maps a clean generation also names stay (both files may name one generation after a
     // crash between the two renames of a save).
     const Generation& other = g == &cur ? prev : cur;
     const bool shared = other.clean() && other.number == g->number;
-    damaged.emplace_back(g->file, shared ? std::nullopt : g->number);
+    damaged.push_back({g->file, shared ? std::nullopt : g->number});
   }
   if (!cur.exists) out.problems.push_back(cur.file.string() + ": missing" + fallback);
   try {

@@ -7,7 +7,9 @@
 //                               per sensor (state, pose, covariance, scores, lock time, guess,
 //                               map: maps/gen-N/<stem>.yaml)
 //   DIR/maps/gen-N/<stem>.yaml  + .pgm: the map each sensor is joined with (ROS map_server
-//                               format), written once per generation, never rewritten
+//                               format), written once per generation, never rewritten;
+//                               <stem>: the id in [A-Za-z0-9._-] (others as '_'), a stem
+//                               taken already numbered -2, -3, ...
 //   DIR/state.prev.yaml         the previous generation (what state.yaml was before the
 //                               last save), with its maps/gen-M/
 //   DIR/damaged-<UTC>/          damaged files moved aside, in the same layout (itself a
@@ -17,10 +19,10 @@
 // then state.yaml.tmp, fsyncs it, copies state.yaml to state.prev.yaml (through a temporary
 // and a rename) and renames state.yaml.tmp over state.yaml, fsyncing the directory after
 // each rename. So at every instant state.yaml or state.prev.yaml is a whole generation
-// whose maps exist; a crash leaves at most *.tmp files and an unnamed maps/gen-N, which the
-// next save removes along with the maps of generations older than state.prev.yaml's.
-// A state.yaml without a generation key (written before generations) names maps/<stem>.yaml
-// and is read as generation 0.
+// whose maps exist; a crash leaves at most *.tmp files and a maps/gen-N no file names yet.
+// Each save removes those, and every maps/gen-* but the two generations', so a directory
+// holds two generations. A state.yaml without a generation key (written before
+// generations) names maps/<stem>.yaml and is read as generation 0.
 //
 // state.yaml ends with sensor_count: a file cut short lacks it, and then its last entry (the
 // one the cut fell in, which may still parse) counts as damaged.
@@ -31,8 +33,9 @@
 // period older; losing the sensor's lock would cost much more). A damaged entry (a bad or
 // non-finite pose, guess or covariance, an unknown state, a missing or unreadable map)
 // costs that sensor only; a damaged file (not YAML, empty, another format) costs the
-// generation. Every damaged generation read is moved to DIR/damaged-<UTC>/ before load_state
-// returns, so no later save can replace it.
+// generation. Every damaged generation read is moved to DIR/damaged-<UTC>/ (with its maps,
+// unless the other, clean file names the same generation) before load_state returns, so no
+// later save can replace it; saves never touch damaged-*/.
 
 #include <filesystem>
 #include <string>
