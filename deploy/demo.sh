@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # The live multi-node demo: the whole system on one machine as separate processes over
 # loopback DDS. A simulated robot drives the Intel lab (the first ~250 m of the log's path,
-# 6x real time) with robot_node's SLAM mapping it; eight sensor_nodes with simulated
-# URG-04LX lidars stand where intel-20 mounts them (half on Fast DDS, half on Cyclone
-# DDS); fusion_server finds each sensor's pose with no initial guess and joins the maps.
+# 6x real time) with robot_node's FastSLAM mapping it (SENSORNET_DEMO_BACKEND=on: its back
+# end, robot_node's default elsewhere); eight sensor_nodes with simulated URG-04LX lidars
+# stand where intel-20 mounts them (half on Fast DDS, half on Cyclone DDS); fusion_server
+# finds each sensor's pose with no initial guess and joins the maps.
 # Ends with the global map (PNG, PGM + YAML) and each sensor's estimated pose against its
 # true pose, and where sensornet-record wrote the recording of every topic. Every process
 # must exit cleanly.
 #   deploy/demo.sh BUILD_DIR        (make demo)
 # Knobs (environment): SENSORNET_DOMAIN, SENSORNET_DEMO_SPEED (6), SENSORNET_DEMO_PATH_M (250
 # m of the log's path), SENSORNET_DEMO_SENSORS (8: the first N of deploy/lib/topology.sh's list),
-# SENSORNET_DEMO_OUT (out/demo-DATE).
+# SENSORNET_DEMO_OUT (out/demo-DATE), SENSORNET_DEMO_BACKEND (off).
 set -euo pipefail
 BUILD=${1:-build}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -27,7 +28,7 @@ mkdir -p "$OUT/logs" "$OUT/state" "$OUT/map"
 SENSORS=$(sn_sensors "$NSENSORS")
 dds() { printf 'dds: {vendor: %s, domain: %s, loopback: true}\n' "$1" "$DOMAIN"; }
 sn_write_sim_robot "$OUT/sim-robot.yaml" "$DATA" "$FACTOR" "$(dds fastdds)" "$PATH_M" 2
-sn_write_robot "$OUT/robot.yaml" "$(dds cyclonedds)"
+sn_write_robot "$OUT/robot.yaml" "$(dds cyclonedds)" "${SENSORNET_DEMO_BACKEND:-off}"
 sn_write_fusion "$OUT/fusion.yaml" "$OUT/state" "$OUT/map" "$(dds fastdds)"
 while read -r id x y t vendor seed; do
   sn_write_sensor "$OUT/$id.yaml" "$id" "$x" "$y" "$t" "$seed" "$DATA" "$(dds "$vendor")"

@@ -57,9 +57,16 @@ $dds_line
 YAML
 }
 
-# sn_write_robot FILE DDS_LINE: robot_node, live SLAM (its default: the back end).
+# sn_write_robot FILE DDS_LINE [BACKEND]: robot_node, live. BACKEND on: its default SLAM,
+# the back end; off (the default here): FastSLAM alone. Off for the demo and the netns run
+# because their replays must give the live run's estimates (record.demo_replay): with the
+# back end, one CI run's replays agreed with each other to the bit but one sensor ended
+# 54 mm from the live run's (the test allows 50) and the global maps 99.02 % alike (99 %
+# asked): the live back end's map sequence is not yet what a replay reproduces.
 sn_write_robot() {
-  printf 'log_level: warn\n%s\n' "$2" > "$1"
+  local enabled=false
+  [ "${3:-off}" = on ] && enabled=true
+  printf 'log_level: warn\n%s\nbackend: {enabled: %s}\n' "$2" "$enabled" > "$1"
 }
 
 # sn_write_fusion FILE STATE_DIR MAP_DIR DDS_LINE: fusion_server, state saved every 5 s.

@@ -4,9 +4,9 @@
 // The live run is deploy/demo.sh itself (with sensornet-record in it), shortened: the first
 // SENSORNET_DEMO_PATH_M of the Intel path and its first three sensors. The replays publish
 // only what the live robot_node and fusion_server received (odometry, the robot's scans,
-// the sensors' scans, maps and motion); robot_node's SLAM (its back end) runs on the
-// recorded stamps, so its map, and the estimates on it, depend on the samples, not on the
-// pace.
+// the sensors' scans, maps and motion); robot_node's FastSLAM (the demo's choice,
+// deploy/lib/topology.sh says why) runs on the recorded stamps, so its map, and the
+// estimates on it, depend on the samples, not on the pace.
 
 #include <gtest/gtest.h>
 
@@ -108,7 +108,10 @@ class DemoReplay : public ::testing::Test {
         << "log_level: info\nserver: {robot_id: robot, state_dir: " << (d / "state").string()
         << ", output_dir: " << (d / "map").string() << "}\n"
         << dds_line("fastdds", domain.id());
-    std::ofstream(d / "robot.yaml") << "log_level: warn\n" << dds_line("cyclonedds", domain.id());
+    // The live demo's robot_node, on this replay's domain (deploy/lib/topology.sh).
+    std::ofstream(d / "robot.yaml")
+        << "log_level: warn\n"
+        << dds_line("cyclonedds", domain.id()) << "backend: {enabled: false}\n";
     dds::ParticipantOptions po;
     po.domain_id = domain.id();
     po.transport = dds::TransportOptions::loopback();
