@@ -4,6 +4,7 @@
 add_subdirectory(geometry)
 add_subdirectory(parallel)
 add_subdirectory(messages)
+add_subdirectory(io)
 add_subdirectory(dds)
 add_subdirectory(config)
 add_subdirectory(app)

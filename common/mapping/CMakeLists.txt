@@ -8,7 +8,7 @@ add_library(sensornet_mapping STATIC
   src/inverse_sensor_model.cpp
   src/map_io.cpp)
 target_include_directories(sensornet_mapping PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sensornet_mapping PUBLIC sensornet_messages PRIVATE yaml-cpp)
+target_link_libraries(sensornet_mapping PUBLIC sensornet_messages PRIVATE sensornet_io yaml-cpp)
 sensornet_warnings(sensornet_mapping)
 
 # sensornet_mapio: OpenCV's image codecs for map files (PNG, map_png.hpp) and the rendered
@@ -19,6 +19,6 @@ if(NOT SENSORNET_SENSOR_ONLY)  # sensor_node never links it
   add_library(sensornet_mapio STATIC src/map_png.cpp src/map_render.cpp)
   target_link_libraries(sensornet_mapio
     PUBLIC sensornet_mapping sensornet_messages
-    PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+    PRIVATE sensornet_io opencv_core opencv_imgproc opencv_imgcodecs)
   sensornet_warnings(sensornet_mapio)
 endif()

@@ -11,8 +11,11 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <vector>
+
+#include "sensornet/io/atomic_file.hpp"
 
 namespace sensornet::mapping {
 namespace {
@@ -118,14 +121,20 @@ GreyImage read_image(const fs::path& file, const ImageCodec* codec) {
   return codec->read(file);
 }
 
+// The file whole or not at all (sensornet/io/atomic_file.hpp), failures as MapFileError.
+void write_output(const fs::path& file, std::string_view bytes) {
+  try {
+    io::write_file(file, bytes);
+  } catch (const io::FileError& e) {
+    throw MapFileError(e.what());
+  }
+}
+
 void write_binary_pgm(const fs::path& file, int width, int height,
                       const std::vector<uint8_t>& pixels) {
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  if (!out) fail(file, "cannot open for writing");
-  out << "P5\n" << width << ' ' << height << "\n255\n";
-  out.write(reinterpret_cast<const char*>(pixels.data()),
-            static_cast<std::streamsize>(pixels.size()));
-  if (!out) fail(file, "write failed");
+  std::string bytes = "P5\n" + std::to_string(width) + ' ' + std::to_string(height) + "\n255\n";
+  bytes.append(reinterpret_cast<const char*>(pixels.data()), pixels.size());
+  write_output(file, bytes);
 }
 
 double scalar(const YAML::Node& node, const fs::path& file, const char* key) {
@@ -182,8 +191,8 @@ void save_map(const OccupancyGrid& grid, const fs::path& yaml_path, const MapSav
     write_binary_pgm(image_path, w, h, pixels);
   }
 
-  std::ofstream out(yaml_path, std::ios::trunc);
-  if (!out) fail(yaml_path, "cannot open for writing");
+  // The image first: a YAML file only ever names an image that is there in full.
+  std::ostringstream out;
   out << "image: " << image_path.filename().string() << "\n"
       << "mode: trinary\n"
       << "resolution: " << exact(grid.resolution) << "\n"
@@ -193,7 +202,7 @@ void save_map(const OccupancyGrid& grid, const fs::path& yaml_path, const MapSav
       << "occupied_thresh: 0.65\n"
       << "free_thresh: 0.196\n"
       << kEncodingKey << ": " << kEncodingValue << "\n";
-  if (!out) fail(yaml_path, "write failed");
+  write_output(yaml_path, out.view());
 }
 
 OccupancyGrid load_map(const fs::path& yaml_path, const ImageCodec* codec) {

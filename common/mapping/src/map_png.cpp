@@ -4,6 +4,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <string>
+#include <string_view>
+
+#include "sensornet/io/atomic_file.hpp"
 
 namespace sensornet::mapping {
 namespace {
@@ -47,15 +50,22 @@ class OpenCvCodec final : public ImageCodec {
 
   void write_png(const std::filesystem::path& file, int width, int height,
                  const std::vector<uint8_t>& pixels) const override {
-    // imwrite does not write through the Mat: the const_cast only satisfies its constructor.
+    // imencode does not write through the Mat: the const_cast only satisfies its constructor.
     const cv::Mat mat(height, width, CV_8UC1, const_cast<uint8_t*>(pixels.data()));
+    // Encoded in memory, then written whole (sensornet/io/atomic_file.hpp).
+    std::vector<uint8_t> png;
     bool ok = false;
     try {
-      ok = cv::imwrite(file.string(), mat);
+      ok = cv::imencode(".png", mat, png);
     } catch (const cv::Exception& e) {
-      fail(file, std::string("cannot write PNG: ") + e.what());
+      fail(file, std::string("cannot encode PNG: ") + e.what());
     }
-    if (!ok) fail(file, "cannot write PNG");
+    if (!ok) fail(file, "cannot encode PNG");
+    try {
+      io::write_file(file, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+    } catch (const io::FileError& e) {
+      throw MapFileError(e.what());
+    }
   }
 };
 

@@ -5,7 +5,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+#include <string_view>
 
+#include "sensornet/io/atomic_file.hpp"
 #include "sensornet/mapping/grid_geometry.hpp"
 #include "sensornet/mapping/map_io.hpp"
 
@@ -93,13 +95,17 @@ void write_png(const RenderedImage& image, const std::filesystem::path& png_path
   }
   const cv::Mat mat(image.height, image.width, image.channels == 1 ? CV_8UC1 : CV_8UC3,
                     const_cast<uint8_t*>(image.pixels.data()));
+  // Encoded in memory, then written whole (imwrite would truncate the old file first and
+  // report no reason).
+  std::vector<uint8_t> png;
   bool ok = false;
   try {
-    ok = cv::imwrite(png_path.string(), mat);
+    ok = cv::imencode(".png", mat, png);
   } catch (const cv::Exception& e) {
-    throw std::runtime_error(png_path.string() + ": cannot write PNG: " + e.what());
+    throw std::runtime_error(png_path.string() + ": cannot encode PNG: " + e.what());
   }
-  if (!ok) throw std::runtime_error(png_path.string() + ": cannot write PNG");
+  if (!ok) throw std::runtime_error(png_path.string() + ": cannot encode PNG");
+  io::write_file(png_path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }
 
 }  // namespace sensornet::mapping

@@ -51,7 +51,8 @@ struct RenderedImage {
 
 // Throws std::invalid_argument for an inconsistent grid or options.
 RenderedImage render_map(const OccupancyGrid& grid, const RenderOptions& options = {});
-// Throws std::runtime_error naming the file if it cannot be written.
+// Written whole or not at all (sensornet/io/atomic_file.hpp): throws std::runtime_error
+// (io::FileError for the file system's refusals) naming the file and the reason.
 void write_png(const RenderedImage& image, const std::filesystem::path& png_path);
 inline void render_map_png(const OccupancyGrid& grid, const std::filesystem::path& png_path,
                            const RenderOptions& options = {}) {
