@@ -18,6 +18,6 @@ sensornet_warnings(sensornet_robot_node)
 add_executable(robot_node node/main.cpp node/offline_run.cpp node/recording_run.cpp
   node/slam_outputs.cpp node/live_node.cpp)
 target_link_libraries(robot_node PRIVATE sensornet_robot_node sensornet_dds sensornet_logs
-  sensornet_mapio sensornet_recording sensornet_app nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog fmt::fmt)
+  sensornet_mapio sensornet_io sensornet_recording sensornet_app nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog fmt::fmt)
 sensornet_warnings(robot_node)
 install(TARGETS robot_node RUNTIME DESTINATION bin)

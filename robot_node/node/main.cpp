@@ -3,6 +3,9 @@
 //   offline: robot_node --input REC.mcap [--input MORE.mcap ...] --out DIR [--config FILE]
 //            [--robot-id ID]     (the live node's logic over recordings, on their log time)
 //   live:    robot_node --config FILE      (DDS: odometry and scans in; pose, path, map out)
+// Exit codes: 0 done (the live node: also when stopped by SIGINT/SIGTERM); 1 a failure, an
+// output that could not be written among them; 2 a bad config or command line; 130/143 an
+// offline run stopped by SIGINT/SIGTERM, after writing the outputs of what it had read.
 
 #include <spdlog/spdlog.h>
 
@@ -35,7 +38,12 @@ int main(int argc, char** argv) {
 
   app::NodeSpec spec{
       .name = "robot_node",
-      .description = "sensornet robot_node: grid FastSLAM (Rao-Blackwellized particle filter)",
+      .description =
+          "sensornet robot_node: grid FastSLAM (Rao-Blackwellized particle filter)\n"
+          "Exit codes: 0 done; 1 a failure (an output that cannot be written among them, named "
+          "with the reason); 2 a bad config or command line; 130/143 an offline run stopped by "
+          "SIGINT/SIGTERM, after writing the outputs of the scans so far (the live node exits "
+          "0 on them)",
       .config_help = "YAML configuration (see deploy/config/robot.yaml)",
       .config_required = false,
       .log_level_help = "trace, debug, info, warn, error",
@@ -86,9 +94,19 @@ int main(int argc, char** argv) {
                    static_cast<unsigned long long>(s.steps),
                    static_cast<unsigned long long>(s.resamplings), s.last_neff);
     };
+    // Ends an open progress line before the next log line.
+    const auto end_progress = [&] {
+      if (context.progress_line_open) std::fprintf(stderr, "\n");
+      context.progress_line_open = false;
+    };
     if (!inputs.empty()) {
-      const auto r = robot_node::run_recording(inputs, out, node_options, progress);
-      if (!quiet) std::fprintf(stderr, "\n");
+      const auto r = robot_node::run_recording(inputs, out, node_options, progress, &context.stop);
+      end_progress();
+      if (r.interrupted) {
+        spdlog::warn("interrupted by {}: wrote the outputs of the first {} scans to {}",
+                     context.shutdown.signal_name(), r.stats.scans, out.string());
+        return context.shutdown.exit_code();
+      }
       spdlog::info(
           "{} messages ({} undecodable), {} scans ({} dropped), {} steps, {} resamplings; "
           "{:.2f} s wall, {:.2f} s CPU, {:.0f} MB peak; wrote {}",
@@ -107,8 +125,13 @@ int main(int argc, char** argv) {
       node.run(context.stop);
       return 0;
     }
-    const auto r = robot_node::run_offline(carmen, out, node_options, progress);
-    if (!quiet) std::fprintf(stderr, "\n");
+    const auto r = robot_node::run_offline(carmen, out, node_options, progress, &context.stop);
+    end_progress();
+    if (r.interrupted) {
+      spdlog::warn("interrupted by {}: wrote the outputs of the first {} of {} scans to {}",
+                   context.shutdown.signal_name(), r.stats.scans, r.log_scans, out.string());
+      return context.shutdown.exit_code();
+    }
     spdlog::info(
         "{} scans, {} steps, {} resamplings, {} match failures; {:.2f} s wall, {:.2f} s CPU, "
         "{:.0f} MB peak; wrote {}",

@@ -3,10 +3,10 @@
 #include <spdlog/spdlog.h>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "process_usage.hpp"
+#include "sensornet/io/atomic_file.hpp"
 #include "sensornet/logs/carmen_reader.hpp"
 #include "sensornet/robot_node/carmen_input.hpp"
 #include "sensornet/version.hpp"
@@ -16,7 +16,8 @@ namespace sensornet::robot_node {
 
 OfflineResult run_offline(const std::filesystem::path& log, const std::filesystem::path& out_dir,
                           const RobotNodeOptions& node_options,
-                          const std::function<void(double, const slam::FastSlamStats&)>& progress) {
+                          const std::function<void(double, const slam::FastSlamStats&)>& progress,
+                          const std::atomic<bool>* stop) {
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0 = cpu_seconds();
   logs::ReaderOptions ro;
@@ -64,14 +65,22 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
         log.string(), input.steps_contradicted, input.steps_agreeing);
   }
   SlamPipeline slam(slam_options, node_options.backend);
+  bool interrupted = false;
   for (std::size_t i = 0; i < carmen.scans.size(); ++i) {
+    // Between scans: what has been placed so far is a whole result to write.
+    if (stop != nullptr && stop->load()) {
+      interrupted = true;
+      break;
+    }
     slam.add_scan(carmen.scans[i].scan, input.odometry[i]);
     if (progress && i % 25 == 0) {
       progress(static_cast<double>(i + 1) / static_cast<double>(carmen.scans.size()), slam.stats());
     }
   }
+  // Interrupted too: the back end's final solve over the scans it has, so that the path and
+  // the map written agree.
   slam.finish();
-  if (progress) progress(1.0, slam.stats());
+  if (progress && !interrupted) progress(1.0, slam.stats());
 
   write_slam_outputs(out_dir, slam, "robot");
 
@@ -83,6 +92,8 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
   r.cpu_time_s = cpu_seconds() - cpu0;
   r.peak_rss_mb = peak_rss_mb();
   r.timestamps_unique = carmen.timestamps_increasing;
+  r.log_scans = carmen.scans.size();
+  r.interrupted = interrupted;
   nlohmann::json j;
   j["version"] = kVersion;
   j["log"] = log.string();
@@ -100,7 +111,11 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
   j["odometry_lines_rejected"] = input.odometry_lines_rejected;
   j["scan_odometry_rejected"] = input.scan_odometry_rejected;
   j["timestamps_increasing"] = r.timestamps_unique;
-  std::ofstream(out_dir / "stats.json") << j.dump(2) << '\n';
+  if (interrupted) {
+    j["interrupted"] = true;
+    j["log_scans"] = r.log_scans;
+  }
+  io::write_file(out_dir / "stats.json", j.dump(2) + "\n");
   return r;
 }
 

@@ -3,12 +3,12 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "process_usage.hpp"
 #include "sensornet/dds/topics.hpp"
+#include "sensornet/io/atomic_file.hpp"
 #include "sensornet/recording/recording_writer.hpp"
 #include "sensornet/recording/topic_types.hpp"
 #include "sensornet/robot_node/robot_core.hpp"
@@ -29,7 +29,8 @@ std::string names(const std::vector<std::filesystem::path>& files) {
 RecordingRunResult run_recording(
     const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& out_dir,
     const RobotNodeOptions& options,
-    const std::function<void(double, const slam::FastSlamStats&)>& progress) {
+    const std::function<void(double, const slam::FastSlamStats&)>& progress,
+    const std::atomic<bool>* stop) {
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0 = cpu_seconds();
   recording::RecordingReader reader(inputs);
@@ -41,7 +42,8 @@ RecordingRunResult run_recording(
     play.topics.emplace_back(topics::kSensorMap.name);
   }
   std::filesystem::create_directories(out_dir);
-  recording::RecordingWriter writer(out_dir / "robot.mcap");
+  io::TemporaryPath mcap_file(out_dir / "robot.mcap");
+  recording::RecordingWriter writer(mcap_file.path());
   RobotCore core(options, "offline", 0.0);
 
   bool started = false;
@@ -54,8 +56,13 @@ RecordingRunResult run_recording(
     if (out.status) writer.write(topics::kStatus.name, *out.status, log_time);
   };
   uint64_t scans_seen = 0;
+  bool interrupted = false;
   const recording::PlaybackStats playback =
       reader.play(play, [&](const recording::RecordedMessage& m) {
+        if (stop != nullptr && stop->load()) {
+          interrupted = true;
+          return false;
+        }
         if (!started) t0 = m.log_time_ns;
         started = true;
         last = m.log_time_ns;
@@ -94,7 +101,8 @@ RecordingRunResult run_recording(
                     Time::from_nanoseconds(static_cast<int64_t>(last))),
         last);
   writer.close();
-  if (progress) progress(1.0, core.pipeline().stats());
+  mcap_file.commit();
+  if (progress && !interrupted) progress(1.0, core.pipeline().stats());
 
   write_slam_outputs(out_dir, core.pipeline(), options.live.robot_id);
 
@@ -107,6 +115,7 @@ RecordingRunResult run_recording(
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   r.cpu_time_s = cpu_seconds() - cpu0;
   r.peak_rss_mb = peak_rss_mb();
+  r.interrupted = interrupted;
 
   // No timings, no thread count and no directories: two runs over the same input give the
   // same bytes.
@@ -126,7 +135,8 @@ RecordingRunResult run_recording(
   j["scans_dropped"] = r.scans_dropped;
   j["odometry_out_of_order"] = r.odometry_out_of_order;
   j["published"] = r.published;
-  std::ofstream(out_dir / "stats.json") << j.dump(2) << '\n';
+  if (interrupted) j["interrupted"] = true;
+  io::write_file(out_dir / "stats.json", j.dump(2) + "\n");
   return r;
 }
 

@@ -10,6 +10,7 @@
 // wall clock, no timings, input files named without their directory; FastSLAM's particle
 // updates do not depend on the number of threads).
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -32,15 +33,21 @@ struct RecordingRunResult {
   double wall_time_s = 0.0;
   double cpu_time_s = 0.0;
   double peak_rss_mb = 0.0;
+  bool interrupted = false;  // *stop was set before the recordings' end
 };
 
-// Writes out_dir/trajectory.txt, map.pgm + map.yaml, map.png, stats.json and robot.mcap.
-// `progress(fraction of the recording's span, stats)` is called now and then. Throws
+// Writes out_dir/trajectory.txt, map.pgm + map.yaml, map.png, stats.json and robot.mcap,
+// each whole or not at all (robot.mcap under a temporary name until it is closed; see
+// sensornet/io/atomic_file.hpp). `progress(fraction of the recording's span, stats)` is
+// called now and then. When *stop turns true the run ends after the message at hand, as if
+// the recordings ended there (stats.json then says "interrupted": true). Throws
 // mcap::Error (naming the file and the offset) for a damaged input, std::runtime_error
-// when the inputs hold no scan of the robot. Undecodable payloads are skipped and counted.
+// when the inputs hold no scan of the robot, io::FileError naming an output that cannot be
+// written. Undecodable payloads are skipped and counted.
 RecordingRunResult run_recording(
     const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& out_dir,
     const RobotNodeOptions& options,
-    const std::function<void(double, const slam::FastSlamStats&)>& progress = {});
+    const std::function<void(double, const slam::FastSlamStats&)>& progress = {},
+    const std::atomic<bool>* stop = nullptr);
 
 }  // namespace sensornet::robot_node

@@ -1,10 +1,10 @@
 #include "slam_outputs.hpp"
 
 #include <fmt/format.h>
-#include <fstream>
 
-#include <stdexcept>
+#include <string>
 
+#include "sensornet/io/atomic_file.hpp"
 #include "sensornet/mapping/map_io.hpp"
 #include "sensornet/mapping/map_render.hpp"
 #include "sensornet/pose_graph/g2o_file.hpp"
@@ -14,15 +14,14 @@ namespace sensornet::robot_node {
 namespace {
 
 void write_trajectory(const std::filesystem::path& file, const std::vector<TimedPose2D>& path) {
-  std::ofstream traj(file);
+  std::string text;
   // Stamps to the microsecond whatever their size (Unix times need 16 digits), poses to
   // 0.1 um and 1 urad.
   for (const auto& p : path) {
-    traj << fmt::format("{:.6f} {:.7f} {:.7f} {:.7f}\n", p.stamp.seconds(), p.pose.x, p.pose.y,
+    text += fmt::format("{:.6f} {:.7f} {:.7f} {:.7f}\n", p.stamp.seconds(), p.pose.x, p.pose.y,
                         p.pose.theta);
   }
-  traj.close();
-  if (!traj) throw std::runtime_error("cannot write " + file.string());
+  io::write_file(file, text);
 }
 
 }  // namespace
@@ -36,11 +35,8 @@ void write_slam_outputs(const std::filesystem::path& out_dir, const SlamPipeline
   }
   if (const backend::SubmapBackend* back = slam.back_end()) {
     // The back end's pose graph, for g2o's tools and for joining it with the sensors.
-    const std::filesystem::path file = out_dir / "graph.g2o";
-    std::ofstream g2o(file);
-    pose_graph::write_g2o(back->graph(), g2o);
-    g2o.close();
-    if (!g2o) throw std::runtime_error("cannot write " + file.string());
+    io::write_file(out_dir / "graph.g2o",
+                   [&](std::ostream& out) { pose_graph::write_g2o(back->graph(), out); });
   }
   OccupancyGrid map = slam.map();
   map.map_id = map_id;

@@ -39,6 +39,8 @@ int run_node(int argc, char** argv, const NodeSpec& spec) {
   CLI11_PARSE(cli, argc, argv);
 
   std::atomic<bool> stop{false};
+  shutdown.on_request([&] { stop = true; });
+  if (shutdown.requested()) stop = true;  // a signal that came before the callback was there
   NodeContext context{stop, shutdown};
   const auto fail = [&](const char* what) {
     if (context.progress_line_open) std::fprintf(stderr, "\n");
@@ -47,7 +49,6 @@ int run_node(int argc, char** argv, const NodeSpec& spec) {
   try {
     const NodeLogging logging = spec.load(config_file);
     setup_logging(logging.name, log_level.empty() ? logging.level : log_level);
-    shutdown.on_request([&] { stop = true; });
     return spec.run(context);
   } catch (const NodeExit& e) {
     fail(e.what());

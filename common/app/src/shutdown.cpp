@@ -25,7 +25,7 @@ Shutdown::Shutdown() {
       int sig = 0;
       if (sigwait(&set, &sig) != 0) continue;
       if (sig == SIGUSR2) return;
-      notify();
+      notify(sig);
     }
   });
 }
@@ -39,10 +39,24 @@ void Shutdown::on_request(std::function<void()> callback) {
   callbacks_.push_back(std::move(callback));
 }
 
-void Shutdown::request() { notify(); }
+void Shutdown::request() { notify(0); }
 
-void Shutdown::notify() {
+int Shutdown::exit_code() const {
+  const int sig = signal_.load();
+  return sig > 0 ? 128 + sig : 1;
+}
+
+const char* Shutdown::signal_name() const {
+  switch (signal_.load()) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    default: return "a request";
+  }
+}
+
+void Shutdown::notify(int sig) {
   if (requested_.exchange(true)) return;
+  signal_ = sig;
   for (const auto& cb : callbacks_) cb();
 }
 

@@ -3,7 +3,10 @@
 // --config, --log-level and the node's own options), loading the config, logging, and
 // the exit codes:
 //   0  done;  2  a bad config or command line (ConfigError, or NodeExit{2, ...});
-//   1  anything else that went wrong (logged as critical);  CLI11's own on a parse error.
+//   1  anything else that went wrong (logged as critical), an output file that cannot be
+//      written among them;  CLI11's own on a parse error;
+//   130 / 143  an offline run stopped by SIGINT / SIGTERM (Shutdown::exit_code(): run
+//      returns it after writing what it has); a live node stopped by them returns 0.
 //
 //   int main(int argc, char** argv) {
 //     app::NodeSpec spec{.name = "sensor_node", .description = "...", ...};
