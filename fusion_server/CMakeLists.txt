@@ -14,6 +14,6 @@ sensornet_warnings(sensornet_fusion_server)
 # The binary (node/): a thin DDS shell (fusion_node) and the run over recordings.
 add_executable(fusion_server node/main.cpp node/fusion_node.cpp node/recording_run.cpp)
 target_link_libraries(fusion_server PRIVATE sensornet_fusion_server sensornet_dds
-  sensornet_recording sensornet_app CLI11::CLI11)
+  sensornet_recording sensornet_io sensornet_app CLI11::CLI11)
 sensornet_warnings(fusion_server)
 install(TARGETS fusion_server RUNTIME DESTINATION bin)

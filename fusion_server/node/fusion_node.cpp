@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <stdexcept>
 #include <string>
 
 #include "sensornet/app/dds_cli.hpp"
@@ -66,6 +67,11 @@ void FusionNode::run(const std::atomic<bool>& stop) {
   for (const auto& [id, r] : sensors) locked += r.state == RegistrationState::kLocked;
   spdlog::info("fusion_server: stopped; {} of {} sensors locked, {} registrations", locked,
                sensors.size(), driver_.core().registrations());
+  // The periodic saves log their failures and go on; the last one is what a restart resumes
+  // from, so its failure is the exit code's (1) too.
+  if (!driver_.save_error().empty()) {
+    throw std::runtime_error("the final save failed: " + driver_.save_error());
+  }
 }
 
 }  // namespace sensornet::fusion_server

@@ -3,6 +3,9 @@
 //   fusion_server --config FILE [--state-dir DIR] [--out DIR] [--dds VENDOR] [--domain N]
 //   fusion_server --input REC.mcap [--input MORE.mcap ...] --out DIR [--config FILE]
 //                 [--state-dir DIR]   (the live node's logic over recordings, on log time)
+// Exit codes: 0 done (the live node: also when stopped by SIGINT/SIGTERM); 1 a failure, an
+// output that could not be written among them; 2 a bad config or command line; 130/143 an
+// offline run stopped by SIGINT/SIGTERM, after writing the outputs of what it had read.
 
 #include <spdlog/spdlog.h>
 
@@ -31,7 +34,11 @@ int main(int argc, char** argv) {
   app::NodeSpec spec{
       .name = "fusion_server",
       .description =
-          "sensornet fusion_server: sensor poses from the robot's map, and the global map",
+          "sensornet fusion_server: sensor poses from the robot's map, and the global map\n"
+          "Exit codes: 0 done; 1 a failure (an output that cannot be written among them, named "
+          "with the reason); 2 a bad config or command line; 130/143 a run over recordings "
+          "stopped by SIGINT/SIGTERM, after writing the outputs of the messages so far (the "
+          "live node exits 0 on them)",
       .config_help = "YAML configuration (see deploy/config/fusion.yaml)",
       .config_required = false,
       .log_level_help = "trace, debug, info, warn, error",
@@ -76,9 +83,14 @@ int main(int argc, char** argv) {
         context.progress_line_open = true;
         std::fprintf(stderr, "\r%5.1f %%  %s   ", 100.0 * f, line.c_str());
       };
-      const auto r = fusion_server::run_recording(inputs, options, progress);
+      const auto r = fusion_server::run_recording(inputs, options, progress, &context.stop);
       if (context.progress_line_open) std::fprintf(stderr, "\n");
       context.progress_line_open = false;
+      if (r.interrupted) {
+        spdlog::warn("interrupted by {}: wrote the outputs of the first {} messages to {}",
+                     context.shutdown.signal_name(), r.playback.messages, out.string());
+        return context.shutdown.exit_code();
+      }
       spdlog::info(
           "{} messages ({} undecodable, {} rejected); {} of {} sensors locked, {} "
           "registrations; {:.2f} s wall; wrote {}",

@@ -5,11 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <stdexcept>
 
 #include "sensornet/dds/topics.hpp"
 #include "sensornet/fusion_server/fusion_driver.hpp"
+#include "sensornet/io/atomic_file.hpp"
 #include "sensornet/recording/recording_writer.hpp"
 #include "sensornet/recording/topic_types.hpp"
 
@@ -44,7 +44,8 @@ std::string estimates_csv(const fusion::FusionCore& core) {
 
 RecordingRunResult run_recording(const std::vector<std::filesystem::path>& inputs,
                                  const FusionServerOptions& options,
-                                 const std::function<void(double, const std::string&)>& progress) {
+                                 const std::function<void(double, const std::string&)>& progress,
+                                 const std::atomic<bool>* stop) {
   const auto wall0 = std::chrono::steady_clock::now();
   const std::filesystem::path& out_dir = options.server.output_dir;
   recording::RecordingReader reader(inputs);
@@ -55,7 +56,8 @@ RecordingRunResult run_recording(const std::vector<std::filesystem::path>& input
         topics::kStatus.name, topics::kRobotMap.name})
     play.topics.emplace_back(t);
   std::filesystem::create_directories(out_dir);
-  recording::RecordingWriter writer(out_dir / "fusion.mcap");
+  io::TemporaryPath mcap_file(out_dir / "fusion.mcap");
+  recording::RecordingWriter writer(mcap_file.path());
   // A run over a recording starts from nothing: a state left by an earlier run would make
   // the same input give other outputs.
   FusionDriver driver(options, {.vendor = "offline", .resume = false, .save_periodically = false},
@@ -71,8 +73,13 @@ RecordingRunResult run_recording(const std::vector<std::filesystem::path>& input
   uint64_t t0 = 0, last = 0;
   const double span = static_cast<double>(reader.end_time_ns() - reader.start_time_ns());
   double next_progress = 0.0;
+  bool interrupted = false;
   const recording::PlaybackStats playback =
       reader.play(play, [&](const recording::RecordedMessage& m) {
+        if (stop != nullptr && stop->load()) {
+          interrupted = true;
+          return false;
+        }
         if (!started) t0 = m.log_time_ns;
         started = true;
         last = m.log_time_ns;
@@ -119,11 +126,10 @@ RecordingRunResult run_recording(const std::vector<std::filesystem::path>& input
                       Time::from_nanoseconds(static_cast<int64_t>(last))),
         last);
   writer.close();
+  mcap_file.commit();
+  // The final save (state, global map files): its error is the run's.
   if (!driver.save_error().empty()) throw std::runtime_error(driver.save_error());
-  std::ofstream csv(out_dir / "estimates.csv");
-  csv << estimates_csv(driver.core());
-  if (!csv.flush())
-    throw std::runtime_error((out_dir / "estimates.csv").string() + ": cannot write");
+  io::write_file(out_dir / "estimates.csv", estimates_csv(driver.core()));
 
   RecordingRunResult r;
   r.playback = playback;
@@ -134,6 +140,7 @@ RecordingRunResult run_recording(const std::vector<std::filesystem::path>& input
   r.rejected_inputs = driver.rejected_inputs();
   r.published = writer.counts();
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.interrupted = interrupted;
   return r;
 }
 

@@ -10,6 +10,7 @@
 // Same input, same bytes: no output depends on the wall clock or on threads (the global
 // search's partitions are fixed, not per thread).
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -30,16 +31,21 @@ struct RecordingRunResult {
   uint64_t rejected_inputs = 0;
   std::map<std::string, uint64_t> published;  // topic -> messages written to fusion.mcap
   double wall_time_s = 0.0;
+  bool interrupted = false;  // *stop was set before the recordings' end
 };
 
 // Writes options.server.output_dir (global.pgm/.yaml/.png, estimates.csv, fusion.mcap) and
-// the state in options.server.state_dir; neither is read first (no resuming). `progress`
-// (fraction of the recordings' span, one-line status) is called now and then. Throws
-// mcap::Error naming the file and the offset for a damaged input; undecodable payloads are
-// skipped and counted.
+// the state in options.server.state_dir; neither is read first (no resuming). Each output
+// is written whole or not at all (fusion.mcap under a temporary name until it is closed;
+// sensornet/io/atomic_file.hpp). `progress` (fraction of the recordings' span, one-line
+// status) is called now and then. When *stop turns true the run ends after the message at
+// hand, as if the recordings ended there. Throws mcap::Error naming the file and the offset
+// for a damaged input, std::runtime_error naming an output that could not be written;
+// undecodable payloads are skipped and counted.
 RecordingRunResult run_recording(
     const std::vector<std::filesystem::path>& inputs, const FusionServerOptions& options,
-    const std::function<void(double, const std::string&)>& progress = {});
+    const std::function<void(double, const std::string&)>& progress = {},
+    const std::atomic<bool>* stop = nullptr);
 
 // estimates.csv: sensor_id,state,x,y,theta,fit_score,overlap, one row per known sensor in id
 // order, numbers as %.17g (exact: bit-identity is checkable from the text); x, y, theta empty

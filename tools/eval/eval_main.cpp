@@ -9,14 +9,14 @@
 // (data/benchmark/*.relations): relations used and skipped, mean ± sample std of the
 // absolute and squared translational and rotational errors, min, max; --errors writes every
 // relation's errors with the poses taken for it; --plot draws where along the path they are.
-// Exit 0 on success, 2 on bad input (the message names the file and line), 1 otherwise.
+// Exit 0 on success, 2 on bad input (the message names the file and line), 1 otherwise (an
+// output that cannot be written among them; outputs are written whole or not at all).
 
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -28,6 +28,7 @@
 #include "sensornet/eval/relations.hpp"
 #include "sensornet/eval/relations_plot.hpp"
 #include "sensornet/eval/trajectory.hpp"
+#include "sensornet/io/atomic_file.hpp"
 #include "sensornet/version.hpp"
 
 namespace {
@@ -42,10 +43,7 @@ void write_json(const nlohmann::json& j, const std::string& json) {
     std::fputs(text.c_str(), stdout);
     return;
   }
-  std::ofstream out(json);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error("cannot write " + json);
+  sensornet::io::write_file(json, text);
   spdlog::info("wrote {}", json);
 }
 
@@ -74,18 +72,16 @@ struct RelationsBounds {
 void write_errors(const sensornet::eval::RelationsEvaluation& evaluation,
                   const sensornet::eval::Trajectory& trajectory,
                   const sensornet::eval::Relations& relations, const std::string& file) {
-  std::ofstream out(file);
-  if (!out) throw std::runtime_error(file + ": cannot open for writing");
-  out << "# t1 t2 trans_m rot_deg x1 y1 x2 y2 (sensornet-eval relations)\n";
-  for (const auto& e : evaluation.errors) {
-    const auto& r = relations.relations[e.relation];
-    const auto& a = trajectory.poses[e.pose1];
-    const auto& b = trajectory.poses[e.pose2];
-    out << fmt::format("{:.6f} {:.6f} {:.5f} {:.4f} {:.4f} {:.4f} {:.4f} {:.4f}\n", r.t1, r.t2,
-                       e.trans, e.rot * 180.0 / M_PI, a.x, a.y, b.x, b.y);
-  }
-  out.close();
-  if (!out) throw std::runtime_error(file + ": write failed");
+  sensornet::io::write_file(file, [&](std::ostream& out) {
+    out << "# t1 t2 trans_m rot_deg x1 y1 x2 y2 (sensornet-eval relations)\n";
+    for (const auto& e : evaluation.errors) {
+      const auto& r = relations.relations[e.relation];
+      const auto& a = trajectory.poses[e.pose1];
+      const auto& b = trajectory.poses[e.pose2];
+      out << fmt::format("{:.6f} {:.6f} {:.5f} {:.4f} {:.4f} {:.4f} {:.4f} {:.4f}\n", r.t1, r.t2,
+                         e.trans, e.rot * 180.0 / M_PI, a.x, a.y, b.x, b.y);
+    }
+  });
 }
 
 int run_relations(const std::string& traj_file, const std::string& relations_file,

@@ -15,11 +15,11 @@ add_library(sensornet_scenario STATIC src/scenario_runner.cpp src/scenario_recor
 target_include_directories(sensornet_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sensornet_scenario
   PUBLIC sensornet_scenario_spec sensornet_fusion
-  PRIVATE sensornet_slam sensornet_robot_node sensornet_sensor_node sensornet_eval sensornet_mapio sensornet_recording
+  PRIVATE sensornet_slam sensornet_robot_node sensornet_sensor_node sensornet_eval sensornet_mapio sensornet_recording sensornet_io
           nlohmann_json::nlohmann_json)
 sensornet_warnings(sensornet_scenario)
 
 add_executable(sensornet-scenario scenario_main.cpp)
-target_link_libraries(sensornet-scenario PRIVATE sensornet_scenario sensornet_config sensornet_app CLI11::CLI11)
+target_link_libraries(sensornet-scenario PRIVATE sensornet_scenario sensornet_config sensornet_app sensornet_io CLI11::CLI11)
 sensornet_warnings(sensornet-scenario)
 install(TARGETS sensornet-scenario RUNTIME DESTINATION bin)

@@ -4,17 +4,22 @@
 //   sensornet-scenario FILE.yaml --generate NEW.yaml [--sensors N] [--seed S] [--jamb-share F]
 // The second writes a new scenario on FILE's world and robot path with N sensors placed as
 // a person would mount them (sensor_placement.hpp) and checks that it loads.
+// Exit codes: 0 done; 1 a failure (an output that cannot be written among them); 2 a bad
+// scenario; 130/143 stopped by SIGINT/SIGTERM, after writing the outputs of the simulated
+// time so far.
 
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <cstdio>
-#include <fstream>
 #include <functional>
 #include <optional>
 
 #include "sensornet/app/logging.hpp"
+#include "sensornet/app/shutdown.hpp"
 #include "sensornet/config/config_node.hpp"
+#include "sensornet/io/atomic_file.hpp"
 #include "sensornet/scenario/scenario_runner.hpp"
 #include "sensornet/scenario/sensor_placement.hpp"
 #include "sensornet/version.hpp"
@@ -24,11 +29,10 @@ namespace {
 using namespace sensornet;
 
 // Exit codes: 2 for a bad scenario (the message names the file and key), 1 for any other
-// failure.
-int exit_code_of(const std::function<void()>& body) {
+// failure, body's own otherwise.
+int exit_code_of(const std::function<int()>& body) {
   try {
-    body();
-    return 0;
+    return body();
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "sensornet-scenario: %s\n", e.what());
     return 2;
@@ -48,17 +52,7 @@ void generate_scenario(const scenario::ScenarioSpec& spec, const std::filesystem
   // What is written must load and pass the same checks as a hand-written file; it is
   // written only then, whole (a temporary renamed into place).
   scenario::validate_scenario(scenario::parse_scenario(text, generate.string(), dir), *world);
-  const std::filesystem::path partial = generate.string() + ".partial";
-  {
-    std::ofstream f(partial);
-    f << text;
-    f.close();
-    if (!f) {
-      std::filesystem::remove(partial);
-      throw std::runtime_error(generate.string() + ": cannot write");
-    }
-  }
-  std::filesystem::rename(partial, generate);
+  io::write_file(generate, text);
   for (const auto& s : placed) {
     std::printf("%-14s %8.3f %8.3f %7.3f  %-6s %4.1f m from the path, %3.0f %% returns\n",
                 s.spec.id.c_str(), s.spec.pose.x, s.spec.pose.y, s.spec.pose.theta, s.kind.c_str(),
@@ -74,9 +68,12 @@ struct RunArgs {
   bool quiet = false;
 };
 
-void run(const scenario::ScenarioSpec& spec, const RunArgs& args) {
+// The exit code: 0, or the signal's (app::Shutdown::exit_code()) when one cut the run short.
+int run(const scenario::ScenarioSpec& spec, const RunArgs& args, const app::Shutdown& shutdown,
+        const std::atomic<bool>& stop) {
   scenario::RunnerOptions options;
   options.record = args.record;
+  options.stop = &stop;
   if (!args.quiet) {
     options.progress = [](double f, const std::string& line) {
       std::fprintf(stderr, "\r%5.1f %%  %s   ", 100.0 * f, line.c_str());
@@ -119,13 +116,21 @@ void run(const scenario::ScenarioSpec& spec, const RunArgs& args) {
     std::printf("recorded %llu messages to %s\n",
                 static_cast<unsigned long long>(r.recorded_messages), args.record.string().c_str());
   }
+  if (!r.interrupted) return 0;
+  spdlog::warn("interrupted by {}: wrote the outputs of the first {:.1f} simulated s to {}",
+               shutdown.signal_name(), r.simulated_s, args.out.string());
+  return shutdown.exit_code();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace sensornet;
-  CLI::App cli{"sensornet-scenario: run a scenario (deploy/scenarios/*.yaml) in one process"};
+  CLI::App cli{
+      "sensornet-scenario: run a scenario (deploy/scenarios/*.yaml) in one process\n"
+      "Exit codes: 0 done; 1 a failure (an output that cannot be written among them, named "
+      "with the reason); 2 a bad scenario; 130/143 stopped by SIGINT/SIGTERM, after writing "
+      "the outputs of the simulated time so far"};
   cli.set_version_flag("--version", std::string("sensornet ") + kVersion);
   std::filesystem::path file;
   std::filesystem::path out = "scenario_out";
@@ -176,17 +181,28 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   CLI11_PARSE(cli, argc, argv);
+  // A run stops on SIGINT/SIGTERM between steps and writes what it has; --generate has
+  // nothing to keep and dies on them as usual. Before any thread starts (app/shutdown.hpp).
+  std::optional<app::Shutdown> shutdown;
+  std::atomic<bool> stop{false};
+  if (generate.empty()) {
+    shutdown.emplace();
+    shutdown->on_request([&] { stop = true; });
+  }
   app::setup_logging("sensornet-scenario", log_level);
 
   return exit_code_of([&] {
     scenario::ScenarioSpec spec = scenario::load_scenario(
         file, generate.empty() ? scenario::SensorList::kRequired : scenario::SensorList::kOptional);
-    if (!generate.empty()) return generate_scenario(spec, generate, placement);
+    if (!generate.empty()) {
+      generate_scenario(spec, generate, placement);
+      return 0;
+    }
     if (end_time) spec.run.end_time_s = *end_time;
     if (against_world) spec.run.register_against_world = true;
     if (robot_backend || joint_graph || no_loop_closure) spec.run.robot_backend = true;
     if (joint_graph) spec.run.joint_graph = true;
     if (no_loop_closure) spec.run.robot_loop_closure = false;
-    run(spec, {out, record, quiet});
+    return run(spec, {out, record, quiet}, *shutdown, stop);
   });
 }

@@ -35,8 +35,10 @@ std::pair<fs::path, int> create_temporary(const fs::path& target) {
   static std::atomic<unsigned> counter{0};
   for (int attempt = 0; attempt < 100; ++attempt) {
     fs::path candidate = target;
-    candidate +=
-        std::string(kTag) + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
+    // The target's extension last again: writers that add theirs to a name without it
+    // (the MCAP writer) keep the name given.
+    candidate += std::string(kTag) + std::to_string(::getpid()) + "." +
+                 std::to_string(counter.fetch_add(1)) + target.extension().string();
     const int fd = ::open(candidate.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd >= 0) return {candidate, fd};
     if (errno != EEXIST) throw FileError(target, "cannot create a temporary beside it", errno);
@@ -64,7 +66,23 @@ FileError::FileError(const fs::path& file, const std::string& what, int error)
     : std::runtime_error(describe(file, what, error)), file_(file), error_(error) {}
 
 AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
-  std::tie(temporary_, fd_) = create_temporary(target_);
+  std::error_code ec;
+  const fs::file_status st = fs::status(target_, ec);
+  if (fs::exists(st) && !fs::is_regular_file(st)) {
+    // A device or a pipe (/dev/stdout, /dev/null, a FIFO): nothing to replace, and a rename
+    // would put a file in its place. Written straight to, every write still checked.
+    fd_ = ::open(target_.c_str(), O_WRONLY | O_CLOEXEC);
+    if (fd_ < 0) throw FileError(target_, "cannot open for writing", errno);
+    return;
+  }
+  // Through a symbolic link: the file it names is replaced, the link stays.
+  real_ = target_;
+  if (fs::is_symlink(fs::symlink_status(target_, ec))) {
+    std::error_code unresolved;
+    fs::path resolved = fs::weakly_canonical(target_, unresolved);
+    if (!unresolved) real_ = std::move(resolved);
+  }
+  std::tie(temporary_, fd_) = create_temporary(real_);
 }
 
 AtomicFile::~AtomicFile() { discard(); }
@@ -97,13 +115,17 @@ void AtomicFile::write(std::string_view bytes) {
 
 void AtomicFile::commit() {
   if (fd_ < 0) throw FileError(target_, "commit after commit or failure", 0);
+  if (temporary_.empty()) {  // a device or a pipe
+    if (::close(std::exchange(fd_, -1)) != 0) throw FileError(target_, "cannot write", errno);
+    return;
+  }
   // Without the fsync a crash after the rename can leave the new name on an empty file.
   if (::fsync(fd_) != 0) fail("cannot write (fsync)", errno);
   const int fd = std::exchange(fd_, -1);
   if (::close(fd) != 0) fail("cannot write (close)", errno);
-  if (::rename(temporary_.c_str(), target_.c_str()) != 0) fail("cannot rename into place", errno);
+  if (::rename(temporary_.c_str(), real_.c_str()) != 0) fail("cannot rename into place", errno);
   temporary_.clear();
-  sync_directory_of(target_);
+  sync_directory_of(real_);
 }
 
 TemporaryPath::TemporaryPath(fs::path target) : target_(std::move(target)) {
@@ -149,7 +171,11 @@ void write_file(const fs::path& file, const std::function<void(std::ostream&)>& 
 bool is_temporary(std::string_view name) {
   const auto at = name.rfind(kTag);
   if (at == std::string_view::npos || at == 0) return false;
-  std::string_view rest = name.substr(at + kTag.size());  // "<pid>.<n>"
+  const std::string_view target = name.substr(0, at);
+  std::string_view rest = name.substr(at + kTag.size());  // "<pid>.<n><target's extension>"
+  const std::string extension = fs::path(target).extension().string();
+  if (rest.size() < extension.size() || !rest.ends_with(extension)) return false;
+  rest.remove_suffix(extension.size());
   const auto dot = rest.find('.');
   if (dot == std::string_view::npos || dot == 0 || dot + 1 == rest.size()) return false;
   for (std::size_t i = 0; i < rest.size(); ++i) {

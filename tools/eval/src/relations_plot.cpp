@@ -7,9 +7,12 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
+
+#include "sensornet/io/atomic_file.hpp"
 
 namespace sensornet::eval {
 
@@ -102,9 +105,12 @@ void write_relations_plot(const Trajectory& trajectory, const RelationsEvaluatio
   text(fmt::format("{:g} m", mid), bar_x + bar_w / 2 - 15, bar_y + 22);
   text(fmt::format(">= {:g} m", options.error_high), bar_x + bar_w - 40, bar_y + 22);
   text(summary, m, std::min(m, 20));
-  if (!cv::imwrite(png.string(), image)) {
-    throw std::runtime_error(png.string() + ": cannot write the relations plot");
+  // Encoded in memory and written whole (sensornet/io/atomic_file.hpp).
+  std::vector<uint8_t> bytes;
+  if (!cv::imencode(".png", image, bytes)) {
+    throw std::runtime_error(png.string() + ": cannot encode the relations plot");
   }
+  io::write_file(png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace sensornet::eval

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
-#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <memory>
@@ -19,6 +18,7 @@
 #include "sensornet/fusion/map_joiner.hpp"
 #include "sensornet/fusion/map_outputs.hpp"
 #include "sensornet/geometry/pose2d.hpp"
+#include "sensornet/io/atomic_file.hpp"
 #include "sensornet/registration/global_search.hpp"
 #include "sensornet/registration/icp.hpp"
 #include "sensornet/robot_node/slam_pipeline.hpp"
@@ -185,6 +185,7 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
 
   ScenarioResult result;
   const double start = robot.start_time().seconds();
+  std::optional<io::TemporaryPath> record_file;
   std::optional<ScenarioRecorder> recorder;
   if (!options.record.empty()) {
     if (spec.run.max_wall_time_s) {
@@ -194,7 +195,8 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
     }
     std::vector<std::string> ids;
     for (const FixedSensor& f : sensors) ids.push_back(f.spec.id);
-    recorder.emplace(options.record, std::move(ids), start);
+    record_file.emplace(options.record);
+    recorder.emplace(record_file->path(), std::move(ids), start);
   }
   const double end =
       spec.run.end_time_s ? start + *spec.run.end_time_s : robot.end_time().seconds();
@@ -317,12 +319,17 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
       options.progress(robot.progress(), line.str());
     }
     if (spec.run.max_wall_time_s && since(wall_start) > *spec.run.max_wall_time_s) break;
+    if (options.stop != nullptr && options.stop->load()) {
+      result.interrupted = true;
+      break;
+    }
   }
   result.simulated_s = (last_odom ? last_odom->stamp.seconds() : start) - start;
   if (recorder) {
     std::vector<sensor_node::LocalMapper*> mappers;
     for (FixedSensor& f : sensors) mappers.push_back(&f.mapper);
     recorder->finish(start + result.simulated_s, mappers, robot);
+    record_file->commit();
     result.recorded_messages = recorder->messages();
   }
   // The final map: the back end's last optimisation, one last round, then the locked
@@ -399,10 +406,12 @@ nlohmann::json stats(std::vector<double> v) {
 nlohmann::json pose_json(const Pose2D& p) { return {p.x, p.y, p.theta}; }
 
 void write_trajectory(const std::filesystem::path& file, const std::vector<TimedPose2D>& path) {
-  std::ofstream traj(file);
-  traj << std::setprecision(9);
-  for (const TimedPose2D& p : path)
-    traj << p.stamp.seconds() << ' ' << p.pose.x << ' ' << p.pose.y << ' ' << p.pose.theta << '\n';
+  io::write_file(file, [&](std::ostream& traj) {
+    traj << std::setprecision(9);
+    for (const TimedPose2D& p : path)
+      traj << p.stamp.seconds() << ' ' << p.pose.x << ' ' << p.pose.y << ' ' << p.pose.theta
+           << '\n';
+  });
 }
 
 // The robot's path against the truth (one pose per scan in both, in the same order).
@@ -450,8 +459,7 @@ bool good_lock(double position_error, double heading_error) {
 void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec& spec,
                             const ScenarioResult& result) {
   std::filesystem::create_directories(dir);
-  {
-    std::ofstream csv(dir / "sensors.csv");
+  io::write_file(dir / "sensors.csv", [&](std::ostream& csv) {
     csv << "id,true_x,true_y,true_theta,est_x,est_y,est_theta,state,locked_after_s\n";
     csv << std::setprecision(9);
     for (const SensorOutcome& s : result.sensors) {
@@ -465,10 +473,9 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
       if (s.locked_after_s) csv << *s.locked_after_s;
       csv << '\n';
     }
-  }
+  });
   write_trajectory(dir / "trajectory.txt", result.trajectory);
-  {
-    std::ofstream log(dir / "registrations.jsonl");
+  io::write_file(dir / "registrations.jsonl", [&](std::ostream& log) {
     for (const AttemptRecord& a : result.attempts) {
       const fusion::RegistrationResult& r = a.result;
       auto error = [&](const Pose2D& p) {
@@ -499,7 +506,7 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
                  .dump()
           << '\n';
     }
-  }
+  });
   std::map<std::string, fusion::SensorRecord> drawn;
   for (const SensorOutcome& s : result.sensors) {
     if (!s.estimate) continue;
@@ -624,7 +631,8 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
                         {"solve_s", jo.solve_s},
                         {"solver_iterations", jo.solver_iterations}};
   }
-  std::ofstream(dir / "summary.json") << summary.dump(2) << '\n';
+  if (result.interrupted) summary["interrupted"] = true;
+  io::write_file(dir / "summary.json", summary.dump(2) + "\n");
 }
 
 }  // namespace sensornet::scenario

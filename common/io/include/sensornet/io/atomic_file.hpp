@@ -9,8 +9,10 @@
 //   io::write_file(dir / "stats.json", j.dump(2) + "\n");
 //   io::write_file(dir / "trajectory.txt", [&](std::ostream& out) { out << ...; });
 //
-// A process killed mid-write leaves the target untouched and at most a temporary named
-// "<target>.tmp.<pid>.<n>" behind (is_temporary() tells such names apart).
+// A process killed mid-write leaves the target untouched and at most a temporary behind,
+// named "<target>.tmp.<pid>.<n><target's extension>" (is_temporary() tells such names
+// apart). A target that is a symbolic link has the file it names replaced; one that is a
+// device or a pipe (/dev/stdout, /dev/null) is written straight to (nothing to replace).
 
 #include <filesystem>
 #include <functional>
@@ -56,7 +58,8 @@ class AtomicFile {
   void discard() noexcept;
 
   std::filesystem::path target_;
-  std::filesystem::path temporary_;
+  std::filesystem::path real_;       // the target, through a symbolic link
+  std::filesystem::path temporary_;  // empty for a device or a pipe (written straight to)
   int fd_ = -1;
 };
 

@@ -10,6 +10,7 @@
 // report motion as it passes, like the original system's moving-object detection; that
 // is one of fusion_server's registration triggers.
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -94,6 +95,7 @@ struct ScenarioResult {
   uint64_t motion_events = 0;
   uint64_t recorded_messages = 0;  // into RunnerOptions::record
   std::optional<JointOutcome> joint;
+  bool interrupted = false;  // RunnerOptions::stop ended the run before its end
 };
 
 struct RunnerOptions {
@@ -102,7 +104,11 @@ struct RunnerOptions {
   // When set: an MCAP recording of what the simulated robot and sensors would publish
   // (robot/odom, robot/scan, sensor/scan, sensor/local_map, sensor/motion, status) on the
   // simulated clock; the same scenario gives the same bytes (src/scenario_recorder.hpp).
+  // The recording is written under a temporary name and renamed into place when complete.
   std::filesystem::path record;
+  // When it turns true (a signal) the run ends after the step at hand, as if the scenario
+  // ended there: the last round, the results and the recording are those of the time so far.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 // Throws config::ConfigError for an invalid scenario (naming the sensor or key), and for a
@@ -111,7 +117,8 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
 
 // DIR/sensors.csv, DIR/global.{pgm,yaml,png}, DIR/trajectory.txt, DIR/summary.json,
 // DIR/registrations.jsonl (one line per attempt); with the joint graph also
-// DIR/joint_global.{pgm,yaml,png} and DIR/joint_trajectory.txt.
+// DIR/joint_global.{pgm,yaml,png} and DIR/joint_trajectory.txt. Each whole or not at all
+// (sensornet/io/atomic_file.hpp); throws naming a file that cannot be written.
 void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec& spec,
                             const ScenarioResult& result);
 
