@@ -7,21 +7,26 @@
 #include <unistd.h>
 
 #include <stdexcept>
+#include <string_view>
 
 extern char** environ;
 
 namespace sensornet::testing {
 
-ChildProcess::ChildProcess(const std::vector<std::string>& argv) {
+ChildProcess::ChildProcess(const std::vector<std::string>& argv, const ChildOptions& options) {
   int in[2];
   int out[2];
   if (::pipe2(in, O_CLOEXEC) != 0 || ::pipe2(out, O_CLOEXEC) != 0) {
     throw std::runtime_error("ChildProcess: pipe failed");
   }
+  if (options.pipe_bytes > 0 && ::fcntl(out[0], F_SETPIPE_SZ, options.pipe_bytes) < 0) {
+    throw std::runtime_error("ChildProcess: cannot set the pipe's size");
+  }
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, in[0], STDIN_FILENO);
   posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
+  if (options.stderr_to_stdout) posix_spawn_file_actions_adddup2(&actions, out[1], STDERR_FILENO);
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -65,8 +70,20 @@ std::string ChildProcess::read_all() {
   return out;
 }
 
-void ChildProcess::terminate() {
-  if (pid_ > 0) ::kill(pid_, SIGTERM);
+bool ChildProcess::read_until(std::string_view text, std::string& read) {
+  if (read.find(text) != std::string::npos) return true;
+  char c = 0;
+  while (::read(stdout_fd_, &c, 1) == 1) {
+    read.push_back(c);
+    if (std::string_view(read).ends_with(text)) return true;
+  }
+  return false;
+}
+
+void ChildProcess::terminate() { send_signal(SIGTERM); }
+
+void ChildProcess::send_signal(int sig) {
+  if (pid_ > 0) ::kill(pid_, sig);
 }
 
 int ChildProcess::wait() {

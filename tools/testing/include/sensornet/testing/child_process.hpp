@@ -5,13 +5,22 @@
 #include <sys/types.h>
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace sensornet::testing {
 
+struct ChildOptions {
+  bool stderr_to_stdout = false;  // the child's stderr into the same pipe as its stdout
+  // > 0: the stdout pipe holds about this many bytes (F_SETPIPE_SZ; at least a page). A
+  // child that writes more blocks until the parent reads: a test can hold a child at a
+  // point of its output without any timing.
+  int pipe_bytes = 0;
+};
+
 class ChildProcess {
  public:
-  explicit ChildProcess(const std::vector<std::string>& argv);
+  explicit ChildProcess(const std::vector<std::string>& argv, const ChildOptions& options = {});
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
@@ -22,10 +31,15 @@ class ChildProcess {
   std::string read_line();
   // Reads the child's stdout until it closes.
   std::string read_all();
+  // Reads the child's stdout until what was read contains `text` (true), or it closes
+  // (false). `read` gets what was read.
+  bool read_until(std::string_view text, std::string& read);
   // Waits for the child to end; its exit code, or 128 + signal.
   int wait();
   // Sends SIGTERM (a clean stop request) to the child.
   void terminate();
+  // Sends `sig` to the child.
+  void send_signal(int sig);
 
  private:
   pid_t pid_ = -1;
