@@ -95,3 +95,15 @@ set_tests_properties(robot_node.backend_front_end_switch PROPERTIES TIMEOUT 300)
 sensornet_test(robot_node_options_test options_test.cpp)
 target_link_libraries(robot_node_options_test PRIVATE sensornet_robot_node)
 target_compile_definitions(robot_node_options_test PRIVATE SENSORNET_CONFIG_DIR="${PROJECT_SOURCE_DIR}/deploy/config")
+
+# Outputs of runs that do not end well (issue 17): a full disk at the final save (the
+# full-disk shim preloaded), SIGTERM and SIGINT in the middle of a long log.
+sensornet_test(robot_node_outputs_test robot_node_outputs_test.cpp)
+target_link_libraries(robot_node_outputs_test PRIVATE sensornet_io sensornet_mapio
+  nlohmann_json::nlohmann_json)
+target_compile_definitions(robot_node_outputs_test PRIVATE
+  SENSORNET_ROBOT_NODE="$<TARGET_FILE:robot_node>"
+  SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}"
+  SENSORNET_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/outputs_test"
+  SENSORNET_FULL_DISK="$<TARGET_FILE:sensornet_full_disk>")
+add_dependencies(robot_node_outputs_test robot_node sensornet_full_disk)
