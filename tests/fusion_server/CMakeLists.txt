@@ -38,3 +38,16 @@ add_dependencies(fusion_server_offline_test fusion_server sensornet_no_network)
 
 sensornet_test(fusion_driver_test fusion_driver_test.cpp)
 target_link_libraries(fusion_driver_test PRIVATE sensornet_fusion_server)
+
+# fusion_server over recordings stopped by SIGTERM mid-run: exit 143 and complete outputs
+# (issue 17). Makes its own input (sensornet-scenario --record, robot_node --input).
+sensornet_test(fusion_server_outputs_test fusion_server_outputs_test.cpp)
+target_link_libraries(fusion_server_outputs_test PRIVATE sensornet_io sensornet_mapping
+  sensornet_recording)
+target_compile_definitions(fusion_server_outputs_test PRIVATE
+  SENSORNET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios"
+  SENSORNET_SCENARIO_BIN="$<TARGET_FILE:sensornet-scenario>"
+  SENSORNET_ROBOT_NODE="$<TARGET_FILE:robot_node>"
+  SENSORNET_FUSION_SERVER="$<TARGET_FILE:fusion_server>"
+  SENSORNET_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/outputs_test")
+add_dependencies(fusion_server_outputs_test fusion_server robot_node sensornet-scenario)

@@ -5,10 +5,10 @@
 // is complete: the path and the map of the scans so far, stats.json saying so, exit code
 // 143 / 130.
 //
-// No timing: the run is held by its own output. The test reads its stderr up to the first
-// progress line and then stops reading; the pipe holds one page, so the run can get only a
-// few hundred scans further (one progress line per 25 scans) before it waits, far from the
-// end of the log, when the signal comes.
+// No timing: the run is held by its own output (interrupted_run.hpp). The test reads its
+// stderr up to the first progress line and then stops reading; the pipe holds one page, so
+// the run can get only a few hundred scans further (one progress line per 25 scans) before
+// it waits, far from the end of the log, when the signal comes.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -20,11 +20,11 @@
 #include <string>
 #include <vector>
 
+#include "interrupted_run.hpp"
 #include "offline_files.hpp"
 #include "sensornet/io/atomic_file.hpp"
 #include "sensornet/mapping/map_io.hpp"
 #include "sensornet/mapping/map_png.hpp"
-#include "sensornet/testing/child_process.hpp"
 
 namespace sensornet {
 namespace {
@@ -91,25 +91,14 @@ TEST(RobotNodeOutputs, AFailingFinalSaveExitsNonZeroNamingTheFileAndKeepsTheOldF
   }
 }
 
-struct Interrupted {
-  int exit_code = -1;
-  std::string output;  // stderr and stdout
-};
-
-Interrupted interrupt(const fs::path& out, int sig, const std::vector<std::string>& extra = {}) {
+testing::InterruptedRun interrupt(const fs::path& out, int sig,
+                                  const std::vector<std::string>& extra = {}) {
   std::vector<std::string> argv = {kRobotNode, "--carmen",    kLongLog.string(),
                                    "--out",    out.string(),  "--particles",
                                    "5",        "--log-level", "info"};
   argv.insert(argv.end(), extra.begin(), extra.end());
-  testing::ChildProcess child(argv, {.stderr_to_stdout = true, .pipe_bytes = 4096});
-  Interrupted r;
-  if (!child.read_until("%  scans ", r.output)) {
-    ADD_FAILURE() << "no progress line: " << r.output;
-    return r;
-  }
-  child.send_signal(sig);
-  r.output += child.read_all();
-  r.exit_code = child.wait();
+  testing::InterruptedRun r = testing::interrupt_at(argv, "%  scans ", sig);
+  EXPECT_TRUE(r.reached) << "no progress line: " << r.output;
   return r;
 }
 
@@ -149,7 +138,7 @@ void check_interrupted_outputs(const fs::path& out, const std::string& output) {
 
 TEST(RobotNodeOutputs, SigtermStopsARunWhichWritesWhatItHasAndExits143) {
   const fs::path out = scratch("sigterm") / "out";
-  const Interrupted r = interrupt(out, SIGTERM);
+  const testing::InterruptedRun r = interrupt(out, SIGTERM);
   EXPECT_EQ(r.exit_code, 143) << r.output;
   EXPECT_NE(r.output.find("interrupted by SIGTERM"), std::string::npos) << r.output;
   EXPECT_EQ(testing::files_under(out), (std::vector<std::string>{"map.pgm", "map.png", "map.yaml",
@@ -160,7 +149,7 @@ TEST(RobotNodeOutputs, SigtermStopsARunWhichWritesWhatItHasAndExits143) {
 TEST(RobotNodeOutputs, SigintStopsARunWithTheBackEndWhichWritesWhatItHasAndExits130) {
   // With the back end: its final solve runs over the graph so far, and graph.g2o is written.
   const fs::path out = scratch("sigint") / "out";
-  const Interrupted r = interrupt(out, SIGINT, {"--backend", "on"});
+  const testing::InterruptedRun r = interrupt(out, SIGINT, {"--backend", "on"});
   EXPECT_EQ(r.exit_code, 130) << r.output;
   EXPECT_NE(r.output.find("interrupted by SIGINT"), std::string::npos) << r.output;
   EXPECT_EQ(testing::files_under(out),

@@ -64,3 +64,14 @@ add_test(NAME scenario.record_rooms_loop
   COMMAND sh -c "rm -rf '${SENSORNET_OFFLINE_DIR}' && mkdir -p '${SENSORNET_OFFLINE_DIR}' && for f in rooms rooms_again; do '$<TARGET_FILE:sensornet-scenario>' '${PROJECT_SOURCE_DIR}/deploy/scenarios/rooms-loop.yaml' --quiet --out '${SENSORNET_OFFLINE_DIR}/scenario_'$f --record '${SENSORNET_OFFLINE_DIR}/'$f.mcap > /dev/null || exit 1; done && cmp '${SENSORNET_OFFLINE_DIR}/rooms.mcap' '${SENSORNET_OFFLINE_DIR}/rooms_again.mcap'")
 set_tests_properties(scenario.record_rooms_loop PROPERTIES FIXTURES_SETUP offline_recording
   TIMEOUT 300)
+
+# sensornet-scenario stopped by SIGINT mid-run: exit 130 and complete outputs (issue 17).
+find_package(nlohmann_json REQUIRED)
+sensornet_test(scenario_outputs_test scenario_outputs_test.cpp)
+target_link_libraries(scenario_outputs_test PRIVATE sensornet_io sensornet_mapping
+  sensornet_recording nlohmann_json::nlohmann_json)
+target_compile_definitions(scenario_outputs_test PRIVATE
+  SENSORNET_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios"
+  SENSORNET_SCENARIO_BIN="$<TARGET_FILE:sensornet-scenario>"
+  SENSORNET_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/outputs_test")
+add_dependencies(scenario_outputs_test sensornet-scenario)

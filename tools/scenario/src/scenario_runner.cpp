@@ -335,10 +335,12 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
   // The final map: the back end's last optimisation, one last round, then the locked
   // sensors refined against it.
   slam.finish();
-  register_now(start + result.simulated_s + spec.run.registration_period_s);
+  // A run stopped before the robot had a map (a signal at the start) has no round to make.
+  const bool mapped = robot_has_map();
+  if (mapped) register_now(start + result.simulated_s + spec.run.registration_period_s);
 
   std::map<std::string, fusion::JointSensorResult> joint_sensors;
-  if (spec.run.joint_graph) {
+  if (spec.run.joint_graph && mapped) {
     const auto t0 = Clock::now();
     result.joint = solve_joint(*slam.back_end(), core, joint_sensors);
     result.fusion_s += since(t0);
@@ -347,7 +349,7 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
   result.trajectory = slam.trajectory();
   result.robot_map = current_robot_map();
   result.robot_map.map_id = "robot";
-  result.global_map = *core.global_map(start + result.simulated_s);
+  if (auto global = core.global_map(start + result.simulated_s)) result.global_map = *global;
   const std::vector<Point2D> robot_walls = registration::occupied_points(result.robot_map);
   for (const FixedSensor& f : sensors) {
     const fusion::SensorRecord& r = core.sensors().at(f.spec.id);
@@ -517,7 +519,8 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
     r.estimate.pose = *s.estimate;
     drawn[s.id] = std::move(r);
   }
-  fusion::write_global_map_files(dir, result.global_map, drawn);
+  // None before the fusion core's first robot map (a run stopped at its start).
+  if (result.global_map.width > 0) fusion::write_global_map_files(dir, result.global_map, drawn);
   if (result.joint) {
     for (const SensorOutcome& s : result.sensors) {
       if (s.joint) drawn[s.id].estimate.pose = s.joint->pose;

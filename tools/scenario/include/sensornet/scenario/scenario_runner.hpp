@@ -82,7 +82,7 @@ struct ScenarioResult {
   std::vector<TimedPose2D> trajectory;  // FastSLAM's best particle's, or the back end's
   std::vector<TimedPose2D> truth;       // the robot's true poses at the same stamps
   OccupancyGrid robot_map;
-  OccupancyGrid global_map;
+  OccupancyGrid global_map;  // empty (0 x 0) when the run stopped before the robot's first map
   double simulated_s = 0.0;
   double wall_s = 0.0;
   double slam_s = 0.0;                    // wall time in the robot's SLAM
@@ -115,7 +115,8 @@ struct RunnerOptions {
 // recording asked of a run that stops on wall time (run.max_wall_time_s: not reproducible).
 ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& options = {});
 
-// DIR/sensors.csv, DIR/global.{pgm,yaml,png}, DIR/trajectory.txt, DIR/summary.json,
+// DIR/sensors.csv, DIR/global.{pgm,yaml,png} (when there is a global map: not for a run
+// stopped before the robot's first map), DIR/trajectory.txt, DIR/summary.json,
 // DIR/registrations.jsonl (one line per attempt); with the joint graph also
 // DIR/joint_global.{pgm,yaml,png} and DIR/joint_trajectory.txt. Each whole or not at all
 // (sensornet/io/atomic_file.hpp); throws naming a file that cannot be written.
