@@ -19,6 +19,6 @@ add_subdirectory(info)
 find_package(ZLIB REQUIRED)
 add_executable(sensornet-world world/world_main.cpp world/corrected_log.cpp)
 target_link_libraries(sensornet-world PRIVATE sensornet_worlds sensornet_mapio sensornet_app
-  sensornet_eval sensornet_robot_node sensornet_logs sensornet_geometry ZLIB::ZLIB fmt::fmt
-  spdlog::spdlog CLI11::CLI11)
+  sensornet_eval sensornet_robot_node sensornet_logs sensornet_geometry sensornet_io ZLIB::ZLIB
+  fmt::fmt spdlog::spdlog CLI11::CLI11)
 sensornet_warnings(sensornet-world)

@@ -8,4 +8,4 @@ find_package(ZLIB REQUIRED)
 sensornet_test(corrected_log_test corrected_log_test.cpp ${PROJECT_SOURCE_DIR}/tools/world/corrected_log.cpp)
 target_include_directories(corrected_log_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/world)
 target_link_libraries(corrected_log_test PRIVATE sensornet_eval sensornet_logs sensornet_geometry
-  ZLIB::ZLIB fmt::fmt)
+  sensornet_io ZLIB::ZLIB fmt::fmt)

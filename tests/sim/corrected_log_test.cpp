@@ -73,6 +73,8 @@ TEST(CorrectedLog, NoPoseAtAllOrAnUnwritableFileIsAnErrorNamingIt) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("far.txt"), std::string::npos) << e.what();
   }
+  // Written whole or not at all: a log with no scan is not left behind.
+  EXPECT_FALSE(std::filesystem::exists(out));
   std::filesystem::remove(out);
   try {
     write_corrected_log(raw, far, {}, "/nonexistent-dir/x.log.gz");

@@ -9,16 +9,18 @@
 #include <string>
 
 #include "sensornet/geometry/pose2d.hpp"
+#include "sensornet/io/atomic_file.hpp"
 
 namespace sensornet::worlds {
 namespace {
 
-// Writes plain or gzip text; every failure (open, write, close: a full disk shows at
-// close) is an error naming the file.
+// Writes plain or gzip text into `file` (a temporary), for `target`; every failure (open,
+// write, close: a full disk shows at close) is an error naming the target.
 class TextOut {
  public:
-  explicit TextOut(const std::filesystem::path& path) : path_(path.string()) {
-    file_ = gzopen(path_.c_str(), path_.ends_with(".gz") ? "wb9" : "wbT");
+  TextOut(const std::filesystem::path& file, const std::filesystem::path& target)
+      : path_(target.string()) {
+    file_ = gzopen(file.c_str(), path_.ends_with(".gz") ? "wb9" : "wbT");
     if (file_ == nullptr) throw std::runtime_error(path_ + ": cannot open for writing");
   }
   TextOut(const TextOut&) = delete;
@@ -62,7 +64,9 @@ CorrectedLogStats write_corrected_log(const logs::ScanLog& log, const eval::Traj
     return best;
   };
   CorrectedLogStats stats;
-  TextOut text(out);
+  // Whole or not at all: under a temporary name until complete (sensornet/io/atomic_file.hpp).
+  io::TemporaryPath file(out);
+  TextOut text(file.path(), out);
   text.write(fmt::format(
       "# The scans of a raw CARMEN log at a trajectory's poses (sensornet-world "
       "--trajectory):\n# FLASER n ranges... laser_x laser_y laser_theta robot_x robot_y "
@@ -89,6 +93,7 @@ CorrectedLogStats write_corrected_log(const logs::ScanLog& log, const eval::Traj
   if (stats.scans == 0)
     throw std::runtime_error(out.string() + ": no scan of the log has a pose in " +
                              trajectory.name);
+  file.commit();
   return stats;
 }
 

@@ -41,9 +41,9 @@ std::pair<fs::path, int> create_temporary(const fs::path& target) {
                  std::to_string(counter.fetch_add(1)) + target.extension().string();
     const int fd = ::open(candidate.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd >= 0) return {candidate, fd};
-    if (errno != EEXIST) throw FileError(target, "cannot create a temporary beside it", errno);
+    if (errno != EEXIST) throw FileError(target, "cannot open for writing", errno);
   }
-  throw FileError(target, "cannot create a temporary beside it", EEXIST);
+  throw FileError(target, "cannot open for writing", EEXIST);
 }
 
 // After the rename: without syncing the directory a crash can lose the new name.
