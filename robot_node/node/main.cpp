@@ -103,8 +103,13 @@ int main(int argc, char** argv) {
       const auto r = robot_node::run_recording(inputs, out, node_options, progress, &context.stop);
       end_progress();
       if (r.interrupted) {
-        spdlog::warn("interrupted by {}: wrote the outputs of the first {} scans to {}",
-                     context.shutdown.signal_name(), r.stats.scans, out.string());
+        if (r.stats.scans == 0) {
+          spdlog::warn("interrupted by {} before the first scan: nothing written",
+                       context.shutdown.signal_name());
+        } else {
+          spdlog::warn("interrupted by {}: wrote the outputs of the first {} scans to {}",
+                       context.shutdown.signal_name(), r.stats.scans, out.string());
+        }
         return context.shutdown.exit_code();
       }
       spdlog::info(
@@ -128,8 +133,13 @@ int main(int argc, char** argv) {
     const auto r = robot_node::run_offline(carmen, out, node_options, progress, &context.stop);
     end_progress();
     if (r.interrupted) {
-      spdlog::warn("interrupted by {}: wrote the outputs of the first {} of {} scans to {}",
-                   context.shutdown.signal_name(), r.stats.scans, r.log_scans, out.string());
+      if (r.stats.scans == 0) {
+        spdlog::warn("interrupted by {} before the first scan: nothing written",
+                     context.shutdown.signal_name());
+      } else {
+        spdlog::warn("interrupted by {}: wrote the outputs of the first {} of {} scans to {}",
+                     context.shutdown.signal_name(), r.stats.scans, r.log_scans, out.string());
+      }
       return context.shutdown.exit_code();
     }
     spdlog::info(

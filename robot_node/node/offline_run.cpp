@@ -77,6 +77,12 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
       progress(static_cast<double>(i + 1) / static_cast<double>(carmen.scans.size()), slam.stats());
     }
   }
+  if (interrupted && slam.stats().scans == 0) {  // stopped before the first scan: no map
+    OfflineResult r;
+    r.log_scans = carmen.scans.size();
+    r.interrupted = true;
+    return r;
+  }
   // Interrupted too: the back end's final solve over the scans it has, so that the path and
   // the map written agree.
   slam.finish();

@@ -29,7 +29,7 @@ struct OfflineResult {
 // or not at all (sensornet/io/atomic_file.hpp); throws naming the file that could not be
 // written. `progress(fraction)` is called now and then. When *stop turns true the run ends
 // after the scan at hand and writes the outputs of the scans so far (stats.json then says
-// "interrupted": true).
+// "interrupted": true); before the first scan, nothing.
 OfflineResult run_offline(
     const std::filesystem::path& log, const std::filesystem::path& out_dir,
     const RobotNodeOptions& options,

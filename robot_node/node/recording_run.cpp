@@ -93,6 +93,12 @@ RecordingRunResult run_recording(
                  playback.first_error);
   }
   if (core.pipeline().stats().scans == 0) {
+    if (interrupted) {  // stopped before the first scan: no map, no robot.mcap
+      RecordingRunResult r;
+      r.playback = playback;
+      r.interrupted = true;
+      return r;
+    }
     throw std::runtime_error(names(inputs) + ": no scan of robot '" + options.live.robot_id +
                              "' placed (" + std::string(topics::kRobotScan.name) + " with " +
                              std::string(topics::kRobotOdometry.name) + " covering it)");

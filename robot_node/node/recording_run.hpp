@@ -40,7 +40,8 @@ struct RecordingRunResult {
 // each whole or not at all (robot.mcap under a temporary name until it is closed; see
 // sensornet/io/atomic_file.hpp). `progress(fraction of the recording's span, stats)` is
 // called now and then. When *stop turns true the run ends after the message at hand, as if
-// the recordings ended there (stats.json then says "interrupted": true). Throws
+// the recordings ended there (stats.json then says "interrupted": true); before the first
+// scan it writes nothing. Throws
 // mcap::Error (naming the file and the offset) for a damaged input, std::runtime_error
 // when the inputs hold no scan of the robot, io::FileError naming an output that cannot be
 // written. Undecodable payloads are skipped and counted.
