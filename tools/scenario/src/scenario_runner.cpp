@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
-#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <memory>
@@ -19,6 +18,7 @@
 #include "sensornet/fusion/map_joiner.hpp"
 #include "sensornet/fusion/map_outputs.hpp"
 #include "sensornet/geometry/pose2d.hpp"
+#include "sensornet/io/atomic_file.hpp"
 #include "sensornet/registration/global_search.hpp"
 #include "sensornet/registration/icp.hpp"
 #include "sensornet/robot_node/slam_pipeline.hpp"
@@ -185,6 +185,7 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
 
   ScenarioResult result;
   const double start = robot.start_time().seconds();
+  std::optional<io::TemporaryPath> record_file;
   std::optional<ScenarioRecorder> recorder;
   if (!options.record.empty()) {
     if (spec.run.max_wall_time_s) {
@@ -194,7 +195,8 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
     }
     std::vector<std::string> ids;
     for (const FixedSensor& f : sensors) ids.push_back(f.spec.id);
-    recorder.emplace(options.record, std::move(ids), start);
+    record_file.emplace(options.record);
+    recorder.emplace(record_file->path(), std::move(ids), start);
   }
   const double end =
       spec.run.end_time_s ? start + *spec.run.end_time_s : robot.end_time().seconds();
@@ -317,21 +319,28 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
       options.progress(robot.progress(), line.str());
     }
     if (spec.run.max_wall_time_s && since(wall_start) > *spec.run.max_wall_time_s) break;
+    if (options.stop != nullptr && options.stop->load()) {
+      result.interrupted = true;
+      break;
+    }
   }
   result.simulated_s = (last_odom ? last_odom->stamp.seconds() : start) - start;
   if (recorder) {
     std::vector<sensor_node::LocalMapper*> mappers;
     for (FixedSensor& f : sensors) mappers.push_back(&f.mapper);
     recorder->finish(start + result.simulated_s, mappers, robot);
+    record_file->commit();
     result.recorded_messages = recorder->messages();
   }
   // The final map: the back end's last optimisation, one last round, then the locked
   // sensors refined against it.
   slam.finish();
-  register_now(start + result.simulated_s + spec.run.registration_period_s);
+  // A run stopped before the robot had a map (a signal at the start) has no round to make.
+  const bool mapped = robot_has_map();
+  if (mapped) register_now(start + result.simulated_s + spec.run.registration_period_s);
 
   std::map<std::string, fusion::JointSensorResult> joint_sensors;
-  if (spec.run.joint_graph) {
+  if (spec.run.joint_graph && mapped) {
     const auto t0 = Clock::now();
     result.joint = solve_joint(*slam.back_end(), core, joint_sensors);
     result.fusion_s += since(t0);
@@ -340,7 +349,7 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const RunnerOptions& optio
   result.trajectory = slam.trajectory();
   result.robot_map = current_robot_map();
   result.robot_map.map_id = "robot";
-  result.global_map = *core.global_map(start + result.simulated_s);
+  if (auto global = core.global_map(start + result.simulated_s)) result.global_map = *global;
   const std::vector<Point2D> robot_walls = registration::occupied_points(result.robot_map);
   for (const FixedSensor& f : sensors) {
     const fusion::SensorRecord& r = core.sensors().at(f.spec.id);
@@ -399,10 +408,12 @@ nlohmann::json stats(std::vector<double> v) {
 nlohmann::json pose_json(const Pose2D& p) { return {p.x, p.y, p.theta}; }
 
 void write_trajectory(const std::filesystem::path& file, const std::vector<TimedPose2D>& path) {
-  std::ofstream traj(file);
-  traj << std::setprecision(9);
-  for (const TimedPose2D& p : path)
-    traj << p.stamp.seconds() << ' ' << p.pose.x << ' ' << p.pose.y << ' ' << p.pose.theta << '\n';
+  io::write_file(file, [&](std::ostream& traj) {
+    traj << std::setprecision(9);
+    for (const TimedPose2D& p : path)
+      traj << p.stamp.seconds() << ' ' << p.pose.x << ' ' << p.pose.y << ' ' << p.pose.theta
+           << '\n';
+  });
 }
 
 // The robot's path against the truth (one pose per scan in both, in the same order).
@@ -450,8 +461,7 @@ bool good_lock(double position_error, double heading_error) {
 void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec& spec,
                             const ScenarioResult& result) {
   std::filesystem::create_directories(dir);
-  {
-    std::ofstream csv(dir / "sensors.csv");
+  io::write_file(dir / "sensors.csv", [&](std::ostream& csv) {
     csv << "id,true_x,true_y,true_theta,est_x,est_y,est_theta,state,locked_after_s\n";
     csv << std::setprecision(9);
     for (const SensorOutcome& s : result.sensors) {
@@ -465,10 +475,9 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
       if (s.locked_after_s) csv << *s.locked_after_s;
       csv << '\n';
     }
-  }
+  });
   write_trajectory(dir / "trajectory.txt", result.trajectory);
-  {
-    std::ofstream log(dir / "registrations.jsonl");
+  io::write_file(dir / "registrations.jsonl", [&](std::ostream& log) {
     for (const AttemptRecord& a : result.attempts) {
       const fusion::RegistrationResult& r = a.result;
       auto error = [&](const Pose2D& p) {
@@ -499,7 +508,7 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
                  .dump()
           << '\n';
     }
-  }
+  });
   std::map<std::string, fusion::SensorRecord> drawn;
   for (const SensorOutcome& s : result.sensors) {
     if (!s.estimate) continue;
@@ -510,9 +519,11 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
     r.estimate.pose = *s.estimate;
     drawn[s.id] = std::move(r);
   }
-  fusion::write_global_map_files(dir, result.global_map, drawn);
+  // None before the fusion core's first robot map (a run stopped at its start).
+  if (result.global_map.width > 0) fusion::write_global_map_files(dir, result.global_map, drawn);
   // The map the sensors were registered against, apart: a wrong lock is read off it.
-  fusion::write_global_map_files(dir, result.robot_map, drawn, "robot_map");
+  if (result.robot_map.width > 0)
+    fusion::write_global_map_files(dir, result.robot_map, drawn, "robot_map");
   if (result.joint) {
     for (const SensorOutcome& s : result.sensors) {
       if (s.joint) drawn[s.id].estimate.pose = s.joint->pose;
@@ -626,7 +637,8 @@ void write_scenario_outputs(const std::filesystem::path& dir, const ScenarioSpec
                         {"solve_s", jo.solve_s},
                         {"solver_iterations", jo.solver_iterations}};
   }
-  std::ofstream(dir / "summary.json") << summary.dump(2) << '\n';
+  if (result.interrupted) summary["interrupted"] = true;
+  io::write_file(dir / "summary.json", summary.dump(2) + "\n");
 }
 
 }  // namespace sensornet::scenario
