@@ -82,5 +82,38 @@ TEST(McapInfoCli, IntactTruncatedAndRecovered) {
   EXPECT_TRUE(has(missing.out, "missing.mcap: cannot open")) << missing.out;
 }
 
+// A chunk damaged in the middle of a file whose summary is whole (issue 17: it was called
+// intact, exit 0): the summary alone cannot tell, the read-through does.
+TEST(McapInfoCli, AChunkDamagedInTheMiddleIsFoundBehindAWholeSummary) {
+  const test::ScratchDir dir("cli_chunk");
+  const auto file = dir / "rec.mcap";
+  const test::Recording r = test::make_recording(900, 3, /*jitter=*/false);
+  WriterOptions options;
+  options.chunk_size = 4 * 1024;
+  test::write_recording(file, r, options);
+  auto bytes = test::read_file(file);
+  const std::size_t at = bytes.size() / 3;  // inside the data section, among the chunks
+  bytes[at] = static_cast<decltype(bytes)::value_type>(bytes[at] ^ 0x5a);
+  const auto bad = dir / "bad.mcap";
+  test::write_file(bad, bytes.data(), bytes.size());
+
+  const CliRun quick = info("--quick '" + bad.string() + "'");
+  EXPECT_EQ(quick.status, 0) << quick.out;  // the summary is intact and says 900
+  EXPECT_TRUE(has(quick.out, "messages:    900")) << quick.out;
+
+  const CliRun full = info("'" + bad.string() + "'");
+  EXPECT_EQ(full.status, 2) << full.out;
+  EXPECT_TRUE(has(full.out, "damage:      " + bad.string() + ": offset ")) << full.out;
+  EXPECT_TRUE(has(full.out, "complete messages before the damage")) << full.out;
+  EXPECT_FALSE(has(full.out, "verified:")) << full.out;
+
+  const CliRun intact = info("'" + file.string() + "'");
+  EXPECT_EQ(intact.status, 0) << intact.out;
+  EXPECT_TRUE(has(intact.out,
+                  "verified:    every record, chunk CRC and the data CRC (900 "
+                  "messages)"))
+      << intact.out;
+}
+
 }  // namespace
 }  // namespace sensornet::mcap

@@ -1,7 +1,7 @@
 // sensornet-info FILE [--recover]: what an MCAP recording holds.
 //   topics, types (schema names), message encodings, counts, time span, rate, size, chunks
-//   and their compression. Normally from the file's summary (no full read); files without a
-//   summary are scanned.
+//   and their compression, from the file's summary (files without one are scanned); then the
+//   whole file is read through to verify its framing and every chunk's CRC (--quick: not).
 //   --recover scans from the start instead and reports every complete message before the
 //   first damage, and where (byte offset) and what the damage is.
 // Exit 0 when the file is intact, 2 when it is damaged or not MCAP (the message names the file
@@ -99,7 +99,23 @@ void print(const std::string& file, std::uint64_t size, const std::string& sourc
   }
 }
 
-int info(const std::string& file) {
+// The summary is what the writer said it wrote, not what the file holds: a chunk damaged
+// after the summary was written reads as intact there. So the file is also scanned from the
+// start (chunk CRCs, data CRC, framing), unless --quick.
+int verify(const std::string& file) {
+  const mcap::RecoverResult r = mcap::recover(file);
+  if (r.complete) {
+    std::printf("verified:    every record, chunk CRC and the data CRC (%llu messages)\n",
+                static_cast<unsigned long long>(r.statistics.message_count));
+    return 0;
+  }
+  std::printf("damage:      %s\n", r.error.c_str());
+  std::printf("recovered:   %llu complete messages before the damage (--recover lists them)\n",
+              static_cast<unsigned long long>(r.statistics.message_count));
+  return kDamaged;
+}
+
+int info(const std::string& file, bool quick) {
   mcap::Reader reader(file);
   Summary s;
   s.header = reader.header();
@@ -113,7 +129,7 @@ int info(const std::string& file) {
   }
   print(file, reader.file_size(),
         reader.indexed() ? "summary (indexed)" : "linear scan (no summary)", s);
-  return 0;
+  return quick ? 0 : verify(file);
 }
 
 int recover(const std::string& file) {
@@ -148,6 +164,9 @@ int main(int argc, char** argv) {
   cli.add_flag("--recover", recover_mode,
                "scan from the start: every complete message before the first damage, and where "
                "the damage is");
+  bool quick = false;
+  cli.add_flag("--quick", quick,
+               "the summary only, without reading the file through to verify every chunk's CRC");
   cli.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   try {
     cli.parse(argc, argv);
@@ -162,7 +181,7 @@ int main(int argc, char** argv) {
     return kDamaged;
   }
   try {
-    return recover_mode ? recover(file) : info(file);
+    return recover_mode ? recover(file) : info(file, quick);
   } catch (const mcap::Error& e) {
     spdlog::error("{}", e.what());
     return kDamaged;
