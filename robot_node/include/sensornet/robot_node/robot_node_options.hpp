@@ -36,7 +36,9 @@ struct BackendSection {
   // On by default: on every log it is better than the front end alone (docs/benchmarks.md):
   // the benchmark's raw logs (FR079 0.031 against 0.550 m, Intel 0.023 against 0.163 m),
   // the three noisy logs with the local search (0.078 / 0.051 / 0.199 against 0.082 /
-  // 0.066 / 0.257 m ATE) and the simulated robot of the demo and the scenarios.
+  // 0.066 / 0.257 m ATE) and, for the sensors registered on its maps, the generated
+  // scenarios (71 % of the locked within 50 mm / 1 deg against 47 %). The live demo keeps
+  // FastSLAM for now (deploy/lib/topology.sh: its replays must reproduce it).
   // `robot_node --backend off` or backend.enabled: false gives FastSLAM's best particle.
   bool enabled = true;
   BackendInput input = BackendInput::kOdometry;
