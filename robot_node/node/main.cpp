@@ -99,19 +99,21 @@ int main(int argc, char** argv) {
       if (context.progress_line_open) std::fprintf(stderr, "\n");
       context.progress_line_open = false;
     };
+    // A run stopped by a signal: what it wrote (`of` names the log's total scans, if known).
+    const auto interrupted = [&](uint64_t scans, const std::string& of) {
+      if (scans == 0) {
+        spdlog::warn("interrupted by {} before the first scan: nothing written",
+                     context.shutdown.signal_name());
+      } else {
+        spdlog::warn("interrupted by {}: wrote the outputs of the first {}{} scans to {}",
+                     context.shutdown.signal_name(), scans, of, out.string());
+      }
+      return context.shutdown.exit_code();
+    };
     if (!inputs.empty()) {
       const auto r = robot_node::run_recording(inputs, out, node_options, progress, &context.stop);
       end_progress();
-      if (r.interrupted) {
-        if (r.stats.scans == 0) {
-          spdlog::warn("interrupted by {} before the first scan: nothing written",
-                       context.shutdown.signal_name());
-        } else {
-          spdlog::warn("interrupted by {}: wrote the outputs of the first {} scans to {}",
-                       context.shutdown.signal_name(), r.stats.scans, out.string());
-        }
-        return context.shutdown.exit_code();
-      }
+      if (r.interrupted) return interrupted(r.stats.scans, "");
       spdlog::info(
           "{} messages ({} undecodable), {} scans ({} dropped), {} steps, {} resamplings; "
           "{:.2f} s wall, {:.2f} s CPU, {:.0f} MB peak; wrote {}",
@@ -132,16 +134,7 @@ int main(int argc, char** argv) {
     }
     const auto r = robot_node::run_offline(carmen, out, node_options, progress, &context.stop);
     end_progress();
-    if (r.interrupted) {
-      if (r.stats.scans == 0) {
-        spdlog::warn("interrupted by {} before the first scan: nothing written",
-                     context.shutdown.signal_name());
-      } else {
-        spdlog::warn("interrupted by {}: wrote the outputs of the first {} of {} scans to {}",
-                     context.shutdown.signal_name(), r.stats.scans, r.log_scans, out.string());
-      }
-      return context.shutdown.exit_code();
-    }
+    if (r.interrupted) return interrupted(r.stats.scans, " of " + std::to_string(r.log_scans));
     spdlog::info(
         "{} scans, {} steps, {} resamplings, {} match failures; {:.2f} s wall, {:.2f} s CPU, "
         "{:.0f} MB peak; wrote {}",
