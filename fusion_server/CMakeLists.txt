@@ -8,7 +8,7 @@ add_subdirectory(fusion)
 add_library(sensornet_fusion_server STATIC src/fusion_driver.cpp src/fusion_server_options.cpp)
 target_include_directories(sensornet_fusion_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sensornet_fusion_server PUBLIC sensornet_fusion sensornet_config
-  sensornet_messages PRIVATE spdlog::spdlog)
+  sensornet_validation sensornet_messages PRIVATE spdlog::spdlog)
 sensornet_warnings(sensornet_fusion_server)
 
 # The binary (node/): a thin DDS shell (fusion_node) and the run over recordings.

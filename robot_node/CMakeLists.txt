@@ -10,7 +10,7 @@ add_library(sensornet_robot_node STATIC src/robot_core.cpp src/odometry_buffer.c
   src/robot_node_options.cpp src/carmen_input.cpp src/slam_pipeline.cpp)
 target_include_directories(sensornet_robot_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sensornet_robot_node PUBLIC sensornet_slam sensornet_backend sensornet_config
-  sensornet_messages sensornet_logs
+  sensornet_validation sensornet_messages sensornet_logs
   PRIVATE spdlog::spdlog)
 sensornet_warnings(sensornet_robot_node)
 

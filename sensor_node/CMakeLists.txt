@@ -3,7 +3,8 @@
 add_library(sensornet_sensor_node STATIC src/local_mapper.cpp src/motion_detector.cpp
   src/sensor_node_options.cpp)
 target_include_directories(sensornet_sensor_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sensornet_sensor_node PUBLIC sensornet_mapping sensornet_config)
+target_link_libraries(sensornet_sensor_node PUBLIC sensornet_mapping sensornet_config
+  sensornet_validation)
 sensornet_warnings(sensornet_sensor_node)
 
 # The binary (node/): must stay lean enough for a Pi (no OpenCV, no PCL on its link line;

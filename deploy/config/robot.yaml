@@ -122,6 +122,24 @@ live:                        # DDS mode (robot_node --config FILE)
   trajectory_rate_hz: 1.0    # per second of the scans' stamps, like the map
   status_rate_hz: 1.0
 
+# What peers, recordings and logs may send (common/validation/include/sensornet/validation/
+# input_bounds.hpp): an input outside these is rejected whole, counted per reason in the
+# status (rejected.<reason>) and logged once per source. Bounds of sensors and robots, not
+# of a building.
+input:
+  min_resolution: 0.001      # m per cell: no lidar resolves below a millimetre
+  max_resolution: 1.0        # m per cell: a coarser map shows nothing of a building
+  world_extent: 10000        # m: maps and poses lie within +-this of their frame's origin
+  max_map_cells: 100000000   # cells in one map (100 MB): a 500 m square at 5 cm
+  max_beams: 10000           # per scan: the densest 2D lidars give ~3 000 a turn
+  max_range: 1000            # m: a finite reading beyond it is no 2D lidar's
+  max_scan_duration: 1.0     # s from first to last beam: every 2D lidar turns at >= 1 Hz
+  max_speed: 10              # m/s between two odometry samples: no indoor robot is faster
+  max_turn_rate: 12.57       # rad/s (two turns a second)
+  odometry_stamp_jitter: 0.2 # s: odometry is stamped on arrival; a driver that buffers
+                             # stamps samples a period apart at once (Intel: 0.1 ms apart)
+  odometry_reset_after: 2.0  # s a jump must persist, self-consistent, to be taken as a reset
+
 dds:
   vendor: ""                 # fastdds or cyclonedds; "" = $SENSORNET_DDS, else fastdds
   domain: 0                  # 0..232

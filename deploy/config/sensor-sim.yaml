@@ -51,3 +51,12 @@ motion:
   warmup_scans: 20           # scans mapped before motion is reported (the map must know free space)
   free_probability: 0.2      # a point in a cell below this occupancy probability is "moving"
   min_points: 3              # points needed in one event
+
+# What the lidar's scans may be (common/validation/include/sensornet/validation/
+# input_bounds.hpp; the map and odometry keys there do not apply to a sensor). The device's
+# NaN and negative readings are sent as -inf (no reading); a scan outside these bounds is
+# neither mapped nor sent, and is counted in the status (rejected.<reason>).
+input:
+  max_beams: 10000           # per scan: the densest 2D lidars give ~3 000 a turn
+  max_range: 1000            # m: a finite reading beyond it is no 2D lidar's
+  max_scan_duration: 1.0     # s from first to last beam: every 2D lidar turns at >= 1 Hz

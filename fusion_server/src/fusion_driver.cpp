@@ -16,48 +16,6 @@ namespace {
 
 constexpr double kDeg = 180.0 / M_PI;
 
-bool finite(const Pose2D& p) {
-  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
-}
-
-// The checks of what peers send (the core assumes well-formed messages): a malformed
-// message throws, is counted in rejected_inputs and costs that message only.
-void check_local_map(const OccupancyGrid& m) {
-  if (m.map_id.empty()) throw std::invalid_argument("no map id");
-  // Bounds from the physics rather than from any one building: no lidar resolves below a
-  // millimetre, a cell above 10 m maps nothing of a building, and an origin a thousand
-  // kilometres out is no building's either (beyond it, cell arithmetic loses its metres).
-  constexpr double kMinResolution = 1e-3;
-  constexpr double kMaxResolution = 10.0;
-  constexpr double kMaxOrigin = 1e6;
-  if (!(std::isfinite(m.resolution) && m.resolution >= kMinResolution &&
-        m.resolution <= kMaxResolution))
-    throw std::invalid_argument("resolution " + std::to_string(m.resolution) +
-                                " m outside [0.001, 10]");
-  if (!finite(m.origin) || std::abs(m.origin.x) > kMaxOrigin || std::abs(m.origin.y) > kMaxOrigin)
-    throw std::invalid_argument("origin (" + std::to_string(m.origin.x) + ", " +
-                                std::to_string(m.origin.y) + ", " + std::to_string(m.origin.theta) +
-                                ") not finite or beyond 1000 km");
-  if (m.width == 0 || m.height == 0 || m.data.size() != std::size_t{m.width} * m.height)
-    throw std::invalid_argument("empty or inconsistent grid (" + std::to_string(m.data.size()) +
-                                " cells for " + std::to_string(m.width) + " x " +
-                                std::to_string(m.height) + ")");
-}
-
-// Sources write +-inf for no return / too close; NaN is never a reading.
-void check_scan(const LaserScan& s) {
-  if (s.sensor_id.empty()) throw std::invalid_argument("no sensor id");
-  if (s.ranges.empty()) throw std::invalid_argument("no ranges");
-  if (!std::isfinite(s.angle_min) || !std::isfinite(s.angle_increment) ||
-      !(s.angle_increment != 0.0F))
-    throw std::invalid_argument("angle_min or angle_increment not finite and non-zero");
-  if (!s.intensities.empty() && s.intensities.size() != s.ranges.size())
-    throw std::invalid_argument("intensities and ranges differ in size");
-  std::size_t nan = 0;
-  for (const float r : s.ranges) nan += std::isnan(r) ? 1U : 0U;
-  if (nan > 0) throw std::invalid_argument(std::to_string(nan) + " NaN ranges");
-}
-
 }  // namespace
 
 FusionDriver::FusionDriver(const FusionServerOptions& options, DriverSetup setup, double now)
@@ -98,50 +56,51 @@ void FusionDriver::resume(double now) {
   }
 }
 
-void FusionDriver::guarded(const char* what, const std::string& from,
+void FusionDriver::guarded(const char* kind, const std::string& from,
+                           const std::optional<validation::Rejection>& rejected,
                            const std::function<void()>& f) {
+  if (rejected) {
+    reject(kind, from, *rejected);
+    return;
+  }
   try {
     f();
   } catch (const std::exception& e) {
-    ++rejected_inputs_;
-    last_error_ = std::string(what) + " from '" + from + "': " + e.what();
-    spdlog::warn("rejected {}", last_error_);
+    // Past the checks, the core still refused it (a map it cannot use): the same account.
+    reject(kind, from, {"input.unusable", e.what()});
   }
 }
 
+void FusionDriver::reject(const char* kind, const std::string& from,
+                          const validation::Rejection& rejection) {
+  rejections_.record(kind, from, rejection);
+  last_error_ = rejections_.last();
+}
+
 void FusionDriver::on_local_map(const OccupancyGrid& map, double now) {
-  guarded("local map", map.map_id, [&] {
-    check_local_map(map);
-    core_.on_local_map(map, now);
-  });
+  guarded("local map", map.map_id, validation::check_map(map, options_.input),
+          [&] { core_.on_local_map(map, now); });
 }
 
 void FusionDriver::on_scan(const LaserScan& scan, double now) {
-  guarded("scan", scan.sensor_id, [&] {
-    check_scan(scan);
-    core_.on_scan(scan, now);
-  });
+  guarded("scan", scan.sensor_id, validation::check_scan(scan, options_.input),
+          [&] { core_.on_scan(scan, now); });
 }
 
 void FusionDriver::on_motion(const MotionEvent& event, double now) {
-  guarded("motion", event.sensor_id, [&] {
-    if (event.sensor_id.empty()) throw std::invalid_argument("no sensor id");
-    core_.on_motion(event, now);
-  });
+  guarded("motion", event.sensor_id, validation::check_motion(event, options_.input),
+          [&] { core_.on_motion(event, now); });
 }
 
 void FusionDriver::on_status(const NodeStatus& status, double now) {
   if (status.role != "sensor") return;
-  guarded("status", status.node_id, [&] {
-    if (status.node_id.empty()) throw std::invalid_argument("no node id");
-    core_.on_status(status, now);
-  });
+  guarded("status", status.node_id, validation::check_status(status),
+          [&] { core_.on_status(status, now); });
 }
 
 void FusionDriver::on_robot_map(const OccupancyGrid& map, double now) {
   if (map.map_id != options_.server.robot_id) return;
-  guarded("robot map", map.map_id, [&] {
-    check_local_map(map);  // the same checks
+  guarded("robot map", map.map_id, validation::check_map(map, options_.input), [&] {
     core_.on_robot_map(map, now);
     ++robot_maps_;
   });
@@ -233,8 +192,8 @@ void FusionDriver::status(double now, const Time& stamp, FusionOutputs& out) {
                  {"robot_maps", robot_maps_},
                  {"global_maps", global_maps_},
                  {"estimates_published", estimates_published_},
-                 {"rejected_inputs", rejected_inputs_},
                  {"state_problems", state_problems_}};
+  rejections_.append_counters(st.counters);
 }
 
 FusionOutputs FusionDriver::tick(double now, const Time& stamp) {

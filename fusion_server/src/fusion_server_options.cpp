@@ -124,6 +124,7 @@ FusionServerOptions parse_fusion_server_options(const std::string& yaml,
     o.server.guesses[id] = config::require_pose(g, "pose");
   }
   o.server.dds = config::read_dds_section(root, o.server.dds);
+  o.input = validation::read_input_section(root, o.input);
   root.reject_unknown();
   try {
     o.fusion.validate();

@@ -9,6 +9,8 @@
 #include "sensornet/io/atomic_file.hpp"
 #include "sensornet/logs/carmen_reader.hpp"
 #include "sensornet/robot_node/carmen_input.hpp"
+#include "sensornet/validation/message_checks.hpp"
+#include "sensornet/validation/rejection_log.hpp"
 #include "sensornet/version.hpp"
 #include "slam_outputs.hpp"
 
@@ -37,7 +39,7 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
   }
   const slam::FastSlamOptions& options = node_options.slam;
   slam::FastSlamOptions slam_options = options;
-  const CarmenInput input = prepare_carmen_input(carmen, options.scan.mounting);
+  const CarmenInput input = prepare_carmen_input(carmen, options.scan.mounting, node_options.input);
   slam_options.scan.mounting = input.mounting;
   spdlog::info(
       "{}: {} scans, {} odometry lines; odometry at scan time: {} interpolated, {} from the scan "
@@ -52,6 +54,13 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
         log.string(), input.first_rejected_line, input.odometry_lines_rejected,
         input.scan_odometry_rejected);
   }
+  if (input.odometry_steps_rejected + input.odometry_resets > 0) {
+    spdlog::warn(
+        "{}: odometry steps no robot can make (first at line {}): {} ODOM lines left out, {} "
+        "lasting jumps taken as resets (input.max_speed {} m/s, max_turn_rate {} rad/s)",
+        log.string(), input.first_rejected_line, input.odometry_steps_rejected,
+        input.odometry_resets, node_options.input.max_speed, node_options.input.max_turn_rate);
+  }
   if (input.steps_reversed > 0) {
     spdlog::warn(
         "{}: the odometry moves forward in {} of its steps while its velocity says the robot "
@@ -65,6 +74,7 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
         log.string(), input.steps_contradicted, input.steps_agreeing);
   }
   SlamPipeline slam(slam_options, node_options.backend);
+  validation::RejectionLog rejections;
   bool interrupted = false;
   for (std::size_t i = 0; i < carmen.scans.size(); ++i) {
     // Between scans: what has been placed so far is a whole result to write.
@@ -72,7 +82,13 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
       interrupted = true;
       break;
     }
-    slam.add_scan(carmen.scans[i].scan, input.odometry[i]);
+    const auto& line = carmen.scans[i];
+    if (auto bad = validation::check_scan(line.scan, node_options.input)) {
+      bad->detail = "line " + std::to_string(line.line) + ": " + bad->detail;
+      rejections.record("scan", log.filename().string(), *bad);
+      continue;
+    }
+    slam.add_scan(line.scan, input.odometry[i]);
     if (progress && i % 25 == 0) {
       progress(static_cast<double>(i + 1) / static_cast<double>(carmen.scans.size()), slam.stats());
     }
@@ -116,6 +132,10 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
   j["odometry_steps_reversed"] = input.steps_reversed;
   j["odometry_lines_rejected"] = input.odometry_lines_rejected;
   j["scan_odometry_rejected"] = input.scan_odometry_rejected;
+  j["odometry_steps_rejected"] = input.odometry_steps_rejected;
+  j["odometry_resets"] = input.odometry_resets;
+  j["rejected_inputs"] = rejections.total();
+  j["rejected"] = rejections.by_reason();
   j["timestamps_increasing"] = r.timestamps_unique;
   if (interrupted) {
     j["interrupted"] = true;

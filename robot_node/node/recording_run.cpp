@@ -135,6 +135,9 @@ RecordingRunResult run_recording(
   j["use_sensor_maps"] = options.slam.use_sensor_maps;
   j["messages"] = playback.messages;
   j["undecodable_messages"] = playback.undecodable;
+  j["rejected_inputs"] = core.rejections().total();
+  j["rejected"] = core.rejections().by_reason();
+  j["odometry_resets"] = core.odometry_resets();
   j["first_log_time_ns"] = playback.first_log_time_ns;
   j["last_log_time_ns"] = playback.last_log_time_ns;
   add_slam_stats(j, core.pipeline(), false);

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "sensornet/geometry/pose2d.hpp"
+#include "sensornet/validation/odometry_gate.hpp"
 
 namespace sensornet::robot_node {
 namespace {
@@ -97,7 +98,8 @@ std::vector<Pose2D> direction_checked(const std::vector<logs::OdomRecord>& odom,
 
 }  // namespace
 
-CarmenInput prepare_carmen_input(const logs::ScanLog& log, const Pose2D& configured) {
+CarmenInput prepare_carmen_input(const logs::ScanLog& log, const Pose2D& configured,
+                                 const validation::InputBounds& bounds) {
   CarmenInput in;
   if (!is_zero(configured)) {
     in.mounting = configured;
@@ -124,19 +126,45 @@ CarmenInput prepare_carmen_input(const logs::ScanLog& log, const Pose2D& configu
       note_rejected(in, o.line);
     }
   }
+  // A finite pose no robot can reach from the last good one (validation::OdometryGate) is
+  // left out the same way, or re-anchored when the jump persists (a reset). Only where the
+  // stamps can time a step: ODOM lines out of order are not interpolated anyway.
+  if (odometry_usable(odom)) {
+    validation::OdometryGate gate(bounds);
+    std::vector<logs::OdomRecord> kept;
+    kept.reserve(odom.size());
+    for (const auto& o : odom) {
+      const validation::OdometryGate::Verdict v = gate.admit(o.timestamp, o.pose);
+      if (v.rejection) {
+        ++in.odometry_steps_rejected;
+        note_rejected(in, o.line);
+        continue;
+      }
+      kept.push_back(o);
+      kept.back().pose = v.pose;
+    }
+    odom = std::move(kept);
+    in.odometry_resets = gate.resets();
+  }
   const bool interpolate = odometry_usable(odom);
   in.odometry.reserve(log.scans.size());
   const std::vector<Pose2D> poses =
       interpolate ? direction_checked(odom, in) : std::vector<Pose2D>{};
-  Pose2D last_line_odometry;  // the latest finite scan-line odometry, as logged
+  Pose2D last_line_odometry;  // the latest good scan-line odometry
+  validation::OdometryGate line_gate(bounds);
   for (const auto& s : log.scans) {
     Pose2D line_odometry = s.odom_pose;
-    if (finite(line_odometry)) {
-      last_line_odometry = line_odometry;
-    } else {
+    if (!finite(line_odometry)) {
       line_odometry = last_line_odometry;
       ++in.scan_odometry_rejected;
       note_rejected(in, s.line);
+    } else if (const auto v = line_gate.admit(s.timestamp, line_odometry); v.rejection) {
+      line_odometry = last_line_odometry;
+      ++in.odometry_steps_rejected;
+      note_rejected(in, s.line);
+    } else {
+      line_odometry = v.pose;
+      last_line_odometry = line_odometry;
     }
     if (interpolate && s.timestamp >= odom.front().timestamp &&
         s.timestamp <= odom.back().timestamp) {
@@ -161,6 +189,7 @@ CarmenInput prepare_carmen_input(const logs::ScanLog& log, const Pose2D& configu
       ++in.from_scan_line;
     }
   }
+  in.odometry_resets += line_gate.resets();
   return in;
 }
 

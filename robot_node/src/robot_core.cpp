@@ -26,6 +26,7 @@ RobotCore::RobotCore(const RobotNodeOptions& options, std::string vendor, double
       vendor_(std::move(vendor)),
       slam_(options.slam, options.backend),
       odometry_(kOdometryKept),
+      odometry_gate_(options.input),
       started_(now),
       next_evidence_(now),
       next_status_(now),
@@ -33,19 +34,50 @@ RobotCore::RobotCore(const RobotNodeOptions& options, std::string vendor, double
 
 void RobotCore::on_odometry(const Odometry& odom) {
   if (odom.robot_id != options_.live.robot_id) return;
-  odometry_.add(odom.header.stamp.seconds(), odom.pose.pose);
+  if (auto r = validation::check_odometry(odom, options_.input)) {
+    rejections_.record("odometry", odom.robot_id, *r);
+    return;
+  }
+  const double t = odom.header.stamp.seconds();
+  const validation::OdometryGate::Verdict v = odometry_gate_.admit(t, odom.pose.pose);
+  if (v.rejection) {
+    rejections_.record("odometry", odom.robot_id, *v.rejection);
+    return;
+  }
+  if (v.reset) {
+    spdlog::warn(
+        "robot {}: odometry jumped to ({:.3f}, {:.3f}, {:.3f}) and stayed there {} s: taken "
+        "as a reset, re-anchored on the last good pose",
+        odom.robot_id, odom.pose.pose.x, odom.pose.pose.y, odom.pose.pose.theta,
+        options_.input.odometry_reset_after);
+  }
+  odometry_.add(t, v.pose);
 }
 
-void RobotCore::on_scan(const LaserScan& scan) { pending_.push_back(scan); }
+void RobotCore::on_scan(const LaserScan& scan) {
+  if (auto r = validation::check_scan(scan, options_.input)) {
+    rejections_.record("scan", scan.sensor_id, *r);
+    return;
+  }
+  pending_.push_back(scan);
+}
 
 void RobotCore::on_sensor_estimate(const SensorPoseEstimate& estimate) {
   if (!options_.slam.use_sensor_maps) return;
+  if (auto r = validation::check_estimate(estimate, options_.input)) {
+    rejections_.record("sensor estimate", estimate.sensor_id, *r);
+    return;
+  }
   estimates_[estimate.sensor_id] = estimate;
   evidence_dirty_ = true;
 }
 
 void RobotCore::on_sensor_map(const OccupancyGrid& map) {
   if (!options_.slam.use_sensor_maps) return;
+  if (auto r = validation::check_map(map, options_.input)) {
+    rejections_.record("sensor map", map.map_id, *r);
+    return;
+  }
   sensor_maps_[map.map_id] = map;
   evidence_dirty_ = true;
 }
@@ -168,7 +200,8 @@ RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
     st.version = kVersion;
     st.vendor = vendor_;
     st.uptime_s = now - started_;
-    st.health = HealthLevel::kOk;
+    st.health = rejections_.total() > 0 ? HealthLevel::kWarn : HealthLevel::kOk;
+    st.last_error = rejections_.last();
     st.counters = {{"scans", s.scans},
                    {"steps", s.steps},
                    {"resamplings", s.resamplings},
@@ -176,7 +209,9 @@ RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
                    {"scans_dropped", scans_dropped_},
                    {"scans_pending", pending_.size()},
                    {"odometry_out_of_order", odometry_.dropped()},
-                   {"maps_published", maps_published_}};
+                   {"maps_published", maps_published_},
+                   {"odometry_resets", odometry_gate_.resets()}};
+    rejections_.append_counters(st.counters);
     if (const auto* back = slam_.back_end()) {
       const backend::BackendStats b = back->stats();
       st.counters.push_back({"submaps", b.submaps});

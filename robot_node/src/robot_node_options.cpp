@@ -146,6 +146,7 @@ RobotNodeOptions parse_robot_node_options(const std::string& yaml, const std::st
   const ConfigNode live = root["live"];
   o.live.robot_id = live.get("robot_id", o.live.robot_id);
   o.live.dds = config::read_dds_section(root, o.live.dds);
+  o.input = validation::read_input_section(root, o.input);
   o.live.map_rate_hz = live.get("map_rate_hz", o.live.map_rate_hz, config::in_range(0.01, 1.0));
   o.live.pose_rate_hz = live.get("pose_rate_hz", o.live.pose_rate_hz, positive);
   o.live.trajectory_rate_hz = live.get("trajectory_rate_hz", o.live.trajectory_rate_hz, positive);

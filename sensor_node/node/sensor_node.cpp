@@ -4,6 +4,7 @@
 
 #include "sensornet/app/dds_cli.hpp"
 #include "sensornet/app/durations.hpp"
+#include "sensornet/validation/message_checks.hpp"
 #include "sensornet/version.hpp"
 
 namespace sensornet::sensor_node {
@@ -69,7 +70,11 @@ void SensorNode::publish_status(const Time& stamp) {
                 {"resyncs", ls.resyncs},
                 {"reopens", ls.reopens},
                 {"timeouts", ls.timeouts}};
-  s.last_error = silent ? "no scan for over 5 s" : ls.last_error;
+  rejections_.append_counters(s.counters);
+  s.last_error = silent ? "no scan for over 5 s"
+                        : (ls.last_error.empty() ? rejections_.last() : ls.last_error);
+  if (!silent && s.health == HealthLevel::kOk && rejections_.total() > 0)
+    s.health = HealthLevel::kWarn;
   status_writer_.write(s);
 }
 
@@ -84,14 +89,21 @@ void SensorNode::run(const std::atomic<bool>& stop) {
     if (auto scan = source_->next(200ms)) {
       last_scan_ = Clock::now();
       scan->sensor_id = options_.node_id;
-      const ScanResult r = mapper_.process(*scan);
-      invalid_beams_ += r.insert.invalid_beams;
-      no_return_beams_ += r.insert.no_return_beams;
-      scan_writer_.write(*scan);
-      if (r.motion) {
-        spdlog::debug("{}: motion, {} points around ({:.2f}, {:.2f})", options_.node_id,
-                      r.motion->point_count, r.motion->centroid.x, r.motion->centroid.y);
-        motion_writer_.write(*r.motion);
+      // The device's own errors become "no reading"; a scan malformed beyond that (angles,
+      // beam count, timing) is neither mapped nor sent.
+      validation::mark_invalid_beams(*scan);
+      if (auto bad = validation::check_scan(*scan, options_.input)) {
+        rejections_.record("scan", "the lidar", *bad);
+      } else {
+        const ScanResult r = mapper_.process(*scan);
+        invalid_beams_ += r.insert.invalid_beams;
+        no_return_beams_ += r.insert.no_return_beams;
+        scan_writer_.write(*scan);
+        if (r.motion) {
+          spdlog::debug("{}: motion, {} points around ({:.2f}, {:.2f})", options_.node_id,
+                        r.motion->point_count, r.motion->centroid.x, r.motion->centroid.y);
+          motion_writer_.write(*r.motion);
+        }
       }
     } else if (source_->finished()) {
       spdlog::info("{}: source exhausted after {} scans", options_.node_id, mapper_.scans());

@@ -11,6 +11,7 @@
 #include "sensornet/lidar/lidar_source.hpp"
 #include "sensornet/sensor_node/local_mapper.hpp"
 #include "sensornet/sensor_node/sensor_node_options.hpp"
+#include "sensornet/validation/rejection_log.hpp"
 
 namespace sensornet::sensor_node {
 
@@ -41,6 +42,7 @@ class SensorNode {
   uint64_t maps_published_ = 0;
   uint64_t invalid_beams_ = 0;
   uint64_t no_return_beams_ = 0;
+  validation::RejectionLog rejections_;  // scans of the device malformed beyond its beams
 };
 
 }  // namespace sensornet::sensor_node

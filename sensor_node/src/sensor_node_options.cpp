@@ -52,6 +52,7 @@ SensorNodeOptions parse_sensor_node_options(const std::string& yaml, const std::
   o.log_level = root.get("log_level", o.log_level, config::log_level());
 
   o.dds = config::read_dds_section(root, o.dds);
+  o.input = validation::read_input_section(root, o.input);
 
   const ConfigNode source = root["source"];
   const auto type = source.get("type", std::string("sim"), one_of({"sim", "hokuyo", "carmen"}));

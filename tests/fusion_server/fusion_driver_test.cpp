@@ -202,6 +202,52 @@ TEST(FusionDriver, AbsurdButFiniteMapGeometryIsRejected) {
   EXPECT_EQ(d.core().sensors().size(), 0U);
 }
 
+// Issue 17: a robot map with origin 1e12 or a local map of resolution 1e-4 or 1e4 crash-looped
+// the server (latched: again at every restart). Each is rejected before the core, counted per
+// reason in the status, and a good map after them is still taken.
+TEST(FusionDriver, EveryRejectionIsCountedPerReasonInTheStatus) {
+  FusionDriver d(options(), setup(), kT0);
+  OccupancyGrid robot = grid("robot");
+  robot.origin.x = 1e12;
+  d.on_robot_map(robot, kT0);
+  OccupancyGrid fine = grid("s1");
+  fine.resolution = 1e-4;
+  d.on_local_map(fine, kT0);
+  OccupancyGrid coarse = grid("s2");
+  coarse.resolution = 1e4;
+  d.on_local_map(coarse, kT0);
+  OccupancyGrid huge = grid("s3");
+  huge.width = huge.height = 60000;  // 3.6e9 cells claimed, 1 200 sent
+  d.on_local_map(huge, kT0);
+  MotionEvent m;
+  m.sensor_id = "s1";
+  m.point_count = 1000;  // none sent
+  d.on_motion(m, kT0);
+  NodeStatus peer;
+  peer.node_id = "s1";
+  peer.role = "sensor";
+  peer.uptime_s = std::numeric_limits<double>::quiet_NaN();
+  d.on_status(peer, kT0);
+  const auto out = d.tick(kT0, Time::from_seconds(kT0));
+  ASSERT_TRUE(out.status.has_value());
+  const NodeStatus& st = *out.status;
+  EXPECT_EQ(counter(st, "rejected_inputs"), 6U);
+  EXPECT_EQ(counter(st, "rejected.map.origin"), 1U);
+  EXPECT_EQ(counter(st, "rejected.map.resolution"), 2U);
+  EXPECT_EQ(counter(st, "rejected.map.size"), 1U);
+  EXPECT_EQ(counter(st, "rejected.motion.points"), 1U);
+  EXPECT_EQ(counter(st, "rejected.status.uptime"), 1U);
+  EXPECT_EQ(st.health, HealthLevel::kWarn);
+  EXPECT_NE(st.last_error.find("status from 's1'"), std::string::npos) << st.last_error;
+  EXPECT_EQ(d.core().sensors().size(), 0U);
+  EXPECT_EQ(d.core().robot_map_version(), 0U);
+  d.on_local_map(grid("s1"), kT0 + 1.0);
+  d.on_robot_map(grid("robot"), kT0 + 1.0);
+  EXPECT_EQ(d.core().sensors().size(), 1U);
+  EXPECT_EQ(d.core().robot_map_version(), 1U);
+  EXPECT_EQ(d.rejected_inputs(), 6U);
+}
+
 TEST(FusionDriver, StatusOfOtherRolesIsIgnored) {
   FusionDriver d(options(), setup(), kT0);
   NodeStatus st;

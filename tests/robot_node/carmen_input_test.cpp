@@ -32,7 +32,7 @@ TEST(CarmenInput, InterpolatesOdometryAtEachScansTime) {
                   odom_at(12.0, {1.0, 1.0, 0.4})};
   // The line's own odometry is stale (the last ODOM before it): not used when covered.
   log.scans = {scan_at(10.25, {}, {0, 0, 0}), scan_at(11.5, {}, {1.0, 0.0, 0.2}),
-               scan_at(12.5, {9, 9, 9}, {9, 9, 9})};
+               scan_at(12.5, {3, 3, 0.5}, {3, 3, 0.5})};
   const CarmenInput in = prepare_carmen_input(log, {});
   ASSERT_EQ(in.odometry.size(), 3U);
   EXPECT_NEAR(in.odometry[0].x, 0.25, 1e-12);
@@ -41,7 +41,7 @@ TEST(CarmenInput, InterpolatesOdometryAtEachScansTime) {
   EXPECT_NEAR(in.odometry[1].y, 0.5, 1e-12);
   EXPECT_NEAR(in.odometry[1].theta, 0.3, 1e-12);
   // Beyond the last ODOM: the scan line's odometry.
-  EXPECT_EQ(in.odometry[2].x, 9.0);
+  EXPECT_EQ(in.odometry[2].x, 3.0);
   EXPECT_EQ(in.interpolated, 2U);
   EXPECT_EQ(in.from_scan_line, 1U);
 }
@@ -120,6 +120,36 @@ TEST(CarmenInput, NonFiniteOdometryIsLeftOutAndNamesItsLine) {
   EXPECT_EQ(f.odometry[1].x, 0.2);
   EXPECT_EQ(f.odometry[2].x, 0.2);
   EXPECT_EQ(f.odometry[3].x, 0.5);
+}
+
+TEST(CarmenInput, OdometryStepsNoRobotCanMakeAreLeftOutAndNameTheirLine) {
+  // ODOM at 10 Hz driving 0.5 m/s; lines 20-23 glitch to x = 10 km (0.4 s).
+  logs::ScanLog log;
+  for (int k = 0; k <= 50; ++k) {
+    const double x = (k >= 20 && k < 24) ? 10000.0 : 0.05 * k;
+    log.odometry.push_back(odom_at(0.1 * k, {x, 0, 0}, 0.5));
+    log.odometry.back().line = static_cast<uint64_t>(k + 1);
+  }
+  log.scans = {scan_at(2.15, {}, {}), scan_at(4.0, {}, {})};
+  const CarmenInput in = prepare_carmen_input(log, {});
+  EXPECT_EQ(in.odometry_steps_rejected, 4U);
+  EXPECT_EQ(in.odometry_lines_rejected, 0U);
+  EXPECT_EQ(in.first_rejected_line, 21U);
+  EXPECT_EQ(in.odometry_resets, 0U);
+  ASSERT_EQ(in.odometry.size(), 2U);
+  EXPECT_NEAR(in.odometry[0].x, 0.05 * 21.5, 1e-9);  // across the gap, on the drive
+  EXPECT_NEAR(in.odometry[1].x, 2.0, 1e-9);
+
+  // FLASER-only: a glitching line's odometry is the previous scan's.
+  logs::ScanLog flaser;
+  flaser.scans = {scan_at(0.0, {}, {0.2, 0.1, 0.0}), scan_at(0.1, {}, {5000.0, 0.1, 0.0}),
+                  scan_at(0.2, {}, {0.3, 0.1, 0.0})};
+  flaser.scans[1].line = 12;
+  const CarmenInput f = prepare_carmen_input(flaser, {});
+  EXPECT_EQ(f.odometry_steps_rejected, 1U);
+  EXPECT_EQ(f.first_rejected_line, 12U);
+  EXPECT_EQ(f.odometry[1].x, 0.2);
+  EXPECT_EQ(f.odometry[2].x, 0.3);
 }
 
 TEST(CarmenInput, UnusableOdometryStampsFallBackToTheScanLines) {

@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 namespace sensornet::robot_node {
 namespace {
@@ -171,6 +173,58 @@ TEST_P(RobotCoreOnTheScansClock, PublishesTheMapAndThePathWhateverThePace) {
   EXPECT_GE(live.paths.size(), live.maps.size());
   EXPECT_EQ(backlog.maps, live.maps);  // the same maps, cell for cell
   EXPECT_EQ(backlog.paths, live.paths);
+}
+
+uint64_t counter(const NodeStatus& st, const std::string& name) {
+  for (const Counter& c : st.counters)
+    if (c.name == name) return c.value;
+  return 0;
+}
+
+// Issue 17's hostile recordings: a 0.4 s odometry glitch to x = 10 km once exhausted memory
+// (the map grew to cover it), x = 1e12 left the pose stuck there, NaN gave NaN poses. Now
+// each sample is rejected, counted per reason, and the drive is mapped as without them.
+TEST_P(RobotCoreOnTheScansClock, GlitchingOdometryIsRejectedAndTheDriveMappedAsWithout) {
+  RobotNodeOptions o = small_options();
+  o.backend.enabled = GetParam();
+  const Drive d = drive();
+  const auto run = [&](bool glitches) {
+    RobotCore core(o, "test", 0.0);
+    for (Odometry m : d.odometry) {
+      const double t = m.header.stamp.seconds();
+      if (glitches && t >= 2.0 && t < 2.4) m.pose.pose.x = 10000.0;       // 8 samples
+      if (glitches && t >= 3.0 && t < 3.1) m.pose.pose.x = 1e12;          // 2
+      if (glitches && t >= 4.0 && t < 4.1) m.pose.pose.y = std::nan("");  // 2
+      core.on_odometry(m);
+    }
+    LaserScan bad = scan_at(1.05);
+    bad.ranges[3] = std::nanf("");
+    if (glitches) core.on_scan(bad);
+    for (const LaserScan& s : d.scans) core.on_scan(s);
+    const RobotOutputs out = core.finish(10.0, Time::from_seconds(10.0));
+    return std::make_pair(out, core.pipeline().trajectory());
+  };
+  const auto [clean, clean_path] = run(false);
+  const auto [hostile, hostile_path] = run(true);
+  ASSERT_TRUE(hostile.status && hostile.map);
+  const NodeStatus& st = *hostile.status;
+  EXPECT_EQ(counter(st, "rejected.odometry.step"), 8U);
+  EXPECT_EQ(counter(st, "rejected.odometry.pose"), 4U);
+  EXPECT_EQ(counter(st, "rejected.scan.ranges"), 1U);
+  EXPECT_EQ(counter(st, "rejected_inputs"), 13U);
+  EXPECT_EQ(counter(st, "odometry_resets"), 0U);
+  EXPECT_EQ(st.health, HealthLevel::kWarn);
+  EXPECT_NE(st.last_error.find("scan from 'robot'"), std::string::npos) << st.last_error;
+  EXPECT_EQ(counter(*clean.status, "rejected_inputs"), 0U);
+  // The same path to the micrometre (the glitches' gaps are bridged by interpolation of the
+  // samples either side, which lie on the same straight drive) and a map no larger.
+  ASSERT_EQ(hostile_path.size(), clean_path.size());
+  for (std::size_t i = 0; i < clean_path.size(); ++i) {
+    EXPECT_NEAR(hostile_path[i].pose.x, clean_path[i].pose.x, 1e-6) << i;
+    EXPECT_NEAR(hostile_path[i].pose.y, clean_path[i].pose.y, 1e-6) << i;
+  }
+  EXPECT_EQ(hostile.map->width, clean.map->width);
+  EXPECT_EQ(hostile.map->height, clean.map->height);
 }
 
 INSTANTIATE_TEST_SUITE_P(FrontAndBackEnd, RobotCoreOnTheScansClock, ::testing::Bool(),

@@ -1,6 +1,6 @@
 #pragma once
-// fusion_server's logic around FusionCore, without DDS: every input checked (a malformed
-// one is counted in rejected_inputs and logged, never passed on), registrations stepped at
+// fusion_server's logic around FusionCore, without DDS: every input checked (validation/:
+// a malformed one is counted per reason and logged, never passed on), registrations stepped at
 // server.step_rate_hz and on each new robot map, the global map at most at
 // server.global_map_rate_hz and the status at server.status_rate_hz, all on the caller's clock. The
 // live node (DDS, the steady clock) and the run over recordings (MCAP, log time) both drive this
@@ -14,6 +14,8 @@
 
 #include "sensornet/fusion/fusion_core.hpp"
 #include "sensornet/fusion_server/fusion_server_options.hpp"
+#include "sensornet/validation/message_checks.hpp"
+#include "sensornet/validation/rejection_log.hpp"
 
 namespace sensornet::fusion_server {
 
@@ -55,7 +57,8 @@ class FusionDriver {
   double next_due() const;
 
   const fusion::FusionCore& core() const { return core_; }
-  uint64_t rejected_inputs() const { return rejected_inputs_; }
+  uint64_t rejected_inputs() const { return rejections_.total(); }
+  const validation::RejectionLog& rejections() const { return rejections_; }
   // What resuming could not restore (a damaged entry or file each).
   uint64_t state_problems() const { return state_problems_; }
   // Why the last save failed; empty when it succeeded (a live node carries on and says so in
@@ -69,14 +72,20 @@ class FusionDriver {
   void global_map(double now, const Time& stamp, FusionOutputs& out);
   void status(double now, const Time& stamp, FusionOutputs& out);
   void save(double now);
-  void guarded(const char* what, const std::string& from, const std::function<void()>& f);
+  // Passes the input on to `f` unless `rejected`; either a rejection or an exception from
+  // `f` is counted (rejections_) and becomes last_error.
+  void guarded(const char* kind, const std::string& from,
+               const std::optional<validation::Rejection>& rejected,
+               const std::function<void()>& f);
+  void reject(const char* kind, const std::string& from, const validation::Rejection& rejection);
 
   FusionServerOptions options_;
   DriverSetup setup_;
   fusion::FusionCore core_;
   double started_;
   double next_step_, next_map_, next_status_, next_save_;
-  uint64_t robot_maps_ = 0, global_maps_ = 0, estimates_published_ = 0, rejected_inputs_ = 0;
+  uint64_t robot_maps_ = 0, global_maps_ = 0, estimates_published_ = 0;
+  validation::RejectionLog rejections_;
   uint64_t state_problems_ = 0;
   uint64_t map_version_published_ = 0;
   uint64_t stepped_robot_version_ = 0;  // the robot map the last step saw

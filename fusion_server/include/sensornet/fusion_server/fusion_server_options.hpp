@@ -8,6 +8,7 @@
 
 #include "sensornet/config/dds_section.hpp"
 #include "sensornet/fusion/fusion_core.hpp"
+#include "sensornet/validation/input_bounds.hpp"
 
 namespace sensornet::fusion_server {
 
@@ -27,6 +28,7 @@ struct FusionServerOptions {
   std::string log_level = "info";
   fusion::FusionOptions fusion;
   ServerOptions server;
+  validation::InputBounds input;  // what peers may send (input: section)
 };
 
 // Throws config::ConfigError naming the file and the key.

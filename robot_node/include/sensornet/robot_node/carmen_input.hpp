@@ -32,6 +32,9 @@
 // Non-finite odometry (NaN, inf) would make every later pose NaN: ODOM lines with a
 // non-finite pose, velocity or stamp are left out, and a scan whose own odometry is
 // non-finite takes the previous scan's (the scan matcher finds the motion from there).
+// ODOM lines whose step no robot can make (InputBounds: a glitch to 10 km) are left out
+// too; a jump that persists is a reset, re-anchored on the last good pose
+// (validation::OdometryGate).
 
 #include <cstdint>
 #include <string>
@@ -39,6 +42,7 @@
 
 #include "sensornet/logs/carmen_reader.hpp"
 #include "sensornet/messages/common.hpp"
+#include "sensornet/validation/input_bounds.hpp"
 
 namespace sensornet::robot_node {
 
@@ -55,10 +59,14 @@ struct CarmenInput {
   // covers them) was replaced by the previous scan's.
   uint64_t odometry_lines_rejected = 0;
   uint64_t scan_odometry_rejected = 0;
-  uint64_t first_rejected_line = 0;  // 1-based line of the first of either, 0: none
+  uint64_t odometry_steps_rejected = 0;  // ODOM lines left out: a step no robot can make
+  uint64_t odometry_resets = 0;          // ... or, persisting, re-anchored
+  uint64_t first_rejected_line = 0;      // 1-based line of the first of any, 0: none
 };
 
 // `configured`: slam.scan.mounting (all zero: not set).
-CarmenInput prepare_carmen_input(const logs::ScanLog& log, const Pose2D& configured);
+// `bounds`: what a step of odometry may be.
+CarmenInput prepare_carmen_input(const logs::ScanLog& log, const Pose2D& configured,
+                                 const validation::InputBounds& bounds = {});
 
 }  // namespace sensornet::robot_node

@@ -21,6 +21,8 @@
 #include "sensornet/robot_node/robot_node_options.hpp"
 #include "sensornet/robot_node/slam_pipeline.hpp"
 #include "sensornet/slam/fastslam.hpp"
+#include "sensornet/validation/odometry_gate.hpp"
+#include "sensornet/validation/rejection_log.hpp"
 
 namespace sensornet::robot_node {
 
@@ -39,6 +41,8 @@ class RobotCore {
   // measured on it.
   RobotCore(const RobotNodeOptions& options, std::string vendor, double now);
 
+  // Every input is checked first (validation/, options.input): a malformed one, or an
+  // odometry step no robot can make, is counted per reason (rejections()) and dropped.
   // Odometry of another robot is ignored.
   void on_odometry(const Odometry& odom);
   void on_scan(const LaserScan& scan);
@@ -60,6 +64,8 @@ class RobotCore {
   uint64_t scans_dropped() const { return scans_dropped_; }
   uint64_t odometry_out_of_order() const { return odometry_.dropped(); }
   uint64_t maps_published() const { return maps_published_; }
+  const validation::RejectionLog& rejections() const { return rejections_; }
+  uint64_t odometry_resets() const { return odometry_gate_.resets(); }
   const RobotNodeOptions& options() const { return options_; }
 
  private:
@@ -75,6 +81,8 @@ class RobotCore {
   std::string vendor_;
   SlamPipeline slam_;
   OdometryBuffer odometry_;
+  validation::OdometryGate odometry_gate_;
+  validation::RejectionLog rejections_;
   std::deque<LaserScan> pending_;  // scans waiting for odometry to cover them
   std::map<std::string, SensorPoseEstimate> estimates_;
   std::map<std::string, OccupancyGrid> sensor_maps_;

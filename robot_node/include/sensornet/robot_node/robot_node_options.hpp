@@ -9,6 +9,7 @@
 #include "sensornet/backend/submap_backend.hpp"
 #include "sensornet/config/dds_section.hpp"
 #include "sensornet/slam/fastslam.hpp"
+#include "sensornet/validation/input_bounds.hpp"
 
 namespace sensornet::robot_node {
 
@@ -54,6 +55,7 @@ struct RobotNodeOptions {
   slam::FastSlamOptions slam;
   BackendSection backend;
   LiveOptions live;
+  validation::InputBounds input;  // what peers and recordings may send (input: section)
 };
 
 // Throws config::ConfigError naming the file and the key.

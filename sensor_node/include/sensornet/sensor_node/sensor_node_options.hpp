@@ -10,6 +10,7 @@
 
 #include "sensornet/config/dds_section.hpp"
 #include "sensornet/messages/common.hpp"
+#include "sensornet/validation/input_bounds.hpp"
 
 namespace sensornet::sensor_node {
 
@@ -82,6 +83,7 @@ struct SensorNodeOptions {
   MapOptions map;
   PublishOptions publish;
   MotionOptions motion;
+  validation::InputBounds input;  // what the device's scans may be (input: section)
 };
 
 // Reads and validates a config file; relative paths are taken from the file's
