@@ -1,12 +1,8 @@
 // sensornet-eval as a process: exit codes, report, JSON.
 
-#include <sys/wait.h>
-
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -14,29 +10,17 @@
 #include <string>
 #include <vector>
 
+#include "cli_run.hpp"
 #include "eval_test_util.hpp"
 #include "sensornet/eval/relations.hpp"
 
 namespace sensornet::eval {
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
+using sensornet::testing::CliRun;
 
 CliRun run(const std::string& args) {
-  const std::string command = std::string("'") + SENSORNET_EVAL_BINARY + "' " + args + " 2>&1";
-  CliRun r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    r.output.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return sensornet::testing::run_command(std::string("'") + SENSORNET_EVAL_BINARY + "' " + args);
 }
 
 const char* kRef =

@@ -1,5 +1,5 @@
 # MCAP format layer (common/mcap): suites are named Mcap* (`ctest -R Mcap`).
-sensornet_test(mcap_test mcap_test.cpp)
+sensornet_test(mcap_test mcap_test.cpp mcap_damage_test.cpp)
 target_link_libraries(mcap_test PRIVATE sensornet_mcap)
 
 sensornet_cli_tests(sensornet-info)

@@ -1,10 +1,7 @@
 // sensornet-info on intact, truncated and corrupt files: what it prints and its exit codes.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <string>
 
 #include "mcap_test_util.hpp"
@@ -12,27 +9,11 @@
 namespace sensornet::mcap {
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out;  // stdout and stderr
-};
+using test::CliRun;
+using test::has;
 
 CliRun info(const std::string& args) {
-  const std::string command = std::string("'") + SENSORNET_INFO_BINARY + "' " + args + " 2>&1";
-  CliRun run;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return run;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    run.out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  run.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
-
-bool has(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
+  return test::run_command(std::string("'") + SENSORNET_INFO_BINARY + "' " + args);
 }
 
 TEST(McapInfoCli, IntactTruncatedAndRecovered) {
@@ -44,42 +25,53 @@ TEST(McapInfoCli, IntactTruncatedAndRecovered) {
   test::write_recording(file, r, options);
 
   const CliRun ok = info("'" + file.string() + "'");
-  EXPECT_EQ(ok.status, 0) << ok.out;
-  EXPECT_TRUE(has(ok.out, "messages:    900")) << ok.out;
-  EXPECT_TRUE(has(ok.out, "zstd")) << ok.out;
-  EXPECT_TRUE(has(ok.out, "duration:    8.990 s")) << ok.out;  // 900 messages, 10 ms apart
+  EXPECT_EQ(ok.status, 0) << ok.output;
+  EXPECT_TRUE(has(ok.output, "messages:    900")) << ok.output;
+  EXPECT_TRUE(has(ok.output, "zstd")) << ok.output;
+  EXPECT_TRUE(has(ok.output, "duration:    8.990 s")) << ok.output;  // 900 messages, 10 ms apart
   for (const Channel& c : r.channels) {
-    EXPECT_TRUE(has(ok.out, c.topic)) << ok.out;
-    EXPECT_TRUE(has(ok.out, "reliability: ")) << ok.out;
+    EXPECT_TRUE(has(ok.output, c.topic)) << ok.output;
+    EXPECT_TRUE(has(ok.output, "reliability: ")) << ok.output;
   }
-  for (const Schema& s : r.schemas) EXPECT_TRUE(has(ok.out, s.name)) << ok.out;
-  EXPECT_TRUE(has(ok.out, "300 msgs")) << ok.out;
+  for (const Schema& s : r.schemas) EXPECT_TRUE(has(ok.output, s.name)) << ok.output;
+  EXPECT_TRUE(has(ok.output, "300 msgs")) << ok.output;
 
   const CliRun intact = info("--recover '" + file.string() + "'");
-  EXPECT_EQ(intact.status, 0) << intact.out;
-  EXPECT_TRUE(has(intact.out, "damage:      none")) << intact.out;
+  EXPECT_EQ(intact.status, 0) << intact.output;
+  EXPECT_TRUE(has(intact.output, "damage:      none")) << intact.output;
 
   const auto bytes = test::read_file(file);
   const auto cut = dir / "cut.mcap";
   test::write_file(cut, bytes.data(), bytes.size() / 2);
   const CliRun damaged = info("'" + cut.string() + "'");
-  EXPECT_EQ(damaged.status, 2) << damaged.out;
-  EXPECT_TRUE(has(damaged.out, "cut.mcap: offset ")) << damaged.out;
-  EXPECT_TRUE(has(damaged.out, "--recover")) << damaged.out;
+  EXPECT_EQ(damaged.status, 2) << damaged.output;
+  EXPECT_TRUE(has(damaged.output, "cut.mcap: offset ")) << damaged.output;
+  EXPECT_TRUE(has(damaged.output, "--recover")) << damaged.output;
+  // Read by a scan (issue 17), which it says, and still damaged with --quick.
+  EXPECT_TRUE(has(damaged.output, "notice:      " + cut.string() + ": offset " +
+                                      std::to_string(bytes.size() / 2) + ": no footer"))
+      << damaged.output;
+  EXPECT_TRUE(
+      has(damaged.output, "source:      linear scan (footer or summary missing or damaged)"))
+      << damaged.output;
+  const CliRun quick = info("--quick '" + cut.string() + "'");
+  EXPECT_EQ(quick.status, 2) << quick.output;
+  EXPECT_TRUE(has(quick.output, "; scanned")) << quick.output;
 
   const CliRun recovered = info("--recover '" + cut.string() + "'");
-  EXPECT_EQ(recovered.status, 2) << recovered.out;
-  EXPECT_TRUE(has(recovered.out, "damage:      " + cut.string() + ": offset ")) << recovered.out;
-  EXPECT_TRUE(has(recovered.out, "truncated")) << recovered.out;
+  EXPECT_EQ(recovered.status, 2) << recovered.output;
+  EXPECT_TRUE(has(recovered.output, "damage:      " + cut.string() + ": offset "))
+      << recovered.output;
+  EXPECT_TRUE(has(recovered.output, "truncated")) << recovered.output;
   std::size_t n = 0;
   recover(cut, [&](const Message&) { ++n; });
   EXPECT_GT(n, 300u);
-  EXPECT_TRUE(has(recovered.out, "recovered:   " + std::to_string(n) + " complete messages"))
-      << recovered.out;
+  EXPECT_TRUE(has(recovered.output, "recovered:   " + std::to_string(n) + " complete messages"))
+      << recovered.output;
 
   const CliRun missing = info("'" + (dir / "missing.mcap").string() + "'");
-  EXPECT_EQ(missing.status, 2) << missing.out;
-  EXPECT_TRUE(has(missing.out, "missing.mcap: cannot open")) << missing.out;
+  EXPECT_EQ(missing.status, 2) << missing.output;
+  EXPECT_TRUE(has(missing.output, "missing.mcap: cannot open")) << missing.output;
 }
 
 // A chunk damaged in the middle of a file whose summary is whole (issue 17: it was called
@@ -98,21 +90,21 @@ TEST(McapInfoCli, AChunkDamagedInTheMiddleIsFoundBehindAWholeSummary) {
   test::write_file(bad, bytes.data(), bytes.size());
 
   const CliRun quick = info("--quick '" + bad.string() + "'");
-  EXPECT_EQ(quick.status, 0) << quick.out;  // the summary is intact and says 900
-  EXPECT_TRUE(has(quick.out, "messages:    900")) << quick.out;
+  EXPECT_EQ(quick.status, 0) << quick.output;  // the summary is intact and says 900
+  EXPECT_TRUE(has(quick.output, "messages:    900")) << quick.output;
 
   const CliRun full = info("'" + bad.string() + "'");
-  EXPECT_EQ(full.status, 2) << full.out;
-  EXPECT_TRUE(has(full.out, "damage:      " + bad.string() + ": offset ")) << full.out;
-  EXPECT_TRUE(has(full.out, "complete messages before the damage")) << full.out;
-  EXPECT_FALSE(has(full.out, "verified:")) << full.out;
+  EXPECT_EQ(full.status, 2) << full.output;
+  EXPECT_TRUE(has(full.output, "damage:      " + bad.string() + ": offset ")) << full.output;
+  EXPECT_TRUE(has(full.output, "complete messages before the damage")) << full.output;
+  EXPECT_FALSE(has(full.output, "verified:")) << full.output;
 
   const CliRun intact = info("'" + file.string() + "'");
-  EXPECT_EQ(intact.status, 0) << intact.out;
-  EXPECT_TRUE(has(intact.out,
+  EXPECT_EQ(intact.status, 0) << intact.output;
+  EXPECT_TRUE(has(intact.output,
                   "verified:    every record, chunk CRC and the data CRC (900 "
                   "messages)"))
-      << intact.out;
+      << intact.output;
 }
 
 }  // namespace

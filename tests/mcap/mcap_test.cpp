@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <set>
 #include <string>
 
@@ -74,14 +75,7 @@ TEST_P(McapCompression, RoundTripIsByteExact) {
   EXPECT_EQ(rec.statistics.chunk_count, reader.statistics().chunk_count);
 }
 
-INSTANTIATE_TEST_SUITE_P(All, McapCompression,
-                         ::testing::Values(Compression::kZstd, Compression::kLz4,
-                                           Compression::kNone),
-                         [](const auto& param_info) {
-                           return std::string(param_info.param == Compression::kNone
-                                                  ? "none"
-                                                  : compression_name(param_info.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(All, McapCompression, test::kCompressions, test::compression_case);
 
 TEST(McapWriter, StatisticsAreCorrect) {
   const test::ScratchDir dir("stats");
@@ -316,12 +310,42 @@ TEST_P(McapCompression, TruncatedFilesRecoverEveryCompleteMessage) {
   for (std::size_t cut = 0; cut < bytes.size(); cut += (cut < 64 ? 1 : 97)) {
     ++cuts;
     write_file(cut_file, bytes.data(), cut);
-    try {
+    std::size_t in_complete_chunks = 0;
+    std::optional<std::uint64_t> cut_chunk;  // the chunk the cut is in, past its record header
+    for (std::size_t k = 0; k < chunk_ends.size(); ++k) {
+      const ChunkIndex& ci = intact.chunk_indexes()[k];
+      if (chunk_ends[k].first <= cut) in_complete_chunks = chunk_ends[k].second;
+      if (cut >= ci.chunk_start_offset + 9 && cut < chunk_ends[k].first) {
+        cut_chunk = ci.chunk_start_offset;
+      }
+    }
+    if (cut < 8) {  // not even the magic: not MCAP
+      try {
+        Reader reader(cut_file);
+        FAIL() << "a file cut at " << cut << " opened";
+      } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("cut.mcap"), std::string::npos) << e.what();
+        EXPECT_EQ(e.offset(), 0u) << e.what();
+      }
+    } else {
+      // Scanned: the messages of every whole chunk, the cut chunk skipped and reported.
       Reader reader(cut_file);
-      FAIL() << "a file cut at " << cut << " opened";
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("cut.mcap"), std::string::npos) << e.what();
-      EXPECT_TRUE(e.offset().has_value()) << e.what();
+      EXPECT_FALSE(reader.indexed()) << cut;
+      EXPECT_NE(reader.notice().find("cut.mcap: offset "), std::string::npos) << reader.notice();
+      EXPECT_NE(reader.notice().find("scanned"), std::string::npos) << reader.notice();
+      const std::vector<Message> read = reader.read_messages();
+      ASSERT_EQ(read.size(), in_complete_chunks) << "cut at " << cut << ": " << reader.notice();
+      for (std::size_t i = 0; i < read.size(); ++i) ASSERT_TRUE(same(read[i], r.messages[i])) << i;
+      EXPECT_EQ(reader.statistics().message_count, in_complete_chunks);
+      if (cut_chunk) {
+        ASSERT_EQ(reader.damage().size(), 1u) << "cut at " << cut << ": " << reader.notice();
+        EXPECT_EQ(reader.damage()[0].offset, *cut_chunk);
+        EXPECT_NE(reader.damage()[0].what.find("runs past the end of the file"), std::string::npos)
+            << reader.damage()[0].what;
+      } else {
+        EXPECT_TRUE(reader.damage().empty())
+            << "cut at " << cut << ": " << reader.describe(reader.damage().front());
+      }
     }
     std::vector<Message> got;
     const RecoverResult rec = recover(cut_file, [&](const Message& m) { got.push_back(m); });
@@ -334,10 +358,6 @@ TEST_P(McapCompression, TruncatedFilesRecoverEveryCompleteMessage) {
     ASSERT_LE(got.size(), r.messages.size());
     for (std::size_t i = 0; i < got.size(); ++i) ASSERT_TRUE(same(got[i], r.messages[i])) << i;
     ASSERT_EQ(rec.statistics.message_count, got.size());
-    std::size_t in_complete_chunks = 0;
-    for (const auto& [end, n] : chunk_ends) {
-      if (end <= cut) in_complete_chunks = n;
-    }
     if (GetParam() == Compression::kNone) {
       // Exactly the messages whose records end before the cut.
       const auto complete = static_cast<std::size_t>(
@@ -368,22 +388,34 @@ TEST_P(McapCompression, CorruptChunkIsNamed) {
   write_file(bad, bytes.data(), bytes.size());
 
   Reader reader(bad);  // the summary is intact
-  try {
-    reader.read_messages();
-    FAIL() << "a corrupt chunk read without error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.offset(), victim.chunk_start_offset) << e.what();
-    const std::string what = e.what();
-    EXPECT_NE(what.find("bad.mcap"), std::string::npos) << what;
-    EXPECT_NE(what.find("Chunk"), std::string::npos) << what;
-    if (GetParam() == Compression::kNone) {
-      EXPECT_NE(what.find("CRC mismatch"), std::string::npos) << what;
-    }
-  }
-  // Reading only the chunks before the damage still works.
+  EXPECT_TRUE(reader.indexed());
+  EXPECT_TRUE(reader.notice().empty()) << reader.notice();
+  // Reading only the chunks before the damage does not come to it.
   ReadOptions early;
   early.end = intact.chunk_indexes()[1].message_end_time;
   EXPECT_FALSE(reader.read_messages(early).empty());
+  EXPECT_TRUE(reader.damage().empty());
+  // Reading all of it skips the damaged chunk, names it and goes on with the next.
+  const std::vector<Message> all = reader.read_messages();
+  ASSERT_EQ(reader.damage().size(), 1u);
+  EXPECT_EQ(reader.damage()[0].offset, victim.chunk_start_offset);
+  const std::string what = reader.describe(reader.damage()[0]);
+  EXPECT_NE(what.find("bad.mcap: offset " + std::to_string(victim.chunk_start_offset) + ": Chunk"),
+            std::string::npos)
+      << what;
+  if (GetParam() == Compression::kNone) {
+    EXPECT_NE(what.find("CRC mismatch"), std::string::npos) << what;
+  }
+  std::vector<Message> others;
+  for (const Message& m : r.messages) {
+    if (m.log_time < victim.message_start_time || m.log_time > victim.message_end_time) {
+      others.push_back(m);
+    }
+  }
+  ASSERT_EQ(all.size(), others.size());
+  for (std::size_t i = 0; i < all.size(); ++i) EXPECT_TRUE(same(all[i], others[i])) << i;
+  reader.read_messages();
+  EXPECT_EQ(reader.damage().size(), 1u);  // each damaged chunk once
 
   std::vector<Message> got;
   const RecoverResult rec = recover(bad, [&](const Message& m) { got.push_back(m); });
@@ -397,7 +429,7 @@ TEST_P(McapCompression, CorruptChunkIsNamed) {
   for (std::size_t i = 0; i < got.size(); ++i) EXPECT_TRUE(same(got[i], r.messages[i]));
 }
 
-TEST(McapReader, CorruptSummaryIsNamedAndRecoverKeepsEveryMessage) {
+TEST(McapReader, CorruptSummaryIsScannedAndRecoverKeepsEveryMessage) {
   const ScratchDir dir("summary");
   const Recording r = make_recording(300, 3, /*jitter=*/false);
   write_recording(dir / "s.mcap", r, {});
@@ -414,13 +446,19 @@ TEST(McapReader, CorruptSummaryIsNamedAndRecoverKeepsEveryMessage) {
   ASSERT_NE(at, bytes.end());
   *(at + 3) ^= 0x20;
   write_file(dir / "bad.mcap", bytes.data(), bytes.size());
-  try {
+  {
+    // Not trusted: the data section is scanned, every message intact and read.
     Reader reader(dir / "bad.mcap");
-    FAIL() << "a corrupt summary was accepted";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.offset(), summary_start) << e.what();
-    EXPECT_NE(std::string(e.what()).find("summary section CRC mismatch"), std::string::npos)
-        << e.what();
+    EXPECT_FALSE(reader.indexed());
+    EXPECT_NE(reader.notice().find("bad.mcap: offset " + std::to_string(summary_start) +
+                                   ": summary section CRC mismatch"),
+              std::string::npos)
+        << reader.notice();
+    const std::vector<Message> got = reader.read_messages();
+    ASSERT_EQ(got.size(), r.messages.size());
+    for (std::size_t i = 0; i < got.size(); ++i) EXPECT_TRUE(same(got[i], r.messages[i])) << i;
+    EXPECT_TRUE(reader.damage().empty());
+    EXPECT_EQ(reader.channels().at(2).topic, topic);
   }
   std::size_t n = 0;
   const RecoverResult rec = recover(dir / "bad.mcap", [&](const Message&) { ++n; });
@@ -454,11 +492,17 @@ TEST(McapReader, FlippedBytesNeverCrash) {
       write_file(bad, copy.data(), copy.size());
       bool failed = false;
       try {
+        // Damage is skipped, never thrown; what is read is what was written (chunk CRCs).
         Reader reader(bad);
-        reader.read_messages();
+        for (const Message& m : reader.read_messages()) {
+          ASSERT_LT(m.sequence, r.messages.size());
+          EXPECT_TRUE(same(m, r.messages[m.sequence])) << m.sequence;
+        }
+        failed = !reader.notice().empty() || !reader.damage().empty();
       } catch (const Error& e) {
         failed = true;
         EXPECT_NE(std::string(e.what()).find("flipped.mcap"), std::string::npos) << e.what();
+        EXPECT_EQ(e.offset(), 0u) << e.what();  // only "not MCAP" (the magic) throws
       }
       RecoverResult rec;
       EXPECT_NO_THROW(rec = recover(bad));

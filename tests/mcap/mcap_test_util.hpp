@@ -1,18 +1,22 @@
 #pragma once
-// Shared by the MCAP tests: deterministic recordings and scratch files.
+// Shared by the MCAP and recording tests: deterministic recordings, scratch files.
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "cli_run.hpp"
 #include "sensornet/mcap/reader.hpp"
 #include "sensornet/mcap/writer.hpp"
 
@@ -135,5 +139,19 @@ inline bool same(const Message& a, const Message& b) {
   return a.channel_id == b.channel_id && a.sequence == b.sequence && a.log_time == b.log_time &&
          a.publish_time == b.publish_time && a.data == b.data;
 }
+
+// Names the cases of a suite over the compressions: "zstd", "lz4", "none".
+inline const auto kCompressions =
+    ::testing::Values(Compression::kZstd, Compression::kLz4, Compression::kNone);
+inline std::string compression_case(const ::testing::TestParamInfo<Compression>& info) {
+  return info.param == Compression::kNone ? "none" : compression_name(info.param);
+}
+
+inline bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+using sensornet::testing::CliRun;
+using sensornet::testing::run_command;
 
 }  // namespace sensornet::mcap::test

@@ -200,14 +200,7 @@ TEST_P(McapNodeWriter, OurReaderReadsItsFiles) {
 
 INSTANTIATE_TEST_SUITE_P(All, McapNodeWriter, ::testing::Values("zstd", "none", "unchunked"));
 
-INSTANTIATE_TEST_SUITE_P(All, McapNodeReader,
-                         ::testing::Values(Compression::kZstd, Compression::kLz4,
-                                           Compression::kNone),
-                         [](const auto& param_info) {
-                           return std::string(param_info.param == Compression::kNone
-                                                  ? "none"
-                                                  : compression_name(param_info.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(All, McapNodeReader, test::kCompressions, test::compression_case);
 
 // What sensornet-record wrote from live DDS traffic (Fast DDS publisher, Cyclone recorder),
 // as @mcap/core reads it: the topics, counts, first/last log times and payloads recorded.

@@ -1,6 +1,7 @@
 // sensornet-info FILE [--recover]: what an MCAP recording holds.
 //   topics, types (schema names), message encodings, counts, time span, rate, size, chunks
-//   and their compression, from the file's summary (files without one are scanned); then the
+//   and their compression, from the file's summary (files without one, or whose footer or
+//   summary is missing or damaged, are scanned: a notice, and every damaged chunk); then the
 //   whole file is read through to verify its framing and every chunk's CRC (--quick: not).
 //   --recover scans from the start instead and reports every complete message before the
 //   first damage, and where (byte offset) and what the damage is.
@@ -128,8 +129,16 @@ int info(const std::string& file, bool quick) {
     s.uncompressed += ci.uncompressed_size;
   }
   print(file, reader.file_size(),
-        reader.indexed() ? "summary (indexed)" : "linear scan (no summary)", s);
-  return quick ? 0 : verify(file);
+        reader.indexed()          ? "summary (indexed)"
+        : reader.notice().empty() ? "linear scan (no summary)"
+                                  : "linear scan (footer or summary missing or damaged)",
+        s);
+  // What the scan of a file without a usable ending skipped is damage even with --quick.
+  if (!reader.notice().empty()) std::printf("notice:      %s\n", reader.notice().c_str());
+  for (const mcap::Damage& d : reader.damage())
+    std::printf("skipped:     %s\n", reader.describe(d).c_str());
+  if (quick) return reader.notice().empty() && reader.damage().empty() ? 0 : kDamaged;
+  return verify(file);
 }
 
 int recover(const std::string& file) {

@@ -1,7 +1,9 @@
 #pragma once
 // MCAP reader. Reader uses the index (Footer -> Summary -> Chunk Indexes) and reads only the
-// chunks it needs; files without a summary are scanned once. recover() scans from the start
-// and hands out every complete message before the first damage.
+// chunks it needs; files without a summary are scanned once, and so are files whose footer or
+// summary is missing or damaged (a recorder killed mid-run), with a notice(). A damaged chunk is
+// skipped and reported in damage(); reading goes on with the next one. recover() scans from the
+// start and hands out every complete message before the first damage.
 
 #include <cstdint>
 #include <filesystem>
@@ -23,13 +25,21 @@ struct ReadOptions {
   Timestamp end = std::numeric_limits<Timestamp>::max();  // log_time <= end
 };
 
+// A damaged chunk (or stretch of bytes) the Reader skipped.
+struct Damage {
+  std::uint64_t offset = 0;  // where the damaged record starts
+  std::string what;          // what is wrong, without file and offset ("Chunk: CRC mismatch ...")
+};
+
 // Return false to stop.
 using MessageCallback = std::function<bool(const Message&)>;
 
 class Reader {
  public:
-  // Opens and reads the summary. Throws Error naming the file and offset when the file is not
-  // MCAP, is truncated (no footer) or its summary is damaged.
+  // Opens and reads the summary. Throws Error naming the file (and offset) only when the file
+  // cannot be read or is not MCAP (too short for the magic, bad magic). A file without its
+  // footer, or whose footer or summary is damaged, is read by one linear scan instead: notice()
+  // says why, damage() lists the chunks the scan skipped.
   explicit Reader(std::filesystem::path file);
 
   const Header& header() const { return header_; }
@@ -39,17 +49,29 @@ class Reader {
   const std::vector<ChunkIndex>& chunk_indexes() const { return chunk_indexes_; }
   // True when the summary came from the file's own Summary section (no scan needed).
   bool indexed() const { return indexed_; }
+  // Empty when the file's ending (footer, summary) was whole or the file has no summary by
+  // design; otherwise "FILE: offset N: what was wrong; scanned (how the data section ends)".
+  const std::string& notice() const { return notice_; }
+  // Every damaged chunk skipped so far, in the order found, each once: by the scan when the
+  // file was scanned, else when for_each_message() came to it (a chunk damaged behind a whole
+  // summary). Chunks outside the times or topics read are not looked at.
+  const std::vector<Damage>& damage() const { return damage_; }
+  // "FILE: offset N: what".
+  std::string describe(const Damage& damage) const;
   std::uint64_t file_size() const { return size_; }
   const std::filesystem::path& file() const { return file_; }
 
-  // Messages in log-time order (ties in file order). Throws Error (file, chunk offset) on a
-  // damaged chunk: a CRC mismatch, bad compression, a malformed record.
+  // Messages in log-time order (ties in file order). A damaged chunk (a CRC mismatch, bad
+  // compression, a malformed record) is skipped and added to damage(); never throws for
+  // damaged contents (only Error when the file can no longer be read).
   void for_each_message(const ReadOptions& options, const MessageCallback& callback);
   std::vector<Message> read_messages(const ReadOptions& options = {});
 
  private:
+  void open_summary();  // header, footer and summary; throws Error when any is damaged
   void read_summary(std::uint64_t summary_start, std::uint64_t summary_end);
-  void scan();  // no summary: one linear pass
+  std::string scan();  // one tolerant linear pass; returns how it ended ("": at DataEnd)
+  void add_damage(std::uint64_t offset, std::string what);
 
   std::filesystem::path file_;
   std::ifstream in_;
@@ -60,6 +82,9 @@ class Reader {
   Statistics stats_;
   std::vector<ChunkIndex> chunk_indexes_;
   bool indexed_ = false;
+  bool loose_messages_ = false;  // scanned: messages outside chunks (read by another scan)
+  std::string notice_;
+  std::vector<Damage> damage_;
 };
 
 struct RecoverResult {
