@@ -122,6 +122,7 @@ RecordingRunResult run_recording(const std::vector<std::filesystem::path>& input
     spdlog::warn("{} undecodable message(s) skipped; the first: {}", playback.undecodable,
                  playback.first_error);
   }
+  for (const std::string& line : recording::damage_warnings(playback)) spdlog::warn("{}", line);
   write(driver.finish(static_cast<double>(last - t0) * 1e-9,
                       Time::from_nanoseconds(static_cast<int64_t>(last))),
         last);

@@ -92,6 +92,7 @@ RecordingRunResult run_recording(
     spdlog::warn("{} undecodable message(s) skipped; the first: {}", playback.undecodable,
                  playback.first_error);
   }
+  for (const std::string& line : recording::damage_warnings(playback)) spdlog::warn("{}", line);
   if (core.pipeline().stats().scans == 0) {
     if (interrupted) {  // stopped before the first scan: no map, no robot.mcap
       RecordingRunResult r;
@@ -137,6 +138,10 @@ RecordingRunResult run_recording(
   j["undecodable_messages"] = playback.undecodable;
   j["first_log_time_ns"] = playback.first_log_time_ns;
   j["last_log_time_ns"] = playback.last_log_time_ns;
+  if (playback.scanned_files > 0 || playback.damaged_chunks > 0) {  // an intact input: as before
+    j["scanned_files"] = playback.scanned_files;
+    j["damaged_chunks"] = playback.damaged_chunks;
+  }
   add_slam_stats(j, core.pipeline(), false);
   j["scans_dropped"] = r.scans_dropped;
   j["odometry_out_of_order"] = r.odometry_out_of_order;

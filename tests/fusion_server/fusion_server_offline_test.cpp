@@ -265,16 +265,20 @@ TEST(FusionServerOffline, AnUndecodablePayloadIsCountedAndNamedNotFatal) {
     EXPECT_EQ(row.state, "locked") << id;
 }
 
-TEST(FusionServerOffline, ADamagedRecordingIsAnErrorNamingTheFileAndTheOffset) {
+// Issue 17: a damaged chunk is skipped and named (file, offset), the rest is read.
+TEST(FusionServerOffline, ADamagedChunkIsSkippedAndNamedWithTheFileAndTheOffset) {
   const fs::path dir = scratch("damaged");
   std::string bytes = testing::read_bytes(kDir / "robot_a" / "robot.mcap");
   for (std::size_t i = 0; i < 4; ++i) bytes[bytes.size() / 2 + i] ^= '\x5a';
   std::ofstream(dir / "robot.mcap", std::ios::binary) << bytes;
   const auto r =
       run(fusion_server({kRecording, dir / "robot.mcap"}, dir / "out"), dir / "stderr.txt");
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.stderr_text.find((dir / "robot.mcap").string() + ": offset "), std::string::npos)
+  EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_NE(
+      r.stderr_text.find((dir / "robot.mcap").string() + ": 1 damaged chunk skipped (offset "),
+      std::string::npos)
       << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find(" messages read"), std::string::npos) << r.stderr_text;
 }
 
 // The golden file: one section per machine architecture (floating point may differ between

@@ -22,3 +22,12 @@ sensornet_cli_tests(sensornet-record sensornet-replay)
 
 sensornet_test(record_replay_tools_test record_replay_tools_test.cpp)
 target_link_libraries(record_replay_tools_test PRIVATE sensornet_record)
+
+# Recordings without their ending or with a damaged chunk (issue 17): RecordingReader's counts,
+# and sensornet-replay and fusion_server --input over them (the binaries run).
+sensornet_test(damaged_recording_test damaged_recording_test.cpp)
+target_link_libraries(damaged_recording_test PRIVATE sensornet_recording)
+target_compile_definitions(damaged_recording_test PRIVATE
+  SENSORNET_REPLAY="$<TARGET_FILE:sensornet-replay>"
+  SENSORNET_FUSION_SERVER="$<TARGET_FILE:fusion_server>")
+add_dependencies(damaged_recording_test sensornet-replay fusion_server)

@@ -5,8 +5,8 @@
 // path is the robot's true path within what FastSLAM manages (measured 38.5 mm RMS, 73.5 mm
 // worst, as in the scenario runner); robot.mcap holds what the live node would have
 // published, on the recording's clock and at the live rates; no DDS participant is made;
-// damaged inputs are errors naming the file and the offset, undecodable payloads are counted
-// and named, a topic of the wrong type is an error naming it.
+// damaged inputs are read as far as they are whole, named with the file and the offset, undecodable
+// payloads are counted and named, a topic of the wrong type is an error naming it.
 
 #include <gtest/gtest.h>
 
@@ -206,25 +206,38 @@ TEST(RobotNodeOffline, MakesNoDdsParticipant) {
       << live.stderr_text;
 }
 
-TEST(RobotNodeOffline, ATruncatedRecordingIsAnErrorNamingTheFileAndTheOffset) {
+// Issue 17: a recording without its ending (a recorder killed) or with a damaged chunk is
+// read all the same, with one warning naming the file, the offset and what was read.
+TEST(RobotNodeOffline, ATruncatedRecordingIsScannedWithANoticeNamingTheFileAndTheOffset) {
   const fs::path dir = scratch("truncated");
   const std::string bytes = testing::read_bytes(kRecording);
   std::ofstream(dir / "cut.mcap", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   const auto r = run(robot_node({dir / "cut.mcap"}, dir / "out"), dir / "stderr.txt");
-  EXPECT_NE(r.exit_code, 0);
-  const std::string where = "cut.mcap: offset " + std::to_string(bytes.size() / 2);
+  EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+  const std::string where = "cut.mcap: offset " + std::to_string(bytes.size() / 2) + ": no footer";
   EXPECT_NE(r.stderr_text.find(where), std::string::npos) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("; scanned"), std::string::npos) << r.stderr_text;
+  const auto stats = stats_of(dir / "out");
+  EXPECT_EQ(stats["scanned_files"], 1);
+  EXPECT_NE(r.stderr_text.find(" " + std::to_string(stats["messages"].get<uint64_t>()) +
+                               " messages read"),
+            std::string::npos)
+      << r.stderr_text;
 }
 
-TEST(RobotNodeOffline, ADamagedChunkIsAnErrorNamingTheFileAndTheOffset) {
+TEST(RobotNodeOffline, ADamagedChunkIsSkippedAndNamedWithTheFileAndTheOffset) {
   const fs::path dir = scratch("damaged");
   std::string bytes = testing::read_bytes(kRecording);
   for (std::size_t i = 0; i < 4; ++i) bytes[bytes.size() / 3 + i] ^= '\x5a';
   std::ofstream(dir / "bad.mcap", std::ios::binary) << bytes;
   const auto r = run(robot_node({dir / "bad.mcap"}, dir / "out"), dir / "stderr.txt");
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.stderr_text.find("bad.mcap: offset "), std::string::npos) << r.stderr_text;
+  EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("bad.mcap: 1 damaged chunk skipped (offset "), std::string::npos)
+      << r.stderr_text;
   EXPECT_NE(r.stderr_text.find("Chunk"), std::string::npos) << r.stderr_text;
+  const auto stats = stats_of(dir / "out");
+  EXPECT_EQ(stats["damaged_chunks"], 1);
+  EXPECT_EQ(stats["scanned_files"], 0);
 }
 
 TEST(RobotNodeOffline, AnUndecodablePayloadIsCountedAndNamedNotFatal) {

@@ -3,7 +3,8 @@
 //   sensornet-record -o run.mcap -t 'sensornet/sensor/*' -x '*/scan'
 //   sensornet-record -o run --split-size 512 --compression lz4 --duration 60
 // Stops on SIGINT/SIGTERM or after --duration; the file is always closed with its summary
-// and indexes (a killed recorder leaves every flushed chunk readable: sensornet-info --recover).
+// and indexes (a killed recorder leaves every flushed chunk readable: sensornet-replay and
+// --input scan such a file, with a notice).
 
 #include <spdlog/spdlog.h>
 

@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <string>
 
 #include "sensornet/app/dds_cli.hpp"
 #include "sensornet/app/logging.hpp"
@@ -78,10 +79,15 @@ int main(int argc, char** argv) {
     if (linger > 0.0 && !replayer.wait_for_acks(linger))
       spdlog::warn("not every reliable reader acknowledged within {} s", linger);
     for (const auto& [topic, n] : stats.per_topic) spdlog::info("  {:<32} {:>8}", topic, n);
-    std::printf("replayed %llu messages (%llu latched at the start, %llu undecodable skipped)\n",
+    std::printf("replayed %llu messages (%llu latched at the start, %llu undecodable skipped%s)\n",
                 static_cast<unsigned long long>(stats.published),
                 static_cast<unsigned long long>(stats.latched_at_start),
-                static_cast<unsigned long long>(stats.undecodable));
+                static_cast<unsigned long long>(stats.undecodable),
+                stats.scanned_files + stats.damaged_chunks == 0
+                    ? ""
+                    : (", " + std::to_string(stats.scanned_files) + " file(s) scanned, " +
+                       std::to_string(stats.damaged_chunks) + " damaged chunk(s) skipped")
+                          .c_str());
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

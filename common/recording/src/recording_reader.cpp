@@ -65,9 +65,21 @@ PlaybackStats RecordingReader::play(const PlaybackOptions& options,
     std::map<uint16_t, const RecordedChannel*> channels;  // channel id -> known channel
     std::vector<std::string> topics;
     std::vector<mcap::Message> messages;  // of the current window
+    uint64_t read = 0;                    // handed out
   };
   PlaybackStats stats;
   std::vector<FileState> files(files_.size());
+  // What each file's reader skipped, once the pass is over (or stopped).
+  auto report = [&](PlaybackStats& s) -> PlaybackStats& {
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const mcap::Reader& r = *files[i].reader;
+      if (r.notice().empty() && r.damage().empty()) continue;
+      s.scanned_files += r.notice().empty() ? 0U : 1U;
+      s.damaged_chunks += r.damage().size();
+      s.damaged.push_back({files_[i].string(), r.notice(), r.damage(), files[i].read});
+    }
+    return s;
+  };
   bool indexed = true;
   for (std::size_t i = 0; i < files_.size(); ++i) {
     FileState& f = files[i];
@@ -128,12 +140,34 @@ PlaybackStats RecordingReader::play(const PlaybackOptions& options,
       first = false;
       stats.last_log_time_ns = m.log_time;
       ++stats.messages;
-      if (!callback(out)) return stats;
+      ++files[p.file].read;
+      if (!callback(out)) return report(stats);
     }
     if (w1 == last_ns) break;
     w0 = w1 + 1;
   }
-  return stats;
+  return report(stats);
+}
+
+std::vector<std::string> damage_warnings(const PlaybackStats& stats) {
+  std::vector<std::string> lines;
+  for (const DamagedFile& f : stats.damaged) {
+    std::string line = f.notice.empty() ? f.file + ": " : f.notice + "; ";
+    if (!f.chunks.empty()) {
+      line += std::to_string(f.chunks.size()) + " damaged chunk" +
+              (f.chunks.size() == 1 ? "" : "s") + " skipped (";
+      constexpr std::size_t kListed = 3;
+      for (std::size_t i = 0; i < f.chunks.size() && i < kListed; ++i) {
+        line += (i == 0 ? "offset " : "; offset ") + std::to_string(f.chunks[i].offset) + ": " +
+                f.chunks[i].what;
+      }
+      if (f.chunks.size() > kListed)
+        line += "; " + std::to_string(f.chunks.size() - kListed) + " more";
+      line += "); ";
+    }
+    lines.push_back(line + std::to_string(f.messages) + " messages read");
+  }
+  return lines;
 }
 
 }  // namespace sensornet::recording

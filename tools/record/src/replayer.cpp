@@ -169,6 +169,11 @@ bool Replayer::play_once(uint64_t start_ns, uint64_t end_ns, const std::atomic<b
   if (played.undecodable > 0)
     spdlog::warn("skipped {} undecodable messages; first: {}", played.undecodable,
                  played.first_error);
+  if (stats.loops == 0) {  // once, not every loop
+    stats.scanned_files = played.scanned_files;
+    stats.damaged_chunks = played.damaged_chunks;
+    for (const std::string& line : recording::damage_warnings(played)) spdlog::warn("{}", line);
+  }
   return !stop.load();
 }
 

@@ -15,6 +15,7 @@
 
 #include "sensornet/dds/qos.hpp"
 #include "sensornet/dds/type_id.hpp"
+#include "sensornet/mcap/reader.hpp"
 #include "sensornet/messages/messages.hpp"
 
 namespace sensornet::recording {
@@ -43,8 +44,18 @@ struct PlaybackOptions {
   uint64_t end_ns = std::numeric_limits<uint64_t>::max();
 };
 
+// A file that was not read whole through its summary: scanned (its footer or summary missing
+// or damaged, e.g. a recorder killed mid-run) or with damaged chunks skipped.
+struct DamagedFile {
+  std::string file;
+  std::string notice;                // mcap::Reader::notice(): why it was scanned; "" if not
+  std::vector<mcap::Damage> chunks;  // skipped, in the order found
+  uint64_t messages = 0;             // handed out from this file
+};
+
 // What a pass over the files saw. A payload that does not decode is skipped, counted and
-// its first error kept (file, topic, log time, the codec's field and byte).
+// its first error kept (file, topic, log time, the codec's field and byte). Damaged chunks
+// are skipped too, each file's counted in `damaged`.
 struct PlaybackStats {
   uint64_t messages = 0;
   uint64_t undecodable = 0;
@@ -52,11 +63,20 @@ struct PlaybackStats {
   uint64_t first_log_time_ns = 0;
   uint64_t last_log_time_ns = 0;
   std::string first_error;
+  uint64_t scanned_files = 0;   // read by a linear scan: footer or summary missing or damaged
+  uint64_t damaged_chunks = 0;  // skipped, over all files
+  std::vector<DamagedFile> damaged;
 };
+
+// One warning per damaged file, for the tools to print: "FILE: offset N: no footer (...);
+// scanned (...); 1 damaged chunk skipped (offset N: Chunk: CRC mismatch ...); 1312 messages
+// read". Empty when every file was read whole.
+std::vector<std::string> damage_warnings(const PlaybackStats& stats);
 
 class RecordingReader {
  public:
-  // Opens every file and reads its summary; throws mcap::Error naming the file and offset.
+  // Opens every file and reads its summary (scans a file whose ending is missing or damaged);
+  // throws mcap::Error naming the file when it cannot be read or is not MCAP.
   explicit RecordingReader(std::vector<std::filesystem::path> files);
 
   // Channels of every file that sensornet knows (by topic; the first file's QoS wins).

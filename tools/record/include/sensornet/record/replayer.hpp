@@ -42,6 +42,8 @@ struct ReplayStats {
   uint64_t published = 0;
   uint64_t latched_at_start = 0;  // transient-local samples published before the start
   uint64_t undecodable = 0;
+  uint64_t scanned_files = 0;   // of the first pass: footer or summary missing or damaged
+  uint64_t damaged_chunks = 0;  // of the first pass: skipped
   uint32_t loops = 0;
   std::map<std::string, uint64_t> per_topic;  // by published topic
 };
