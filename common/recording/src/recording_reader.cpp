@@ -25,7 +25,8 @@ RecordingReader::RecordingReader(std::vector<std::filesystem::path> files)
     : files_(std::move(files)) {
   bool first = true;
   for (const auto& f : files_) {
-    mcap::Reader reader(f);
+    readers_.push_back(std::make_unique<mcap::Reader>(f));
+    const mcap::Reader& reader = *readers_.back();
     const auto& st = reader.statistics();
     if (st.message_count > 0) {
       start_ns_ = first ? st.message_start_time : std::min(start_ns_, st.message_start_time);
@@ -61,7 +62,7 @@ PlaybackStats RecordingReader::play(const PlaybackOptions& options,
     std::size_t index;
   };
   struct FileState {
-    std::unique_ptr<mcap::Reader> reader;
+    mcap::Reader* reader = nullptr;
     std::map<uint16_t, const RecordedChannel*> channels;  // channel id -> known channel
     std::vector<std::string> topics;
     std::vector<mcap::Message> messages;  // of the current window
@@ -83,7 +84,7 @@ PlaybackStats RecordingReader::play(const PlaybackOptions& options,
   bool indexed = true;
   for (std::size_t i = 0; i < files_.size(); ++i) {
     FileState& f = files[i];
-    f.reader = std::make_unique<mcap::Reader>(files_[i]);
+    f.reader = readers_[i].get();
     indexed = indexed && f.reader->indexed();
     for (const auto& [id, ch] : f.reader->channels()) {
       if (!topic_matches_any(options.topics, ch.topic)) continue;

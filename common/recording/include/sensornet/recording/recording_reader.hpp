@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <span>
 #include <string>
 #include <variant>
@@ -85,12 +86,14 @@ class RecordingReader {
   uint64_t end_time_ns() const { return end_ns_; }
 
   // Messages of all files in log-time order (ties: file order, then file position).
-  // Return false from the callback to stop.
+  // Return false from the callback to stop. The files stay open between passes (one pass at a
+  // time); a damaged chunk found by an earlier pass is counted again by later ones.
   PlaybackStats play(const PlaybackOptions& options,
                      const std::function<bool(const RecordedMessage&)>& callback);
 
  private:
   std::vector<std::filesystem::path> files_;
+  std::vector<std::unique_ptr<mcap::Reader>> readers_;  // one per file, opened once
   std::vector<RecordedChannel> channels_;
   uint64_t start_ns_ = 0;
   uint64_t end_ns_ = 0;
