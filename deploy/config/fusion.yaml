@@ -56,6 +56,10 @@ fusion:
     rebuild_min_scans: 20    # scans in the fresh map before it is registered again
     wall_distance: 0.15      # m: a return this close to a robot wall fits
     range_cutoff: 5.0        # m
+  contradiction:             # a map that frees most of its predecessor's walls changed wholesale
+    map_change: 0.5          # fraction of the last map's walls (that it observes) now free
+    robot_maps: 10           # such robot maps in a row (held back till then) before one is taken,
+                             # every lock withdrawn; a locked sensor's such local map withdraws its lock
   join:                      # the global map: log-odds sum of the robot map and placed sensor maps
     robot_weight: 1.0
     clamp_min_probability: 0.12

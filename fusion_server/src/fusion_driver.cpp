@@ -77,32 +77,64 @@ void FusionDriver::reject(const char* kind, const std::string& from,
   last_error_ = rejections_.last();
 }
 
+// A sensor named as the robot (a topic remapped onto sensor/*, or the robot's own data on
+// the sensors' topics) would become a sensor "robot" registered against its own map.
+std::optional<validation::Rejection> FusionDriver::named_as_robot(const std::string& id) const {
+  if (id != options_.server.robot_id) return std::nullopt;
+  return validation::Rejection{
+      "sensor.id", "a sensor named as the robot ('" + id +
+                       "'; server.robot_id): a robot topic remapped onto the sensors'?"};
+}
+
 void FusionDriver::on_local_map(const OccupancyGrid& map, double now) {
-  guarded("local map", map.map_id, validation::check_map(map, options_.input),
-          [&] { core_.on_local_map(map, now); });
+  auto bad = validation::check_map(map, options_.input);
+  if (!bad) bad = named_as_robot(map.map_id);
+  guarded("local map", map.map_id, bad, [&] { core_.on_local_map(map, now); });
 }
 
 void FusionDriver::on_scan(const LaserScan& scan, double now) {
-  guarded("scan", scan.sensor_id, validation::check_scan(scan, options_.input),
-          [&] { core_.on_scan(scan, now); });
+  auto bad = validation::check_scan(scan, options_.input);
+  if (!bad) bad = named_as_robot(scan.sensor_id);
+  guarded("scan", scan.sensor_id, bad, [&] { core_.on_scan(scan, now); });
 }
 
 void FusionDriver::on_motion(const MotionEvent& event, double now) {
-  guarded("motion", event.sensor_id, validation::check_motion(event, options_.input),
-          [&] { core_.on_motion(event, now); });
+  auto bad = validation::check_motion(event, options_.input);
+  if (!bad) bad = named_as_robot(event.sensor_id);
+  guarded("motion", event.sensor_id, bad, [&] { core_.on_motion(event, now); });
 }
 
 void FusionDriver::on_status(const NodeStatus& status, double now) {
   if (status.role != "sensor") return;
-  guarded("status", status.node_id, validation::check_status(status),
-          [&] { core_.on_status(status, now); });
+  auto bad = validation::check_status(status);
+  if (!bad) bad = named_as_robot(status.node_id);
+  guarded("status", status.node_id, bad, [&] { core_.on_status(status, now); });
 }
 
 void FusionDriver::on_robot_map(const OccupancyGrid& map, double now) {
   if (map.map_id != options_.server.robot_id) return;
   guarded("robot map", map.map_id, validation::check_map(map, options_.input), [&] {
+    const uint64_t held = core_.robot_maps_held_back();
     core_.on_robot_map(map, now);
     ++robot_maps_;
+    if (core_.robot_maps_held_back() > held) {
+      // Once per run of contradicting maps at warn, the rest at debug; the status counts them.
+      const bool first = !holding_back_;
+      holding_back_ = true;
+      last_error_ = "robot map held back: " + core_.robot_map_contradiction();
+      if (first) {
+        spdlog::warn(
+            "robot map from '{}' held back: {}; locked sensors stand on the last one "
+            "(taken after {} such maps in a row)",
+            map.map_id, core_.robot_map_contradiction(), options_.fusion.contradicting_maps);
+      } else {
+        spdlog::debug("robot map held back: {}", core_.robot_map_contradiction());
+      }
+    } else if (holding_back_) {
+      holding_back_ = false;
+      spdlog::warn("robot map from '{}' taken after {} held back", map.map_id,
+                   core_.robot_maps_held_back());
+    }
   });
 }
 
@@ -192,6 +224,7 @@ void FusionDriver::status(double now, const Time& stamp, FusionOutputs& out) {
                  {"robot_maps", robot_maps_},
                  {"global_maps", global_maps_},
                  {"estimates_published", estimates_published_},
+                 {"robot_maps_held_back", core_.robot_maps_held_back()},
                  {"state_problems", state_problems_}};
   rejections_.append_counters(st.counters);
 }

@@ -89,6 +89,9 @@ void read_fusion(const ConfigNode& n, fusion::FusionOptions& o) {
   o.rebuild_min_scans = d.get("rebuild_min_scans", o.rebuild_min_scans, int_range(1, 100000));
   o.fit.wall_distance = d.get("wall_distance", o.fit.wall_distance, positive);
   o.fit.range_cutoff = d.get("range_cutoff", o.fit.range_cutoff, positive);
+  const ConfigNode c = n["contradiction"];
+  o.contradicting_maps = c.get("robot_maps", o.contradicting_maps, int_range(1, 10000));
+  o.local_map_change = c.get("map_change", o.local_map_change, config::in_range(0.01, 0.99));
   const ConfigNode j = n["join"];
   o.join.robot_weight = j.get("robot_weight", o.join.robot_weight, non_negative);
   o.join.clamp_min_probability =

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -115,7 +116,12 @@ OccupancyGrid grown_and_moved(double pad, const Point2D& shift) {
 }
 
 TEST(FusionCore, ALockIsWithdrawnWhenTheGrownMapPutsTheSensorElsewhere) {
-  FusionCore core;
+  // A whole map moved 3 m frees most of the last one's walls: a contradiction, held back
+  // (the test after next). Here the moved map is taken at once, to see verification's own
+  // withdrawal.
+  FusionOptions o;
+  o.local_map_change = 0.99;
+  FusionCore core(o);
   const auto sensors = four_sensors();
   feed_maps(core, sensors, 0.0);
   core.on_robot_map(intel(), 1.0);
@@ -260,6 +266,7 @@ TEST(FusionCore, AMovedSensorIsDetectedAndPlacedAgain) {
       const auto changed = core.step(t);
       ASSERT_EQ(changed.size(), 1U);
       EXPECT_EQ(changed[0].state, RegistrationState::kDisplaced);
+      EXPECT_EQ(changed[0].reason.rfind("moved: ", 0), 0U) << changed[0].reason;
     }
   }
   core.step(t);
@@ -267,6 +274,92 @@ TEST(FusionCore, AMovedSensorIsDetectedAndPlacedAgain) {
   EXPECT_EQ(r.state, RegistrationState::kLocked) << r.last_result.detail;
   EXPECT_EQ(r.displacements, 1U);
   EXPECT_LE(position_error(r.estimate.pose, after), 0.05);
+}
+
+// The Intel map mirrored left to right in the same grid: another building under the robot's
+// map id (the mirror image of this one: every wall the same length, few in the same place).
+OccupancyGrid mirrored() {
+  OccupancyGrid g = intel();
+  for (uint32_t y = 0; y < g.height; ++y)
+    std::reverse(g.data.begin() + static_cast<long>(y) * g.width,
+                 g.data.begin() + static_cast<long>(y + 1) * g.width);
+  return g;
+}
+
+// Issue 17, contradictions. Two locked sensors on the robot map; a robot map under the same
+// id that frees most of its walls (another building) is held back, and only when it persists
+// is it taken, with every lock withdrawn and the reason said. A map that merely grew is taken
+// at once.
+TEST(FusionCore, ARobotMapThatContradictsTheLockedSensorsIsHeldBackThenTakenWithLocksWithdrawn) {
+  FusionOptions o;
+  o.fit_check_period = 0.0;
+  o.refine_period = 0.0;
+  o.lock_votes = 1;
+  o.contradicting_maps = 3;
+  FusionCore core(o);
+  core.on_robot_map(intel(), 0.0);
+  const std::vector<Pose2D> poses = trajectory_poses(10);
+  const std::vector<Placed> sensors = {{"a", poses[2]}, {"b", poses[8]}};
+  uint64_t seed = 20;
+  for (const Placed& s : sensors)
+    core.on_local_map(local_map(intel_world(), s.truth, seed++, 30, s.id), 0.0);
+  core.step(0.0);
+  double t = 1.0;
+  for (const Placed& s : sensors) {
+    ASSERT_EQ(core.sensors().at(s.id).state, RegistrationState::kLocked) << s.id;
+    for (const LaserScan& scan : sensor_scans(intel_world(), s.truth, seed++, 3, s.id, t))
+      core.on_scan(scan, t += 0.1);
+  }
+  core.on_robot_map(grown_and_moved(1.0, {0.0, 0.0}), t);  // grew: no contradiction
+  EXPECT_EQ(core.robot_map_version(), 2U);
+  EXPECT_EQ(core.robot_maps_held_back(), 0U);
+
+  const OccupancyGrid moved = mirrored();
+  core.on_robot_map(moved, t += 1.0);
+  core.on_robot_map(moved, t += 1.0);
+  EXPECT_EQ(core.robot_map_version(), 2U);  // held back twice
+  EXPECT_EQ(core.robot_maps_held_back(), 2U);
+  EXPECT_NE(core.robot_map_contradiction().find("walls of the current robot map it observes are "
+                                                "free in it"),
+            std::string::npos)
+      << core.robot_map_contradiction();
+  std::printf("held back: %s\n", core.robot_map_contradiction().c_str());
+  for (const Placed& s : sensors)
+    EXPECT_EQ(core.sensors().at(s.id).state, RegistrationState::kLocked);
+  core.on_robot_map(moved, t += 1.0);  // the third in a row: taken
+  EXPECT_EQ(core.robot_map_version(), 3U);
+  for (const Placed& s : sensors) {
+    const SensorRecord& r = core.sensors().at(s.id);
+    EXPECT_EQ(r.unlocks, 1U) << s.id;
+    EXPECT_EQ(r.state, RegistrationState::kSearching) << s.id;
+    EXPECT_NE(r.reason.find("the robot map changed wholesale (3 maps in a row"), std::string::npos)
+        << r.reason;
+  }
+  EXPECT_EQ(core.step(t).size(), 2U);  // both published, and tried again on the map taken
+}
+
+TEST(FusionCore, ALockedSensorsLocalMapThatChangedWholesaleWithdrawsItsLock) {
+  FusionOptions o;
+  o.refine_period = 0.0;
+  o.lock_votes = 1;
+  FusionCore core(o);
+  core.on_robot_map(intel(), 0.0);
+  const std::vector<Pose2D> poses = trajectory_poses(10);
+  core.on_local_map(local_map(intel_world(), poses[2], 9, 30, "s"), 0.0);
+  core.step(0.0);
+  ASSERT_EQ(core.sensors().at("s").state, RegistrationState::kLocked);
+  // The same place mapped again (another seed): no change.
+  core.on_local_map(local_map(intel_world(), poses[2], 10, 30, "s"), 1.0);
+  EXPECT_EQ(core.sensors().at("s").state, RegistrationState::kLocked);
+  // Another place under its id.
+  core.on_local_map(local_map(intel_world(), poses[8], 11, 30, "s"), 2.0);
+  const SensorRecord& r = core.sensors().at("s");
+  EXPECT_EQ(r.state, RegistrationState::kSearching);
+  EXPECT_NE(r.reason.find("local map changed wholesale"), std::string::npos) << r.reason;
+  const auto changed = core.step(3.0);
+  ASSERT_FALSE(changed.empty());
+  EXPECT_EQ(r.state, RegistrationState::kLocked) << r.reason;
+  EXPECT_LE(position_error(r.estimate.pose, poses[8]), 0.05);
 }
 
 // Issue 17: a finite but absurd guess (1e30 m, or far outside the robot map) was accepted

@@ -248,6 +248,20 @@ TEST(FusionDriver, EveryRejectionIsCountedPerReasonInTheStatus) {
   EXPECT_EQ(d.rejected_inputs(), 6U);
 }
 
+// Issue 17: a topic remapped onto sensor/local_map made a sensor "robot" that got locked
+// against its own map. Data under the robot's id on the sensors' topics is refused.
+TEST(FusionDriver, SensorDataNamedAsTheRobotIsRejected) {
+  FusionDriver d(options(), setup(), kT0);
+  d.on_local_map(grid("robot"), kT0);
+  d.on_scan(scan("robot"), kT0);
+  const auto out = d.tick(kT0, Time::from_seconds(kT0));
+  ASSERT_TRUE(out.status.has_value());
+  EXPECT_EQ(counter(*out.status, "rejected.sensor.id"), 2U);
+  EXPECT_NE(out.status->last_error.find("named as the robot"), std::string::npos)
+      << out.status->last_error;
+  EXPECT_EQ(d.core().sensors().size(), 0U);
+}
+
 TEST(FusionDriver, StatusOfOtherRolesIsIgnored) {
   FusionDriver d(options(), setup(), kT0);
   NodeStatus st;

@@ -55,6 +55,11 @@ TEST(FusionServerOptions, ShippedConfigIsTheDefaults) {
   EXPECT_DOUBLE_EQ(r.gate.max_position_sigma, dr.gate.max_position_sigma);
   EXPECT_DOUBLE_EQ(r.gate.max_heading_sigma, dr.gate.max_heading_sigma);
   // fusion.triggers
+  EXPECT_EQ(o.fusion.contradicting_maps, d.fusion.contradicting_maps);
+  EXPECT_DOUBLE_EQ(o.fusion.local_map_change, d.fusion.local_map_change);
+  EXPECT_DOUBLE_EQ(o.input.max_speed, d.input.max_speed);
+  EXPECT_DOUBLE_EQ(o.input.world_extent, d.input.world_extent);
+  EXPECT_EQ(o.input.max_map_cells, d.input.max_map_cells);
   EXPECT_DOUBLE_EQ(o.fusion.retry_period, d.fusion.retry_period);
   EXPECT_DOUBLE_EQ(o.fusion.motion_holdoff, d.fusion.motion_holdoff);
   EXPECT_DOUBLE_EQ(o.fusion.min_map_growth, d.fusion.min_map_growth);

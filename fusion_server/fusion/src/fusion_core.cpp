@@ -37,6 +37,42 @@ double coverage(const OccupancyGrid& local, const Pose2D& pose, const OccupancyG
   return static_cast<double>(in) / static_cast<double>(walls.size());
 }
 
+// How much of `before`'s walls `after` (a later map of the same sensor, in the same frame)
+// sees as free: a wall counts as freed when `after` observes its cell and has no wall within
+// a cell of it (a wall one cell over is the same wall, re-estimated).
+struct MapChange {
+  std::size_t walls_seen = 0;
+  std::size_t walls_freed = 0;
+  double fraction() const {
+    return walls_seen == 0 ? 0.0
+                           : static_cast<double>(walls_freed) / static_cast<double>(walls_seen);
+  }
+};
+
+MapChange change_between(const OccupancyGrid& before, const OccupancyGrid& after, int threshold) {
+  MapChange c;
+  const double inv = 1.0 / after.resolution;
+  const auto at = [&](long x, long y) -> int {
+    if (x < 0 || y < 0 || x >= static_cast<long>(after.width) ||
+        y >= static_cast<long>(after.height))
+      return OccupancyGrid::kUnknown;
+    return after.data[static_cast<std::size_t>(y) * after.width + static_cast<std::size_t>(x)];
+  };
+  const Pose2D to_after = geometry::inverse(after.origin);
+  for (const Point2D& p : registration::occupied_points(before, threshold)) {
+    const Point2D q = geometry::transform(to_after, p);  // p: in the sensor's frame
+    const long x = static_cast<long>(std::floor(q.x * inv));
+    const long y = static_cast<long>(std::floor(q.y * inv));
+    if (at(x, y) < 0) continue;
+    ++c.walls_seen;
+    bool wall_near = false;
+    for (long dy = -1; dy <= 1 && !wall_near; ++dy)
+      for (long dx = -1; dx <= 1 && !wall_near; ++dx) wall_near = at(x + dx, y + dy) >= threshold;
+    if (!wall_near) ++c.walls_freed;
+  }
+  return c;
+}
+
 void require(bool ok, const char* field, const char* what) {
   if (!ok) throw std::invalid_argument(std::string("FusionOptions.") + field + ": " + what);
 }
@@ -78,6 +114,9 @@ void FusionOptions::validate() const {
   require(displaced_fit > 0.0 && displaced_fit < 1.0, "displaced_fit", "must be in (0, 1)");
   require(displaced_checks >= 1, "displaced_checks", "must be >= 1");
   require(rebuild_min_scans >= 1, "rebuild_min_scans", "must be >= 1");
+  require(contradicting_maps >= 1, "contradicting_maps", "must be >= 1");
+  require(local_map_change > 0.0 && local_map_change < 1.0, "local_map_change",
+          "must be in (0, 1)");
 }
 
 const OccupancyGrid* SensorRecord::map_for_use() const {
@@ -117,8 +156,50 @@ void FusionCore::on_status(const NodeStatus& status, double t) {
 
 void FusionCore::on_local_map(const OccupancyGrid& map, double t) {
   SensorRecord& s = record(map.map_id, t);
+  if (s.state == RegistrationState::kLocked && s.local_map && !s.rebuilt) {
+    const MapChange c =
+        change_between(*s.local_map, map, options_.registration.search.occupied_threshold);
+    if (c.walls_seen >= options_.fit_min_judged && c.fraction() > options_.local_map_change) {
+      std::ostringstream why;
+      why << "its local map changed wholesale: " << c.walls_freed << " of the " << c.walls_seen
+          << " walls of the last one it observes are free in the new one (moved and "
+             "restarted, or another source under its id)";
+      withdraw_lock(s, why.str());
+      s.median.reset();  // its scans are of the new place
+    }
+  }
   s.local_map = map;
   ++s.local_map_version;
+}
+
+void FusionCore::withdraw_lock(SensorRecord& s, const std::string& why) {
+  s.state = RegistrationState::kSearching;
+  ++s.unlocks;
+  s.reason = "lock withdrawn: " + why;
+  s.candidate.reset();
+  s.candidate_votes = 0;
+  s.failed_fits = 0;
+  s.last_attempt.reset();  // registered again at the next step, as a first try
+  changed_.push_back(s.id);
+}
+
+std::string FusionCore::contradiction(const OccupancyGrid& map) const {
+  if (!robot_map_) return {};
+  const bool any_locked = std::any_of(sensors_.begin(), sensors_.end(), [](const auto& kv) {
+    return kv.second.state == RegistrationState::kLocked;
+  });
+  if (!any_locked) return {};  // nothing stands on the current map
+  // The walls of the current map the new one observes: a map of the same building from the
+  // same robot keeps them (it refines them by a cell, moves a part at a loop closure); one
+  // in another frame or of another building frees most of them.
+  const MapChange c =
+      change_between(*robot_map_, map, options_.registration.search.occupied_threshold);
+  if (c.walls_seen < options_.fit_min_judged || c.fraction() <= options_.local_map_change)
+    return {};
+  std::ostringstream why;
+  why << c.walls_freed << " of the " << c.walls_seen
+      << " walls of the current robot map it observes are free in it";
+  return why.str();
 }
 
 void FusionCore::on_motion(const MotionEvent& event, double t) {
@@ -134,6 +215,23 @@ void FusionCore::on_robot_map(const OccupancyGrid& map, double /*t*/) {
     throw std::invalid_argument("FusionCore::on_robot_map: empty or inconsistent map '" +
                                 map.map_id + "'");
   }
+  const std::string against = contradiction(map);
+  if (!against.empty()) {
+    robot_map_contradiction_ = against;
+    if (++contradicting_in_row_ < options_.contradicting_maps) {
+      ++robot_maps_held_back_;
+      return;  // held back: the locked sensors say it is not this building's map
+    }
+    // It persists: the robot's map changed wholesale. Taken, and no lock stands on it.
+    for (auto& [id, s] : sensors_) {
+      if (s.state == RegistrationState::kLocked) {
+        withdraw_lock(s, "the robot map changed wholesale (" +
+                             std::to_string(contradicting_in_row_) + " maps in a row: " + against +
+                             "); a restarted robot or another building");
+      }
+    }
+  }
+  contradicting_in_row_ = 0;
   robot_map_ = map;
   ++robot_version_;
   robot_known_cells_ = known_cells(map);
@@ -179,9 +277,9 @@ void FusionCore::check_fit(SensorRecord& s, const LaserScan& scan, double t) {
   s.state = RegistrationState::kDisplaced;
   {
     std::ostringstream why;
-    why << options_.displaced_checks << " scan checks in a row: " << s.last_fit
+    why << "moved: " << options_.displaced_checks << " scan checks in a row: " << s.last_fit
         << " of the returns fit the robot map at the lock (< " << options_.displaced_fit << ")";
-    s.reason = why.str();
+    s.reason = s.displaced_because = why.str();
   }
   s.candidate.reset();
   s.candidate_votes = 0;
@@ -319,7 +417,14 @@ void FusionCore::vote(SensorRecord& s, const RegistrationResult& r, double t) {
         return;
       }
     }
-    if (s.state != RegistrationState::kLocked) s.reason = "last try: " + r.detail;
+    if (s.state != RegistrationState::kLocked) {
+      const std::string detail = r.detail.empty() ? std::string(to_string(r.reason)) : r.detail;
+      if (s.state == RegistrationState::kDisplaced) {
+        s.reason = s.displaced_because + "; last try: " + detail;
+      } else {
+        s.reason = "last try: " + detail;
+      }
+    }
     return;
   }
   ++s.accepted;

@@ -78,6 +78,7 @@ class FusionDriver {
                const std::optional<validation::Rejection>& rejected,
                const std::function<void()>& f);
   void reject(const char* kind, const std::string& from, const validation::Rejection& rejection);
+  std::optional<validation::Rejection> named_as_robot(const std::string& id) const;
 
   FusionServerOptions options_;
   DriverSetup setup_;
@@ -90,6 +91,7 @@ class FusionDriver {
   uint64_t map_version_published_ = 0;
   uint64_t stepped_robot_version_ = 0;  // the robot map the last step saw
   bool state_dirty_ = false;
+  bool holding_back_ = false;  // the last robot map was held back (contradicting_maps)
   std::string last_error_;
   std::string save_error_;
 };

@@ -86,6 +86,16 @@ struct FusionOptions {
   int displaced_checks = 8;           // failed checks in a row that make a sensor displaced
   std::size_t fit_min_judged = 50;    // returns in observed ground needed to judge a scan
   int rebuild_min_scans = 20;         // scans in a displaced sensor's fresh map before a try
+  // Contradictions between sources. A map that sees as free more than local_map_change of
+  // the walls it observes of its predecessor has changed wholesale. A locked sensor's local
+  // map that did (moved and restarted; another source under its id) has its lock withdrawn
+  // and is registered again. A robot map that did, while sensors are locked on the current
+  // one, contradicts them: it is held back; when contradicting_maps in a row do, the robot's
+  // map has changed for good (a restarted robot's new frame, another building under its id):
+  // it is taken and every lock withdrawn, with that reason. A map from the same robot keeps
+  // its predecessor's walls (it refines them by a cell, moves a part at a loop closure).
+  int contradicting_maps = 10;
+  double local_map_change = 0.5;
   // ICP aligns the per-beam median of the sensor's recent scans once it has this many
   // (the lidar frame is taken as the sensor frame); before that, its map's wall surfaces.
   ScanMedianOptions scan_median;
@@ -132,6 +142,7 @@ struct SensorRecord {
   RegistrationResult last_result;
   // Why the sensor is in its state, in words (the last transition, or the last try).
   std::string reason;
+  std::string displaced_because;  // the displacement's reason, kept with later tries' ones
   // The solution the recent full registrations agree on, and how many in a row did.
   std::optional<Pose2D> candidate;
   int candidate_votes = 0;
@@ -191,6 +202,9 @@ class FusionCore {
   // The sensors registered by the last step() or refine_locked(), in order (their records
   // hold the trigger and the result): what a debug log reports of every try.
   const std::vector<std::string>& attempted() const { return attempted_; }
+  // Robot maps held back because they contradicted the locked sensors, and why the last one.
+  uint64_t robot_maps_held_back() const { return robot_maps_held_back_; }
+  const std::string& robot_map_contradiction() const { return robot_map_contradiction_; }
 
   // Persistence: what a restart needs (estimates, states, the maps used).
   struct Persisted {
@@ -216,6 +230,10 @@ class FusionCore {
   bool same_solution(const Pose2D& a, const Pose2D& b) const;
   void check_fit(SensorRecord& s, const LaserScan& scan, double t);
   void ensure_robot_tools();
+  // Why `map` contradicts the locked sensors (see FusionOptions::contradicting_maps); empty
+  // when it does not.
+  std::string contradiction(const OccupancyGrid& map) const;
+  void withdraw_lock(SensorRecord& s, const std::string& why);
 
   FusionOptions options_;
   std::map<std::string, SensorRecord> sensors_;
@@ -228,6 +246,9 @@ class FusionCore {
   uint64_t registrations_ = 0;
   std::vector<std::string> changed_;  // ids whose estimate or state changed since step()
   std::vector<std::string> attempted_;
+  int contradicting_in_row_ = 0;
+  uint64_t robot_maps_held_back_ = 0;
+  std::string robot_map_contradiction_;
 };
 
 }  // namespace sensornet::fusion
