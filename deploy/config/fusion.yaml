@@ -73,6 +73,8 @@ server:
   global_map_rate_hz: 1.0    # the global map at most this often (<= 1)
   status_rate_hz: 1.0
   save_period_s: 10.0        # state and map files at most this often, and at exit
+  publisher_timeout_s: 5.0   # a second publisher under a sensor's (or the robot's) id is ignored,
+                             # and flagged, until the first has been silent this long (a restart)
   guesses: []                # initial guesses: [{id: s0, pose: [x, y, theta]}, ...]
 
 # What peers, recordings and logs may send (common/validation/include/sensornet/validation/

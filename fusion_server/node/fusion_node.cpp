@@ -28,16 +28,21 @@ FusionNode::FusionNode(const FusionServerOptions& options)
       estimate_writer_(participant_.create_writer(topics::kSensorPose)),
       global_map_writer_(participant_.create_writer(topics::kGlobalMap)),
       status_writer_(participant_.create_writer(topics::kStatus)) {
-  sensor_map_reader_.on_sample(
-      [this](const dds::Sample<OccupancyGrid>& s) { driver_.on_local_map(s.data, now()); });
-  scan_reader_.on_sample(
-      [this](const dds::Sample<LaserScan>& s) { driver_.on_scan(s.data, now()); });
-  motion_reader_.on_sample(
-      [this](const dds::Sample<MotionEvent>& s) { driver_.on_motion(s.data, now()); });
-  status_reader_.on_sample(
-      [this](const dds::Sample<NodeStatus>& s) { driver_.on_status(s.data, now()); });
-  robot_map_reader_.on_sample(
-      [this](const dds::Sample<OccupancyGrid>& s) { driver_.on_robot_map(s.data, now()); });
+  sensor_map_reader_.on_sample([this](const dds::Sample<OccupancyGrid>& s) {
+    driver_.on_local_map(s.data, now(), s.info.publisher);
+  });
+  scan_reader_.on_sample([this](const dds::Sample<LaserScan>& s) {
+    driver_.on_scan(s.data, now(), s.info.publisher);
+  });
+  motion_reader_.on_sample([this](const dds::Sample<MotionEvent>& s) {
+    driver_.on_motion(s.data, now(), s.info.publisher);
+  });
+  status_reader_.on_sample([this](const dds::Sample<NodeStatus>& s) {
+    driver_.on_status(s.data, now(), s.info.publisher);
+  });
+  robot_map_reader_.on_sample([this](const dds::Sample<OccupancyGrid>& s) {
+    driver_.on_robot_map(s.data, now(), s.info.publisher);
+  });
 }
 
 double FusionNode::now() const {

@@ -1,5 +1,6 @@
 #include "sensornet/fusion_server/fusion_driver.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -86,34 +87,64 @@ std::optional<validation::Rejection> FusionDriver::named_as_robot(const std::str
                        "'; server.robot_id): a robot topic remapped onto the sensors'?"};
 }
 
-void FusionDriver::on_local_map(const OccupancyGrid& map, double now) {
+std::optional<validation::Rejection> FusionDriver::claim(const std::string& id, uint64_t publisher,
+                                                         double now, bool sensor) {
+  if (publisher == 0) return std::nullopt;
+  auto [it, first] = (sensor ? claims_ : robot_claims_).try_emplace(id, Claim{publisher, now});
+  Claim& c = it->second;
+  if (first || c.publisher == publisher) {
+    c.last_heard = now;
+    return std::nullopt;
+  }
+  const double silent = now - c.last_heard;
+  if (silent > options_.server.publisher_timeout_s) {
+    spdlog::info("{} '{}': another publisher took the id over (the first silent for {:.1f} s)",
+                 sensor ? "sensor" : "robot", id, silent);
+    c = Claim{publisher, now};
+    return std::nullopt;
+  }
+  std::string what = "two publishers send under this id at once (participants " +
+                     fmt::format("{:016x} and {:016x}", c.publisher, publisher) +
+                     "): the second is ignored while the first is heard from";
+  if (sensor) core_.note_contradiction(id, what, now);
+  return validation::Rejection{sensor ? "sensor.two_publishers" : "robot.two_publishers",
+                               std::move(what)};
+}
+
+void FusionDriver::on_local_map(const OccupancyGrid& map, double now, uint64_t publisher) {
   auto bad = validation::check_map(map, options_.input);
   if (!bad) bad = named_as_robot(map.map_id);
+  if (!bad) bad = claim(map.map_id, publisher, now, true);
   guarded("local map", map.map_id, bad, [&] { core_.on_local_map(map, now); });
 }
 
-void FusionDriver::on_scan(const LaserScan& scan, double now) {
+void FusionDriver::on_scan(const LaserScan& scan, double now, uint64_t publisher) {
   auto bad = validation::check_scan(scan, options_.input);
   if (!bad) bad = named_as_robot(scan.sensor_id);
+  if (!bad) bad = claim(scan.sensor_id, publisher, now, true);
   guarded("scan", scan.sensor_id, bad, [&] { core_.on_scan(scan, now); });
 }
 
-void FusionDriver::on_motion(const MotionEvent& event, double now) {
+void FusionDriver::on_motion(const MotionEvent& event, double now, uint64_t publisher) {
   auto bad = validation::check_motion(event, options_.input);
   if (!bad) bad = named_as_robot(event.sensor_id);
+  if (!bad) bad = claim(event.sensor_id, publisher, now, true);
   guarded("motion", event.sensor_id, bad, [&] { core_.on_motion(event, now); });
 }
 
-void FusionDriver::on_status(const NodeStatus& status, double now) {
+void FusionDriver::on_status(const NodeStatus& status, double now, uint64_t publisher) {
   if (status.role != "sensor") return;
   auto bad = validation::check_status(status);
   if (!bad) bad = named_as_robot(status.node_id);
+  if (!bad) bad = claim(status.node_id, publisher, now, true);
   guarded("status", status.node_id, bad, [&] { core_.on_status(status, now); });
 }
 
-void FusionDriver::on_robot_map(const OccupancyGrid& map, double now) {
+void FusionDriver::on_robot_map(const OccupancyGrid& map, double now, uint64_t publisher) {
   if (map.map_id != options_.server.robot_id) return;
-  guarded("robot map", map.map_id, validation::check_map(map, options_.input), [&] {
+  auto bad = validation::check_map(map, options_.input);
+  if (!bad) bad = claim(map.map_id, publisher, now, false);
+  guarded("robot map", map.map_id, bad, [&] {
     const uint64_t held = core_.robot_maps_held_back();
     core_.on_robot_map(map, now);
     ++robot_maps_;

@@ -117,6 +117,8 @@ FusionServerOptions parse_fusion_server_options(const std::string& yaml,
       s.get("global_map_rate_hz", o.server.global_map_rate_hz, config::in_range(0.01, 1.0));
   o.server.status_rate_hz = s.get("status_rate_hz", o.server.status_rate_hz, positive);
   o.server.save_period_s = s.get("save_period_s", o.server.save_period_s, positive);
+  o.server.publisher_timeout_s =
+      s.get("publisher_timeout_s", o.server.publisher_timeout_s, positive);
   // guesses: [{id: s0, pose: [x, y, theta]}, ...]
   const ConfigNode guesses = s["guesses"];
   if (s.has("guesses") && !guesses.is_sequence()) throw s.error("guesses", "expected a list");

@@ -2,7 +2,11 @@
 // topic table, and the dispatcher's threading contract.
 
 #include <gtest/gtest.h>
+
+#include <set>
+
 #include <stdlib.h>
+#include <map>
 
 #include <thread>
 
@@ -112,6 +116,53 @@ TEST_P(Dispatch, WritersAndReadersOutliveTheirParticipantSafely) {
   s.node_id = "n";
   writer.write(s);  // still valid: the vendor participant lives until its last entity
   SUCCEED();
+}
+
+// SampleInfo::publisher tells participants apart (issue 17: one sensor id from two places),
+// is the same for two writers of one participant, and is the same value whichever vendor
+// reads it.
+TEST_P(Dispatch, ThePublisherNamesTheSendingParticipantOnBothVendors) {
+  testing::DomainLease domain;
+  dds::Participant a(testing::loopback_options(GetParam(), domain.id(), "a"));
+  dds::Participant b(testing::loopback_options(GetParam(), domain.id(), "b"));
+  dds::Participant same(testing::loopback_options(GetParam(), domain.id(), "same"));
+  dds::Participant other(testing::loopback_options(dds::other(GetParam()), domain.id(), "other"));
+  auto a1 = a.create_writer(topics::kStatus);
+  auto a2 = a.create_writer(topics::kStatus);
+  auto b1 = b.create_writer(topics::kStatus);
+  std::map<std::string, std::set<uint64_t>> seen_same, seen_other;
+  auto r_same = same.create_reader(topics::kStatus);
+  auto r_other = other.create_reader(topics::kStatus);
+  r_same.on_sample([&](const dds::Sample<NodeStatus>& x) {
+    seen_same[x.data.node_id].insert(x.info.publisher);
+  });
+  r_other.on_sample([&](const dds::Sample<NodeStatus>& x) {
+    seen_other[x.data.node_id].insert(x.info.publisher);
+  });
+  const auto status = [](const char* id) {
+    NodeStatus st;
+    st.node_id = id;
+    return st;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while ((seen_same.size() < 3 || seen_other.size() < 3) &&
+         std::chrono::steady_clock::now() < deadline) {
+    a1.write(status("a1"));
+    a2.write(status("a2"));
+    b1.write(status("b1"));
+    same.spin_once(50ms);
+    other.spin_once(50ms);
+  }
+  for (const auto* seen : {&seen_same, &seen_other}) {
+    ASSERT_EQ(seen->size(), 3U);
+    for (const auto& [id, publishers] : *seen) {
+      ASSERT_EQ(publishers.size(), 1U) << id;
+      EXPECT_NE(*publishers.begin(), 0U) << id;
+    }
+    EXPECT_EQ(seen->at("a1"), seen->at("a2"));  // one participant
+    EXPECT_NE(seen->at("a1"), seen->at("b1"));
+  }
+  EXPECT_EQ(seen_same, seen_other);  // the GUID prefix, read by either vendor
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, Dispatch, testing::all_vendors(), testing::vendor_name);

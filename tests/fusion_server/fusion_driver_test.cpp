@@ -262,6 +262,45 @@ TEST(FusionDriver, SensorDataNamedAsTheRobotIsRejected) {
   EXPECT_EQ(d.core().sensors().size(), 0U);
 }
 
+// Issue 17: a second publisher with a sensor's id at another place got the sensor relocked
+// there. Data under one id from a second participant while the first is heard from is
+// rejected, counted, and told in the sensor's estimate; once the first has been silent for
+// server.publisher_timeout_s (a restart), the second takes the id over.
+TEST(FusionDriver, ASecondPublisherUnderASensorsIdIsAContradictionUntilTheFirstFallsSilent) {
+  FusionDriver d(options(), setup(), kT0);
+  constexpr uint64_t kFirst = 0x1111, kSecond = 0x2222;
+  d.on_local_map(grid("s1"), kT0, kFirst);
+  d.on_scan(scan("s1"), kT0 + 0.1, kFirst);
+  d.on_local_map(grid("s1"), kT0 + 0.5, kSecond);  // elsewhere, at once
+  d.on_scan(scan("s1"), kT0 + 0.6, kSecond);
+  d.on_scan(scan("s1"), kT0 + 0.7, kFirst);  // the first goes on
+  EXPECT_EQ(d.core().sensors().at("s1").scans, 2U);
+  EXPECT_EQ(d.core().sensors().at("s1").local_map_version, 1U);
+  const auto out = d.tick(kT0 + 1.0, Time::from_seconds(kT0 + 1.0));
+  ASSERT_TRUE(out.status.has_value());
+  EXPECT_EQ(counter(*out.status, "rejected.sensor.two_publishers"), 2U);
+  EXPECT_NE(out.status->last_error.find("two publishers"), std::string::npos)
+      << out.status->last_error;
+  bool told = false;
+  for (const SensorPoseEstimate& e : out.estimates)
+    told |=
+        e.sensor_id == "s1" && e.reason.find("contradiction: two publishers") != std::string::npos;
+  EXPECT_TRUE(told) << "the estimate does not say so";
+  // The robot's map: the same rule, its own claim.
+  d.on_robot_map(grid("robot"), kT0 + 1.0, kFirst);
+  d.on_robot_map(grid("robot"), kT0 + 1.5, kSecond);
+  EXPECT_EQ(d.core().robot_map_version(), 1U);
+  // The first falls silent (5 s): the second takes over.
+  d.on_local_map(grid("s1"), kT0 + 6.0, kSecond);
+  EXPECT_EQ(d.core().sensors().at("s1").local_map_version, 2U);
+  d.on_scan(scan("s1"), kT0 + 6.1, kFirst);  // now the first is the second
+  EXPECT_EQ(d.core().sensors().at("s1").scans, 2U);
+  // Unknown publishers (recordings) are never judged.
+  d.on_scan(scan("s1"), kT0 + 6.2, 0);
+  EXPECT_EQ(d.core().sensors().at("s1").scans, 3U);
+  EXPECT_EQ(d.rejections().by_reason().at("robot.two_publishers"), 1U);
+}
+
 TEST(FusionDriver, StatusOfOtherRolesIsIgnored) {
   FusionDriver d(options(), setup(), kT0);
   NodeStatus st;

@@ -172,6 +172,15 @@ void FusionCore::on_local_map(const OccupancyGrid& map, double t) {
   ++s.local_map_version;
 }
 
+void FusionCore::note_contradiction(const std::string& sensor_id, const std::string& what,
+                                    double t) {
+  SensorRecord& s = record(sensor_id, t);
+  ++s.contradictions;
+  if (s.contradiction == what) return;
+  s.contradiction = what;
+  changed_.push_back(s.id);
+}
+
 void FusionCore::withdraw_lock(SensorRecord& s, const std::string& why) {
   s.state = RegistrationState::kSearching;
   ++s.unlocks;
@@ -517,6 +526,7 @@ SensorPoseEstimate FusionCore::estimate_of(const SensorRecord& s, double t) cons
   e.fit_score = s.fit_score;
   e.overlap = s.overlap;
   e.reason = s.reason;
+  if (!s.contradiction.empty()) e.reason += "; contradiction: " + s.contradiction;
   return e;
 }
 

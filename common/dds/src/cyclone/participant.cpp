@@ -11,7 +11,9 @@
 #include <mutex>
 #include <sstream>
 #include <string>
+#include <unordered_map>
 
+#include "../publisher_id.hpp"
 #include "convert.hpp"
 #include "sensornet/dds/backend.hpp"
 #include "sensornet/dds/error.hpp"
@@ -246,6 +248,21 @@ class CycloneReader final : public BackendReader {
     static_cast<CycloneReader*>(arg)->alive_.set(static_cast<int32_t>(status.alive_count));
   }
 
+  // Cyclone's sample info names the writer by a local handle; its participant's GUID comes
+  // from the discovery data, looked up once per writer.
+  uint64_t publisher(dds_entity_t reader, dds_instance_handle_t writer) {
+    const std::lock_guard lock(publishers_mutex_);
+    const auto it = publishers_.find(writer);
+    if (it != publishers_.end()) return it->second;
+    uint64_t id = 0;
+    if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, writer)) {
+      id = detail::publisher_id(ep->participant_key.v);
+      dds_builtintopic_free_endpoint(ep);
+    }
+    if (id != 0) publishers_.emplace(writer, id);  // unknown yet: asked again next time
+    return id;
+  }
+
   void drain(dds_entity_t reader) {
     constexpr std::size_t kBatch = 16;
     for (;;) {
@@ -258,7 +275,8 @@ class CycloneReader final : public BackendReader {
         if (!infos[k].valid_data) continue;
         App app;
         W::read(*static_cast<const typename W::Type*>(samples[k]), app);
-        sink_(&app, SampleInfo{infos[k].source_timestamp, now_ns()});
+        sink_(&app, SampleInfo{infos[k].source_timestamp, now_ns(),
+                               publisher(reader, infos[k].publication_handle)});
       }
       dds_return_loan(reader, samples.data(), n);
     }
@@ -270,6 +288,8 @@ class CycloneReader final : public BackendReader {
   MatchCounter alive_;
   dds_entity_t topic_ = 0;
   dds_entity_t reader_ = 0;
+  std::mutex publishers_mutex_;
+  std::unordered_map<dds_instance_handle_t, uint64_t> publishers_;
 };
 
 std::unique_ptr<BackendWriter> CycloneParticipant::create_writer(TypeId type,

@@ -22,6 +22,7 @@
 #include <mutex>
 #include <string>
 
+#include "../publisher_id.hpp"
 #include "convert.hpp"
 #include "sensornet/dds/backend.hpp"
 #include "sensornet/dds/error.hpp"
@@ -280,7 +281,8 @@ class FastReader final : public BackendReader, private fdds::DataReaderListener 
       if (!info.valid_data) continue;
       App app;
       fastdds::from_wire(wire, app);
-      SampleInfo si{to_ns(info.source_timestamp), now_ns()};
+      SampleInfo si{to_ns(info.source_timestamp), now_ns(),
+                    detail::publisher_id(info.sample_identity.writer_guid().guidPrefix.value)};
       sink_(&app, si);
     }
   }

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,11 +43,15 @@ class FusionDriver {
   // `now`: the caller's clock (s) at start.
   FusionDriver(const FusionServerOptions& options, DriverSetup setup, double now);
 
-  void on_local_map(const OccupancyGrid& map, double now);
-  void on_scan(const LaserScan& scan, double now);
-  void on_motion(const MotionEvent& event, double now);
-  void on_status(const NodeStatus& status, double now);     // sensors' only
-  void on_robot_map(const OccupancyGrid& map, double now);  // server.robot_id's only
+  // `publisher`: the sending participant (dds::SampleInfo::publisher; 0 unknown, as in
+  // recordings). Under one id, data from a second publisher while the first is heard from
+  // (server.publisher_timeout_s) is a contradiction: rejected (sensor.two_publishers),
+  // logged, and told in the sensor's estimate.
+  void on_local_map(const OccupancyGrid& map, double now, uint64_t publisher = 0);
+  void on_scan(const LaserScan& scan, double now, uint64_t publisher = 0);
+  void on_motion(const MotionEvent& event, double now, uint64_t publisher = 0);
+  void on_status(const NodeStatus& status, double now, uint64_t publisher = 0);     // sensors'
+  void on_robot_map(const OccupancyGrid& map, double now, uint64_t publisher = 0);  // robot_id's
 
   // Steps, the global map, the files and the status when due, stamped `stamp`.
   FusionOutputs tick(double now, const Time& stamp);
@@ -79,6 +84,15 @@ class FusionDriver {
                const std::function<void()>& f);
   void reject(const char* kind, const std::string& from, const validation::Rejection& rejection);
   std::optional<validation::Rejection> named_as_robot(const std::string& id) const;
+  // The first publisher heard under `id` holds it until silent for publisher_timeout_s.
+  std::optional<validation::Rejection> claim(const std::string& id, uint64_t publisher, double now,
+                                             bool sensor);
+  struct Claim {
+    uint64_t publisher = 0;
+    double last_heard = 0.0;
+  };
+  std::map<std::string, Claim> claims_;        // sensor id ->
+  std::map<std::string, Claim> robot_claims_;  // robot id -> (apart: no sensor can hold it)
 
   FusionServerOptions options_;
   DriverSetup setup_;

@@ -21,6 +21,9 @@ struct ServerOptions {
   double status_rate_hz = 1.0;
   double save_period_s = 10.0;            // state and map files at most this often (and at exit)
   std::map<std::string, Pose2D> guesses;  // sensor id -> initial guess (world_T_sensor)
+  // A sensor's (or the robot's) publishing participant silent this long may be replaced by
+  // another under its id (a restart); before that, a second one is a contradiction.
+  double publisher_timeout_s = 5.0;
   config::DdsSection dds;
 };
 

@@ -21,6 +21,9 @@ namespace sensornet::dds {
 struct SampleInfo {
   int64_t source_timestamp_ns = 0;     // writer's clock at write()
   int64_t reception_timestamp_ns = 0;  // reader's clock when taken
+  // The publishing participant (a hash of its GUID prefix, the same on both vendors): who
+  // sent it, so that two publishers under one id can be told apart. 0: unknown.
+  uint64_t publisher = 0;
 };
 
 // How a participant reaches its peers. The default is the vendor's own (multicast

@@ -143,6 +143,8 @@ struct SensorRecord {
   // Why the sensor is in its state, in words (the last transition, or the last try).
   std::string reason;
   std::string displaced_because;  // the displacement's reason, kept with later tries' ones
+  std::string contradiction;      // the last contradiction noted (note_contradiction)
+  uint64_t contradictions = 0;
   // The solution the recent full registrations agree on, and how many in a row did.
   std::optional<Pose2D> candidate;
   int candidate_votes = 0;
@@ -179,6 +181,9 @@ class FusionCore {
   void on_scan(const LaserScan& scan, double t);          // sensor_id
   void on_motion(const MotionEvent& event, double t);
   void on_robot_map(const OccupancyGrid& map, double t);
+  // What the sources say that contradicts itself about a sensor (two publishers under its
+  // id): kept with the sensor and told in its estimate's reason; republished when it changes.
+  void note_contradiction(const std::string& sensor_id, const std::string& what, double t);
 
   // Runs the registrations that are due; returns the estimates whose state or pose
   // changed (to publish), stamped t.
