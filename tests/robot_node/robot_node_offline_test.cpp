@@ -263,6 +263,53 @@ TEST(RobotNodeOffline, AnUndecodablePayloadIsCountedAndNamedNotFatal) {
   EXPECT_EQ(stats["scans"], 615);
 }
 
+// Issue 17: a 0.4 s odometry glitch to x = 10 km in a recording exhausted memory
+// (std::bad_alloc after 29 s), x = 1e12 left the pose stuck there, NaN gave NaN poses. The
+// hostile samples, slipped in between the recorded ones, are each rejected and counted, and
+// the run maps the loop exactly as without them.
+TEST(RobotNodeOffline, GlitchingOdometryInARecordingIsRejectedAndTheRunIsAsWithoutIt) {
+  const fs::path dir = scratch("odometry_glitch");
+  uint64_t odometry = 0, glitches = 0;
+  testing::copy_recording(
+      kRecording, dir / "glitch.mcap",
+      [&](recording::RecordingWriter& w, const mcap::Message& m, const std::string& topic) {
+        if (topic != topics::kRobotOdometry.name) return;
+        ++odometry;
+        if (odometry < 200 || odometry >= 240) return;
+        Odometry o = cdr::decode<Odometry>(m.data);
+        o.header.stamp = Time::from_nanoseconds(o.header.stamp.nanoseconds() + 1'000'000);
+        if (odometry < 220) {
+          o.pose.pose.x = 10000.0;  // the glitch
+        } else if (odometry < 230) {
+          o.pose.pose.x = 1e12;
+        } else {
+          o.pose.pose.y = std::nan("");
+        }
+        ++glitches;
+        w.write_payload(topic, dds::TypeId::kOdometry, topics::kRobotOdometry.qos, cdr::encode(o),
+                        m.log_time + 1'000'000, m.publish_time + 1'000'000);
+      });
+  ASSERT_EQ(glitches, 40U);
+  const auto r = run(robot_node({dir / "glitch.mcap"}, dir / "out"), dir / "stderr.txt");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("rejected odometry from 'robot'"), std::string::npos)
+      << r.stderr_text;
+  const nlohmann::json stats = stats_of(dir / "out");
+  EXPECT_EQ(stats["rejected_inputs"], 40);
+  EXPECT_EQ(stats["rejected"]["odometry.step"], 20);
+  EXPECT_EQ(stats["rejected"]["odometry.pose"], 20);
+  EXPECT_EQ(stats["odometry_resets"], 0);
+  EXPECT_EQ(stats["scans"], 615);
+  // The same path and map, byte for byte.
+  for (const char* f : {"trajectory.txt", "map.pgm"}) {
+    std::ifstream a(kDir / "robot_a" / f, std::ios::binary), b(dir / "out" / f, std::ios::binary);
+    const std::string x((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
+    const std::string y((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+    EXPECT_FALSE(x.empty()) << f;
+    EXPECT_TRUE(x == y) << f << " differs from the run without the glitches";
+  }
+}
+
 TEST(RobotNodeOffline, ATopicOfTheWrongTypeIsAnErrorNamingIt) {
   const fs::path dir = scratch("wrong_type");
   {
