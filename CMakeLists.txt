@@ -21,6 +21,26 @@ option(SENSORNET_BUILD_BENCH "Build the benchmarks" ON)
 # or benchmarks, so neither PCL nor OpenCV is looked for (the aarch64 cross build,
 # deploy/cross/build-aarch64.sh).
 option(SENSORNET_SENSOR_ONLY "Configure only sensor_node and what it links" OFF)
+# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (`make sanitize`: build
+# folder build-asan, docs/reliability.md). Every target of the tree, compiled and linked.
+option(SENSORNET_SANITIZE "Build everything with ASan + UBSan" OFF)
+# The libFuzzer targets tests/fuzz/ (clang only; bench/fuzz/run-fuzz.sh configures a build
+# folder of its own): every library instrumented for coverage, ASan and UBSan; the fuzz_<name>
+# executables linked with libFuzzer.
+option(SENSORNET_FUZZ "Build the libFuzzer targets fuzz_<name> (clang)" OFF)
+if(SENSORNET_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
+endif()
+if(SENSORNET_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SENSORNET_FUZZ needs clang (CC=clang CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(SensornetWarnings)

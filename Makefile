@@ -11,7 +11,7 @@ export CCACHE_BASEDIR := $(CURDIR)
 export CCACHE_NOHASHDIR := 1
 endif
 
-.PHONY: all deps configure build test demo bench format check clean
+.PHONY: all deps configure build test sanitize fuzz demo bench format check clean
 
 all: build
 
@@ -27,6 +27,26 @@ build: configure
 
 test: build
 	cd $(BUILD) && ctest -j$(CTEST_JOBS) --output-on-failure --timeout 600
+
+# The whole suite under ASan + UBSan (docs/reliability.md), in its own build folder. The DDS
+# vendors' libraries are not instrumented: LeakSanitizer's reports inside them alone are
+# suppressed (tests/support/lsan.supp), never ours. verify_asan_link_order=0: the tests'
+# LD_PRELOAD shims come before the ASan runtime.
+ASAN_BUILD ?= build-asan
+SANITIZE_ENV := ASAN_OPTIONS=detect_leaks=1:verify_asan_link_order=0:strict_init_order=1 \
+  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/support/lsan.supp:print_suppressions=0 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+sanitize: deps
+	@cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DSENSORNET_WERROR=ON \
+	  -DSENSORNET_SANITIZE=ON $(LAUNCHER) > $(ASAN_BUILD).configure.log 2>&1 \
+	  || (cat $(ASAN_BUILD).configure.log; exit 1)
+	@cmake --build $(ASAN_BUILD)
+	cd $(ASAN_BUILD) && $(SANITIZE_ENV) ctest -j$(CTEST_JOBS) --output-on-failure --timeout 1800
+
+# The libFuzzer targets (clang), each for FUZZ_SECONDS, in build-fuzz (bench/fuzz/run-fuzz.sh).
+FUZZ_SECONDS ?= 60
+fuzz:
+	@./bench/fuzz/run-fuzz.sh $(FUZZ_SECONDS) build-fuzz
 
 demo: build
 	@./deploy/demo.sh $(BUILD)

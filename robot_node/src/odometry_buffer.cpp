@@ -10,7 +10,10 @@ namespace sensornet::robot_node {
 void OdometryBuffer::add(double t, const Pose2D& pose) {
   // A NaN stamp would pass the order check (every comparison with NaN is false) and then
   // poison every interpolation across it.
-  if (!std::isfinite(t) || (!samples_.empty() && t <= samples_.back().t)) {
+  // A pose that is not finite would reach FastSLAM and the pose graph (which throws on it)
+  // through every interpolation (found by fuzzing, tests/fuzz/crashes/robot_core/).
+  if (!std::isfinite(t) || (!samples_.empty() && t <= samples_.back().t) ||
+      !std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta)) {
     ++dropped_;
     return;
   }

@@ -377,5 +377,17 @@ TEST(FusionCore, TheGlobalMapHoldsTheLockedSensorsMaps) {
   EXPECT_GT(stronger, 500U);
 }
 
+// Found by fuzzing FusionDriver (tests/fuzz/crashes/fusion_driver/): a rotated robot map was
+// taken, and every global map after it threw in join_maps.
+TEST(FusionCore, ARotatedRobotMapIsRefusedAndTheOneBeforeKept) {
+  FusionCore core(FusionOptions{});
+  core.on_robot_map(intel(), 0.0);
+  OccupancyGrid rotated = intel();
+  rotated.origin.theta = 0.1;
+  EXPECT_THROW(core.on_robot_map(rotated, 1.0), std::invalid_argument);
+  EXPECT_EQ(core.robot_map_version(), 1U);
+  EXPECT_TRUE(core.global_map(1.0).has_value());
+}
+
 }  // namespace
 }  // namespace sensornet::fusion

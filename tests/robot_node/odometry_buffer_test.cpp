@@ -107,6 +107,21 @@ TEST(OdometryBuffer, NonFiniteStampsAreDropped) {
   EXPECT_NEAR(p->y, 0.0, 1e-12);
 }
 
+TEST(OdometryBuffer, NonFinitePosesAreDropped) {
+  // Found by fuzzing RobotCore (tests/fuzz/crashes/robot_core/): such a pose reached the back
+  // end's pose graph, which threw.
+  OdometryBuffer b;
+  b.add(0.0, {0.0, 0.0, 0.0});
+  b.add(0.5, {std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0});
+  b.add(0.6, {0.0, std::numeric_limits<double>::infinity(), 0.0});
+  b.add(0.7, {0.0, 0.0, -std::numeric_limits<double>::infinity()});
+  b.add(1.0, {1.0, 0.0, 0.0});
+  EXPECT_EQ(b.dropped(), 3U);
+  const auto p = b.at(0.5);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_NEAR(p->x, 0.5, 1e-12);
+}
+
 TEST(OdometryBuffer, KeepsOnlyKeepSecondsBeforeTheNewest) {
   OdometryBuffer b(2.0);
   for (int i = 0; i <= 100; ++i) b.add(0.1 * i, {0.1 * i, 0.0, 0.0});  // 0 .. 10 s

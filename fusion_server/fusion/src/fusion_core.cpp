@@ -134,6 +134,13 @@ void FusionCore::on_robot_map(const OccupancyGrid& map, double /*t*/) {
     throw std::invalid_argument("FusionCore::on_robot_map: empty or inconsistent map '" +
                                 map.map_id + "'");
   }
+  // The global map is joined on the robot map's cells (join_maps): a rotated one would throw
+  // there, at every tick after it was taken (found by fuzzing, tests/fuzz/crashes/).
+  if (map.origin.theta != 0.0) {
+    throw std::invalid_argument("FusionCore::on_robot_map: map '" + map.map_id +
+                                "' is not axis-aligned (origin theta " +
+                                std::to_string(map.origin.theta) + ", must be 0)");
+  }
   robot_map_ = map;
   ++robot_version_;
   robot_known_cells_ = known_cells(map);

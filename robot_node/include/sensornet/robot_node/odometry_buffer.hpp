@@ -13,7 +13,8 @@ class OdometryBuffer {
  public:
   explicit OdometryBuffer(double keep_seconds = 10.0) : keep_(keep_seconds) {}
 
-  // Samples must come in time order; an older one is dropped (and counted).
+  // Samples must come in time order; an older one is dropped (and counted), and so is one
+  // whose stamp or pose is not finite.
   void add(double t, const Pose2D& pose);
   // The pose at t, interpolated; nothing when t is outside the samples held.
   std::optional<Pose2D> at(double t) const;
