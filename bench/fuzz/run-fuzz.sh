@@ -7,12 +7,16 @@
 # executions, exec/s, coverage (libFuzzer's cov: edges, ft: features), corpus size, crashes.
 #   bench/fuzz/run-fuzz.sh [SECONDS per target, default 60] [BUILD dir, default build-fuzz]
 #   FUZZ_TARGETS="cdr scip" bench/fuzz/run-fuzz.sh 30     # only some targets
+# The corpus kept per target: at most FUZZ_CORPUS_FILES (200) files and FUZZ_CORPUS_BYTES
+# (150000) bytes beside the seeds, the smallest inputs first.
 # `make fuzz` calls it. Needs clang and libclang-rt-14-dev (installed when missing).
 set -euo pipefail
 SECONDS_PER_TARGET=${1:-60}
 BUILD=${2:-build-fuzz}
 cd "$(dirname "$0")/../.."
 REPO=$(pwd)
+CORPUS_FILES=${FUZZ_CORPUS_FILES:-200}
+CORPUS_BYTES=${FUZZ_CORPUS_BYTES:-150000}
 TARGETS=${FUZZ_TARGETS:-"cdr mcap carmen scip config map fusion_driver robot_core"}
 . deploy/lib/apt.sh
 apt_install_missing run-fuzz clang libclang-rt-14-dev
@@ -49,14 +53,14 @@ for t in $TARGETS; do
       -timeout=10 -print_final_stats=1 -artifact_prefix="$WORK/$t/artifacts/" \
       "$WORK/$t/run" >> "$log" 2>&1 || true
     runs=$((runs + 1))
-    e=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
+    e=$(grep -ao 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
     execs=$((execs + e))
     [ "$runs" -lt 20 ] || break
   done
   # The coverage of the last run's final line ("#N DONE cov: C ft: F ..." or the last pulse).
-  last=$(grep -E '^#[0-9]+' "$log" | tail -1)
-  cov=$(echo "$last" | grep -o 'cov: [0-9]*' | grep -o '[0-9]*' || echo '?')
-  ft=$(echo "$last" | grep -o 'ft: [0-9]*' | grep -o '[0-9]*' || echo '?')
+  last=$(grep -aE '^#[0-9]+' "$log" | tail -1)
+  cov=$(echo "$last" | grep -ao 'cov: [0-9]*' | grep -o '[0-9]*' || echo '?')
+  ft=$(echo "$last" | grep -ao 'ft: [0-9]*' | grep -o '[0-9]*' || echo '?')
   # Only what adds coverage goes back into the tracked corpus.
   mkdir -p "$WORK/$t/merged"
   nice -n 19 "$BUILD/tests/fuzz/fuzz_$t" -merge=1 -rss_limit_mb=2048 -timeout=10 \
@@ -66,9 +70,16 @@ for t in $TARGETS; do
     # (files named by the SHA-1 of their contents), less copies of a seed.
     find "$corpus" -type f ! -name 'seed-*' -delete
     seeds=$(sha1sum "$corpus"/seed-* | cut -d' ' -f1)
-    for f in "$WORK/$t/merged"/*; do
-      echo "$seeds" | grep -qx "$(basename "$f")" || cp "$f" "$corpus/"
-    done
+    # Smallest first (the merge keeps the smallest input of each feature set) up to the
+    # budget: the tracked corpus stays small (FUZZ_CORPUS_FILES files, FUZZ_CORPUS_BYTES bytes
+    # per target beside the seeds).
+    files=0 bytes=0
+    while read -r size f; do
+      echo "$seeds" | grep -qx "$(basename "$f")" && continue
+      [ "$files" -lt "$CORPUS_FILES" ] && [ $((bytes + size)) -le "$CORPUS_BYTES" ] || break
+      cp "$f" "$corpus/"
+      files=$((files + 1)) bytes=$((bytes + size))
+    done < <(find "$WORK/$t/merged" -type f -printf '%s %p\n' | sort -n)
   fi
   found=0
   for f in "$WORK/$t/artifacts"/*; do

@@ -10,10 +10,14 @@ namespace sensornet::robot_node {
 void OdometryBuffer::add(double t, const Pose2D& pose) {
   // A NaN stamp would pass the order check (every comparison with NaN is false) and then
   // poison every interpolation across it.
-  // A pose that is not finite would reach FastSLAM and the pose graph (which throws on it)
-  // through every interpolation (found by fuzzing, tests/fuzz/crashes/robot_core/).
+  // A pose that is not finite, or a thousand kilometres out (no building's; beyond it cell
+  // arithmetic loses its metres and grid sizes overflow), would reach FastSLAM, the back end's
+  // grids and the pose graph (which throws on it) through every interpolation (found by
+  // fuzzing, tests/fuzz/crashes/robot_core/).
+  constexpr double kMaxPosition = 1e6;
   if (!std::isfinite(t) || (!samples_.empty() && t <= samples_.back().t) ||
-      !std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta)) {
+      !(std::abs(pose.x) <= kMaxPosition) || !(std::abs(pose.y) <= kMaxPosition) ||
+      !(std::abs(pose.theta) <= kMaxPosition)) {  // a heading of 1e300 interpolates to NaN
     ++dropped_;
     return;
   }

@@ -42,5 +42,5 @@ sensornet_fuzz_target(scip sensornet_lidar)
 sensornet_fuzz_target(config sensornet_config sensornet_sensor_node sensornet_robot_node
   sensornet_fusion_server)
 sensornet_fuzz_target(map sensornet_mapping)
-sensornet_fuzz_target(fusion_driver sensornet_fusion_server)
-sensornet_fuzz_target(robot_core sensornet_robot_node)
+sensornet_fuzz_target(fusion_driver sensornet_fusion_server spdlog::spdlog)
+sensornet_fuzz_target(robot_core sensornet_robot_node spdlog::spdlog)

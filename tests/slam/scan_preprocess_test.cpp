@@ -44,6 +44,23 @@ Pose2D pose_at(const robot_sim::SimulatedRobot& robot, double t) {
   return robot.true_pose_at(Time::from_seconds(t));
 }
 
+// Found by fuzzing RobotCore (tests/fuzz/crashes/robot_core/): beams at an angle that is not
+// finite put NaN points into the maps and the matcher's cell arithmetic.
+TEST(ScanPreprocess, BeamsAtAnAngleThatIsNotFiniteAreInvalid) {
+  LaserScan s;
+  s.angle_min = std::numeric_limits<float>::quiet_NaN();
+  s.angle_increment = 0.1F;
+  s.range_max = 30.0F;
+  s.ranges = {1.0F, 2.0F};
+  EXPECT_TRUE(preprocess(s, PreprocessOptions{}).ray_ends.empty());
+  EXPECT_EQ(preprocess(s, PreprocessOptions{}).invalid_beams, 2U);
+  s.angle_min = 0.0F;
+  s.angle_increment = std::numeric_limits<float>::infinity();
+  const ProcessedScan p = preprocess(s, PreprocessOptions{});
+  EXPECT_TRUE(p.ray_ends.empty());  // 0 x infinity is NaN too
+  EXPECT_EQ(p.invalid_beams, 2U);
+}
+
 TEST(ScanPreprocess, MotionCorrectionPutsEveryBeamWhereItReallyHit) {
   auto world = worlds::world_from_carmen(SENSORNET_DATA_DIR "/carmen/intel-corrected.log.gz");
   robot_sim::SimRobotOptions ro;

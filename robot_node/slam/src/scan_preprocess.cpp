@@ -52,6 +52,13 @@ ProcessedScan preprocess(const LaserScan& scan, const PreprocessOptions& options
           start_inverse, odometry_at(t0 + static_cast<double>(i) * double{scan.time_increment}));
       p = geometry::transform(motion, p);
     }
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
+      // An angle (angle_min, angle_increment) or a motion (time_increment) that is not finite:
+      // the point would poison the map and the matcher's cell arithmetic (found by fuzzing,
+      // tests/fuzz/crashes/robot_core/).
+      ++out.invalid_beams;
+      continue;
+    }
     out.ray_ends.push_back(p);
     out.hit.push_back(cropped ? 0 : 1);
     if (!cropped && returns++ % static_cast<uint32_t>(options.match_decimation) == 0) {

@@ -7,6 +7,24 @@
 
 namespace sensornet::slam {
 
+namespace {
+
+// What fusion_server sends is checked there, but the robot takes what arrives: a map whose
+// cells do not match its size, a resolution no lidar map has (a cell sampled thousands of times),
+// or a pose or origin not finite or a thousand kilometres out (cell indices overflow) is left
+// out (found by fuzzing, tests/fuzz/crashes/robot_core/).
+bool usable(const PlacedSensorMap& s) {
+  constexpr double kMaxPosition = 1e6;
+  auto placed = [](const Pose2D& p) {
+    return std::abs(p.x) <= kMaxPosition && std::abs(p.y) <= kMaxPosition && std::isfinite(p.theta);
+  };
+  const auto& m = s.map;
+  return m.data.size() == std::size_t{m.width} * m.height && m.resolution >= 1e-3 &&
+         m.resolution <= 1.0 && placed(m.origin) && placed(s.pose);
+}
+
+}  // namespace
+
 SensorEvidence::SensorEvidence(const MapModel& model, const std::vector<PlacedSensorMap>& sensors)
     : inv_resolution_(1.0 / model.resolution),
       obstacles_(model),
@@ -16,6 +34,7 @@ SensorEvidence::SensorEvidence(const MapModel& model, const std::vector<PlacedSe
   std::vector<uint8_t> hits;
   for (const auto& s : sensors) {
     const auto& m = s.map;
+    if (!usable(s)) continue;
     // Sample each sensor cell at the robot map's resolution or finer.
     const int sub = std::max(1, static_cast<int>(std::ceil(m.resolution * inv_resolution_)));
     for (uint32_t y = 0; y < m.height; ++y) {

@@ -14,7 +14,7 @@ class OdometryBuffer {
   explicit OdometryBuffer(double keep_seconds = 10.0) : keep_(keep_seconds) {}
 
   // Samples must come in time order; an older one is dropped (and counted), and so is one
-  // whose stamp or pose is not finite.
+  // whose stamp or pose is not finite, or beyond 1000 km (or 1e6 rad).
   void add(double t, const Pose2D& pose);
   // The pose at t, interpolated; nothing when t is outside the samples held.
   std::optional<Pose2D> at(double t) const;
