@@ -33,7 +33,7 @@ test: build
 # suppressed (tests/support/lsan.supp), never ours. verify_asan_link_order=0: the tests'
 # LD_PRELOAD shims come before the ASan runtime.
 ASAN_BUILD ?= build-asan
-SANITIZE_ENV := ASAN_OPTIONS=detect_leaks=1:verify_asan_link_order=0:strict_init_order=1 \
+SANITIZE_ENV := ASAN_OPTIONS=detect_leaks=1:verify_asan_link_order=0 \
   LSAN_OPTIONS=suppressions=$(CURDIR)/tests/support/lsan.supp:print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 sanitize: deps

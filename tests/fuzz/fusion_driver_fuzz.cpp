@@ -10,8 +10,6 @@
 #include <string>
 #include <vector>
 
-#include <spdlog/spdlog.h>
-
 #include "fuzz_messages.hpp"
 #include "sensornet/fusion_server/fusion_driver.hpp"
 
@@ -19,11 +17,7 @@ namespace fusion_server = sensornet::fusion_server;
 using sensornet::fuzz::Bytes;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const bool quiet = [] {  // the rejections' log lines would cost more than the inputs
-    spdlog::set_level(spdlog::level::off);
-    return true;
-  }();
-  (void)quiet;
+  sensornet::fuzz::quiet_logs();
   Bytes in(data, size);
   fusion_server::FusionServerOptions options;
   options.server.step_rate_hz = 1.0 + in.byte() % 8;

@@ -4,6 +4,8 @@
 // numbers often NaN, infinite or huge (Bytes::number), but sizes bounded so one input runs
 // fast: grids of at most 200 x 200 cells, scans of at most 1081 beams.
 
+#include <spdlog/spdlog.h>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -12,6 +14,15 @@
 #include "sensornet/messages/messages.hpp"
 
 namespace sensornet::fuzz {
+
+// The cores log every rejected input: the lines would cost more than the inputs.
+inline void quiet_logs() {
+  static const bool quiet = [] {
+    spdlog::set_level(spdlog::level::off);
+    return true;
+  }();
+  (void)quiet;
+}
 
 inline constexpr uint32_t kMaxGridSide = 200;
 inline constexpr std::size_t kMaxBeams = 1081;

@@ -9,8 +9,6 @@
 #include <string>
 #include <vector>
 
-#include <spdlog/spdlog.h>
-
 #include "fuzz_messages.hpp"
 #include "sensornet/robot_node/robot_core.hpp"
 
@@ -18,11 +16,7 @@ namespace robot_node = sensornet::robot_node;
 using sensornet::fuzz::Bytes;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const bool quiet = [] {  // the rejections' log lines would cost more than the inputs
-    spdlog::set_level(spdlog::level::off);
-    return true;
-  }();
-  (void)quiet;
+  sensornet::fuzz::quiet_logs();
   Bytes in(data, size);
   const uint8_t setup = in.byte();
   robot_node::RobotNodeOptions options;
