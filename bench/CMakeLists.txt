@@ -5,6 +5,11 @@
 add_executable(sensornet-dds-bench dds/dds_bench.cpp)
 target_link_libraries(sensornet-dds-bench PRIVATE sensornet_testing CLI11::CLI11)
 sensornet_warnings(sensornet-dds-bench)
+# GCC 12's flow analysis, with the sanitizers' instrumentation inlined, reports libstdc++'s
+# own <regex> internals here as maybe uninitialised; the warning stays on everywhere else.
+if(SENSORNET_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(sensornet-dds-bench PRIVATE -Wno-maybe-uninitialized)
+endif()
 if(SENSORNET_BUILD_TESTS)
   add_test(NAME bench.dds_quick COMMAND sensornet-dds-bench --quick)
   set_tests_properties(bench.dds_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
