@@ -387,6 +387,9 @@ TEST(FusionStateStore, ACrashMidSaveLeavesTheLastGenerationLoadable) {
   write_bytes(dir / "maps/gen-4.tmp/s0.pgm", "P5\n7 5\n255\n\x01");
   fs::copy(dir / "maps/gen-2", dir / "maps/gen-3");
   write_bytes(dir / "state.prev.yaml.tmp", "format: sensornet-fu");
+  // The same, as io::write_file names its temporaries.
+  write_bytes(dir / "state.yaml.tmp.4242.0.yaml", read_bytes(dir / "state.yaml").substr(0, 90));
+  write_bytes(dir / "state.prev.yaml.tmp.4242.1.yaml", "format: sens");
 
   LoadedState loaded = load_state(dir);
   EXPECT_TRUE(loaded.problems.empty()) << joined(loaded.problems);
@@ -395,6 +398,8 @@ TEST(FusionStateStore, ACrashMidSaveLeavesTheLastGenerationLoadable) {
   save_state(dir, sensors(5));  // and the next save clears the leftovers
   EXPECT_FALSE(fs::exists(dir / "state.yaml.tmp"));
   EXPECT_FALSE(fs::exists(dir / "state.prev.yaml.tmp"));
+  EXPECT_FALSE(fs::exists(dir / "state.yaml.tmp.4242.0.yaml"));
+  EXPECT_FALSE(fs::exists(dir / "state.prev.yaml.tmp.4242.1.yaml"));
   EXPECT_FALSE(fs::exists(dir / "maps/gen-4.tmp"));
   EXPECT_FALSE(fs::exists(dir / "maps/gen-3"));
   EXPECT_TRUE(fs::exists(dir / "maps/gen-2"));  // the previous generation's

@@ -211,6 +211,32 @@ TEST_F(AtomicFileTest, ATemporaryPathIsRenamedOnCommitAndRemovedOtherwise) {
   EXPECT_EQ(names_in(dir_), std::vector<std::string>{"robot.mcap"});
 }
 
+TEST_F(AtomicFileTest, ADirectoryBuiltAsideIsRenamedIntoPlaceOrTheErrorNamesTheTarget) {
+  const fs::path aside = dir_ / "gen-2.tmp";
+  fs::create_directories(aside);
+  std::ofstream(aside / "a.yaml") << "a";
+  sync_path(aside / "a.yaml");
+  sync_path(aside);
+  rename_durably(aside, dir_ / "gen-2");
+  EXPECT_EQ(read_bytes(dir_ / "gen-2" / "a.yaml"), "a");
+  EXPECT_EQ(names_in(dir_), std::vector<std::string>{"gen-2"});
+
+  try {
+    rename_durably(dir_ / "gone", dir_ / "gen-3");
+    FAIL() << "renamed what is not there";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.file(), dir_ / "gen-3");
+    EXPECT_EQ(e.error(), ENOENT);
+  }
+  try {
+    sync_path(dir_ / "gone");
+    FAIL() << "synced what is not there";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.file(), dir_ / "gone");
+    EXPECT_EQ(e.error(), ENOENT);
+  }
+}
+
 TEST_F(AtomicFileTest, TemporariesAreToldApart) {
   AtomicFile f(dir_ / "map.png");
   EXPECT_TRUE(is_temporary(f.temporary().filename().string())) << f.temporary();

@@ -168,6 +168,25 @@ void write_file(const fs::path& file, const std::function<void(std::ostream&)>& 
   write_file(file, out.view());
 }
 
+void sync_path(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw FileError(path, "cannot open to sync", errno);
+  const int rc = ::fsync(fd);
+  const int error = errno;
+  ::close(fd);
+  // EINVAL: a file system that cannot sync directories (as durable as it gets there).
+  if (rc != 0 && !(error == EINVAL && fs::is_directory(path))) {
+    throw FileError(path, "cannot sync", error);
+  }
+}
+
+void rename_durably(const fs::path& from, const fs::path& to) {
+  if (::rename(from.c_str(), to.c_str()) != 0) {
+    throw FileError(to, "cannot rename " + from.string() + " to it", errno);
+  }
+  sync_directory_of(to);
+}
+
 bool is_temporary(std::string_view name) {
   const auto at = name.rfind(kTag);
   if (at == std::string_view::npos || at == 0) return false;

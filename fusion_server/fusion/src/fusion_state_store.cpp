@@ -1,15 +1,11 @@
 #include "sensornet/fusion/fusion_state_store.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <ctime>
 #include <fstream>
 #include <iterator>
@@ -19,6 +15,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "sensornet/io/atomic_file.hpp"
 #include "sensornet/mapping/map_io.hpp"
 
 namespace fs = std::filesystem;
@@ -34,58 +31,8 @@ constexpr const char* kGenPrefix = "gen-";
 
 // ---- I/O: every call checked, every failure naming its file.
 
-[[noreturn]] void fail(const fs::path& file, const std::string& what, int err) {
-  throw std::runtime_error(file.string() + ": " + what + ": " + std::strerror(err));
-}
-
 [[noreturn]] void fail(const fs::path& file, const std::string& what, const std::error_code& ec) {
   throw std::runtime_error(file.string() + ": " + what + ": " + ec.message());
-}
-
-void close_checked(int fd, const fs::path& file) {
-  // No retry on EINTR: Linux has closed the descriptor anyway.
-  if (::close(fd) != 0) fail(file, "cannot close", errno);
-}
-
-void fsync_path(const fs::path& p, bool directory) {
-  const int fd = ::open(p.c_str(), (directory ? O_RDONLY | O_DIRECTORY : O_RDONLY) | O_CLOEXEC);
-  if (fd < 0) fail(p, "cannot open to fsync", errno);
-  if (::fsync(fd) != 0) {
-    const int err = errno;
-    ::close(fd);
-    fail(p, "fsync failed", err);
-  }
-  close_checked(fd, p);
-}
-
-// The bytes are on the disk when this returns (the name is not: see rename_durably).
-void write_durably(const fs::path& file, const std::string& bytes) {
-  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail(file, "cannot create", errno);
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      fail(file, "write failed", err);
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) {
-    const int err = errno;
-    ::close(fd);
-    fail(file, "fsync failed", err);
-  }
-  close_checked(fd, file);
-}
-
-void rename_durably(const fs::path& from, const fs::path& to) {
-  std::error_code ec;
-  fs::rename(from, to, ec);
-  if (ec) fail(to, "cannot rename " + from.string() + " to it", ec);
-  fsync_path(to.parent_path(), true);
 }
 
 void remove_checked(const fs::path& p) {
@@ -347,7 +294,7 @@ void move_into(const fs::path& from, const fs::path& to) {
   std::error_code ec;
   fs::create_directories(to.parent_path(), ec);
   if (ec) fail(to.parent_path(), "cannot create", ec);
-  rename_durably(from, to);
+  io::rename_durably(from, to);
 }
 
 struct Damaged {
@@ -425,12 +372,12 @@ std::vector<std::string> write_maps(const fs::path& dir, uint64_t number,
     for (int k = 2; !stems.insert(stem).second; ++k)
       stem = file_stem(p.id) + "-" + std::to_string(k);
     mapping::save_map(*p.map, tmp / (stem + ".yaml"));
-    fsync_path(tmp / (stem + ".yaml"), false);
-    fsync_path(tmp / (stem + ".pgm"), false);
+    io::sync_path(tmp / (stem + ".yaml"));
+    io::sync_path(tmp / (stem + ".pgm"));
     names.push_back("maps/" + gen_name(number) + "/" + stem + ".yaml");
   }
-  fsync_path(tmp, true);
-  rename_durably(tmp, final_dir);
+  io::sync_path(tmp);
+  io::rename_durably(tmp, final_dir);
   return names;
 }
 
@@ -453,8 +400,15 @@ std::string state_text(uint64_t number, const std::vector<FusionCore::Persisted>
 
 // What a crash mid-save leaves: temporaries, and maps of a generation never named.
 void remove_leftovers(const fs::path& dir) {
-  for (const char* f : {kCurrent, kPrevious}) remove_checked(dir / (std::string(f) + kTmp));
+  // Older versions' temporaries (state.yaml.tmp) and io::write_file's.
   std::error_code ec;
+  for (const char* f : {kCurrent, kPrevious}) remove_checked(dir / (std::string(f) + kTmp));
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if ((name.starts_with(kCurrent) || name.starts_with(kPrevious)) && io::is_temporary(name))
+      remove_checked(e.path());
+  }
+  if (ec) fail(dir, "cannot list", ec);
   for (const auto& e : fs::directory_iterator(dir / "maps", ec)) {
     const std::string name = e.path().filename().string();
     if (name.size() > 4 && name.ends_with(kTmp)) remove_checked(e.path());
@@ -507,17 +461,14 @@ void save_state(const fs::path& dir, const std::vector<FusionCore::Persisted>& s
   const uint64_t number =
       1 + std::max({cur.value_or(0), prev.value_or(0), highest_map_generation(dir)});
   const std::vector<std::string> map_names = write_maps(dir, number, sensors);
-  const fs::path tmp = dir / (std::string(kCurrent) + kTmp);
-  write_durably(tmp, state_text(number, sensors, map_names));
+  // The previous generation first: a crash between the two leaves both naming the old one.
   if (cur) {
     const auto bytes = read_bytes(current);
     if (!bytes) throw std::runtime_error(current.string() + ": cannot read");
-    const fs::path prev_tmp = dir / (std::string(kPrevious) + kTmp);
-    write_durably(prev_tmp, *bytes);
-    rename_durably(prev_tmp, previous);
+    io::write_file(previous, *bytes);
     prev = cur;
   }
-  rename_durably(tmp, current);
+  io::write_file(current, state_text(number, sensors, map_names));
 
   std::set<uint64_t> keep{number};
   if (prev) keep.insert(*prev);

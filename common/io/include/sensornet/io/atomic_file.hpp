@@ -89,6 +89,13 @@ void write_file(const std::filesystem::path& file, std::string_view bytes);
 // leaves the target as it was).
 void write_file(const std::filesystem::path& file, const std::function<void(std::ostream&)>& fill);
 
+// For a set of files that must appear together (a directory built aside, then renamed into
+// place whole): fsync a file or a directory by name. Throws FileError.
+void sync_path(const std::filesystem::path& path);
+// rename(from, to), then fsync to's directory so the new name survives a crash. Throws
+// FileError naming `to`.
+void rename_durably(const std::filesystem::path& from, const std::filesystem::path& to);
+
 // Whether `name` (a file name, no directory) is one of AtomicFile's temporaries.
 bool is_temporary(std::string_view name);
 
