@@ -31,9 +31,13 @@ test: build
 # The whole suite under ASan + UBSan (docs/reliability.md), in its own build folder. The DDS
 # vendors' libraries are not instrumented: LeakSanitizer's reports inside them alone are
 # suppressed (tests/support/lsan.supp), never ours. verify_asan_link_order=0: the tests'
-# LD_PRELOAD shims come before the ASan runtime.
+# LD_PRELOAD shims come before the ASan runtime. new_delete_type_mismatch=0: Debian's Fast DDS
+# 2.9 (built with statistics) frees every reader's and writer's StatisticsReaderImpl /
+# StatisticsWriterImpl with a sized delete 8 bytes short, inside libfastrtps, on every
+# delete_datareader/delete_datawriter; our own code's form of that bug (delete through a base
+# without a virtual destructor) is an error at compile time (-Wdelete-non-virtual-dtor, -Werror).
 ASAN_BUILD ?= build-asan
-SANITIZE_ENV := ASAN_OPTIONS=detect_leaks=1:verify_asan_link_order=0 \
+SANITIZE_ENV := ASAN_OPTIONS=detect_leaks=1:verify_asan_link_order=0:new_delete_type_mismatch=0 \
   LSAN_OPTIONS=suppressions=$(CURDIR)/tests/support/lsan.supp:print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 sanitize: deps

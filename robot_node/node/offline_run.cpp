@@ -134,6 +134,7 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
   j["scan_odometry_rejected"] = input.scan_odometry_rejected;
   j["odometry_steps_rejected"] = input.odometry_steps_rejected;
   j["odometry_resets"] = input.odometry_resets;
+  j["odometry_worst_step"] = input.odometry_worst_step;
   j["rejected_inputs"] = rejections.total();
   j["rejected"] = rejections.by_reason();
   j["timestamps_increasing"] = r.timestamps_unique;

@@ -145,6 +145,7 @@ CarmenInput prepare_carmen_input(const logs::ScanLog& log, const Pose2D& configu
     }
     odom = std::move(kept);
     in.odometry_resets = gate.resets();
+    in.odometry_worst_step = gate.worst_step();
   }
   const bool interpolate = odometry_usable(odom);
   in.odometry.reserve(log.scans.size());
@@ -190,6 +191,7 @@ CarmenInput prepare_carmen_input(const logs::ScanLog& log, const Pose2D& configu
     }
   }
   in.odometry_resets += line_gate.resets();
+  in.odometry_worst_step = std::max(in.odometry_worst_step, line_gate.worst_step());
   return in;
 }
 

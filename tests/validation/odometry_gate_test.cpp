@@ -23,6 +23,8 @@ TEST(OdometryGate, AStraightDrivePassesUntouched) {
     EXPECT_FALSE(v.reset);
   }
   EXPECT_EQ(gate.resets(), 0U);
+  // 0.01 m per 0.02 s step, allowed 10 m/s over 0.02 + 0.2 s: 0.01 / 2.2 of the bound.
+  EXPECT_NEAR(gate.worst_step(), std::hypot(0.01, 0.001) / (10.0 * (kDt + 0.2)), 1e-12);
 }
 
 TEST(OdometryGate, AGlitchTo10KmIsRejectedAndTheDriveGoesOn) {
@@ -45,6 +47,9 @@ TEST(OdometryGate, AGlitchTo10KmIsRejectedAndTheDriveGoesOn) {
   }
   EXPECT_EQ(rejected, 20);
   EXPECT_EQ(gate.resets(), 0U);
+  // The rejected steps are not the worst accepted one: the step back from the glitch is
+  // 0.42 s of travel at 0.5 m/s, measured against 0.42 + 0.2 s at 10 m/s.
+  EXPECT_NEAR(gate.worst_step(), (0.01 * 21) / (10.0 * (21 * kDt + 0.2)), 1e-9);
 }
 
 TEST(OdometryGate, ATurnFasterThanTheBoundIsRejected) {

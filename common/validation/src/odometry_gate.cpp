@@ -1,5 +1,6 @@
 #include "sensornet/validation/odometry_gate.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -8,13 +9,17 @@
 
 namespace sensornet::validation {
 
-bool OdometryGate::possible(const Sample& from, double t, const Pose2D& to) const {
+double OdometryGate::share(const Sample& from, double t, const Pose2D& to) const {
   const double dt = t - from.t;
   const double travel = std::hypot(to.x - from.pose.x, to.y - from.pose.y);
   const double turn = std::abs(geometry::normalize_angle(to.theta - from.pose.theta));
   // The stamps are arrival times: two samples stamped 0.1 ms apart may be a period apart.
   const double span = dt + bounds_.odometry_stamp_jitter;
-  return travel <= bounds_.max_speed * span && turn <= bounds_.max_turn_rate * span;
+  const double by_travel = travel / (bounds_.max_speed * span);
+  const double by_turn = turn / (bounds_.max_turn_rate * span);
+  // NaN stays NaN (never <= 1): std::max would drop it when it comes second.
+  if (std::isnan(by_travel) || std::isnan(by_turn)) return std::nan("");
+  return std::max(by_travel, by_turn);
 }
 
 Pose2D OdometryGate::anchored(const Pose2D& raw) const {
@@ -28,7 +33,8 @@ OdometryGate::Verdict OdometryGate::admit(double t, const Pose2D& raw) {
     v.pose = anchored(raw);
     return v;
   }
-  if (possible(*last_, t, raw)) {
+  if (const double s = share(*last_, t, raw); s <= 1.0) {
+    worst_step_ = std::max(worst_step_, s);
     last_ = Sample{t, raw};
     jump_.reset();
     jump_to_.reset();
@@ -36,7 +42,7 @@ OdometryGate::Verdict OdometryGate::admit(double t, const Pose2D& raw) {
     return v;
   }
   // A run of rejected samples that agree with each other may be a reset in the making.
-  if (!jump_ || !possible(*jump_to_, t, raw)) jump_ = Sample{t, raw};
+  if (!jump_ || !(share(*jump_to_, t, raw) <= 1.0)) jump_ = Sample{t, raw};
   jump_to_ = Sample{t, raw};
   if (t - jump_->t >= bounds_.odometry_reset_after) {
     // The raw pose maps onto the last good (anchored) one: no motion across the reset.

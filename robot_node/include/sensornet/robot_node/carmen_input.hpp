@@ -61,6 +61,7 @@ struct CarmenInput {
   uint64_t scan_odometry_rejected = 0;
   uint64_t odometry_steps_rejected = 0;  // ODOM lines left out: a step no robot can make
   uint64_t odometry_resets = 0;          // ... or, persisting, re-anchored
+  double odometry_worst_step = 0.0;      // the largest share of the gate's bound a step used
   uint64_t first_rejected_line = 0;      // 1-based line of the first of any, 0: none
 };
 

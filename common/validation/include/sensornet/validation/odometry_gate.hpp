@@ -35,13 +35,17 @@ class OdometryGate {
   Verdict admit(double t, const Pose2D& raw);
 
   uint64_t resets() const { return resets_; }
+  // The largest share of the bound an accepted step used (travel / (max_speed * span) or
+  // turn / (max_turn_rate * span), whichever is larger): how close a log came to the gate.
+  double worst_step() const { return worst_step_; }
 
  private:
   struct Sample {
     double t;
     Pose2D pose;
   };
-  bool possible(const Sample& from, double t, const Pose2D& to) const;
+  // The step's share of the bound: <= 1 is a motion a robot can make.
+  double share(const Sample& from, double t, const Pose2D& to) const;
   Pose2D anchored(const Pose2D& raw) const;
 
   InputBounds bounds_;
@@ -50,6 +54,7 @@ class OdometryGate {
   std::optional<Sample> jump_to_;  // its newest
   std::optional<Pose2D> offset_;   // raw -> anchored, after a reset
   uint64_t resets_ = 0;
+  double worst_step_ = 0.0;
 };
 
 }  // namespace sensornet::validation
