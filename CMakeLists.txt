@@ -28,6 +28,14 @@ option(SENSORNET_SANITIZE "Build everything with ASan + UBSan" OFF)
 # folder of its own): every library instrumented for coverage, ASan and UBSan; the fuzz_<name>
 # executables linked with libFuzzer.
 option(SENSORNET_FUZZ "Build the libFuzzer targets fuzz_<name> (clang)" OFF)
+# Eigen takes malloc as 16-byte aligned except under ASan (__SANITIZE_ADDRESS__), where it
+# pads allocations itself; Debian's libceres.a was built without ASan and frees with plain
+# free() what our instrumented copies of Eigen's inline aligned_malloc padded ("attempting
+# free on address which was not malloc()-ed" in ceres' sparse Cholesky). ASan's malloc is 16-
+# byte aligned on x86_64, so both sides agree on malloc as it is.
+if(SENSORNET_SANITIZE OR SENSORNET_FUZZ)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 if(SENSORNET_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer)

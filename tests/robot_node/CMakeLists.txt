@@ -54,13 +54,19 @@ set(_out "${CMAKE_CURRENT_BINARY_DIR}/benchmark")
 # of those; the front end alone: Intel 0.218, FR079 0.049 m.
 # Peak memory: at most the issue's 300 MB (Intel 238 MB, FR079 204 MB with the default
 # search_cache_mb; 320 MB when every search pyramid was kept).
+# Under ASan (make sanitize) its shadow memory and 256 MB quarantine come on top (Intel
+# 818 MB, FR079 759 MB there): the memory bound is this build's, not that one's.
+set(_max_rss 300)
+if(SENSORNET_SANITIZE)
+  set(_max_rss 2000)
+endif()
 set(_bound_intel 0.05)
 set(_rot_intel 0.6)
 set(_bound_fr079 0.06)
 set(_rot_fr079 1.0)
 foreach(log intel fr079)
   add_test(NAME robot_node.benchmark_${log}
-    COMMAND sh -c "rm -rf '${_out}/${log}' && '${_robot}' --carmen '${SENSORNET_BENCHMARK_DIR}/${log}-raw.log.gz' --out '${_out}/${log}' --backend on --quiet --log-level warn && '${_eval}' relations '${_out}/${log}/trajectory.txt' '${SENSORNET_BENCHMARK_DIR}/${log}.relations' --min-used 1000 --max-trans ${_bound_${log}} --max-rot ${_rot_${log}} && awk -F': *' '/\"peak_rss_mb\"/ { found = 1; if ($2 + 0 > 300) { print \"peak RSS \" $2 \" MB > 300 MB\"; bad = 1 } } END { exit bad || !found }' '${_out}/${log}/stats.json'")
+    COMMAND sh -c "rm -rf '${_out}/${log}' && '${_robot}' --carmen '${SENSORNET_BENCHMARK_DIR}/${log}-raw.log.gz' --out '${_out}/${log}' --backend on --quiet --log-level warn && '${_eval}' relations '${_out}/${log}/trajectory.txt' '${SENSORNET_BENCHMARK_DIR}/${log}.relations' --min-used 1000 --max-trans ${_bound_${log}} --max-rot ${_rot_${log}} && awk -F': *' '/\"peak_rss_mb\"/ { found = 1; if ($2 + 0 > ${_max_rss}) { print \"peak RSS \" $2 \" MB > ${_max_rss} MB\"; bad = 1 } } END { exit bad || !found }' '${_out}/${log}/stats.json'")
   # The whole Intel log: a minute or two of background optimisation (docs/benchmarks.md).
   set_tests_properties(robot_node.benchmark_${log} PROPERTIES TIMEOUT 900)
 endforeach()

@@ -9,3 +9,11 @@ sensornet_test(corrected_log_test corrected_log_test.cpp ${PROJECT_SOURCE_DIR}/t
 target_include_directories(corrected_log_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/world)
 target_link_libraries(corrected_log_test PRIVATE sensornet_eval sensornet_logs sensornet_geometry
   sensornet_io ZLIB::ZLIB fmt::fmt)
+
+# sensornet-world stopped by a signal mid-log.
+sensornet_test(world_cli_test world_cli_test.cpp)
+target_compile_definitions(world_cli_test PRIVATE
+  SENSORNET_WORLD_BIN="$<TARGET_FILE:sensornet-world>"
+  SENSORNET_LOG="${PROJECT_SOURCE_DIR}/data/carmen/intel-corrected.log.gz"
+  SENSORNET_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/world_cli_scratch")
+add_dependencies(world_cli_test sensornet-world)

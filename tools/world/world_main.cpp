@@ -10,11 +10,13 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 
 #include "corrected_log.hpp"
 #include "sensornet/app/logging.hpp"
+#include "sensornet/app/shutdown.hpp"
 #include "sensornet/mapping/map_io.hpp"
 #include "sensornet/mapping/map_render.hpp"
 #include "sensornet/robot_node/carmen_input.hpp"
@@ -28,6 +30,9 @@ int main(int argc, char** argv) {
       "Build a simulation world (PGM + YAML and PNG) from a corrected CARMEN log, "
       "or generate one"};
   cli.set_version_flag("--version", std::string("sensornet ") + kVersion);
+  cli.footer(
+      "Exit codes: 0 done; 1 a failure (named); 2 a bad command line; 130/143 stopped by "
+      "SIGINT/SIGTERM (a world of part of the log is no ground truth: nothing is written)");
   std::filesystem::path log;
   bool rooms_loop = false;
   std::filesystem::path out = "world";
@@ -60,6 +65,12 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   cli.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   CLI11_PARSE(cli, argc, argv);
+  // SIGINT/SIGTERM stop the mapping between scans; the old world files stay as they were.
+  // Before any thread starts (app/shutdown.hpp).
+  app::Shutdown shutdown;
+  std::atomic<bool> stop{false};
+  shutdown.on_request([&] { stop = true; });
+  options.stop = [&] { return stop.load(); };
   try {
     app::setup_logging("sensornet-world", log_level);
     if (log.empty() && !rooms_loop) {
@@ -99,6 +110,11 @@ int main(int argc, char** argv) {
     spdlog::info("{} x {} cells at {} m, origin ({:.2f}, {:.2f}): wrote {}, .pgm, .png", map.width,
                  map.height, map.resolution, map.origin.x, map.origin.y, yaml.string());
     return 0;
+  } catch (const worlds::Stopped& e) {
+    std::fprintf(stderr, "\n");
+    spdlog::warn("{} by {}: a world of part of the log is no ground truth, nothing written",
+                 e.what(), shutdown.signal_name());
+    return shutdown.exit_code();
   } catch (const std::exception& e) {
     spdlog::critical("{}", e.what());
     return 1;

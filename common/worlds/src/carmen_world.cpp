@@ -19,6 +19,7 @@ std::vector<logs::ScanRecord> read_scans(const std::filesystem::path& log,
   logs::CarmenReader reader(log, ro);
   std::vector<logs::ScanRecord> scans;
   while (auto rec = reader.next_scan()) {
+    if (options.stop && options.stop()) throw Stopped(log.string() + ": stopped while reading");
     scans.push_back(std::move(*rec));
     if (options.progress && scans.size() % 100 == 0)
       options.progress(0.5 * reader.progress().fraction());
@@ -66,6 +67,7 @@ OccupancyGrid map_carmen_log(const std::filesystem::path& log, const CarmenWorld
   // No-return beams of a SICK at 80 m say little about free space near the robot.
   insert.no_return_clear_range = 0.0;
   for (std::size_t k = 0; k < scans.size(); ++k) {
+    if (options.stop && options.stop()) throw Stopped(log.string() + ": stopped while mapping");
     mapping::insert_scan(grid, scans[k].scan, scans[k].pose, insert);
     if (options.progress && k % 50 == 0) {
       options.progress(0.5 + 0.5 * static_cast<double>(k) / static_cast<double>(scans.size()));

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 
 #include "sensornet/mapping/log_odds_grid.hpp"
 #include "sensornet/messages/occupancy_grid.hpp"
@@ -19,6 +20,13 @@ struct CarmenWorldOptions {
   mapping::LogOddsOptions grid;
   // Called now and then with the fraction of the log read (for progress bars).
   std::function<void(double)> progress;
+  // Polled between scans: true stops the run (map_carmen_log throws Stopped). A world of
+  // part of a log is no ground truth, so nothing of it is returned.
+  std::function<bool()> stop;
+};
+
+struct Stopped : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 // The log's scans mapped at their poses; trinary cells (0 free, 100 occupied,
