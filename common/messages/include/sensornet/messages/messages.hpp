@@ -7,5 +7,6 @@
 #include "sensornet/messages/node_status.hpp"
 #include "sensornet/messages/occupancy_grid.hpp"
 #include "sensornet/messages/odometry.hpp"
+#include "sensornet/messages/robot_graph.hpp"
 #include "sensornet/messages/robot_pose.hpp"
 #include "sensornet/messages/sensor_pose_estimate.hpp"
