@@ -10,7 +10,8 @@ add_library(sensornet_fusion STATIC
   src/joint_graph.cpp
   src/fusion_core.cpp
   src/fusion_state_store.cpp
-  src/map_outputs.cpp)
+  src/map_outputs.cpp
+  src/map_joining.cpp)
 target_include_directories(sensornet_fusion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Eigen3 REQUIRED)
 target_link_libraries(sensornet_fusion

@@ -1,4 +1,5 @@
-foreach(t registration_pipeline_test map_joiner_test fusion_core_test joint_graph_test)
+foreach(t registration_pipeline_test map_joiner_test fusion_core_test joint_graph_test
+        map_joining_test)
   sensornet_test(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE sensornet_fusion sensornet_sensor_node sensornet_sim
                         sensornet_worlds sensornet_logs)

@@ -149,4 +149,23 @@ OccupancyGrid join_maps(const OccupancyGrid& robot_map, const std::vector<Placed
   return out;
 }
 
+OccupancyGrid join_submaps(const std::vector<PlacedMap>& submaps, double resolution,
+                           const JoinOptions& options) {
+  if (submaps.empty()) throw std::invalid_argument("join_submaps: no submap");
+  if (!(resolution > 0.0)) throw std::invalid_argument("join_submaps: resolution must be > 0");
+  if (submaps.front().map == nullptr) throw std::invalid_argument("join_submaps: a submap is null");
+  // One unknown cell on the world-anchored lattice, where the first submap's frame is:
+  // join_maps grows the grid over every submap and takes nothing from this cell.
+  const Pose2D first = geometry::compose(submaps.front().pose, submaps.front().map->origin);
+  OccupancyGrid base;
+  base.resolution = resolution;
+  base.width = base.height = 1;
+  base.origin = {std::floor(first.x / resolution) * resolution,
+                 std::floor(first.y / resolution) * resolution, 0.0};
+  base.data.assign(1, OccupancyGrid::kUnknown);
+  JoinOptions o = options;
+  o.robot_weight = 0.0;
+  return join_maps(base, submaps, o);
+}
+
 }  // namespace sensornet::fusion

@@ -38,4 +38,11 @@ struct JoinOptions {
 OccupancyGrid join_maps(const OccupancyGrid& robot_map, const std::vector<PlacedMap>& sensors,
                         const JoinOptions& options = {});
 
+// The robot's map made of its submaps at their poses (the optimised graph's), the same way:
+// each one's evidence resampled into one axis-aligned grid of `resolution` anchored on the
+// world origin, and added with its weight (the back end puts every scan into two submaps:
+// 0.5 counts each scan once). Throws std::invalid_argument for no submap or a bad one.
+OccupancyGrid join_submaps(const std::vector<PlacedMap>& submaps, double resolution,
+                           const JoinOptions& options = {});
+
 }  // namespace sensornet::fusion

@@ -1,0 +1,92 @@
+#pragma once
+// Map joining in fusion_server (issue 13 part 3): the robot's pose graph and finished submaps
+// as robot_node publishes them (RobotGraph on sensornet/robot/graph, one OccupancyGrid per
+// submap on sensornet/robot/submap), the locked sensors added to that graph and solved with
+// it (JointGraph, joint_graph.hpp), and the robot's map rendered again from the optimised
+// submap poses. The sensors, fixed and seen from submaps made far apart in time, hold the
+// robot's map in place; their poses come out of the joint solve, not out of one registration
+// against a map the robot's drift went into.
+//
+// No DDS. The driver feeds it what arrives and asks for a solve when the global map is due.
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sensornet/fusion/joint_graph.hpp"
+#include "sensornet/fusion/map_joiner.hpp"
+#include "sensornet/messages/occupancy_grid.hpp"
+#include "sensornet/messages/robot_graph.hpp"
+#include "sensornet/pose_graph/pose_graph.hpp"
+
+namespace sensornet::fusion {
+
+struct MapJoiningOptions {
+  // Off: the global map is the robot's map joined with the sensors at their registrations,
+  // as without a back end.
+  bool enabled = false;
+  // s between two solves (each matches every locked sensor against the submaps that saw
+  // it: seconds on a building's worth); a new graph revision or a new lock is needed too.
+  double min_period = 10.0;
+  // Each scan goes into the two newest submaps (SubmapBackend): 0.5 counts it once when the
+  // submaps are joined into the robot's map.
+  double submap_weight = 0.5;
+  JointGraphOptions graph;
+  void validate() const;  // throws std::invalid_argument naming the field
+};
+
+// robot_node's graph as the optimiser's: nodes in order, edges with their losses.
+// Throws std::invalid_argument for an edge or submap node outside the graph.
+pose_graph::PoseGraph graph_from_message(const RobotGraph& graph);
+
+// "<robot>/submap/<node>" -> node; nullopt for any other id.
+std::optional<uint32_t> submap_node_of(const std::string& map_id, const std::string& robot_id);
+
+struct JoinedMaps {
+  uint64_t revision = 0;  // the graph's
+  std::map<std::string, JointSensorResult> sensors;
+  OccupancyGrid robot_map;  // the submaps at their optimised poses
+  std::size_t sensor_edges = 0;
+  std::size_t submaps = 0;
+};
+
+class MapJoining {
+ public:
+  MapJoining(const MapJoiningOptions& options, std::string robot_id);
+
+  // The newest graph is kept (a revision not newer than the one held is ignored).
+  void on_graph(const RobotGraph& graph);
+  // A finished submap; false when its id names no submap of this robot.
+  bool on_submap(const OccupancyGrid& grid);
+
+  // A graph is there and every finished submap it names has its grid.
+  bool ready() const;
+  // Whether solve() would give something new at `now`: ready, min_period since the last
+  // solve, and a newer graph or another set of locked sensors than the last solve had.
+  bool due(double now, const std::vector<std::string>& locked) const;
+  // The joint solve of the latest graph with `sensors` (locked, each with its local map).
+  // Throws std::invalid_argument when not ready().
+  JoinedMaps solve(double now, const std::vector<JointSensor>& sensors);
+
+  const MapJoiningOptions& options() const { return options_; }
+  uint64_t revision() const { return graph_ ? graph_->revision : 0; }
+  std::size_t submaps_held() const { return submaps_.size(); }
+  std::size_t solves() const { return solves_; }
+
+ private:
+  MapJoiningOptions options_;
+  std::string robot_id_;
+  std::optional<RobotGraph> graph_;
+  std::optional<pose_graph::PoseGraph> pose_graph_;                   // graph_, for the optimiser
+  std::map<uint32_t, std::shared_ptr<const OccupancyGrid>> submaps_;  // by node
+  JointGraph joint_;
+  double last_solve_ = 0.0;
+  uint64_t solved_revision_ = 0;
+  std::vector<std::string> solved_locked_;
+  std::size_t solves_ = 0;
+};
+
+}  // namespace sensornet::fusion
