@@ -5,7 +5,8 @@
 # The two live in separate folders because both generators name files after the IDL.
 
 set(SENSORNET_IDL_FILES
-  Common LaserScan OccupancyGrid Odometry RobotPose SensorPoseEstimate NodeStatus MotionEvent)
+  Common LaserScan OccupancyGrid Odometry RobotPose SensorPoseEstimate NodeStatus MotionEvent
+  RobotGraph)
 
 set(_idl_paths "")
 foreach(name ${SENSORNET_IDL_FILES})

@@ -25,7 +25,7 @@ T fixture() {
 template <class T>
 class CdrCodec : public ::testing::Test {};
 using Types = ::testing::Types<LaserScan, OccupancyGrid, Odometry, RobotPose, Trajectory,
-                               SensorPoseEstimate, NodeStatus, MotionEvent>;
+                               SensorPoseEstimate, NodeStatus, MotionEvent, RobotGraph>;
 TYPED_TEST_SUITE(CdrCodec, Types);
 
 TYPED_TEST(CdrCodec, EncodesTheBytesFastDdsSerializes) {
@@ -107,6 +107,29 @@ TEST(CdrCodecErrors, RejectsAForeignEncapsulationAndBadEnums) {
   auto extra = cdr::encode(fixture<Odometry>());
   extra.resize(extra.size() + 8, 0);
   EXPECT_THROW((void)cdr::decode<Odometry>(extra), cdr::DecodeError);
+}
+
+TEST(CdrCodecErrors, RejectsABooleanThatIsNeitherZeroNorOne) {
+  RobotGraph g;
+  g.robot_id = "r";
+  g.nodes.resize(1);
+  const auto off = cdr::encode(g);
+  g.nodes[0].fixed = true;
+  auto on = cdr::encode(g);
+  ASSERT_EQ(on.size(), off.size());
+  const auto at =
+      static_cast<std::size_t>(std::mismatch(on.begin(), on.end(), off.begin()).first - on.begin());
+  ASSERT_LT(at, on.size());
+  EXPECT_EQ(on[at], 1);
+  EXPECT_TRUE(cdr::decode<RobotGraph>(on).nodes[0].fixed);
+  on[at] = 2;
+  try {
+    (void)cdr::decode<RobotGraph>(on);
+    FAIL() << "decoded a boolean byte of 2";
+  } catch (const cdr::DecodeError& e) {
+    EXPECT_NE(std::string(e.what()).find("RobotGraph.nodes[].fixed"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(CdrCodecErrors, DecodesBigEndianPayloads) {

@@ -49,5 +49,6 @@ SENSORNET_INSTANTIATE(Trajectory)
 SENSORNET_INSTANTIATE(SensorPoseEstimate)
 SENSORNET_INSTANTIATE(NodeStatus)
 SENSORNET_INSTANTIATE(MotionEvent)
+SENSORNET_INSTANTIATE(RobotGraph)
 
 }  // namespace sensornet::testing

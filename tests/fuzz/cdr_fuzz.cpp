@@ -34,7 +34,7 @@ void round_trip(std::span<const uint8_t> payload) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
   const std::span<const uint8_t> payload(data + 1, size - 1);
-  switch (data[0] % 8) {
+  switch (data[0] % 9) {
     case 0: round_trip<sensornet::LaserScan>(payload); break;
     case 1: round_trip<sensornet::OccupancyGrid>(payload); break;
     case 2: round_trip<sensornet::Odometry>(payload); break;
@@ -42,7 +42,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     case 4: round_trip<sensornet::Trajectory>(payload); break;
     case 5: round_trip<sensornet::SensorPoseEstimate>(payload); break;
     case 6: round_trip<sensornet::NodeStatus>(payload); break;
-    default: round_trip<sensornet::MotionEvent>(payload); break;
+    case 7: round_trip<sensornet::MotionEvent>(payload); break;
+    default: round_trip<sensornet::RobotGraph>(payload); break;
   }
   return 0;
 }

@@ -115,6 +115,24 @@ void cdr_seeds() {
   m.point_count = 2;
   m.points = {{1, 2}, {3, 4}};
   put("cdr", "motion", with_type(7, cdr::encode(m)));
+  RobotGraph g;
+  g.header.frame_id = "map";
+  g.robot_id = "robot";
+  g.revision = 3;
+  g.nodes = {{{0, 0, 0}, 1, true}, {{1, 0, 0.1}, 2, false}, {{2, 0, 0.2}, 1, false}};
+  GraphEdge e;
+  e.information = {100, 0, 0, 0, 100, 0, 0, 0, 400};
+  e.to = 1;
+  e.measured = {1, 0, 0.1};
+  g.edges.push_back(e);
+  e.from = 1;
+  e.to = 2;
+  e.loss = 2;
+  e.loss_scale = 5;
+  e.active = false;
+  g.edges.push_back(e);
+  g.submap_nodes = {1};
+  put("cdr", "graph", with_type(8, cdr::encode(g)));
 }
 
 void mcap_seeds(const fs::path& tmp) {

@@ -77,6 +77,13 @@ SENSORNET_CDR_FIELDS(MotionEvent, io("header", m.header); io("sensor_id", m.sens
                      io("point_count", m.point_count); io("region_min", m.region_min);
                      io("region_max", m.region_max); io("centroid", m.centroid);
                      io("points", m.points);)
+SENSORNET_CDR_FIELDS(GraphNode, io("pose", m.pose); io("kind", m.kind); io("fixed", m.fixed);)
+SENSORNET_CDR_FIELDS(GraphEdge, io("from", m.from); io("to", m.to); io("measured", m.measured);
+                     io("information", m.information); io("loss", m.loss);
+                     io("loss_scale", m.loss_scale); io("active", m.active);)
+SENSORNET_CDR_FIELDS(RobotGraph, io("header", m.header); io("robot_id", m.robot_id);
+                     io("revision", m.revision); io("nodes", m.nodes); io("edges", m.edges);
+                     io("submap_nodes", m.submap_nodes);)
 #undef SENSORNET_CDR_FIELDS
 
 template <Primitive P>
@@ -155,7 +162,12 @@ class Decoder {
   template <class T>
   void operator()(const char* name, T& v) {
     path_.push_back(name);
-    if constexpr (Primitive<T>) {
+    if constexpr (std::same_as<T, bool>) {
+      // Both vendors reject any other byte; copying it into a bool would be undefined.
+      const auto raw = get<uint8_t>();
+      if (raw > 1) fail("boolean byte " + std::to_string(raw) + " is neither 0 nor 1");
+      v = raw == 1;
+    } else if constexpr (Primitive<T>) {
       v = get<T>();
     } else if constexpr (std::is_enum_v<T>) {
       const auto raw = get<int32_t>();
@@ -208,7 +220,7 @@ class Decoder {
   }
   template <class E>
   void elements(E* data, std::size_t n, E*) {
-    if constexpr (Primitive<E>) {
+    if constexpr (Primitive<E> && !std::same_as<E, bool>) {
       if (n == 0) return;
       align(sizeof(E));
       need(n * sizeof(E), std::to_string(n) + " elements");
@@ -282,6 +294,7 @@ SENSORNET_CDR_TYPE(Trajectory)
 SENSORNET_CDR_TYPE(SensorPoseEstimate)
 SENSORNET_CDR_TYPE(NodeStatus)
 SENSORNET_CDR_TYPE(MotionEvent)
+SENSORNET_CDR_TYPE(RobotGraph)
 #undef SENSORNET_CDR_TYPE
 
 }  // namespace sensornet::cdr

@@ -25,6 +25,7 @@ std::string_view idl_file_of(dds::TypeId type) {
     case dds::TypeId::kSensorPoseEstimate: return idl::kSensorPoseEstimate;
     case dds::TypeId::kNodeStatus: return idl::kNodeStatus;
     case dds::TypeId::kMotionEvent: return idl::kMotionEvent;
+    case dds::TypeId::kRobotGraph: return idl::kRobotGraph;
   }
   throw std::invalid_argument("unknown TypeId");
 }
@@ -62,10 +63,11 @@ N parse_number(const std::map<std::string, std::string>& m, const std::string& k
 
 const std::vector<TopicEntry>& system_topics() {
   static const std::vector<TopicEntry> all = {
-      entry(topics::kSensorScan),      entry(topics::kSensorMap), entry(topics::kSensorMotion),
-      entry(topics::kRobotOdometry),   entry(topics::kRobotScan), entry(topics::kRobotPose),
-      entry(topics::kRobotTrajectory), entry(topics::kRobotMap),  entry(topics::kSensorPose),
-      entry(topics::kGlobalMap),       entry(topics::kStatus)};
+      entry(topics::kSensorScan),      entry(topics::kSensorMap),  entry(topics::kSensorMotion),
+      entry(topics::kRobotOdometry),   entry(topics::kRobotScan),  entry(topics::kRobotPose),
+      entry(topics::kRobotTrajectory), entry(topics::kRobotMap),   entry(topics::kRobotGraph),
+      entry(topics::kRobotSubmap),     entry(topics::kSensorPose), entry(topics::kGlobalMap),
+      entry(topics::kStatus)};
   return all;
 }
 
@@ -82,7 +84,7 @@ std::string schema_text(dds::TypeId type) {
 }
 
 std::optional<dds::TypeId> type_from_schema_name(std::string_view name) {
-  for (int i = 0; i <= static_cast<int>(dds::TypeId::kMotionEvent); ++i) {
+  for (int i = 0; i <= static_cast<int>(dds::TypeId::kRobotGraph); ++i) {
     const auto id = static_cast<dds::TypeId>(i);
     if (dds::type_name(id) == name) return id;
   }

@@ -13,9 +13,10 @@ namespace {
 using namespace std::chrono_literals;
 
 // One topic per type, so that every type travels with the QoS it has in the system.
-constexpr auto kTopics = std::make_tuple(
-    topics::kSensorScan, topics::kSensorMap, topics::kRobotOdometry, topics::kRobotPose,
-    topics::kRobotTrajectory, topics::kSensorPose, topics::kStatus, topics::kSensorMotion);
+constexpr auto kTopics =
+    std::make_tuple(topics::kSensorScan, topics::kSensorMap, topics::kRobotOdometry,
+                    topics::kRobotPose, topics::kRobotTrajectory, topics::kSensorPose,
+                    topics::kStatus, topics::kSensorMotion, topics::kRobotGraph);
 
 template <class T>
 std::string key_of(const T& s) {

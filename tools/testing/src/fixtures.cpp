@@ -152,4 +152,40 @@ MotionEvent make_fixture<MotionEvent>(const std::string& key, const FixtureOptio
   return e;
 }
 
+template <>
+RobotGraph make_fixture<RobotGraph>(const std::string& key, const FixtureOptions&) {
+  Generator g(key + "/graph");
+  RobotGraph r;
+  r.header = header(g, "map");
+  r.robot_id = key;
+  r.revision = g.next();
+  r.nodes.resize(2 + g.below(60));
+  for (std::size_t i = 0; i < r.nodes.size(); ++i) {
+    GraphNode& n = r.nodes[i];
+    n.pose = pose(g);
+    n.kind = static_cast<uint16_t>(1 + g.below(2));
+    n.fixed = i == 0;  // the gauge
+    if (n.kind == 2) r.submap_nodes.push_back(static_cast<uint32_t>(i));
+  }
+  if (r.submap_nodes.empty()) r.submap_nodes.push_back(1);
+  const auto count = static_cast<uint32_t>(r.nodes.size());
+  r.edges.resize(1 + g.below(100));
+  for (GraphEdge& e : r.edges) {
+    e.from = g.below(count);
+    e.to = (e.from + 1 + g.below(count - 1)) % count;
+    e.measured = pose(g);
+    // Symmetric with a dominant diagonal: positive definite, as a real edge's is.
+    for (std::size_t row = 0; row < 3; ++row) {
+      for (std::size_t col = row; col < 3; ++col) {
+        const double v = row == col ? g.uniform(10, 1e4) : g.uniform(-1, 1);
+        e.information[row * 3 + col] = e.information[col * 3 + row] = v;
+      }
+    }
+    e.loss = static_cast<uint8_t>(g.below(3));
+    e.loss_scale = g.uniform(0.5, 10);
+    e.active = g.below(4) != 0;
+  }
+  return r;
+}
+
 }  // namespace sensornet::testing

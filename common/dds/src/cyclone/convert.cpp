@@ -238,4 +238,56 @@ void Wire<MotionEvent>::read(const Type& w, MotionEvent& s) {
   for (uint32_t i = 0; i < w.points._length; ++i) s.points.push_back(app(w.points._buffer[i]));
 }
 
+dds_return_t Wire<RobotGraph>::write(dds_entity_t writer, const RobotGraph& s) {
+  std::vector<sensornet_msg_GraphNode> nodes;
+  nodes.reserve(s.nodes.size());
+  for (const auto& n : s.nodes) nodes.push_back({wire(n.pose), n.kind, n.fixed});
+  std::vector<sensornet_msg_GraphEdge> edges(s.edges.size());
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const GraphEdge& e = s.edges[i];
+    sensornet_msg_GraphEdge& w = edges[i];
+    w.from = e.from;
+    w.to = e.to;
+    w.measured = wire(e.measured);
+    for (std::size_t k = 0; k < 9; ++k) w.information[k] = e.information[k];
+    w.loss = e.loss;
+    w.loss_scale = e.loss_scale;
+    w.active = e.active;
+  }
+  Type w{};
+  w.header = wire(s.header);
+  w.robot_id = view(s.robot_id);
+  w.revision = s.revision;
+  w.nodes = view<dds_sequence_sensornet_msg_GraphNode>(nodes);
+  w.edges = view<dds_sequence_sensornet_msg_GraphEdge>(edges);
+  w.submap_nodes = view<dds_sequence_uint32>(s.submap_nodes);
+  return dds_write(writer, &w);
+}
+
+void Wire<RobotGraph>::read(const Type& w, RobotGraph& s) {
+  s.header = app(w.header);
+  s.robot_id = str(w.robot_id);
+  s.revision = w.revision;
+  s.nodes.clear();
+  s.nodes.reserve(w.nodes._length);
+  for (uint32_t i = 0; i < w.nodes._length; ++i) {
+    const sensornet_msg_GraphNode& n = w.nodes._buffer[i];
+    s.nodes.push_back({app(n.pose), n.kind, n.fixed});
+  }
+  s.edges.clear();
+  s.edges.reserve(w.edges._length);
+  for (uint32_t i = 0; i < w.edges._length; ++i) {
+    const sensornet_msg_GraphEdge& e = w.edges._buffer[i];
+    GraphEdge& out = s.edges.emplace_back();
+    out.from = e.from;
+    out.to = e.to;
+    out.measured = app(e.measured);
+    for (std::size_t k = 0; k < 9; ++k) out.information[k] = e.information[k];
+    out.loss = e.loss;
+    out.loss_scale = e.loss_scale;
+    out.active = e.active;
+  }
+  s.submap_nodes = copy<uint32_t>(w.submap_nodes);
+}
+
 }  // namespace sensornet::dds::cyclone

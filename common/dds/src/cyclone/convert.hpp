@@ -10,6 +10,7 @@
 #include "NodeStatus.h"
 #include "OccupancyGrid.h"
 #include "Odometry.h"
+#include "RobotGraph.h"
 #include "RobotPose.h"
 #include "SensorPoseEstimate.h"
 #include "sensornet/messages/messages.hpp"
@@ -36,6 +37,7 @@ SENSORNET_CYCLONE_WIRE(Trajectory);
 SENSORNET_CYCLONE_WIRE(SensorPoseEstimate);
 SENSORNET_CYCLONE_WIRE(NodeStatus);
 SENSORNET_CYCLONE_WIRE(MotionEvent);
+SENSORNET_CYCLONE_WIRE(RobotGraph);
 #undef SENSORNET_CYCLONE_WIRE
 
 }  // namespace sensornet::dds::cyclone

@@ -223,4 +223,47 @@ void from_wire(const msg::MotionEvent& in, MotionEvent& out) {
   for (const auto& p : in.points()) out.points.push_back(app(p));
 }
 
+void to_wire(const RobotGraph& in, msg::RobotGraph& out) {
+  out.header(wire(in.header));
+  out.robot_id(in.robot_id);
+  out.revision(in.revision);
+  std::vector<msg::GraphNode> nodes(in.nodes.size());
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    nodes[i].pose(wire(in.nodes[i].pose));
+    nodes[i].kind(in.nodes[i].kind);
+    nodes[i].fixed(in.nodes[i].fixed);
+  }
+  out.nodes(std::move(nodes));
+  std::vector<msg::GraphEdge> edges(in.edges.size());
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const GraphEdge& e = in.edges[i];
+    edges[i].from(e.from);
+    edges[i].to(e.to);
+    edges[i].measured(wire(e.measured));
+    edges[i].information(e.information);
+    edges[i].loss(e.loss);
+    edges[i].loss_scale(e.loss_scale);
+    edges[i].active(e.active);
+  }
+  out.edges(std::move(edges));
+  out.submap_nodes(in.submap_nodes);
+}
+
+void from_wire(const msg::RobotGraph& in, RobotGraph& out) {
+  out.header = app(in.header());
+  out.robot_id = in.robot_id();
+  out.revision = in.revision();
+  out.nodes.clear();
+  out.nodes.reserve(in.nodes().size());
+  for (const auto& n : in.nodes())
+    out.nodes.push_back(GraphNode{app(n.pose()), n.kind(), n.fixed()});
+  out.edges.clear();
+  out.edges.reserve(in.edges().size());
+  for (const auto& e : in.edges()) {
+    out.edges.push_back(GraphEdge{e.from(), e.to(), app(e.measured()), e.information(), e.loss(),
+                                  e.loss_scale(), e.active()});
+  }
+  out.submap_nodes = in.submap_nodes();
+}
+
 }  // namespace sensornet::dds::fastdds

@@ -8,6 +8,7 @@
 #include "NodeStatusPubSubTypes.h"
 #include "OccupancyGridPubSubTypes.h"
 #include "OdometryPubSubTypes.h"
+#include "RobotGraphPubSubTypes.h"
 #include "RobotPosePubSubTypes.h"
 #include "SensorPoseEstimatePubSubTypes.h"
 #include "sensornet/messages/messages.hpp"
@@ -22,6 +23,7 @@ void to_wire(const Trajectory& in, msg::Trajectory& out);
 void to_wire(const SensorPoseEstimate& in, msg::SensorPoseEstimate& out);
 void to_wire(const NodeStatus& in, msg::NodeStatus& out);
 void to_wire(const MotionEvent& in, msg::MotionEvent& out);
+void to_wire(const RobotGraph& in, msg::RobotGraph& out);
 
 void from_wire(const msg::LaserScan& in, LaserScan& out);
 void from_wire(const msg::OccupancyGrid& in, OccupancyGrid& out);
@@ -31,6 +33,7 @@ void from_wire(const msg::Trajectory& in, Trajectory& out);
 void from_wire(const msg::SensorPoseEstimate& in, SensorPoseEstimate& out);
 void from_wire(const msg::NodeStatus& in, NodeStatus& out);
 void from_wire(const msg::MotionEvent& in, MotionEvent& out);
+void from_wire(const msg::RobotGraph& in, RobotGraph& out);
 
 // The generated type and its PubSubType for each application type.
 template <class App>
@@ -49,6 +52,7 @@ SENSORNET_FASTDDS_WIRE(Trajectory);
 SENSORNET_FASTDDS_WIRE(SensorPoseEstimate);
 SENSORNET_FASTDDS_WIRE(NodeStatus);
 SENSORNET_FASTDDS_WIRE(MotionEvent);
+SENSORNET_FASTDDS_WIRE(RobotGraph);
 #undef SENSORNET_FASTDDS_WIRE
 
 }  // namespace sensornet::dds::fastdds

@@ -37,6 +37,12 @@ inline constexpr Topic<RobotPose> kRobotPose{"sensornet/robot/pose", QosProfile:
 inline constexpr Topic<Trajectory> kRobotTrajectory{"sensornet/robot/trajectory",
                                                     QosProfile::kLatchedState};
 inline constexpr Topic<OccupancyGrid> kRobotMap{"sensornet/robot/map", QosProfile::kLatchedState};
+// With the back end on, for map joining in fusion_server: the pose graph after each applied
+// optimisation, and each finished submap's grid once (map_id "<robot_id>/submap/<node>", in
+// that node's frame). Latched per instance, so a late joiner gets every finished submap.
+inline constexpr Topic<RobotGraph> kRobotGraph{"sensornet/robot/graph", QosProfile::kLatchedState};
+inline constexpr Topic<OccupancyGrid> kRobotSubmap{"sensornet/robot/submap",
+                                                   QosProfile::kLatchedState};
 
 // fusion_server
 inline constexpr Topic<SensorPoseEstimate> kSensorPose{"sensornet/fusion/sensor_pose",

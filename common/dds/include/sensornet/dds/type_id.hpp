@@ -18,6 +18,7 @@ enum class TypeId {
   kSensorPoseEstimate,
   kNodeStatus,
   kMotionEvent,
+  kRobotGraph,
 };
 
 template <class T>
@@ -38,6 +39,7 @@ SENSORNET_DDS_TYPE(Trajectory, "sensornet::msg::Trajectory");
 SENSORNET_DDS_TYPE(SensorPoseEstimate, "sensornet::msg::SensorPoseEstimate");
 SENSORNET_DDS_TYPE(NodeStatus, "sensornet::msg::NodeStatus");
 SENSORNET_DDS_TYPE(MotionEvent, "sensornet::msg::MotionEvent");
+SENSORNET_DDS_TYPE(RobotGraph, "sensornet::msg::RobotGraph");
 
 #undef SENSORNET_DDS_TYPE
 
@@ -55,6 +57,7 @@ decltype(auto) visit_type(TypeId id, F&& f) {
     case TypeId::kSensorPoseEstimate: return f.template operator()<SensorPoseEstimate>();
     case TypeId::kNodeStatus: return f.template operator()<NodeStatus>();
     case TypeId::kMotionEvent: return f.template operator()<MotionEvent>();
+    case TypeId::kRobotGraph: return f.template operator()<RobotGraph>();
   }
   throw std::invalid_argument("unknown TypeId");
 }

@@ -32,6 +32,7 @@ std::vector<uint8_t> encode(const Trajectory& m);
 std::vector<uint8_t> encode(const SensorPoseEstimate& m);
 std::vector<uint8_t> encode(const NodeStatus& m);
 std::vector<uint8_t> encode(const MotionEvent& m);
+std::vector<uint8_t> encode(const RobotGraph& m);
 
 // Accepts both byte orders (CDR_BE 00 00, CDR_LE 00 01) and up to 3 bytes of trailing
 // padding (Cyclone pads payloads to 4 bytes); anything else left over is an error.

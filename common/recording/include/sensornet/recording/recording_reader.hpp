@@ -22,7 +22,7 @@
 namespace sensornet::recording {
 
 using AnyMessage = std::variant<LaserScan, OccupancyGrid, Odometry, RobotPose, Trajectory,
-                                SensorPoseEstimate, NodeStatus, MotionEvent>;
+                                SensorPoseEstimate, NodeStatus, MotionEvent, RobotGraph>;
 
 struct RecordedChannel {
   std::string file;  // where it was first seen
