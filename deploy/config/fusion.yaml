@@ -94,6 +94,8 @@ input:
   odometry_stamp_jitter: 0.2 # s: odometry is stamped on arrival; a driver that buffers
                              # stamps samples a period apart at once (Intel: 0.1 ms apart)
   odometry_reset_after: 2.0  # s a jump must persist, self-consistent, to be taken as a reset
+  max_graph_nodes: 1000000   # nodes of a robot's pose graph (robot/graph), 10 x as many edges:
+                             # a node every 0.2 m of path is 200 km
 
 dds:
   vendor: ""                 # fastdds or cyclonedds; "" = $SENSORNET_DDS, else fastdds

@@ -228,10 +228,111 @@ TEST(MessageChecks, OdometryEstimatesMotionAndStatus) {
   EXPECT_EQ(reason(check_status(st)), "status.id");
 }
 
+RobotGraph good_graph() {
+  RobotGraph g;
+  g.robot_id = "robot";
+  g.header.frame_id = "map";
+  g.nodes = {{{0.0, 0.0, 0.0}, 1, true}, {{1.0, 0.5, 0.2}, 2, false}, {{2.0, 1.0, -3.1}, 1, false}};
+  GraphEdge e;
+  e.from = 0;
+  e.to = 1;
+  e.measured = {1.0, 0.5, 0.2};
+  e.information = {400.0, 1.0, 0.0, 1.0, 400.0, 0.0, 0.0, 0.0, 900.0};
+  g.edges.push_back(e);
+  e.from = 1;
+  e.to = 2;
+  e.loss = 2;
+  e.loss_scale = 5.0;
+  e.active = false;
+  g.edges.push_back(e);
+  g.submap_nodes = {1};
+  return g;
+}
+
+struct GraphCase {
+  const char* name;
+  std::function<void(RobotGraph&)> spoil;
+  const char* reason;
+};
+
+class BadGraph : public testing::TestWithParam<GraphCase> {};
+
+TEST(GraphChecks, AWellFormedGraphPasses) {
+  const InputBounds b;
+  EXPECT_FALSE(check_graph(good_graph(), b)) << reason(check_graph(good_graph(), b));
+  RobotGraph empty;  // a back end before its first scan
+  empty.robot_id = "robot";
+  EXPECT_FALSE(check_graph(empty, b));
+  // Rounding in a computed information matrix passes, as PoseGraph::add_edge lets it.
+  RobotGraph rounded = good_graph();
+  rounded.edges[0].information[1] = 1.0 + 1e-13;
+  EXPECT_FALSE(check_graph(rounded, b));
+}
+
+TEST_P(BadGraph, IsRejectedWithItsReason) {
+  RobotGraph g = good_graph();
+  GetParam().spoil(g);
+  EXPECT_EQ(reason(check_graph(g, InputBounds{})), GetParam().reason);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Fields, BadGraph,
+    testing::Values(
+        GraphCase{"no_id", [](RobotGraph& g) { g.robot_id.clear(); }, "graph.id"},
+        GraphCase{"stamp", [](RobotGraph& g) { g.header.stamp.nanosec = 1'000'000'000U; },
+                  "graph.stamp"},
+        GraphCase{"node_nan", [](RobotGraph& g) { g.nodes[1].pose.theta = kNaN; }, "graph.nodes"},
+        GraphCase{"node_far", [](RobotGraph& g) { g.nodes[2].pose.y = -2e4; }, "graph.nodes"},
+        GraphCase{"edge_to_unknown", [](RobotGraph& g) { g.edges[1].to = 3; }, "graph.edges"},
+        GraphCase{"edge_from_unknown", [](RobotGraph& g) { g.edges[0].from = 1'000'000; },
+                  "graph.edges"},
+        GraphCase{"self_edge", [](RobotGraph& g) { g.edges[0].to = 0; }, "graph.edges"},
+        GraphCase{
+            "measured_inf",
+            [](RobotGraph& g) { g.edges[0].measured.x = std::numeric_limits<double>::infinity(); },
+            "graph.edges"},
+        GraphCase{"information_nan", [](RobotGraph& g) { g.edges[1].information[4] = kNaN; },
+                  "graph.information"},
+        GraphCase{"information_asymmetric", [](RobotGraph& g) { g.edges[0].information[3] = 2.0; },
+                  "graph.information"},
+        GraphCase{"information_negative_diagonal",
+                  [](RobotGraph& g) { g.edges[0].information[8] = -1.0; }, "graph.information"},
+        GraphCase{"loss_kind", [](RobotGraph& g) { g.edges[0].loss = 3; }, "graph.loss"},
+        GraphCase{"loss_scale_zero", [](RobotGraph& g) { g.edges[1].loss_scale = 0.0; },
+                  "graph.loss"},
+        GraphCase{"loss_scale_nan", [](RobotGraph& g) { g.edges[0].loss_scale = kNaN; },
+                  "graph.loss"},
+        GraphCase{"submap_unknown", [](RobotGraph& g) { g.submap_nodes.push_back(3); },
+                  "graph.submaps"},
+        GraphCase{"submaps_more_than_nodes",
+                  [](RobotGraph& g) {
+                    g.submap_nodes = {0, 1, 2, 1};
+                  },
+                  "graph.submaps"}),
+    [](const testing::TestParamInfo<GraphCase>& i) { return std::string(i.param.name); });
+
+TEST(GraphChecks, SizeIsBoundedByMaxGraphNodes) {
+  InputBounds b;
+  b.max_graph_nodes = 3;
+  EXPECT_FALSE(check_graph(good_graph(), b));
+  b.max_graph_nodes = 2;
+  EXPECT_EQ(reason(check_graph(good_graph(), b)), "graph.size");
+  // Ten edges per node allowed: 3 nodes, 31 edges is too many even with max_graph_nodes 3.
+  b.max_graph_nodes = 3;
+  RobotGraph many = good_graph();
+  many.edges.resize(31, many.edges[0]);
+  EXPECT_EQ(reason(check_graph(many, b)), "graph.size");
+  many.edges.resize(30);
+  EXPECT_FALSE(check_graph(many, b));
+}
+
 TEST(InputSection, ReadsItsKeysAndRejectsBadOnesNamingTheKey) {
   const auto root = config::ConfigNode::load_string(
-      "input:\n  max_speed: 2.5\n  world_extent: 500\n  max_beams: 1081\n", "test.yaml");
+      "input:\n  max_speed: 2.5\n  world_extent: 500\n  max_beams: 1081\n"
+      "  max_graph_nodes: 5000\n",
+      "test.yaml");
   const InputBounds b = read_input_section(root);
+  EXPECT_EQ(b.max_graph_nodes, 5000U);
   EXPECT_EQ(b.max_speed, 2.5);
   EXPECT_EQ(b.world_extent, 500.0);
   EXPECT_EQ(b.max_beams, 1081U);
@@ -246,6 +347,9 @@ TEST(InputSection, ReadsItsKeysAndRejectsBadOnesNamingTheKey) {
     EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("input.max_speed"), std::string::npos) << e.what();
   }
+  const auto no_graph =
+      config::ConfigNode::load_string("input:\n  max_graph_nodes: 0\n", "graph.yaml");
+  EXPECT_THROW(read_input_section(no_graph), config::ConfigError);
   const auto order = config::ConfigNode::load_string(
       "input:\n  min_resolution: 0.5\n  max_resolution: 0.1\n", "order.yaml");
   EXPECT_THROW(read_input_section(order), config::ConfigError);

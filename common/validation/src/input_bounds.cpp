@@ -22,6 +22,7 @@ void InputBounds::validate() const {
   need(max_turn_rate > 0.0, "max_turn_rate", "must be > 0");
   need(odometry_stamp_jitter >= 0.0, "odometry_stamp_jitter", "must be >= 0");
   need(odometry_reset_after > 0.0, "odometry_reset_after", "must be > 0");
+  need(max_graph_nodes > 0, "max_graph_nodes", "must be > 0");
 }
 
 InputBounds read_input_section(const config::ConfigNode& root, const InputBounds& defaults) {
@@ -43,6 +44,10 @@ InputBounds read_input_section(const config::ConfigNode& root, const InputBounds
   b.odometry_stamp_jitter = n.get("odometry_stamp_jitter", b.odometry_stamp_jitter,
                                   config::Check<double>(config::non_negative));
   b.odometry_reset_after = n.get("odometry_reset_after", b.odometry_reset_after, positive);
+  // 4e8: ten times as many edges still count in 32 bits (GraphEdge's node ids).
+  const double graph_nodes =
+      n.get("max_graph_nodes", static_cast<double>(b.max_graph_nodes), config::in_range(1.0, 4e8));
+  b.max_graph_nodes = static_cast<uint64_t>(graph_nodes);
   try {
     b.validate();
   } catch (const std::invalid_argument& e) {

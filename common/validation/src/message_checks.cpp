@@ -1,5 +1,6 @@
 #include "sensornet/validation/message_checks.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -167,6 +168,62 @@ std::optional<Rejection> check_motion(const MotionEvent& m, const InputBounds& b
                   fmt::format("{} points (or the region, the centroid) not finite or beyond the "
                               "world extent",
                               bad));
+  return std::nullopt;
+}
+
+std::optional<Rejection> check_graph(const RobotGraph& g, const InputBounds& b) {
+  if (g.robot_id.empty()) return reject("graph.id", "no robot id");
+  if (auto r = check_stamp(g.header.stamp, "graph")) return r;
+  // Per node: a scan's consecutive and two submap edges, a few loop closures.
+  constexpr uint64_t kEdgesPerNode = 10;
+  if (g.nodes.size() > b.max_graph_nodes || g.edges.size() > kEdgesPerNode * b.max_graph_nodes)
+    return reject("graph.size",
+                  fmt::format("{} nodes, {} edges: more than max_graph_nodes ({}) "
+                              "or {} x as many edges",
+                              g.nodes.size(), g.edges.size(), b.max_graph_nodes, kEdgesPerNode));
+  for (std::size_t i = 0; i < g.nodes.size(); ++i) {
+    const Pose2D& p = g.nodes[i].pose;
+    if (!finite(p) || !within(p.x, b.world_extent) || !within(p.y, b.world_extent))
+      return reject("graph.nodes",
+                    fmt::format("node {} at ({}, {}, {}): not finite or beyond the world extent "
+                                "(+-{} m)",
+                                i, p.x, p.y, p.theta, b.world_extent));
+  }
+  const std::size_t n = g.nodes.size();
+  for (std::size_t i = 0; i < g.edges.size(); ++i) {
+    const GraphEdge& e = g.edges[i];
+    if (e.from >= n || e.to >= n || e.from == e.to)
+      return reject("graph.edges",
+                    fmt::format("edge {}: {} -> {} in a graph of {} nodes", i, e.from, e.to, n));
+    if (!finite(e.measured))
+      return reject("graph.edges", fmt::format("edge {}: measurement not finite", i));
+    double largest = 0.0;
+    for (const double v : e.information) {
+      if (!std::isfinite(v))
+        return reject("graph.information", fmt::format("edge {}: information not finite", i));
+      largest = std::max(largest, std::abs(v));
+    }
+    const auto& m = e.information;
+    // Relative, as PoseGraph::add_edge's: a computed matrix's rounding passes.
+    const double tolerance = 1e-9 * largest;
+    const bool symmetric = std::abs(m[1] - m[3]) <= tolerance &&
+                           std::abs(m[2] - m[6]) <= tolerance && std::abs(m[5] - m[7]) <= tolerance;
+    if (!symmetric || m[0] < 0.0 || m[4] < 0.0 || m[8] < 0.0)
+      return reject("graph.information",
+                    fmt::format("edge {}: information not symmetric or with a negative diagonal "
+                                "({}, {}, {})",
+                                i, m[0], m[4], m[8]));
+    if (e.loss > 2 || !std::isfinite(e.loss_scale) || e.loss_scale <= 0.0)
+      return reject("graph.loss", fmt::format("edge {}: loss {} with scale {} (0..2, a finite "
+                                              "positive scale)",
+                                              i, e.loss, e.loss_scale));
+  }
+  if (g.submap_nodes.size() > n)
+    return reject("graph.submaps",
+                  fmt::format("{} submap nodes in a graph of {} nodes", g.submap_nodes.size(), n));
+  for (const uint32_t s : g.submap_nodes)
+    if (s >= n)
+      return reject("graph.submaps", fmt::format("submap node {} in a graph of {} nodes", s, n));
   return std::nullopt;
 }
 

@@ -16,6 +16,8 @@
 //     odometry_stamp_jitter: 0.2  # s: stamps are arrival times; a driver that buffers stamps
 //                                 # samples a period apart at once (the Intel log: 0.1 ms)
 //     odometry_reset_after: 2.0  # s of self-consistent odometry after a jump: a reset
+//     max_graph_nodes: 1000000   # nodes of a robot's pose graph (10 x as many edges): a
+//                                # node every 0.2 m is 200 km of path
 
 #include <cstdint>
 
@@ -35,6 +37,7 @@ struct InputBounds {
   double max_turn_rate = 12.57;
   double odometry_stamp_jitter = 0.2;
   double odometry_reset_after = 2.0;
+  uint64_t max_graph_nodes = 1'000'000;
 
   // Throws std::invalid_argument naming the field ("InputBounds.max_speed: must be > 0").
   void validate() const;

@@ -38,6 +38,13 @@ std::optional<Rejection> check_estimate(const SensorPoseEstimate& estimate,
 std::size_t mark_invalid_beams(LaserScan& scan);
 // Motion events: an id; finite points within the world extent, point_count matching.
 std::optional<Rejection> check_motion(const MotionEvent& event, const InputBounds& bounds);
+// A robot's pose graph: an id; at most max_graph_nodes nodes and 10 x as many edges; node
+// poses finite within the world extent; every edge between two distinct nodes of the graph,
+// its measurement finite, its information finite, symmetric (to rounding) with a
+// non-negative diagonal, its loss a known kind (0..2) with a finite positive scale; every
+// submap node a node of the graph, no more of them than nodes. Whether the information is
+// positive definite is the pose graph's to judge (PoseGraph::add_edge).
+std::optional<Rejection> check_graph(const RobotGraph& graph, const InputBounds& bounds);
 // Node status: an id; a finite, non-negative uptime.
 std::optional<Rejection> check_status(const NodeStatus& status);
 
