@@ -5,6 +5,9 @@
 #include <unistd.h>
 
 #include <future>
+#include <map>
+#include <optional>
+#include <string>
 #include <thread>
 
 #include "sensornet/testing/exchange.hpp"
@@ -79,6 +82,49 @@ TEST_P(RoundTrip, LateJoiningReaderGetsTheLastMapOfEachKey) {
       EXPECT_EQ(got[key], testing::make_fixture<OccupancyGrid>(key, small)) << key;
     }
     EXPECT_EQ(reader.received(), 2U) << "an overwritten map was delivered";
+  }
+}
+
+// robot/submap holds one instance per finished submap, hundreds on a long run, and a
+// fusion_server joining late needs every one: neither vendor may cap the instances (Fast
+// DDS's default is 10) on the writer or on the reader.
+TEST_P(RoundTrip, LateJoiningReaderGetsEveryFinishedSubmap) {
+  constexpr int kSubmaps = 40;
+  testing::DomainLease domain;
+  dds::Participant writer_p(options_for(GetParam(), domain.id(), "submap_writer"));
+  auto writer = writer_p.create_writer(topics::kRobotSubmap);
+  auto graph_writer = writer_p.create_writer(topics::kRobotGraph);
+  testing::FixtureOptions small{.grid_width = 60, .grid_height = 40};
+  auto submap = [&](int i) {
+    auto g = testing::make_fixture<OccupancyGrid>("robot/submap/" + std::to_string(i), small);
+    g.header.frame_id = g.map_id;
+    return g;
+  };
+  for (int i = 0; i < kSubmaps; ++i) writer.write(submap(i));
+  graph_writer.write(testing::make_fixture<RobotGraph>("robot"));
+  ASSERT_EQ(writer.matched_readers(), 0);
+
+  for (dds::Vendor reader_vendor : {GetParam(), dds::other(GetParam())}) {
+    SCOPED_TRACE(std::string("late reader on ") + std::string(dds::to_string(reader_vendor)));
+    dds::Participant reader_p(options_for(reader_vendor, domain.id(), "late_reader"));
+    auto reader = reader_p.create_reader(topics::kRobotSubmap, {.queue_capacity = 2 * kSubmaps});
+    auto graph_reader = reader_p.create_reader(topics::kRobotGraph);
+    std::map<std::string, OccupancyGrid> got;
+    std::optional<RobotGraph> graph;
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    while ((got.size() < kSubmaps || !graph) && std::chrono::steady_clock::now() < deadline) {
+      reader.wait(100ms);
+      for (auto& s : reader.take()) got[s.data.map_id] = std::move(s.data);
+      for (auto& s : graph_reader.take()) graph = std::move(s.data);
+    }
+    ASSERT_EQ(got.size(), static_cast<std::size_t>(kSubmaps));
+    for (int i = 0; i < kSubmaps; ++i) {
+      const auto want = submap(i);
+      EXPECT_EQ(got[want.map_id], want) << want.map_id;
+    }
+    EXPECT_EQ(reader.received(), static_cast<uint64_t>(kSubmaps));
+    ASSERT_TRUE(graph.has_value());
+    EXPECT_EQ(*graph, testing::make_fixture<RobotGraph>("robot"));
   }
 }
 

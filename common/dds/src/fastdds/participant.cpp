@@ -178,6 +178,13 @@ void apply(const QosSettings& s, Q& qos) {
       s.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = s.depth;
+  // Keep-last depth bounds each instance; the number of instances is the peers' (a sensor
+  // each, a finished submap each: hundreds on robot/submap, all for a late joiner). Fast
+  // DDS's defaults cap a writer or reader at 10 instances and 5000 samples, past which
+  // writes fail and readers drop new keys; 0 is its "unlimited", Cyclone's default.
+  qos.resource_limits().max_samples = 0;
+  qos.resource_limits().max_instances = 0;
+  qos.resource_limits().max_samples_per_instance = 0;
   if (s.liveliness_lease_s > 0) {
     qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
     qos.liveliness().lease_duration = Duration(s.liveliness_lease_s);
