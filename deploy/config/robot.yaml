@@ -122,6 +122,11 @@ live:                        # DDS mode (robot_node --config FILE)
   trajectory_rate_hz: 1.0    # per second of the scans' stamps, like the map
   status_rate_hz: 1.0
 
+publish:                     # live, with the back end on: what fusion_server joins maps on
+  graph_period: 2.0          # s of the scans' stamps at least between two sensornet/robot/graph
+                             # samples (the graph after an applied optimisation or a newly finished
+                             # submap; each finished submap goes on sensornet/robot/submap once)
+
 # What peers, recordings and logs may send (common/validation/include/sensornet/validation/
 # input_bounds.hpp): an input outside these is rejected whole, counted per reason in the
 # status (rejected.<reason>) and logged once per source. Bounds of sensors and robots, not
@@ -139,6 +144,8 @@ input:
   odometry_stamp_jitter: 0.2 # s: odometry is stamped on arrival; a driver that buffers
                              # stamps samples a period apart at once (Intel: 0.1 ms apart)
   odometry_reset_after: 2.0  # s a jump must persist, self-consistent, to be taken as a reset
+  max_graph_nodes: 1000000   # nodes of a robot's pose graph (robot/graph), 10 x as many edges:
+                             # a node every 0.2 m of path is 200 km
 
 dds:
   vendor: ""                 # fastdds or cyclonedds; "" = $SENSORNET_DDS, else fastdds

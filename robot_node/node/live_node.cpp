@@ -44,6 +44,10 @@ LiveNode::LiveNode(const RobotNodeOptions& options)
         [this](const dds::Sample<OccupancyGrid>& s) { core_.on_sensor_map(s.data); });
   }
   scan_reader_.on_sample([this](const dds::Sample<LaserScan>& s) { core_.on_scan(s.data); });
+  if (options_.backend.enabled) {
+    graph_writer_.emplace(participant_.create_writer(topics::kRobotGraph));
+    submap_writer_.emplace(participant_.create_writer(topics::kRobotSubmap));
+  }
 }
 
 double LiveNode::now() const {
@@ -54,6 +58,11 @@ void LiveNode::publish(const RobotOutputs& out) {
   if (out.pose) pose_writer_.write(*out.pose);
   if (out.trajectory) trajectory_writer_.write(*out.trajectory);
   if (out.map) map_writer_.write(*out.map);
+  // The submaps before the graph that lists them (a reader may still see either first: two
+  // writers, no order between them).
+  if (submap_writer_)
+    for (const OccupancyGrid& g : out.submaps) submap_writer_->write(g);
+  if (out.graph && graph_writer_) graph_writer_->write(*out.graph);
   if (out.status) status_writer_.write(*out.status);
 }
 
@@ -77,6 +86,8 @@ void LiveNode::run(const std::atomic<bool>& stop) {
   // Latched topics: late readers get them from this writer only while it lives.
   map_writer_.wait_for_acks(2s);
   trajectory_writer_.wait_for_acks(2s);
+  if (graph_writer_) graph_writer_->wait_for_acks(2s);
+  if (submap_writer_) submap_writer_->wait_for_acks(2s);
   spdlog::info("robot {}: stopped after {} scans, {} filter steps", options_.live.robot_id,
                core_.pipeline().stats().scans, core_.pipeline().stats().steps);
 }

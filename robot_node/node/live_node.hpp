@@ -34,6 +34,9 @@ class LiveNode {
   dds::Writer<Trajectory> trajectory_writer_;
   dds::Writer<OccupancyGrid> map_writer_;
   dds::Writer<NodeStatus> status_writer_;
+  // With the back end on (backend.enabled): for map joining in fusion_server.
+  std::optional<dds::Writer<RobotGraph>> graph_writer_;
+  std::optional<dds::Writer<OccupancyGrid>> submap_writer_;
 };
 
 }  // namespace sensornet::robot_node

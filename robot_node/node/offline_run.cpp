@@ -122,6 +122,7 @@ OfflineResult run_offline(const std::filesystem::path& log, const std::filesyste
   j["particles"] = options.particles;
   j["seed"] = options.seed;
   add_slam_stats(j, slam, true);
+  add_wire_sizes(j, slam, "robot");
   j["wall_time_s"] = r.wall_time_s;
   j["cpu_time_s"] = r.cpu_time_s;
   j["peak_rss_mb"] = r.peak_rss_mb;

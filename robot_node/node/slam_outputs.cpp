@@ -2,12 +2,16 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "sensornet/io/atomic_file.hpp"
 #include "sensornet/mapping/map_io.hpp"
 #include "sensornet/mapping/map_render.hpp"
+#include "sensornet/messages/cdr.hpp"
 #include "sensornet/pose_graph/g2o_file.hpp"
+#include "sensornet/pose_graph/graph_message.hpp"
 
 namespace sensornet::robot_node {
 
@@ -84,6 +88,32 @@ void add_slam_stats(nlohmann::json& j, const SlamPipeline& pipeline, bool timing
       k["search_seconds"] = b.search_seconds;
     }
   }
+}
+
+void add_wire_sizes(nlohmann::json& j, const SlamPipeline& slam, const std::string& robot_id) {
+  const backend::SubmapBackend* back = slam.back_end();
+  if (back == nullptr) return;
+  const std::size_t finished = back->finished_submap_count();
+  std::vector<uint32_t> submap_nodes;
+  std::vector<std::size_t> submap_bytes;
+  for (std::size_t i = 0; i < finished; ++i) {
+    submap_nodes.push_back(back->submap_node(i));
+    OccupancyGrid g = back->submap_grid(i);
+    g.map_id = robot_id + "/submap/" + std::to_string(submap_nodes.back());
+    g.header.frame_id = g.map_id;
+    submap_bytes.push_back(cdr::encode(g).size());
+  }
+  RobotGraph graph = pose_graph::to_message(back->graph(), std::move(submap_nodes));
+  graph.header.frame_id = "map";
+  graph.robot_id = robot_id;
+  j["graph_nodes"] = graph.nodes.size();
+  j["graph_edges"] = graph.edges.size();
+  j["graph_message_bytes"] = cdr::encode(graph).size();
+  j["submap_messages"] = submap_bytes.size();
+  std::sort(submap_bytes.begin(), submap_bytes.end());
+  j["submap_message_bytes_median"] =
+      submap_bytes.empty() ? 0 : submap_bytes[submap_bytes.size() / 2];
+  j["submap_message_bytes_max"] = submap_bytes.empty() ? 0 : submap_bytes.back();
 }
 
 }  // namespace sensornet::robot_node

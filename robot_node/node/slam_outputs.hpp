@@ -22,4 +22,10 @@ void write_slam_outputs(const std::filesystem::path& out_dir, const SlamPipeline
 // (not for outputs that must be the same bytes run after run).
 void add_slam_stats(nlohmann::json& j, const SlamPipeline& slam, bool timings);
 
+// With the back end on: what the live node would put on the wire for map joining at the end
+// of the run: the RobotGraph (graph_nodes, graph_edges, graph_message_bytes: its CDR bytes)
+// and the finished submaps on robot/submap (submap_messages, their median and largest CDR
+// bytes). Renders every submap's grid: for the CARMEN runs' reports, not the recordings'.
+void add_wire_sizes(nlohmann::json& j, const SlamPipeline& slam, const std::string& robot_id);
+
 }  // namespace sensornet::robot_node

@@ -2,10 +2,12 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <memory>
 #include <utility>
 #include <vector>
 
+#include "sensornet/pose_graph/graph_message.hpp"
 #include "sensornet/version.hpp"
 
 namespace sensornet::robot_node {
@@ -104,6 +106,7 @@ void RobotCore::process_ready_scans(std::size_t max_scans) {
     }
     const OdometryBuffer& buffer = odometry_;
     slam_.add_scan(scan, *odom, [&buffer, odom](double t) { return buffer.at(t).value_or(*odom); });
+    last_scan_stamp_ = scan.header.stamp;
     pending_.pop_front();
     last_scan_time_ = t0;
     // The map (or path) after this scan is due: published before the next scan changes it.
@@ -162,6 +165,37 @@ RobotOutputs RobotCore::finish(double now, const Time& stamp) {
   return due(now, stamp, true);
 }
 
+void RobotCore::add_graph_outputs(RobotOutputs& out, const Time& stamp, bool force) {
+  const backend::SubmapBackend* back = slam_.back_end();
+  if (back == nullptr) return;
+  const std::string& robot = options_.live.robot_id;
+  const std::size_t finished = back->finished_submap_count();
+  // A finished submap never changes in its own frame: each is sent once, and being latched
+  // per instance a late joiner still gets them all.
+  for (; submaps_published_ < finished; ++submaps_published_) {
+    OccupancyGrid& g = out.submaps.emplace_back(back->submap_grid(submaps_published_));
+    g.map_id = robot + "/submap/" + std::to_string(back->submap_node(submaps_published_));
+    g.header = {stamp, g.map_id};
+  }
+  const std::size_t optimizations = back->stats().optimizations;
+  const bool changed = optimizations != graph_optimizations_ || finished != graph_submaps_;
+  const double period = options_.publish.graph_period;
+  // As due_on_scans(): a stamp far behind the due time is a reset clock.
+  const bool period_over =
+      last_scan_time_ >= next_graph_ || last_scan_time_ < next_graph_ - 2.0 * std::max(period, 1.0);
+  if (!(force || (changed && period_over)) || back->scans() == 0) return;
+  next_graph_ = last_scan_time_ + period;
+  graph_optimizations_ = optimizations;
+  graph_submaps_ = finished;
+  std::vector<uint32_t> submap_nodes;
+  submap_nodes.reserve(finished);
+  for (std::size_t i = 0; i < finished; ++i) submap_nodes.push_back(back->submap_node(i));
+  RobotGraph& g = out.graph.emplace(pose_graph::to_message(back->graph(), std::move(submap_nodes)));
+  g.header = {last_scan_stamp_, "map"};
+  g.robot_id = robot;
+  g.revision = optimizations;
+}
+
 RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
   const LiveOptions& live = options_.live;
   const slam::FastSlamStats s = slam_.stats();
@@ -191,6 +225,7 @@ RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
     ++maps_published_;
     last_revision_published_ = slam_.revision();
   }
+  add_graph_outputs(out, stamp, force);
   if (force || now >= next_status_) {
     next_status_ = now + 1.0 / live.status_rate_hz;
     NodeStatus& st = out.status.emplace();

@@ -151,6 +151,8 @@ RobotNodeOptions parse_robot_node_options(const std::string& yaml, const std::st
   o.live.pose_rate_hz = live.get("pose_rate_hz", o.live.pose_rate_hz, positive);
   o.live.trajectory_rate_hz = live.get("trajectory_rate_hz", o.live.trajectory_rate_hz, positive);
   o.live.status_rate_hz = live.get("status_rate_hz", o.live.status_rate_hz, positive);
+  o.publish.graph_period =
+      root["publish"].get("graph_period", o.publish.graph_period, config::in_range(0.0, 3600.0));
   root.reject_unknown();
   try {
     o.slam.validate();

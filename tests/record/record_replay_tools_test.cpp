@@ -80,7 +80,8 @@ TEST(RecordingFormat, TopicGlobs) {
   std::vector<std::string> names;
   for (const auto& t : sel) names.push_back(t.name);
   EXPECT_EQ(names, (std::vector<std::string>{"sensornet/robot/odom", "sensornet/robot/scan",
-                                             "sensornet/robot/map"}));
+                                             "sensornet/robot/map", "sensornet/robot/graph",
+                                             "sensornet/robot/submap"}));
   EXPECT_THROW((void)record::select_topics({"sensornet/robto/*"}, {}), std::invalid_argument);
 }
 

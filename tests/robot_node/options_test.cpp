@@ -30,6 +30,21 @@ TEST(RobotNodeOptions, ShippedConfigHasTheHeaderDefaults) {
   EXPECT_DOUBLE_EQ(o.backend.options.node_travel, defaults.options.node_travel);
   EXPECT_DOUBLE_EQ(o.backend.options.optimize_every_travel, defaults.options.optimize_every_travel);
   EXPECT_EQ(o.backend.options.optimize_every_closures, defaults.options.optimize_every_closures);
+  EXPECT_DOUBLE_EQ(o.publish.graph_period, PublishOptions{}.graph_period);
+  EXPECT_EQ(o.input.max_graph_nodes, validation::InputBounds{}.max_graph_nodes);
+}
+
+TEST(RobotNodeOptions, GraphPeriodIsReadAndChecked) {
+  EXPECT_DOUBLE_EQ(
+      parse_robot_node_options("publish: {graph_period: 0.5}\n", "t.yaml").publish.graph_period,
+      0.5);
+  for (const char* yaml : {"publish: {graph_period: -1}\n", "publish: {graph_period: .nan}\n",
+                           "publish: {graph_periode: 1}\n"}) {
+    SCOPED_TRACE(yaml);
+    const std::string e = error_of(yaml);
+    EXPECT_NE(e.find("test.yaml"), std::string::npos) << e;
+    EXPECT_NE(e.find("publish.graph_period"), std::string::npos) << e;
+  }
 }
 
 TEST(RobotNodeOptions, BackendKeysAreRead) {

@@ -11,6 +11,9 @@
 #include <cmath>
 #include <string>
 #include <utility>
+#include <vector>
+
+#include "sensornet/validation/message_checks.hpp"
 
 namespace sensornet::robot_node {
 namespace {
@@ -225,6 +228,83 @@ TEST_P(RobotCoreOnTheScansClock, GlitchingOdometryIsRejectedAndTheDriveMappedAsW
   }
   EXPECT_EQ(hostile.map->width, clean.map->width);
   EXPECT_EQ(hostile.map->height, clean.map->height);
+}
+
+// With the back end on: each finished submap once (keyed and framed by its node), and the
+// pose graph at most every publish.graph_period of the scans' stamps, listing the submaps
+// sent with or before it; the final one (finish()) lists them all and passes the checks
+// fusion_server's input boundary applies.
+TEST(RobotCoreGraph, PublishesEachFinishedSubmapOnceAndTheGraphThatListsThem) {
+  RobotNodeOptions o = small_options();
+  o.backend.options.submap_travel = 0.5;  // a submap every 0.5 m: several finish in 3 m
+  o.backend.options.background = false;
+  o.publish.graph_period = 1.0;
+  const Drive d = drive();
+  RobotCore core(o, "test", 0.0);
+  std::vector<OccupancyGrid> submaps;
+  std::vector<RobotGraph> graphs;
+  auto take = [&](RobotOutputs out) {
+    for (auto& g : out.submaps) submaps.push_back(std::move(g));
+    if (out.graph) graphs.push_back(std::move(*out.graph));
+  };
+  std::size_t next_odom = 0;
+  for (const LaserScan& s : d.scans) {
+    const double t = s.header.stamp.seconds();
+    while (next_odom < d.odometry.size() &&
+           d.odometry[next_odom].header.stamp.seconds() <= t + 0.15)
+      core.on_odometry(d.odometry[next_odom++]);
+    core.on_scan(s);
+    take(core.tick(t + 0.15, Time::from_seconds(t + 0.15), 4));
+    // Every graph lists exactly the submaps sent so far.
+    if (!graphs.empty()) {
+      EXPECT_LE(graphs.back().submap_nodes.size(), submaps.size());
+    }
+  }
+  const std::size_t live_graphs = graphs.size();
+  take(core.finish(10.0, Time::from_seconds(10.0)));
+  const backend::SubmapBackend& back = *core.pipeline().back_end();
+  ASSERT_GE(back.finished_submap_count(), 3U);
+  ASSERT_EQ(submaps.size(), back.finished_submap_count());
+  ASSERT_GE(live_graphs, 2U);
+  ASSERT_EQ(graphs.size(), live_graphs + 1);
+  for (std::size_t i = 1; i < live_graphs; ++i) {
+    EXPECT_GE(graphs[i].header.stamp.seconds() - graphs[i - 1].header.stamp.seconds(), 1.0 - 1e-6);
+  }
+  const RobotGraph& last = graphs.back();
+  EXPECT_EQ(last.robot_id, "robot");
+  EXPECT_EQ(last.header.frame_id, "map");
+  EXPECT_EQ(last.revision, back.stats().optimizations);
+  EXPECT_EQ(last.nodes.size(), back.graph().nodes());
+  EXPECT_EQ(last.edges.size(), back.graph().edges());
+  EXPECT_FALSE(validation::check_graph(last, o.input));
+  ASSERT_EQ(last.submap_nodes.size(), submaps.size());
+  for (std::size_t i = 0; i < submaps.size(); ++i) {
+    const uint32_t node = last.submap_nodes[i];
+    EXPECT_EQ(node, back.submap_node(i));
+    EXPECT_EQ(last.nodes[node].kind, backend::SubmapBackend::kSubmapNode);
+    const std::string id = "robot/submap/" + std::to_string(node);
+    EXPECT_EQ(submaps[i].map_id, id);
+    EXPECT_EQ(submaps[i].header.frame_id, id);
+    EXPECT_EQ(submaps[i].data, back.submap_grid(i).data);
+    EXPECT_FALSE(validation::check_map(submaps[i], o.input));
+  }
+  // Nothing more to send: the submaps went once, the graph is up to date.
+  const RobotOutputs again = core.tick(11.0, Time::from_seconds(11.0));
+  EXPECT_TRUE(again.submaps.empty());
+  EXPECT_FALSE(again.graph);
+}
+
+TEST(RobotCoreGraph, NothingOfTheGraphWithTheBackEndOff) {
+  RobotNodeOptions o = small_options();
+  o.backend.enabled = false;
+  const Drive d = drive();
+  RobotCore core(o, "test", 0.0);
+  for (const Odometry& m : d.odometry) core.on_odometry(m);
+  for (const LaserScan& s : d.scans) core.on_scan(s);
+  const RobotOutputs out = core.finish(10.0, Time::from_seconds(10.0));
+  EXPECT_TRUE(out.map);
+  EXPECT_TRUE(out.submaps.empty());
+  EXPECT_FALSE(out.graph);
 }
 
 INSTANTIATE_TEST_SUITE_P(FrontAndBackEnd, RobotCoreOnTheScansClock, ::testing::Bool(),

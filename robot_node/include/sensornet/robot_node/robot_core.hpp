@@ -15,6 +15,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "sensornet/messages/messages.hpp"
 #include "sensornet/robot_node/odometry_buffer.hpp"
@@ -32,6 +33,11 @@ struct RobotOutputs {
   std::optional<Trajectory> trajectory;
   std::optional<OccupancyGrid> map;
   std::optional<NodeStatus> status;
+  // With the back end on, for map joining: the submaps finished since the last outputs (each
+  // once, oldest first, map_id and frame "<robot_id>/submap/<node>", in that node's frame),
+  // then the pose graph, whose submap_nodes include them.
+  std::vector<OccupancyGrid> submaps;
+  std::optional<RobotGraph> graph;
 };
 
 class RobotCore {
@@ -76,6 +82,7 @@ class RobotCore {
   bool due_on_scans(double data_time, double next, double rate_hz, uint64_t revision_sent) const;
   bool map_due(double data_time) const;
   bool trajectory_due(double data_time) const;
+  void add_graph_outputs(RobotOutputs& out, const Time& stamp, bool force);
 
   RobotNodeOptions options_;
   std::string vendor_;
@@ -102,6 +109,13 @@ class RobotCore {
   uint64_t last_revision_trajectory_ = 0;  // ... and of the last path
   uint64_t scans_dropped_ = 0;
   uint64_t maps_published_ = 0;
+  Time last_scan_stamp_;
+  std::size_t submaps_published_ = 0;
+  // The graph is due on the scans' clock too, after an optimisation or a submap it has not
+  // carried yet (SIZE_MAX: none sent).
+  double next_graph_ = -std::numeric_limits<double>::infinity();
+  std::size_t graph_optimizations_ = std::numeric_limits<std::size_t>::max();
+  std::size_t graph_submaps_ = 0;
 };
 
 }  // namespace sensornet::robot_node

@@ -50,11 +50,20 @@ struct BackendSection {
   backend::BackendOptions options;
 };
 
+// What the live node publishes for map joining with the back end on (robot/graph,
+// robot/submap).
+struct PublishOptions {
+  // The pose graph after an applied optimisation (or a newly finished submap) at most once
+  // per this many seconds of the scans' stamps, like the map: a solve re-sends the whole graph.
+  double graph_period = 2.0;
+};
+
 struct RobotNodeOptions {
   std::string log_level = "info";
   slam::FastSlamOptions slam;
   BackendSection backend;
   LiveOptions live;
+  PublishOptions publish;
   validation::InputBounds input;  // what peers and recordings may send (input: section)
 };
 
