@@ -120,17 +120,17 @@ void cdr_seeds() {
   g.robot_id = "robot";
   g.revision = 3;
   g.nodes = {{{0, 0, 0}, 1, true}, {{1, 0, 0.1}, 2, false}, {{2, 0, 0.2}, 1, false}};
-  GraphEdge e;
-  e.information = {100, 0, 0, 0, 100, 0, 0, 0, 400};
-  e.to = 1;
-  e.measured = {1, 0, 0.1};
-  g.edges.push_back(e);
-  e.from = 1;
-  e.to = 2;
-  e.loss = 2;
-  e.loss_scale = 5;
-  e.active = false;
-  g.edges.push_back(e);
+  GraphEdge ge;
+  ge.information = {100, 0, 0, 0, 100, 0, 0, 0, 400};
+  ge.to = 1;
+  ge.measured = {1, 0, 0.1};
+  g.edges.push_back(ge);
+  ge.from = 1;
+  ge.to = 2;
+  ge.loss = 2;
+  ge.loss_scale = 5;
+  ge.active = false;
+  g.edges.push_back(ge);
   g.submap_nodes = {1};
   put("cdr", "graph", with_type(8, cdr::encode(g)));
 }
