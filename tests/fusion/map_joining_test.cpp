@@ -9,35 +9,20 @@
 #include <string>
 
 #include "drifted_pair.hpp"
+#include "sensornet/pose_graph/graph_message.hpp"
 
 namespace sensornet::fusion {
 namespace {
 
 using namespace testing_support;
 
-// The graph as robot_node would send it (its own conversion is robot_node's; this one is
-// the test's, field by field).
+// The graph as robot_node sends it.
 RobotGraph message_of(const pose_graph::PoseGraph& g, uint64_t revision,
                       const std::vector<uint32_t>& submaps) {
-  RobotGraph m;
+  RobotGraph m = pose_graph::to_message(g, submaps);
   m.robot_id = "robot";
   m.header.frame_id = "map";
   m.revision = revision;
-  for (const auto& n : g.node_list()) m.nodes.push_back({n.pose, n.kind, n.fixed});
-  for (const auto& e : g.edge_list()) {
-    GraphEdge o;
-    o.from = e.from;
-    o.to = e.to;
-    o.measured = e.measured;
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c)
-        o.information[static_cast<std::size_t>(3 * r + c)] = e.information(r, c);
-    o.loss = static_cast<uint8_t>(e.loss.kind);
-    o.loss_scale = e.loss.scale;
-    o.active = e.active;
-    m.edges.push_back(o);
-  }
-  m.submap_nodes = submaps;
   return m;
 }
 
@@ -48,45 +33,22 @@ OccupancyGrid submap_message(const JointSubmap& s, const std::string& robot = "r
   return g;
 }
 
-TEST(MapJoining, TheGraphOnTheWireIsTheOptimisersGraphFieldByField) {
-  pose_graph::PoseGraph g;
-  g.add_node({1.0, 2.0, 0.3}, 2, true);
-  g.add_node({1.5, 2.5, -3.1}, 1);
-  g.add_node({4.0, -2.0, 1.0}, 2);
-  Eigen::Matrix3d info;
-  info << 100, 1, 2, 1, 200, 3, 2, 3, 900;
-  g.add_edge(0, 1, {0.5, 0.4, 2.9}, info);
-  g.add_edge(1, 2, {2.0, -1.0, 0.1}, info, pose_graph::Loss::huber(2.0));
-  const auto closure = g.add_edge(0, 2, {3.0, -4.0, 0.7}, info, pose_graph::Loss::cauchy(5.0));
-  g.set_edge_active(closure, false);
-
-  const pose_graph::PoseGraph back = graph_from_message(message_of(g, 7, {0, 2}));
-  ASSERT_EQ(back.nodes(), 3U);
-  ASSERT_EQ(back.edges(), 3U);
-  for (pose_graph::NodeId n = 0; n < 3; ++n) {
-    EXPECT_EQ(back.node(n).pose, g.node(n).pose);
-    EXPECT_EQ(back.node(n).kind, g.node(n).kind);
-    EXPECT_EQ(back.node(n).fixed, g.node(n).fixed);
-  }
-  for (pose_graph::EdgeId e = 0; e < 3; ++e) {
-    EXPECT_EQ(back.edge(e).from, g.edge(e).from);
-    EXPECT_EQ(back.edge(e).to, g.edge(e).to);
-    EXPECT_EQ(back.edge(e).measured, g.edge(e).measured);
-    EXPECT_EQ(back.edge(e).information, g.edge(e).information);
-    EXPECT_EQ(back.edge(e).sqrt_information, g.edge(e).sqrt_information);
-    EXPECT_EQ(back.edge(e).loss.kind, g.edge(e).loss.kind);
-    EXPECT_EQ(back.edge(e).loss.scale, g.edge(e).loss.scale);
-    EXPECT_EQ(back.edge(e).active, g.edge(e).active);
-  }
-
-  RobotGraph bad = message_of(g, 7, {0, 2});
-  bad.edges[1].to = 3;
-  EXPECT_THROW(graph_from_message(bad), std::invalid_argument);
-  bad = message_of(g, 7, {0, 5});
-  EXPECT_THROW(graph_from_message(bad), std::invalid_argument);
-  bad = message_of(g, 7, {0, 2});
-  bad.edges[0].loss = 3;
-  EXPECT_THROW(graph_from_message(bad), std::invalid_argument);
+TEST(MapJoining, AGraphTheOptimiserRefusesIsNamedAndTheOneHeldStays) {
+  DriftedPair p;
+  MapJoining joining(MapJoiningOptions{}, "robot");
+  joining.on_graph(message_of(p.graph, 3, {p.submaps[0].node}));
+  RobotGraph bad = message_of(p.graph, 4, {p.submaps[0].node, 99});
+  EXPECT_THROW(joining.on_graph(bad), std::invalid_argument);
+  bad = message_of(p.graph, 4, {p.submaps[0].node});
+  bad.edges[0].to = 99;
+  EXPECT_THROW(joining.on_graph(bad), std::invalid_argument);
+  EXPECT_EQ(joining.revision(), 3U);
+  EXPECT_EQ(joining.graphs(), 1U);
+  // Older: ignored; the same revision naming another finished submap: taken.
+  joining.on_graph(message_of(p.graph, 2, {p.submaps[0].node, p.submaps[1].node}));
+  EXPECT_EQ(joining.graphs(), 1U);
+  joining.on_graph(message_of(p.graph, 3, {p.submaps[0].node, p.submaps[1].node}));
+  EXPECT_EQ(joining.graphs(), 2U);
 }
 
 TEST(MapJoining, SubmapIdsNameTheRobotAndTheNode) {

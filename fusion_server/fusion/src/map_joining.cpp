@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include <Eigen/Core>
+#include "sensornet/pose_graph/graph_message.hpp"
 
 namespace sensornet::fusion {
 
@@ -16,40 +16,6 @@ void MapJoiningOptions::validate() const {
   if (!(min_period >= 0.0)) fail("min_period", "must be >= 0");
   if (!(submap_weight > 0.0 && submap_weight <= 1.0)) fail("submap_weight", "must be in (0, 1]");
   graph.validate();
-}
-
-pose_graph::PoseGraph graph_from_message(const RobotGraph& graph) {
-  pose_graph::PoseGraph g;
-  for (const GraphNode& n : graph.nodes) g.add_node(n.pose, n.kind, n.fixed);
-  for (std::size_t k = 0; k < graph.edges.size(); ++k) {
-    const GraphEdge& e = graph.edges[k];
-    if (e.from >= graph.nodes.size() || e.to >= graph.nodes.size()) {
-      throw std::invalid_argument("robot graph: edge " + std::to_string(k) + " joins node " +
-                                  std::to_string(std::max(e.from, e.to)) + " of " +
-                                  std::to_string(graph.nodes.size()));
-    }
-    Eigen::Matrix3d info;
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) info(r, c) = e.information[static_cast<std::size_t>(3 * r + c)];
-    pose_graph::Loss loss;
-    switch (e.loss) {
-      case 0: loss = pose_graph::Loss::none(); break;
-      case 1: loss = pose_graph::Loss::huber(e.loss_scale); break;
-      case 2: loss = pose_graph::Loss::cauchy(e.loss_scale); break;
-      default:
-        throw std::invalid_argument("robot graph: edge " + std::to_string(k) + " has loss kind " +
-                                    std::to_string(e.loss));
-    }
-    const pose_graph::EdgeId id = g.add_edge(e.from, e.to, e.measured, info, loss);
-    if (!e.active) g.set_edge_active(id, false);
-  }
-  for (const uint32_t n : graph.submap_nodes) {
-    if (n >= graph.nodes.size()) {
-      throw std::invalid_argument("robot graph: submap node " + std::to_string(n) + " of " +
-                                  std::to_string(graph.nodes.size()));
-    }
-  }
-  return g;
 }
 
 std::optional<uint32_t> submap_node_of(const std::string& map_id, const std::string& robot_id) {
@@ -71,9 +37,21 @@ MapJoining::MapJoining(const MapJoiningOptions& options, std::string robot_id)
       joint_(options.graph) {}
 
 void MapJoining::on_graph(const RobotGraph& graph) {
-  if (graph_ && graph.revision <= graph_->revision) return;
-  pose_graph_ = graph_from_message(graph);  // throws before anything is replaced
+  if (graph_ && (graph.revision < graph_->revision ||
+                 (graph.revision == graph_->revision &&
+                  graph.submap_nodes.size() <= graph_->submap_nodes.size()))) {
+    return;
+  }
+  for (const uint32_t n : graph.submap_nodes) {
+    if (n >= graph.nodes.size()) {
+      throw std::invalid_argument("robot graph: submap node " + std::to_string(n) + " of " +
+                                  std::to_string(graph.nodes.size()));
+    }
+  }
+  pose_graph::PoseGraph g = pose_graph::from_message(graph);  // throws before anything changes
+  pose_graph_ = std::move(g);
   graph_ = graph;
+  ++graphs_;
 }
 
 bool MapJoining::on_submap(const OccupancyGrid& grid) {
@@ -92,7 +70,7 @@ bool MapJoining::ready() const {
 bool MapJoining::due(double now, const std::vector<std::string>& locked) const {
   if (!options_.enabled || !ready()) return false;
   if (solves_ > 0 && now - last_solve_ < options_.min_period) return false;
-  return solves_ == 0 || graph_->revision != solved_revision_ || locked != solved_locked_;
+  return solves_ == 0 || graphs_ != solved_graphs_ || locked != solved_locked_;
 }
 
 JoinedMaps MapJoining::solve(double now, const std::vector<JointSensor>& sensors) {
@@ -115,7 +93,7 @@ JoinedMaps MapJoining::solve(double now, const std::vector<JointSensor>& sensors
   out.robot_map.header.frame_id = graph_->header.frame_id;
 
   last_solve_ = now;
-  solved_revision_ = graph_->revision;
+  solved_graphs_ = graphs_;
   solved_locked_.clear();
   for (const JointSensor& s : sensors) solved_locked_.push_back(s.id);
   ++solves_;

@@ -38,10 +38,6 @@ struct MapJoiningOptions {
   void validate() const;  // throws std::invalid_argument naming the field
 };
 
-// robot_node's graph as the optimiser's: nodes in order, edges with their losses.
-// Throws std::invalid_argument for an edge or submap node outside the graph.
-pose_graph::PoseGraph graph_from_message(const RobotGraph& graph);
-
 // "<robot>/submap/<node>" -> node; nullopt for any other id.
 std::optional<uint32_t> submap_node_of(const std::string& map_id, const std::string& robot_id);
 
@@ -57,7 +53,10 @@ class MapJoining {
  public:
   MapJoining(const MapJoiningOptions& options, std::string robot_id);
 
-  // The newest graph is kept (a revision not newer than the one held is ignored).
+  // The newest graph is kept: a revision older than the one held is ignored, the same
+  // revision with more submaps (robot_node sends one per finished submap) replaces it.
+  // Throws std::invalid_argument (pose_graph::from_message) for a graph the optimiser
+  // refuses or a submap node outside it; the one held stays.
   void on_graph(const RobotGraph& graph);
   // A finished submap; false when its id names no submap of this robot.
   bool on_submap(const OccupancyGrid& grid);
@@ -65,7 +64,8 @@ class MapJoining {
   // A graph is there and every finished submap it names has its grid.
   bool ready() const;
   // Whether solve() would give something new at `now`: ready, min_period since the last
-  // solve, and a newer graph or another set of locked sensors than the last solve had.
+  // solve, and a graph taken since or another set of locked sensors (ids, sorted) than the
+  // last solve had.
   bool due(double now, const std::vector<std::string>& locked) const;
   // The joint solve of the latest graph with `sensors` (locked, each with its local map).
   // Throws std::invalid_argument when not ready().
@@ -75,6 +75,7 @@ class MapJoining {
   uint64_t revision() const { return graph_ ? graph_->revision : 0; }
   std::size_t submaps_held() const { return submaps_.size(); }
   std::size_t solves() const { return solves_; }
+  std::size_t graphs() const { return graphs_; }  // taken
 
  private:
   MapJoiningOptions options_;
@@ -84,9 +85,10 @@ class MapJoining {
   std::map<uint32_t, std::shared_ptr<const OccupancyGrid>> submaps_;  // by node
   JointGraph joint_;
   double last_solve_ = 0.0;
-  uint64_t solved_revision_ = 0;
+  std::size_t solved_graphs_ = 0;  // graphs_ at the last solve
   std::vector<std::string> solved_locked_;
   std::size_t solves_ = 0;
+  std::size_t graphs_ = 0;
 };
 
 }  // namespace sensornet::fusion
