@@ -64,6 +64,16 @@ fusion:
     robot_weight: 1.0
     clamp_min_probability: 0.12
     clamp_max_probability: 0.97
+  joining:                   # map joining with robot_node's back end (sensornet/robot/graph and
+                             # robot/submap): the locked sensors solved into the robot's pose graph,
+                             # the global map made of its submaps at the solved poses
+    enabled: false           # off: the robot map joined with the sensors at their registrations
+    min_period: 10.0         # s between solves (and only for a new graph or another set of locks)
+    submap_weight: 0.5       # each scan is in two submaps: 0.5 counts it once
+    min_known: 0.5           # a submap is matched when it observed this share of a sensor's walls
+    min_inliers: 60          # a match needs this many sensor walls on submap walls
+    min_edges: 2             # a sensor matched fewer times keeps its registration
+    max_rms: 0.06            # m: point-to-line RMS of a kept match
 
 server:
   robot_id: robot            # whose map (OccupancyGrid.map_id on sensornet/robot/map) to use

@@ -43,6 +43,18 @@ FusionNode::FusionNode(const FusionServerOptions& options)
   robot_map_reader_.on_sample([this](const dds::Sample<OccupancyGrid>& s) {
     driver_.on_robot_map(s.data, now(), s.info.publisher);
   });
+  if (options_.joining.enabled) {
+    robot_graph_reader_.emplace(
+        participant_.create_reader(topics::kRobotGraph, {.queue_capacity = 4}));
+    robot_graph_reader_->on_sample([this](const dds::Sample<RobotGraph>& s) {
+      driver_.on_robot_graph(s.data, now(), s.info.publisher);
+    });
+    robot_submap_reader_.emplace(
+        participant_.create_reader(topics::kRobotSubmap, {.queue_capacity = 4096}));
+    robot_submap_reader_->on_sample([this](const dds::Sample<OccupancyGrid>& s) {
+      driver_.on_robot_submap(s.data, now(), s.info.publisher);
+    });
+  }
 }
 
 double FusionNode::now() const {

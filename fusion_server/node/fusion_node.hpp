@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <optional>
 
 #include "sensornet/dds/participant.hpp"
 #include "sensornet/fusion_server/fusion_driver.hpp"
@@ -30,6 +31,10 @@ class FusionNode {
   dds::Reader<MotionEvent> motion_reader_;
   dds::Reader<NodeStatus> status_reader_;
   dds::Reader<OccupancyGrid> robot_map_reader_;
+  // fusion.joining only: the back end's graph and submaps (a late joiner receives every
+  // finished submap at once: hundreds of ~100 kB grids).
+  std::optional<dds::Reader<RobotGraph>> robot_graph_reader_;
+  std::optional<dds::Reader<OccupancyGrid>> robot_submap_reader_;
   dds::Writer<SensorPoseEstimate> estimate_writer_;
   dds::Writer<OccupancyGrid> global_map_writer_;
   dds::Writer<NodeStatus> status_writer_;

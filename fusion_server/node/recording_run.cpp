@@ -53,7 +53,8 @@ RecordingRunResult run_recording(const std::vector<std::filesystem::path>& input
   recording::PlaybackOptions play;
   for (std::string_view t :
        {topics::kSensorMap.name, topics::kSensorScan.name, topics::kSensorMotion.name,
-        topics::kStatus.name, topics::kRobotMap.name})
+        topics::kStatus.name, topics::kRobotMap.name, topics::kRobotGraph.name,
+        topics::kRobotSubmap.name})
     play.topics.emplace_back(t);
   std::filesystem::create_directories(out_dir);
   io::TemporaryPath mcap_file(out_dir / "fusion.mcap");
@@ -101,6 +102,10 @@ RecordingRunResult run_recording(const std::vector<std::filesystem::path>& input
           driver.on_status(std::get<NodeStatus>(m.message), now);
         } else if (topic == topics::kRobotMap.name) {
           driver.on_robot_map(std::get<OccupancyGrid>(m.message), now);
+        } else if (topic == topics::kRobotGraph.name) {
+          driver.on_robot_graph(std::get<RobotGraph>(m.message), now);
+        } else if (topic == topics::kRobotSubmap.name) {
+          driver.on_robot_submap(std::get<OccupancyGrid>(m.message), now);
         }
         write(driver.tick(now, Time::from_nanoseconds(static_cast<int64_t>(m.log_time_ns))),
               m.log_time_ns);

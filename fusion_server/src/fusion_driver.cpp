@@ -23,6 +23,7 @@ FusionDriver::FusionDriver(const FusionServerOptions& options, DriverSetup setup
     : options_(options),
       setup_(std::move(setup)),
       core_(options.fusion),
+      joining_(options.joining, options.server.robot_id),
       started_(now),
       next_step_(now),
       next_map_(now),
@@ -169,6 +170,26 @@ void FusionDriver::on_robot_map(const OccupancyGrid& map, double now, uint64_t p
   });
 }
 
+void FusionDriver::on_robot_graph(const RobotGraph& graph, double now, uint64_t publisher) {
+  if (graph.robot_id != options_.server.robot_id) return;
+  auto bad = validation::check_graph(graph, options_.input);
+  if (!bad) bad = claim(graph.robot_id, publisher, now, false);
+  guarded("robot graph", graph.robot_id, bad, [&] {
+    joining_.on_graph(graph);
+    ++robot_graphs_;
+  });
+}
+
+void FusionDriver::on_robot_submap(const OccupancyGrid& submap, double now, uint64_t publisher) {
+  if (!fusion::submap_node_of(submap.map_id, options_.server.robot_id)) return;
+  auto bad = validation::check_map(submap, options_.input);
+  if (!bad) bad = claim(options_.server.robot_id, publisher, now, false);
+  guarded("robot submap", submap.map_id, bad, [&] {
+    joining_.on_submap(submap);
+    ++robot_submaps_;
+  });
+}
+
 void FusionDriver::log_attempts() const {
   // State changes are logged at info; the tries between them (a searching sensor's
   // rejections, a lock's refinements) only here, so a lock that never comes can be read.
@@ -214,15 +235,88 @@ void FusionDriver::step(double now, const Time& stamp, FusionOutputs& out) {
       spdlog::info("{}: {}{}", e.sensor_id, to_string(e.state),
                    r.reason.empty() ? std::string() : " (" + r.reason + ")");
     }
+    if (e.state == RegistrationState::kLocked) {
+      place_jointly(e);
+    } else {
+      joint_poses_.erase(e.sensor_id);
+      joint_edges_.erase(e.sensor_id);
+    }
     out.estimates.push_back(std::move(e));
   }
 }
 
+void FusionDriver::place_jointly(SensorPoseEstimate& e) {
+  const auto it = joint_poses_.find(e.sensor_id);
+  if (it == joint_poses_.end()) return;
+  e.pose.pose = it->second;
+  e.reason += fmt::format("; joint pose: {} submap matches", joint_edges_.at(e.sensor_id));
+}
+
+bool FusionDriver::join(double now, const Time& stamp, FusionOutputs& out) {
+  std::vector<std::string> ids;
+  std::vector<fusion::JointSensor> locked;
+  for (const auto& [id, r] : core_.sensors()) {
+    const OccupancyGrid* m = r.map_for_use();
+    if (r.state != RegistrationState::kLocked || !r.has_estimate || m == nullptr) continue;
+    ids.push_back(id);
+    locked.push_back({id, r.estimate.pose, m});
+  }
+  if (!joining_.due(now, ids)) return false;
+  fusion::JoinedMaps j;
+  try {
+    j = joining_.solve(now, locked);
+  } catch (const std::exception& e) {
+    last_error_ = std::string("joint solve: ") + e.what();
+    spdlog::warn("joint solve failed: {}; the global map stays as it was", e.what());
+    return false;
+  }
+  joined_robot_map_ = std::move(j.robot_map);
+  joint_poses_.clear();
+  joint_edges_.clear();
+  for (const auto& [id, s] : j.sensors) {
+    if (s.edges == 0) continue;  // a leaf or unmatched: its registration stands
+    joint_poses_[id] = s.pose;
+    joint_edges_[id] = s.edges;
+  }
+  spdlog::info(
+      "joint solve of graph revision {}: {} submaps, {} of {} locked sensors placed ({} "
+      "sensor edges of {} matches tried)",
+      j.revision, j.submaps, joint_poses_.size(), locked.size(), j.sensor_edges,
+      j.matches_tried);
+  for (const auto& [id, pose] : joint_poses_) {
+    SensorPoseEstimate e = core_.estimate_of(core_.sensors().at(id), now);
+    e.header.stamp = stamp;
+    place_jointly(e);
+    ++estimates_published_;
+    out.estimates.push_back(std::move(e));
+  }
+  state_dirty_ = true;
+  return true;
+}
+
 void FusionDriver::global_map(double now, const Time& stamp, FusionOutputs& out) {
-  // A new robot map or a new estimate changes the joined map; nothing else does.
+  // A new robot map, a new estimate or a joint solve changes the joined map; nothing else
+  // does.
+  const bool joined = join(now, stamp, out);
   const uint64_t version = core_.robot_map_version() * 1000003ULL + estimates_published_;
-  if (version == map_version_published_) return;
-  auto g = core_.global_map(now);
+  if (!joined && version == map_version_published_) return;
+  std::optional<OccupancyGrid> g;
+  if (joined_robot_map_) {
+    // The submaps at the joint poses, with every locked sensor where the solve put it (or
+    // where its registration did, for one the solve did not place).
+    std::vector<fusion::PlacedMap> placed;
+    for (const auto& [id, r] : core_.sensors()) {
+      const OccupancyGrid* m = r.map_for_use();
+      if (r.state != RegistrationState::kLocked || !r.has_estimate || m == nullptr) continue;
+      const auto it = joint_poses_.find(id);
+      placed.push_back({m, it != joint_poses_.end() ? it->second : r.estimate.pose, 1.0});
+    }
+    g = fusion::join_maps(*joined_robot_map_, placed, options_.fusion.join);
+    g->header.frame_id =
+        joined_robot_map_->header.frame_id.empty() ? "map" : joined_robot_map_->header.frame_id;
+  } else {
+    g = core_.global_map(now);
+  }
   if (!g) return;
   g->header.stamp = stamp;
   out.global_map = std::move(g);
@@ -256,6 +350,11 @@ void FusionDriver::status(double now, const Time& stamp, FusionOutputs& out) {
                  {"global_maps", global_maps_},
                  {"estimates_published", estimates_published_},
                  {"robot_maps_held_back", core_.robot_maps_held_back()},
+                 {"robot_graphs", robot_graphs_},
+                 {"robot_submaps", robot_submaps_},
+                 {"joint_solves", joining_.solves()},
+                 {"joint_placed", joint_poses_.size()},
+                 {"joint_submaps_missing", joining_.missing_submaps()},
                  {"state_problems", state_problems_}};
   rejections_.append_counters(st.counters);
 }

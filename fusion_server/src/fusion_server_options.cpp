@@ -108,6 +108,18 @@ FusionServerOptions parse_fusion_server_options(const std::string& yaml,
   FusionServerOptions o;
   o.log_level = root.get("log_level", o.log_level);
   read_fusion(root["fusion"], o.fusion);
+  const ConfigNode jn = root["fusion"]["joining"];
+  o.joining.enabled = jn.get("enabled", o.joining.enabled);
+  o.joining.min_period = jn.get("min_period", o.joining.min_period, config::in_range(0.0, 3600.0));
+  o.joining.submap_weight =
+      jn.get("submap_weight", o.joining.submap_weight, config::in_range(0.01, 1.0));
+  o.joining.graph.min_known =
+      jn.get("min_known", o.joining.graph.min_known, config::in_range(0.01, 1.0));
+  o.joining.graph.min_inliers = static_cast<std::size_t>(
+      jn.get("min_inliers", static_cast<int>(o.joining.graph.min_inliers), int_range(3, 100000)));
+  o.joining.graph.min_edges = static_cast<std::size_t>(
+      jn.get("min_edges", static_cast<int>(o.joining.graph.min_edges), int_range(1, 1000)));
+  o.joining.graph.max_rms = jn.get("max_rms", o.joining.graph.max_rms, positive);
   const ConfigNode s = root["server"];
   o.server.robot_id = s.get("robot_id", o.server.robot_id);
   o.server.state_dir = s.get("state_dir", o.server.state_dir.string());
@@ -133,6 +145,7 @@ FusionServerOptions parse_fusion_server_options(const std::string& yaml,
   root.reject_unknown();
   try {
     o.fusion.validate();
+    o.joining.validate();
   } catch (const std::invalid_argument& e) {
     throw config::ConfigError(source_name + ": " + e.what());
   }

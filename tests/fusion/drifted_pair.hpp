@@ -4,12 +4,14 @@
 
 #include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "intel_sensor_fixtures.hpp"
 #include "sensornet/fusion/joint_graph.hpp"
 #include "sensornet/geometry/pose2d.hpp"
 #include "sensornet/logs/carmen_reader.hpp"
+#include "sensornet/pose_graph/graph_message.hpp"
 #include "sensornet/pose_graph/pose_graph.hpp"
 
 namespace sensornet::fusion::testing_support {
@@ -94,5 +96,23 @@ struct DriftedPair {
     sensor_map = local_map(intel_world(), sensor, 13);
   }
 };
+
+// The graph as robot_node sends it (robot "robot", frame "map").
+inline RobotGraph message_of(const pose_graph::PoseGraph& g, uint64_t revision,
+                             const std::vector<uint32_t>& submaps) {
+  RobotGraph m = pose_graph::to_message(g, submaps);
+  m.robot_id = "robot";
+  m.header.frame_id = "map";
+  m.revision = revision;
+  return m;
+}
+
+// A finished submap as robot_node sends it.
+inline OccupancyGrid submap_message(const JointSubmap& s, const std::string& robot = "robot") {
+  OccupancyGrid g = *s.grid;
+  g.map_id = robot + "/submap/" + std::to_string(s.node);
+  g.header.frame_id = g.map_id;
+  return g;
+}
 
 }  // namespace sensornet::fusion::testing_support

@@ -9,29 +9,11 @@
 #include <string>
 
 #include "drifted_pair.hpp"
-#include "sensornet/pose_graph/graph_message.hpp"
 
 namespace sensornet::fusion {
 namespace {
 
 using namespace testing_support;
-
-// The graph as robot_node sends it.
-RobotGraph message_of(const pose_graph::PoseGraph& g, uint64_t revision,
-                      const std::vector<uint32_t>& submaps) {
-  RobotGraph m = pose_graph::to_message(g, submaps);
-  m.robot_id = "robot";
-  m.header.frame_id = "map";
-  m.revision = revision;
-  return m;
-}
-
-OccupancyGrid submap_message(const JointSubmap& s, const std::string& robot = "robot") {
-  OccupancyGrid g = *s.grid;
-  g.map_id = robot + "/submap/" + std::to_string(s.node);
-  g.header.frame_id = g.map_id;
-  return g;
-}
 
 TEST(MapJoining, AGraphTheOptimiserRefusesIsNamedAndTheOneHeldStays) {
   DriftedPair p;

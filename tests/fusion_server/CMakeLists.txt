@@ -51,3 +51,10 @@ target_compile_definitions(fusion_server_outputs_test PRIVATE
   SENSORNET_FUSION_SERVER="$<TARGET_FILE:fusion_server>"
   SENSORNET_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/outputs_test")
 add_dependencies(fusion_server_outputs_test fusion_server robot_node sensornet-scenario)
+
+# FusionDriver with map joining (robot_node's graph and submaps, fusion.joining).
+sensornet_test(fusion_driver_joining_test fusion_driver_joining_test.cpp)
+target_include_directories(fusion_driver_joining_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/fusion)
+target_link_libraries(fusion_driver_joining_test PRIVATE sensornet_fusion_server sensornet_fusion
+  sensornet_sensor_node sensornet_sim sensornet_worlds sensornet_logs)
+target_compile_definitions(fusion_driver_joining_test PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}")

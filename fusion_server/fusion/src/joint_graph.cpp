@@ -21,15 +21,25 @@ void require(bool ok, const char* field, const char* what) {
   if (!ok) throw std::invalid_argument(std::string("JointGraphOptions.") + field + ": " + what);
 }
 
-// Whether `p` (grid's parent frame) falls in a cell the grid observed.
+// Whether `p` (grid's parent frame) falls in or beside a cell the grid observed. A wall point
+// lies on the edge between the wall's observed face and the unobserved cells behind it, so
+// a shift of a fraction of a cell (the estimate's error, the drift of the submap's node)
+// would put half of a sensor's walls behind their walls: the cell's neighbours count too.
 bool known(const OccupancyGrid& g, const Pose2D& grid_T_frame, const Point2D& p) {
   const Point2D q = geometry::transform(grid_T_frame, p);
   const double inv = 1.0 / g.resolution;
   const long x = static_cast<long>(std::floor(q.x * inv));
   const long y = static_cast<long>(std::floor(q.y * inv));
-  if (x < 0 || y < 0 || x >= static_cast<long>(g.width) || y >= static_cast<long>(g.height))
-    return false;
-  return g.data[static_cast<std::size_t>(y) * g.width + static_cast<std::size_t>(x)] >= 0;
+  for (long cy = y - 1; cy <= y + 1; ++cy) {
+    for (long cx = x - 1; cx <= x + 1; ++cx) {
+      if (cx < 0 || cy < 0 || cx >= static_cast<long>(g.width) ||
+          cy >= static_cast<long>(g.height))
+        continue;
+      if (g.data[static_cast<std::size_t>(cy) * g.width + static_cast<std::size_t>(cx)] >= 0)
+        return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace

@@ -67,6 +67,13 @@ bool MapJoining::ready() const {
                      [&](uint32_t n) { return submaps_.count(n) != 0; });
 }
 
+std::size_t MapJoining::missing_submaps() const {
+  if (!graph_) return 0;
+  return static_cast<std::size_t>(
+      std::count_if(graph_->submap_nodes.begin(), graph_->submap_nodes.end(),
+                    [&](uint32_t n) { return submaps_.count(n) == 0; }));
+}
+
 bool MapJoining::due(double now, const std::vector<std::string>& locked) const {
   if (!options_.enabled || !ready()) return false;
   if (solves_ > 0 && now - last_solve_ < options_.min_period) return false;
@@ -87,6 +94,7 @@ JoinedMaps MapJoining::solve(double now, const std::vector<JointSensor>& sensors
   out.revision = graph_->revision;
   out.sensors = r.sensors;
   out.sensor_edges = r.sensor_edges;
+  out.matches_tried = r.matches_tried;
   out.submaps = submaps.size();
   out.robot_map = join_submaps(placed, submaps_.at(graph_->submap_nodes.front())->resolution);
   out.robot_map.map_id = robot_id_;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "sensornet/fusion/fusion_core.hpp"
+#include "sensornet/fusion/map_joining.hpp"
 #include "sensornet/fusion_server/fusion_server_options.hpp"
 #include "sensornet/validation/message_checks.hpp"
 #include "sensornet/validation/rejection_log.hpp"
@@ -52,6 +53,12 @@ class FusionDriver {
   void on_motion(const MotionEvent& event, double now, uint64_t publisher = 0);
   void on_status(const NodeStatus& status, double now, uint64_t publisher = 0);     // sensors'
   void on_robot_map(const OccupancyGrid& map, double now, uint64_t publisher = 0);  // robot_id's
+  // robot_node's back end (fusion.joining): its pose graph and its finished submaps
+  // ("<robot_id>/submap/<node>"). With joining on, the global map is made of the submaps at
+  // the graph's poses solved with the locked sensors in it, and those sensors' estimates
+  // carry their poses out of that solve (fusion/map_joining.hpp).
+  void on_robot_graph(const RobotGraph& graph, double now, uint64_t publisher = 0);
+  void on_robot_submap(const OccupancyGrid& submap, double now, uint64_t publisher = 0);
 
   // Steps, the global map, the files and the status when due, stamped `stamp`.
   FusionOutputs tick(double now, const Time& stamp);
@@ -62,6 +69,9 @@ class FusionDriver {
   double next_due() const;
 
   const fusion::FusionCore& core() const { return core_; }
+  const fusion::MapJoining& joining() const { return joining_; }
+  // The sensors placed by the last joint solve (their estimates carry these poses).
+  const std::map<std::string, Pose2D>& joint_poses() const { return joint_poses_; }
   uint64_t rejected_inputs() const { return rejections_.total(); }
   const validation::RejectionLog& rejections() const { return rejections_; }
   // What resuming could not restore (a damaged entry or file each).
@@ -75,6 +85,10 @@ class FusionDriver {
   void step(double now, const Time& stamp, FusionOutputs& out);
   void log_attempts() const;
   void global_map(double now, const Time& stamp, FusionOutputs& out);
+  // The joint solve when due; true when it gave a new robot map.
+  bool join(double now, const Time& stamp, FusionOutputs& out);
+  // A locked sensor's estimate at its joint pose, if it has one (else unchanged).
+  void place_jointly(SensorPoseEstimate& e);
   void status(double now, const Time& stamp, FusionOutputs& out);
   void save(double now);
   // Passes the input on to `f` unless `rejected`; either a rejection or an exception from
@@ -97,6 +111,11 @@ class FusionDriver {
   FusionServerOptions options_;
   DriverSetup setup_;
   fusion::FusionCore core_;
+  fusion::MapJoining joining_;
+  std::optional<OccupancyGrid> joined_robot_map_;  // the submaps at the last solve's poses
+  std::map<std::string, Pose2D> joint_poses_;
+  std::map<std::string, std::size_t> joint_edges_;
+  uint64_t robot_graphs_ = 0, robot_submaps_ = 0;
   double started_;
   double next_step_, next_map_, next_status_, next_save_;
   uint64_t robot_maps_ = 0, global_maps_ = 0, estimates_published_ = 0;

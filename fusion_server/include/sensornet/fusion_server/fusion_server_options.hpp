@@ -8,6 +8,7 @@
 
 #include "sensornet/config/dds_section.hpp"
 #include "sensornet/fusion/fusion_core.hpp"
+#include "sensornet/fusion/map_joining.hpp"
 #include "sensornet/validation/input_bounds.hpp"
 
 namespace sensornet::fusion_server {
@@ -30,6 +31,8 @@ struct ServerOptions {
 struct FusionServerOptions {
   std::string log_level = "info";
   fusion::FusionOptions fusion;
+  // fusion.joining: the robot's pose graph and submaps with the locked sensors in them.
+  fusion::MapJoiningOptions joining;
   ServerOptions server;
   validation::InputBounds input;  // what peers may send (input: section)
 };

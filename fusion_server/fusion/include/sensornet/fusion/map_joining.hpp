@@ -46,6 +46,7 @@ struct JoinedMaps {
   std::map<std::string, JointSensorResult> sensors;
   OccupancyGrid robot_map;  // the submaps at their optimised poses
   std::size_t sensor_edges = 0;
+  std::size_t matches_tried = 0;  // sensor-submap pairs whose overlap asked for an ICP
   std::size_t submaps = 0;
 };
 
@@ -63,6 +64,8 @@ class MapJoining {
 
   // A graph is there and every finished submap it names has its grid.
   bool ready() const;
+  // Finished submaps the graph names whose grids have not arrived (0 without a graph).
+  std::size_t missing_submaps() const;
   // Whether solve() would give something new at `now`: ready, min_period since the last
   // solve, and a graph taken since or another set of locked sensors (ids, sorted) than the
   // last solve had.
