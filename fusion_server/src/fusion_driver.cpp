@@ -281,8 +281,7 @@ bool FusionDriver::join(double now, const Time& stamp, FusionOutputs& out) {
   spdlog::info(
       "joint solve of graph revision {}: {} submaps, {} of {} locked sensors placed ({} "
       "sensor edges of {} matches tried)",
-      j.revision, j.submaps, joint_poses_.size(), locked.size(), j.sensor_edges,
-      j.matches_tried);
+      j.revision, j.submaps, joint_poses_.size(), locked.size(), j.sensor_edges, j.matches_tried);
   for (const auto& [id, pose] : joint_poses_) {
     SensorPoseEstimate e = core_.estimate_of(core_.sensors().at(id), now);
     e.header.stamp = stamp;

@@ -32,8 +32,7 @@ bool known(const OccupancyGrid& g, const Pose2D& grid_T_frame, const Point2D& p)
   const long y = static_cast<long>(std::floor(q.y * inv));
   for (long cy = y - 1; cy <= y + 1; ++cy) {
     for (long cx = x - 1; cx <= x + 1; ++cx) {
-      if (cx < 0 || cy < 0 || cx >= static_cast<long>(g.width) ||
-          cy >= static_cast<long>(g.height))
+      if (cx < 0 || cy < 0 || cx >= static_cast<long>(g.width) || cy >= static_cast<long>(g.height))
         continue;
       if (g.data[static_cast<std::size_t>(cy) * g.width + static_cast<std::size_t>(cx)] >= 0)
         return true;
