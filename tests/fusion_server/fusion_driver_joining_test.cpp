@@ -9,27 +9,16 @@
 #include <vector>
 
 #include "drifted_pair.hpp"
+#include "driver_test_support.hpp"
 #include "sensornet/fusion_server/fusion_driver.hpp"
 
 namespace sensornet::fusion_server {
 namespace {
 
+using testing_support::counter;
+using testing_support::setup;
+
 using namespace fusion::testing_support;
-
-DriverSetup setup() {
-  DriverSetup s;
-  s.vendor = "none";
-  s.resume = false;
-  s.save_periodically = false;
-  return s;
-}
-
-uint64_t counter(const NodeStatus& st, const std::string& name) {
-  for (const Counter& c : st.counters)
-    if (c.name == name) return c.value;
-  ADD_FAILURE() << "no counter " << name;
-  return 0;
-}
 
 // Drives the driver until sensor "s" is locked on the true world (its registration against
 // successive robot maps agreeing); returns the time reached.

@@ -15,10 +15,14 @@
 #include <string>
 #include <vector>
 
+#include "driver_test_support.hpp"
 #include "sensornet/fusion/fusion_state_store.hpp"
 
 namespace sensornet::fusion_server {
 namespace {
+
+using testing_support::counter;
+using testing_support::setup;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kT0 = 1000.0;  // message time at start
@@ -26,14 +30,6 @@ constexpr double kT0 = 1000.0;  // message time at start
 FusionServerOptions options() {
   FusionServerOptions o;  // step 2 Hz, global map 1 Hz, status 1 Hz; no state or output dir
   return o;
-}
-
-DriverSetup setup() {
-  DriverSetup s;
-  s.vendor = "none";
-  s.resume = false;
-  s.save_periodically = false;
-  return s;
 }
 
 OccupancyGrid grid(const std::string& id) {
@@ -46,13 +42,6 @@ OccupancyGrid grid(const std::string& id) {
   g.data.assign(std::size_t{40} * 30, OccupancyGrid::kFree);
   for (uint32_t x = 0; x < 40; ++x) g.data[x] = OccupancyGrid::kOccupied;  // a wall
   return g;
-}
-
-uint64_t counter(const NodeStatus& st, const std::string& name) {
-  for (const Counter& c : st.counters)
-    if (c.name == name) return c.value;
-  ADD_FAILURE() << "no counter " << name;
-  return 0;
 }
 
 TEST(FusionDriver, StatusAtStartNamesNoErrorAndCountsNothing) {
