@@ -58,3 +58,14 @@ target_include_directories(fusion_driver_joining_test PRIVATE ${PROJECT_SOURCE_D
 target_link_libraries(fusion_driver_joining_test PRIVATE sensornet_fusion_server sensornet_fusion
   sensornet_sensor_node sensornet_sim sensornet_worlds sensornet_logs)
 target_compile_definitions(fusion_driver_joining_test PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}")
+
+# fusion_server live with map joining: the test publishes a robot's graph and submaps
+# (fusion_server joins late), fusion_server publishes the sensor at its joint pose.
+sensornet_test(fusion_server_joining_live_test fusion_server_joining_live_test.cpp)
+target_include_directories(fusion_server_joining_live_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/fusion)
+target_link_libraries(fusion_server_joining_live_test PRIVATE sensornet_fusion
+  sensornet_sensor_node sensornet_sim sensornet_worlds sensornet_logs)
+target_compile_definitions(fusion_server_joining_live_test PRIVATE
+  SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}"
+  SENSORNET_FUSION_SERVER="$<TARGET_FILE:fusion_server>")
+add_dependencies(fusion_server_joining_live_test fusion_server)
