@@ -115,6 +115,27 @@ TEST(MapJoining, ALockedSensorPullsTheDriftedSubmapBackInTheRobotsMap) {
   EXPECT_EQ(joining.revision(), 2U);
 }
 
+TEST(MapJoining, ASolveThatThrowsIsNotTriedAgainUntilSomethingChanges) {
+  DriftedPair p;
+  MapJoiningOptions o;
+  o.enabled = true;
+  o.min_period = 0.0;
+  MapJoining joining(o, "robot");
+  joining.on_graph(message_of(p.graph, 1, {p.submaps[0].node}));
+  OccupancyGrid broken = submap_message(p.submaps[0]);
+  broken.data.pop_back();  // cells that do not match its size
+  joining.on_submap(broken);
+  ASSERT_TRUE(joining.due(0.0, {"s"}));
+  EXPECT_THROW(joining.solve(0.0, {{"s", p.sensor, &p.sensor_map}}), std::invalid_argument);
+  EXPECT_EQ(joining.solves(), 0U);
+  EXPECT_FALSE(joining.due(1.0, {"s"}));
+  joining.on_submap(submap_message(p.submaps[0]));
+  joining.on_graph(message_of(p.graph, 2, {p.submaps[0].node}));
+  ASSERT_TRUE(joining.due(1.0, {"s"}));
+  joining.solve(1.0, {{"s", p.sensor, &p.sensor_map}});
+  EXPECT_EQ(joining.solves(), 1U);
+}
+
 TEST(MapJoining, OffItIsNeverDueAndBadOptionsAreNamed) {
   DriftedPair p;
   MapJoining joining(MapJoiningOptions{}, "robot");

@@ -76,12 +76,19 @@ std::size_t MapJoining::missing_submaps() const {
 
 bool MapJoining::due(double now, const std::vector<std::string>& locked) const {
   if (!options_.enabled || !ready()) return false;
-  if (solves_ > 0 && now - last_solve_ < options_.min_period) return false;
-  return solves_ == 0 || graphs_ != solved_graphs_ || locked != solved_locked_;
+  if (tries_ > 0 && now - last_solve_ < options_.min_period) return false;
+  return tries_ == 0 || graphs_ != solved_graphs_ || locked != solved_locked_;
 }
 
 JoinedMaps MapJoining::solve(double now, const std::vector<JointSensor>& sensors) {
   if (!ready()) throw std::invalid_argument("MapJoining::solve: no graph with all its submaps");
+  // Counted as tried before it runs: a solve that throws is not tried again on every tick,
+  // only for a new graph or another set of locks.
+  ++tries_;
+  last_solve_ = now;
+  solved_graphs_ = graphs_;
+  solved_locked_.clear();
+  for (const JointSensor& s : sensors) solved_locked_.push_back(s.id);
   std::vector<JointSubmap> submaps;
   std::vector<PlacedMap> placed;
   submaps.reserve(graph_->submap_nodes.size());
@@ -99,11 +106,6 @@ JoinedMaps MapJoining::solve(double now, const std::vector<JointSensor>& sensors
   out.robot_map = join_submaps(placed, submaps_.at(graph_->submap_nodes.front())->resolution);
   out.robot_map.map_id = robot_id_;
   out.robot_map.header.frame_id = graph_->header.frame_id;
-
-  last_solve_ = now;
-  solved_graphs_ = graphs_;
-  solved_locked_.clear();
-  for (const JointSensor& s : sensors) solved_locked_.push_back(s.id);
   ++solves_;
   return out;
 }

@@ -71,7 +71,8 @@ class MapJoining {
   // last solve had.
   bool due(double now, const std::vector<std::string>& locked) const;
   // The joint solve of the latest graph with `sensors` (locked, each with its local map).
-  // Throws std::invalid_argument when not ready().
+  // Throws std::invalid_argument when not ready() or for a submap grid JointGraph refuses;
+  // a solve that threw is not due again until the graph or the locks change.
   JoinedMaps solve(double now, const std::vector<JointSensor>& sensors);
 
   const MapJoiningOptions& options() const { return options_; }
@@ -90,7 +91,8 @@ class MapJoining {
   double last_solve_ = 0.0;
   std::size_t solved_graphs_ = 0;  // graphs_ at the last solve
   std::vector<std::string> solved_locked_;
-  std::size_t solves_ = 0;
+  std::size_t solves_ = 0;  // that succeeded
+  std::size_t tries_ = 0;
   std::size_t graphs_ = 0;
 };
 
