@@ -252,15 +252,20 @@ void FusionDriver::place_jointly(SensorPoseEstimate& e) {
   e.reason += fmt::format("; joint pose: {} submap matches", joint_edges_.at(e.sensor_id));
 }
 
-bool FusionDriver::join(double now, const Time& stamp, FusionOutputs& out) {
-  std::vector<std::string> ids;
+std::vector<fusion::JointSensor> FusionDriver::locked_sensors() const {
   std::vector<fusion::JointSensor> locked;
   for (const auto& [id, r] : core_.sensors()) {
     const OccupancyGrid* m = r.map_for_use();
     if (r.state != RegistrationState::kLocked || !r.has_estimate || m == nullptr) continue;
-    ids.push_back(id);
     locked.push_back({id, r.estimate.pose, m});
   }
+  return locked;
+}
+
+bool FusionDriver::join(double now, const Time& stamp, FusionOutputs& out) {
+  const std::vector<fusion::JointSensor> locked = locked_sensors();
+  std::vector<std::string> ids;
+  for (const fusion::JointSensor& s : locked) ids.push_back(s.id);
   if (!joining_.due(now, ids)) return false;
   fusion::JoinedMaps j;
   try {
@@ -304,11 +309,9 @@ void FusionDriver::global_map(double now, const Time& stamp, FusionOutputs& out)
     // The submaps at the joint poses, with every locked sensor where the solve put it (or
     // where its registration did, for one the solve did not place).
     std::vector<fusion::PlacedMap> placed;
-    for (const auto& [id, r] : core_.sensors()) {
-      const OccupancyGrid* m = r.map_for_use();
-      if (r.state != RegistrationState::kLocked || !r.has_estimate || m == nullptr) continue;
-      const auto it = joint_poses_.find(id);
-      placed.push_back({m, it != joint_poses_.end() ? it->second : r.estimate.pose, 1.0});
+    for (const fusion::JointSensor& s : locked_sensors()) {
+      const auto it = joint_poses_.find(s.id);
+      placed.push_back({s.local_map, it != joint_poses_.end() ? it->second : s.estimate, 1.0});
     }
     g = fusion::join_maps(*joined_robot_map_, placed, options_.fusion.join);
     g->header.frame_id =

@@ -85,6 +85,9 @@ class FusionDriver {
   void step(double now, const Time& stamp, FusionOutputs& out);
   void log_attempts() const;
   void global_map(double now, const Time& stamp, FusionOutputs& out);
+  // The locked sensors with an estimate and a map, by id: what the joint solve takes and
+  // the joined global map shows.
+  std::vector<fusion::JointSensor> locked_sensors() const;
   // The joint solve when due; true when it gave a new robot map.
   bool join(double now, const Time& stamp, FusionOutputs& out);
   // A locked sensor's estimate at its joint pose, if it has one (else unchanged).
