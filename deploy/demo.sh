@@ -11,7 +11,8 @@
 #   deploy/demo.sh BUILD_DIR        (make demo)
 # Knobs (environment): SENSORNET_DOMAIN, SENSORNET_DEMO_SPEED (6), SENSORNET_DEMO_PATH_M (250
 # m of the log's path), SENSORNET_DEMO_SENSORS (8: the first N of deploy/lib/topology.sh's list),
-# SENSORNET_DEMO_OUT (out/demo-DATE), SENSORNET_DEMO_BACKEND (off).
+# SENSORNET_DEMO_OUT (out/demo-DATE), SENSORNET_DEMO_BACKEND (off), SENSORNET_DEMO_JOINING (off;
+# on: fusion_server joins the sensors into the back end's submap graph, and the back end is on).
 set -euo pipefail
 BUILD=${1:-build}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -28,8 +29,12 @@ mkdir -p "$OUT/logs" "$OUT/state" "$OUT/map"
 SENSORS=$(sn_sensors "$NSENSORS")
 dds() { printf 'dds: {vendor: %s, domain: %s, loopback: true}\n' "$1" "$DOMAIN"; }
 sn_write_sim_robot "$OUT/sim-robot.yaml" "$DATA" "$FACTOR" "$(dds fastdds)" "$PATH_M" 2
-sn_write_robot "$OUT/robot.yaml" "$(dds cyclonedds)" "${SENSORNET_DEMO_BACKEND:-off}"
-sn_write_fusion "$OUT/fusion.yaml" "$OUT/state" "$OUT/map" "$(dds fastdds)"
+JOINING=${SENSORNET_DEMO_JOINING:-off}
+BACKEND=${SENSORNET_DEMO_BACKEND:-$JOINING}  # the joining needs the back end's graph
+[ "$JOINING" = on ] && [ "$BACKEND" != on ] &&
+  { echo "demo: SENSORNET_DEMO_JOINING=on needs the back end (SENSORNET_DEMO_BACKEND=on)" >&2; exit 2; }
+sn_write_robot "$OUT/robot.yaml" "$(dds cyclonedds)" "$BACKEND"
+sn_write_fusion "$OUT/fusion.yaml" "$OUT/state" "$OUT/map" "$(dds fastdds)" "$JOINING"
 while read -r id x y t vendor seed; do
   sn_write_sensor "$OUT/$id.yaml" "$id" "$x" "$y" "$t" "$seed" "$DATA" "$(dds "$vendor")"
 done <<< "$SENSORS"

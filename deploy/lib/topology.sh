@@ -69,11 +69,15 @@ sn_write_robot() {
   printf 'log_level: warn\n%s\nbackend: {enabled: %s}\n' "$2" "$enabled" > "$1"
 }
 
-# sn_write_fusion FILE STATE_DIR MAP_DIR DDS_LINE: fusion_server, state saved every 5 s.
+# sn_write_fusion FILE STATE_DIR MAP_DIR DDS_LINE [JOINING]: fusion_server, state saved every
+# 5 s. JOINING on: the map joining with the robot's back end (fusion.joining).
 sn_write_fusion() {
+  local joining=false
+  [ "${5:-off}" = on ] && joining=true
   cat > "$1" <<YAML
 log_level: info
 server: {robot_id: robot, state_dir: $2, output_dir: $3, save_period_s: 5.0}
+fusion: {joining: {enabled: $joining}}
 $4
 YAML
 }
@@ -95,7 +99,7 @@ YAML
 }
 
 # sn_pose_table STATE_YAML SENSOR_LINES CSV: prints fusion_server's estimate of each sensor
-# against its true pose (as demo.sh does) and writes the same as CSV
+# (the map joining's pose where it gave one, as published) against its true pose (as demo.sh does) and writes the same as CSV
 # (id,state,true_x,true_y,true_theta,est_x,est_y,est_theta,error_m,heading_error_deg).
 sn_pose_table() {
   local state=$1 sensors=$2 csv=$3
@@ -109,7 +113,9 @@ sn_pose_table() {
       function abs(a) { return a < 0 ? -a : a }
       /^  - / { cur = "" } / id: / { cur = $NF } cur == id && / state: / { state = $NF }
       cur == id && / pose: / { gsub(/[\[\],]/, " "); ex = $2; ey = $3; et = $4 }
+      cur == id && / joint_pose: / { gsub(/[\[\],]/, " "); jx = $2; jy = $3; jt = $4 }
       END {
+        if (jx != "") { ex = jx; ey = jy; et = jt }  # published at its joint pose
         if (state == "") state = "unknown";
         if (ex == "") {
           printf "%-12s %-10s (%6.2f, %6.2f, %6.1f) %22s %9s %9s\n", id, state, tx, ty, tt * 57.2958, "-", "-", "-"

@@ -37,6 +37,11 @@ void FusionDriver::resume(double now) {
   try {
     const fusion::LoadedState loaded = fusion::load_state(options_.server.state_dir);
     core_.restore(loaded.sensors, now);
+    for (const fusion::FusionCore::Persisted& p : loaded.sensors) {
+      if (!p.joint_pose || p.state != RegistrationState::kLocked) continue;
+      joint_poses_[p.id] = *p.joint_pose;
+      joint_edges_[p.id] = p.joint_edges;
+    }
     if (!loaded.sensors.empty()) {
       spdlog::info("resumed {} sensors from {}", loaded.sensors.size(),
                    options_.server.state_dir.string());
@@ -149,6 +154,7 @@ void FusionDriver::on_robot_map(const OccupancyGrid& map, double now, uint64_t p
     const uint64_t held = core_.robot_maps_held_back();
     core_.on_robot_map(map, now);
     ++robot_maps_;
+    robot_map_stamp_ns_ = std::max(robot_map_stamp_ns_, map.header.stamp.nanoseconds());
     if (core_.robot_maps_held_back() > held) {
       // Once per run of contradicting maps at warn, the rest at debug; the status counts them.
       const bool first = !holding_back_;
@@ -262,31 +268,44 @@ std::vector<fusion::JointSensor> FusionDriver::locked_sensors() const {
   return locked;
 }
 
-bool FusionDriver::join(double now, const Time& stamp, FusionOutputs& out) {
-  const std::vector<fusion::JointSensor> locked = locked_sensors();
-  std::vector<std::string> ids;
-  for (const fusion::JointSensor& s : locked) ids.push_back(s.id);
-  if (!joining_.due(now, ids)) return false;
-  fusion::JoinedMaps j;
+bool FusionDriver::join(double now, const Time& stamp, FusionOutputs& out, bool wait) {
+  std::optional<fusion::JoinedMaps> j;
   try {
-    j = joining_.solve(now, locked);
+    if (joining_.running()) {
+      j = joining_.poll(wait);
+    } else {
+      const std::vector<fusion::JointSensor> locked = locked_sensors();
+      std::vector<std::string> ids;
+      for (const fusion::JointSensor& s : locked) ids.push_back(s.id);
+      if (!joining_.due(now, ids)) return false;
+      if (setup_.join_in_background && !wait) {
+        joining_.start(now, locked);  // its result at a later global map
+        return false;
+      }
+      j = joining_.solve(now, locked);
+    }
   } catch (const std::exception& e) {
     last_error_ = std::string("joint solve: ") + e.what();
     spdlog::warn("joint solve failed: {}; the global map stays as it was", e.what());
     return false;
   }
-  joined_robot_map_ = std::move(j.robot_map);
+  if (!j) return false;
+  joined_robot_map_ = std::move(j->robot_map);
   joint_poses_.clear();
   joint_edges_.clear();
-  for (const auto& [id, s] : j.sensors) {
+  for (const auto& [id, s] : j->sensors) {
     if (s.edges == 0) continue;  // a leaf or unmatched: its registration stands
+    // A solve that ran in the background may have been overtaken by a relocation.
+    const auto r = core_.sensors().find(id);
+    if (r == core_.sensors().end() || r->second.state != RegistrationState::kLocked) continue;
     joint_poses_[id] = s.pose;
     joint_edges_[id] = s.edges;
   }
   spdlog::info(
       "joint solve of graph revision {}: {} submaps, {} of {} locked sensors placed ({} "
       "sensor edges of {} matches tried)",
-      j.revision, j.submaps, joint_poses_.size(), locked.size(), j.sensor_edges, j.matches_tried);
+      j->revision, j->submaps, joint_poses_.size(), j->sensors.size(), j->sensor_edges,
+      j->matches_tried);
   for (const auto& [id, pose] : joint_poses_) {
     SensorPoseEstimate e = core_.estimate_of(core_.sensors().at(id), now);
     e.header.stamp = stamp;
@@ -298,27 +317,28 @@ bool FusionDriver::join(double now, const Time& stamp, FusionOutputs& out) {
   return true;
 }
 
-void FusionDriver::global_map(double now, const Time& stamp, FusionOutputs& out) {
+std::optional<OccupancyGrid> FusionDriver::make_global_map(double now) const {
+  if (!joined_robot_map_) return core_.global_map(now);
+  // The submaps at the joint poses, with every locked sensor where the solve put it (or
+  // where its registration did, for one the solve did not place).
+  std::vector<fusion::PlacedMap> placed;
+  for (const fusion::JointSensor& s : locked_sensors()) {
+    const auto it = joint_poses_.find(s.id);
+    placed.push_back({s.local_map, it != joint_poses_.end() ? it->second : s.estimate, 1.0});
+  }
+  OccupancyGrid g = fusion::join_maps(*joined_robot_map_, placed, options_.fusion.join);
+  g.header.frame_id =
+      joined_robot_map_->header.frame_id.empty() ? "map" : joined_robot_map_->header.frame_id;
+  return g;
+}
+
+void FusionDriver::global_map(double now, const Time& stamp, FusionOutputs& out, bool wait) {
   // A new robot map, a new estimate or a joint solve changes the joined map; nothing else
   // does.
-  const bool joined = join(now, stamp, out);
+  const bool joined = join(now, stamp, out, wait);
   const uint64_t version = core_.robot_map_version() * 1000003ULL + estimates_published_;
   if (!joined && version == map_version_published_) return;
-  std::optional<OccupancyGrid> g;
-  if (joined_robot_map_) {
-    // The submaps at the joint poses, with every locked sensor where the solve put it (or
-    // where its registration did, for one the solve did not place).
-    std::vector<fusion::PlacedMap> placed;
-    for (const fusion::JointSensor& s : locked_sensors()) {
-      const auto it = joint_poses_.find(s.id);
-      placed.push_back({s.local_map, it != joint_poses_.end() ? it->second : s.estimate, 1.0});
-    }
-    g = fusion::join_maps(*joined_robot_map_, placed, options_.fusion.join);
-    g->header.frame_id =
-        joined_robot_map_->header.frame_id.empty() ? "map" : joined_robot_map_->header.frame_id;
-  } else {
-    g = core_.global_map(now);
-  }
+  std::optional<OccupancyGrid> g = make_global_map(now);
   if (!g) return;
   g->header.stamp = stamp;
   out.global_map = std::move(g);
@@ -349,6 +369,9 @@ void FusionDriver::status(double now, const Time& stamp, FusionOutputs& out) {
                  {"displaced", displaced},
                  {"registrations", core_.registrations()},
                  {"robot_maps", robot_maps_},
+                 // The robot map topic keeps only the newest sample, so a count can fall
+                 // short of the robot's; the newest stamp says whether the last one came.
+                 {"robot_map_stamp_ms", static_cast<uint64_t>(robot_map_stamp_ns_ / 1'000'000)},
                  {"global_maps", global_maps_},
                  {"estimates_published", estimates_published_},
                  {"robot_maps_held_back", core_.robot_maps_held_back()},
@@ -396,7 +419,7 @@ FusionOutputs FusionDriver::finish(double now, const Time& stamp) {
   core_.refine_locked(now);
   log_attempts();
   step(now, stamp, out);
-  global_map(now, stamp, out);
+  global_map(now, stamp, out, /*wait=*/true);  // a solve in the background finishes first
   status(now, stamp, out);
   save(now);
   return out;
@@ -404,11 +427,30 @@ FusionOutputs FusionDriver::finish(double now, const Time& stamp) {
 
 void FusionDriver::save(double now) {
   try {
-    if (!options_.server.state_dir.empty())
-      fusion::save_state(options_.server.state_dir, core_.snapshot());
+    if (!options_.server.state_dir.empty()) {
+      std::vector<fusion::FusionCore::Persisted> state = core_.snapshot();
+      for (fusion::FusionCore::Persisted& p : state) {
+        const auto it = joint_poses_.find(p.id);
+        if (it == joint_poses_.end()) continue;
+        p.joint_pose = it->second;
+        p.joint_edges = joint_edges_.at(p.id);
+      }
+      fusion::save_state(options_.server.state_dir, state);
+    }
     if (!options_.server.output_dir.empty()) {
-      if (auto g = core_.global_map(now)) {
-        fusion::write_global_map_files(options_.server.output_dir, *g, core_.sensors());
+      if (auto g = make_global_map(now)) {  // the one published, joined or not
+        // The sensors drawn where they are published.
+        std::map<std::string, fusion::SensorRecord> drawn;
+        for (const auto& [id, r] : core_.sensors()) {
+          fusion::SensorRecord& d = drawn[id];
+          d.id = id;
+          d.state = r.state;
+          d.has_estimate = r.has_estimate;
+          d.estimate = r.estimate;
+          const auto it = joint_poses_.find(id);
+          if (it != joint_poses_.end()) d.estimate.pose = it->second;
+        }
+        fusion::write_global_map_files(options_.server.output_dir, *g, drawn);
       }
     }
     state_dirty_ = false;

@@ -53,6 +53,9 @@ RecordingRunResult run_recording(
     if (out.pose) writer.write(topics::kRobotPose.name, *out.pose, log_time);
     if (out.trajectory) writer.write(topics::kRobotTrajectory.name, *out.trajectory, log_time);
     if (out.map) writer.write(topics::kRobotMap.name, *out.map, log_time);
+    // The submaps before the graph that names them, as live (map joining reads both).
+    for (const OccupancyGrid& g : out.submaps) writer.write(topics::kRobotSubmap.name, g, log_time);
+    if (out.graph) writer.write(topics::kRobotGraph.name, *out.graph, log_time);
     if (out.status) writer.write(topics::kStatus.name, *out.status, log_time);
   };
   uint64_t scans_seen = 0;

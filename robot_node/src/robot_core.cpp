@@ -223,6 +223,7 @@ RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
     m.header = {stamp, "map"};
     m.map_id = live.robot_id;
     ++maps_published_;
+    last_map_stamp_ns_ = stamp.nanoseconds();
     last_revision_published_ = slam_.revision();
   }
   add_graph_outputs(out, stamp, force);
@@ -245,6 +246,8 @@ RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
                    {"scans_pending", pending_.size()},
                    {"odometry_out_of_order", odometry_.dropped()},
                    {"maps_published", maps_published_},
+                   // A reader that keeps only the newest map can tell it has the last one.
+                   {"map_stamp_ms", static_cast<uint64_t>(last_map_stamp_ns_ / 1'000'000)},
                    {"odometry_resets", odometry_gate_.resets()}};
     rejections_.append_counters(st.counters);
     if (const auto* back = slam_.back_end()) {

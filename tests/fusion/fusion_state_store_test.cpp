@@ -102,6 +102,10 @@ std::vector<Persisted> sensors(int generation) {
     p.fit_score = 0.7 + g / 1e3;
     p.overlap = 0.9 + g / 1e4;
     if (i == 1) p.guess = Pose2D{1.0 + g, 2.0 / g, 0.5};
+    if (i == 0) {
+      p.joint_pose = Pose2D{-1.0 / g, 3.0 + g / 7.0, -0.25};
+      p.joint_edges = 3 + static_cast<std::size_t>(generation);
+    }
     p.map = small_map(p.id, generation * 10 + i);
     out.push_back(p);
   }
@@ -123,6 +127,8 @@ void expect_exact(const Persisted& got, const Persisted& want) {
   EXPECT_EQ(got.overlap, want.overlap) << want.id;
   EXPECT_EQ(got.locked_at, want.locked_at) << want.id;
   EXPECT_EQ(got.guess, want.guess) << want.id;
+  EXPECT_EQ(got.joint_pose, want.joint_pose) << want.id;
+  EXPECT_EQ(got.joint_edges, want.joint_edges) << want.id;
   EXPECT_EQ(got.map, want.map) << want.id;
 }
 

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <stdexcept>
 #include <string>
 
@@ -134,6 +136,61 @@ TEST(MapJoining, ASolveThatThrowsIsNotTriedAgainUntilSomethingChanges) {
   ASSERT_TRUE(joining.due(1.0, {"s"}));
   joining.solve(1.0, {{"s", p.sensor, &p.sensor_map}});
   EXPECT_EQ(joining.solves(), 1U);
+}
+
+TEST(MapJoining, StartedOnItsOwnThreadTheSolveGivesWhatSolveGivesOnCopiesOfItsInputs) {
+  DriftedPair p;
+  MapJoiningOptions o;
+  o.enabled = true;
+  o.min_period = 0.0;
+  const std::vector<uint32_t> nodes = {p.submaps[0].node, p.submaps[1].node, p.submaps[2].node};
+  auto fed = [&](MapJoining& j) {
+    j.on_graph(message_of(p.graph, 1, nodes));
+    for (const JointSubmap& s : p.submaps) j.on_submap(submap_message(s));
+  };
+  const Pose2D estimate = geometry::compose(p.sensor, Pose2D{0.04, -0.03, 0.01});
+  MapJoining now(o, "robot"), later(o, "robot");
+  fed(now);
+  fed(later);
+  const JoinedMaps a = now.solve(0.0, {{"s", estimate, &p.sensor_map}});
+
+  EXPECT_FALSE(later.poll());  // nothing started
+  {
+    // The caller's map goes away at once: the solve works on its own copy.
+    OccupancyGrid caller_map = p.sensor_map;
+    ASSERT_TRUE(later.start(0.0, {{"s", estimate, &caller_map}}));
+    caller_map = OccupancyGrid{};
+  }
+  EXPECT_TRUE(later.running());
+  EXPECT_FALSE(later.start(0.0, {{"s", estimate, &p.sensor_map}})) << "one at a time";
+  EXPECT_THROW(later.solve(0.0, {{"s", estimate, &p.sensor_map}}), std::logic_error);
+  // Arrivals while it runs do not touch it; they are the next solve's.
+  later.on_graph(message_of(p.graph, 2, nodes));
+  const std::optional<JoinedMaps> b = later.poll(/*wait=*/true);
+  ASSERT_TRUE(b);
+  EXPECT_FALSE(later.running());
+  EXPECT_EQ(later.solves(), 1U);
+  EXPECT_EQ(b->revision, 1U);
+  EXPECT_EQ(b->sensor_edges, a.sensor_edges);
+  EXPECT_LT(distance(b->sensors.at("s").pose, a.sensors.at("s").pose), 1e-9);
+  EXPECT_EQ(b->robot_map.data, a.robot_map.data);
+  EXPECT_TRUE(later.due(1.0, {"s"})) << "revision 2 came during the solve";
+}
+
+TEST(MapJoining, AStartedSolveThatThrowsRethrowsAtPoll) {
+  DriftedPair p;
+  MapJoiningOptions o;
+  o.enabled = true;
+  MapJoining joining(o, "robot");
+  EXPECT_FALSE(joining.start(0.0, {{"s", p.sensor, &p.sensor_map}})) << "not ready";
+  joining.on_graph(message_of(p.graph, 1, {p.submaps[0].node}));
+  OccupancyGrid broken = submap_message(p.submaps[0]);
+  broken.data.pop_back();
+  joining.on_submap(broken);
+  ASSERT_TRUE(joining.start(0.0, {{"s", p.sensor, &p.sensor_map}}));
+  EXPECT_THROW(joining.poll(/*wait=*/true), std::invalid_argument);
+  EXPECT_FALSE(joining.running());
+  EXPECT_EQ(joining.solves(), 0U);
 }
 
 TEST(MapJoining, OffItIsNeverDueAndBadOptionsAreNamed) {

@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -103,6 +106,90 @@ TEST(FusionDriverJoining, ALockedSensorIsSolvedIntoTheRobotsGraphAndTheGlobalMap
       EXPECT_EQ(x.pose.pose, d.joint_poses().at("s"));
     }
   }
+}
+
+// Live, the solve runs beside the loop: the tick that starts it returns without its result,
+// which comes with a later global map, the same as a solve inside the tick gives; finish()
+// waits for it.
+TEST(FusionDriverJoining, InTheBackgroundTheSolveLeavesTheTickAndGivesTheSamePoses) {
+  DriftedPair p;
+  FusionServerOptions o;
+  o.joining.enabled = true;
+  o.joining.min_period = 0.0;
+  DriverSetup background = setup();
+  background.join_in_background = true;
+  FusionDriver inside(o, setup(), 0.0), beside(o, background, 0.0);
+  std::vector<uint32_t> nodes;
+  for (const auto& s : p.submaps) nodes.push_back(s.node);
+  double t = 0.0;
+  for (FusionDriver* d : {&inside, &beside}) {
+    t = lock_the_sensor(*d, p);
+    d->on_robot_graph(message_of(p.graph, 1, nodes), t);
+    for (const auto& s : p.submaps) d->on_robot_submap(submap_message(s), t);
+  }
+  t += 1.0;
+  inside.tick(t, Time::from_seconds(t));
+  ASSERT_EQ(inside.joint_poses().count("s"), 1U);
+
+  const FusionOutputs started = beside.tick(t, Time::from_seconds(t));
+  EXPECT_TRUE(beside.joining().running());
+  EXPECT_TRUE(beside.joint_poses().empty());
+  for (const auto& e : started.estimates)
+    EXPECT_EQ(e.reason.find("joint pose"), std::string::npos) << e.reason;
+  const FusionOutputs last = beside.finish(t + 1.0, Time::from_seconds(t + 1.0));
+  EXPECT_FALSE(beside.joining().running());
+  ASSERT_EQ(beside.joint_poses().count("s"), 1U);
+  EXPECT_LT(distance(beside.joint_poses().at("s"), inside.joint_poses().at("s")), 1e-9);
+  bool published = false;
+  for (const auto& e : last.estimates)
+    published |= e.sensor_id == "s" && e.pose.pose == beside.joint_poses().at("s");
+  EXPECT_TRUE(published) << "the joint pose was not published";
+  ASSERT_TRUE(last.status);
+  EXPECT_EQ(counter(*last.status, "joint_solves"), 1U);
+}
+
+// The joint pose is saved beside the state: a restarted server publishes the sensor where
+// it did, not back at its registration, until the next solve; and the saved map files show
+// the sensor there too.
+TEST(FusionDriverJoining, ARestartedServerPublishesTheSensorAtItsJointPose) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("sensornet-joining-state-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  DriftedPair p;
+  FusionServerOptions o;
+  o.joining.enabled = true;
+  o.joining.min_period = 0.0;
+  o.server.state_dir = dir / "state";
+  DriverSetup s = setup();
+  s.resume = true;
+  Pose2D joint;
+  {
+    FusionDriver d(o, s, 0.0);
+    double t = lock_the_sensor(d, p);
+    std::vector<uint32_t> nodes;
+    for (const auto& sub : p.submaps) nodes.push_back(sub.node);
+    d.on_robot_graph(message_of(p.graph, 1, nodes), t);
+    for (const auto& sub : p.submaps) d.on_robot_submap(submap_message(sub), t);
+    d.finish(t + 1.0, Time::from_seconds(t + 1.0));
+    ASSERT_EQ(d.joint_poses().count("s"), 1U);
+    joint = d.joint_poses().at("s");
+    ASSERT_TRUE(d.save_error().empty()) << d.save_error();
+  }
+  FusionDriver again(o, s, 0.0);
+  ASSERT_EQ(again.joint_poses().count("s"), 1U) << "the joint pose was not resumed";
+  EXPECT_EQ(again.joint_poses().at("s"), joint);
+  ASSERT_EQ(again.core().sensors().at("s").state, RegistrationState::kLocked);
+  EXPECT_NE(again.core().sensors().at("s").estimate.pose, joint) << "the registration stays apart";
+  bool published = false;
+  for (const auto& e : again.tick(1.0, Time::from_seconds(1.0)).estimates) {
+    if (e.sensor_id != "s") continue;
+    published = true;
+    EXPECT_EQ(e.pose.pose, joint);
+    EXPECT_NE(e.reason.find("joint pose"), std::string::npos) << e.reason;
+  }
+  EXPECT_TRUE(published) << "the resumed sensor was not published";
+  fs::remove_all(dir);
 }
 
 TEST(FusionDriverJoining, OffTheGraphIsCountedButNeverSolvedAndMissingSubmapsAreCounted) {

@@ -144,6 +144,9 @@ class DemoReplay : public ::testing::Test {
     // than the last is pending (no odometry will come to cover it).
     const uint64_t robot_scans = recorded_count("sensornet/robot/scan");
     uint64_t robot_maps = 0, fusion_maps = 0, robot_seen = 0, dropped = 0, pending = 0;
+    // The robot map topic keeps the newest sample only: a fusion_server busy registering may
+    // skip maps of a fast replay, but must end with the robot's last one (its stamp).
+    uint64_t robot_map_stamp = 0, fusion_map_stamp = 0;
     const auto deadline = std::chrono::steady_clock::now() + 300s;
     auto take_status = [&] {
       status.wait(1s);
@@ -151,11 +154,15 @@ class DemoReplay : public ::testing::Test {
         auto c = counters(s.data);
         if (s.data.role == "robot") {
           robot_maps = std::max(robot_maps, c["maps_published"]);
+          robot_map_stamp = std::max(robot_map_stamp, c["map_stamp_ms"]);
           robot_seen = std::max(robot_seen, c["scans"] + c["scans_dropped"]);
           pending = c["scans_pending"];
           dropped = std::max(dropped, c["scans_dropped"]);
         }
-        if (s.data.role == "fusion") fusion_maps = std::max(fusion_maps, c["robot_maps"]);
+        if (s.data.role == "fusion") {
+          fusion_maps = std::max(fusion_maps, c["robot_maps"]);
+          fusion_map_stamp = std::max(fusion_map_stamp, c["robot_map_stamp_ms"]);
+        }
       }
     };
     while (!(robot_seen + pending == robot_scans && pending <= 1) &&
@@ -166,11 +173,14 @@ class DemoReplay : public ::testing::Test {
     EXPECT_EQ(dropped, 0U) << "robot_node gave up scans";
     robot.terminate();  // publishes its last map on the way out
     EXPECT_EQ(robot.wait(), 0);
-    // fusion_server has taken in robot_node's last map once its robot_maps count says so (the
-    // robot's final status, sent on the way out, has the final count).
+    // fusion_server has taken in robot_node's last map once the newest stamp it took is the
+    // last one the robot sent (the robot's final status, sent on the way out, has it).
     take_status();
-    while (fusion_maps < robot_maps && std::chrono::steady_clock::now() < deadline) take_status();
-    EXPECT_GE(fusion_maps, robot_maps) << "fusion_server never saw robot_node's last map";
+    while ((robot_map_stamp == 0 || fusion_map_stamp < robot_map_stamp) &&
+           std::chrono::steady_clock::now() < deadline)
+      take_status();
+    EXPECT_GT(robot_map_stamp, 0U) << "robot_node's status never named a map";
+    EXPECT_EQ(fusion_map_stamp, robot_map_stamp) << "fusion_server never saw robot_node's last map";
     // The core registers on map growth: give it its triggers before the final step.
     uint64_t locked = 0;
     while (locked < kTruth.size() && std::chrono::steady_clock::now() < deadline) {

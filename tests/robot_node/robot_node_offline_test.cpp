@@ -16,6 +16,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -132,21 +133,40 @@ TEST(RobotNodeOffline, PublishesWhatTheLiveNodeWouldOnTheRecordingClock) {
   std::map<std::string, std::vector<uint64_t>> times;
   std::optional<Trajectory> last_path;
   std::optional<NodeStatus> last_status;
+  std::optional<RobotGraph> last_graph;
+  const std::string graph_topic(topics::kRobotGraph.name), submap_topic(topics::kRobotSubmap.name);
+  std::set<std::string> submap_ids;
   bool stamps_are_log_times = true;
   reader.play({}, [&](const recording::RecordedMessage& m) {
     times[m.channel->topic].push_back(m.log_time_ns);
-    std::visit(
-        [&](const auto& msg) {
-          stamps_are_log_times &=
-              msg.header.stamp.nanoseconds() == static_cast<int64_t>(m.log_time_ns);
-        },
-        m.message);
+    // The graph is stamped with the last scan it holds, as live.
+    if (m.channel->topic != graph_topic) {
+      std::visit(
+          [&](const auto& msg) {
+            stamps_are_log_times &=
+                msg.header.stamp.nanoseconds() == static_cast<int64_t>(m.log_time_ns);
+          },
+          m.message);
+    }
     if (const auto* p = std::get_if<Trajectory>(&m.message)) last_path = *p;
     if (const auto* s = std::get_if<NodeStatus>(&m.message)) last_status = *s;
+    if (const auto* g = std::get_if<RobotGraph>(&m.message)) last_graph = *g;
+    if (m.channel->topic == submap_topic)
+      submap_ids.insert(std::get<OccupancyGrid>(m.message).map_id);
     return true;
   });
   EXPECT_TRUE(stamps_are_log_times);
-  ASSERT_EQ(times.size(), 4U);
+  // With the back end (robot.yaml's default) its graph and each finished submap once, the
+  // last graph naming every one of them, forced out at the end.
+  ASSERT_EQ(times.size(), 6U);
+  ASSERT_TRUE(last_graph.has_value());
+  EXPECT_EQ(times.at(graph_topic).back(), input.end_time_ns());
+  EXPECT_EQ(submap_ids.size(), times.at(submap_topic).size()) << "a submap sent twice";
+  ASSERT_EQ(last_graph->submap_nodes.size(), submap_ids.size());
+  for (const uint32_t n : last_graph->submap_nodes)
+    EXPECT_EQ(submap_ids.count("robot/submap/" + std::to_string(n)), 1U) << n;
+  times.erase(graph_topic);
+  times.erase(submap_topic);
   // The live periods (deploy/config/robot.yaml defaults), in recording time; the last
   // message of each topic is the one forced out at the end.
   const std::map<std::string, double> period = {{std::string(topics::kRobotPose.name), 0.1},

@@ -132,6 +132,10 @@ FusionCore::Persisted read_entry(const fs::path& dir, const YAML::Node& n,
   p.overlap = n["overlap"] ? n["overlap"].as<double>() : 0.0;
   if (n["locked_at"]) p.locked_at = n["locked_at"].as<double>();
   if (n["guess"]) p.guess = read_pose(n["guess"], where + ".guess");
+  if (n["joint_pose"]) {
+    p.joint_pose = read_pose(n["joint_pose"], where + ".joint_pose");
+    p.joint_edges = n["joint_edges"] ? n["joint_edges"].as<std::size_t>() : 0;
+  }
   if (n["map"]) {
     try {
       p.map = mapping::load_map(dir / n["map"].as<std::string>());
@@ -348,6 +352,10 @@ YAML::Node entry_node(const FusionCore::Persisted& p) {
   n["overlap"] = p.overlap;
   if (p.locked_at) n["locked_at"] = *p.locked_at;
   if (p.guess) n["guess"] = pose_node(*p.guess);
+  if (p.joint_pose) {
+    n["joint_pose"] = pose_node(*p.joint_pose);
+    n["joint_edges"] = p.joint_edges;
+  }
   return n;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <stdexcept>
 #include <utility>
 
@@ -80,7 +81,7 @@ bool MapJoining::due(double now, const std::vector<std::string>& locked) const {
   return tries_ == 0 || graphs_ != solved_graphs_ || locked != solved_locked_;
 }
 
-JoinedMaps MapJoining::solve(double now, const std::vector<JointSensor>& sensors) {
+MapJoining::Task MapJoining::task_of(double now, const std::vector<JointSensor>& sensors) {
   if (!ready()) throw std::invalid_argument("MapJoining::solve: no graph with all its submaps");
   // Counted as tried before it runs: a solve that throws is not tried again on every tick,
   // only for a new graph or another set of locks.
@@ -89,23 +90,57 @@ JoinedMaps MapJoining::solve(double now, const std::vector<JointSensor>& sensors
   solved_graphs_ = graphs_;
   solved_locked_.clear();
   for (const JointSensor& s : sensors) solved_locked_.push_back(s.id);
-  std::vector<JointSubmap> submaps;
+  Task t{*graph_, *pose_graph_, {}, sensors, {}};
+  t.submaps.reserve(graph_->submap_nodes.size());
+  for (const uint32_t n : graph_->submap_nodes) t.submaps.push_back({n, submaps_.at(n)});
+  return t;
+}
+
+JoinedMaps MapJoining::run(const Task& task) {
+  const JointResult r = joint_.solve(task.pose_graph, task.submaps, task.sensors);
   std::vector<PlacedMap> placed;
-  submaps.reserve(graph_->submap_nodes.size());
-  for (const uint32_t n : graph_->submap_nodes) submaps.push_back({n, submaps_.at(n)});
-  const JointResult r = joint_.solve(*pose_graph_, submaps, sensors);
-  for (const JointSubmap& s : submaps) {
+  for (const JointSubmap& s : task.submaps) {
     placed.push_back({s.grid.get(), r.node_poses.at(s.node), options_.submap_weight});
   }
   JoinedMaps out;
-  out.revision = graph_->revision;
+  out.revision = task.graph.revision;
   out.sensors = r.sensors;
   out.sensor_edges = r.sensor_edges;
   out.matches_tried = r.matches_tried;
-  out.submaps = submaps.size();
-  out.robot_map = join_submaps(placed, submaps_.at(graph_->submap_nodes.front())->resolution);
+  out.submaps = task.submaps.size();
+  out.robot_map = join_submaps(placed, task.submaps.front().grid->resolution);
   out.robot_map.map_id = robot_id_;
-  out.robot_map.header.frame_id = graph_->header.frame_id;
+  out.robot_map.header.frame_id = task.graph.header.frame_id;
+  return out;
+}
+
+JoinedMaps MapJoining::solve(double now, const std::vector<JointSensor>& sensors) {
+  if (running()) throw std::logic_error("MapJoining::solve: a started solve is running");
+  JoinedMaps out = run(task_of(now, sensors));
+  ++solves_;
+  return out;
+}
+
+bool MapJoining::start(double now, const std::vector<JointSensor>& sensors) {
+  if (running() || !ready()) return false;
+  auto task = std::make_shared<Task>(task_of(now, sensors));
+  // The sensors' maps live in the caller's registrations, which go on changing.
+  task->local_maps.reserve(task->sensors.size());
+  for (JointSensor& s : task->sensors) {
+    if (s.local_map == nullptr) continue;  // JointGraph names it when it runs
+    s.local_map = &task->local_maps.emplace_back(*s.local_map);
+  }
+  task_ = std::async(std::launch::async, [this, task] { return run(*task); });
+  return true;
+}
+
+std::optional<JoinedMaps> MapJoining::poll(bool wait) {
+  if (!task_.valid()) return std::nullopt;
+  if (!wait && task_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
+    return std::nullopt;
+  }
+  std::future<JoinedMaps> done = std::move(task_);
+  JoinedMaps out = done.get();  // rethrows; task_ is already free for the next start
   ++solves_;
   return out;
 }

@@ -37,6 +37,11 @@ struct DriverSetup {
   // The state (server.state_dir) and the map files (server.output_dir) at most every
   // server.save_period_s while running, when something changed; always at finish().
   bool save_periodically = true;
+  // The joint solve (fusion.joining) on a thread of its own, its result taken at a later
+  // global map, so that the loop goes on reading and registering for the seconds it takes
+  // (live); off, it runs inside tick(), where a run over a recording needs it to be the same
+  // every time. finish() waits for one still running either way.
+  bool join_in_background = false;
 };
 
 class FusionDriver {
@@ -84,12 +89,16 @@ class FusionDriver {
   void resume(double now);
   void step(double now, const Time& stamp, FusionOutputs& out);
   void log_attempts() const;
-  void global_map(double now, const Time& stamp, FusionOutputs& out);
+  void global_map(double now, const Time& stamp, FusionOutputs& out, bool wait = false);
+  // The global map as it is published and saved: the joined submaps when a joint solve
+  // gave them, else the robot's map, with the locked sensors' maps.
+  std::optional<OccupancyGrid> make_global_map(double now) const;
   // The locked sensors with an estimate and a map, by id: what the joint solve takes and
   // the joined global map shows.
   std::vector<fusion::JointSensor> locked_sensors() const;
-  // The joint solve when due; true when it gave a new robot map.
-  bool join(double now, const Time& stamp, FusionOutputs& out);
+  // The joint solve when due (started in the background, or run now), or the result of the
+  // one running (`wait`: now, not later); true when it gave a new robot map.
+  bool join(double now, const Time& stamp, FusionOutputs& out, bool wait);
   // A locked sensor's estimate at its joint pose, if it has one (else unchanged).
   void place_jointly(SensorPoseEstimate& e);
   void status(double now, const Time& stamp, FusionOutputs& out);
@@ -121,6 +130,7 @@ class FusionDriver {
   uint64_t robot_graphs_ = 0, robot_submaps_ = 0;
   double started_;
   double next_step_, next_map_, next_status_, next_save_;
+  int64_t robot_map_stamp_ns_ = 0;  // the newest robot map's header stamp
   uint64_t robot_maps_ = 0, global_maps_ = 0, estimates_published_ = 0;
   validation::RejectionLog rejections_;
   uint64_t state_problems_ = 0;

@@ -109,6 +109,7 @@ class RobotCore {
   uint64_t last_revision_trajectory_ = 0;  // ... and of the last path
   uint64_t scans_dropped_ = 0;
   uint64_t maps_published_ = 0;
+  int64_t last_map_stamp_ns_ = 0;  // header stamp of the last map sent
   Time last_scan_stamp_;
   std::size_t submaps_published_ = 0;
   // The graph is due on the scans' clock too, after an optimisation or a submap it has not

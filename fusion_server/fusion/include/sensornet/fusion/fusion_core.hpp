@@ -222,6 +222,11 @@ class FusionCore {
     std::optional<double> locked_at;
     std::optional<Pose2D> guess;
     std::optional<OccupancyGrid> map;
+    // The pose the map joining gave a locked sensor (fusion_server's driver, not the core,
+    // fills and reads it), kept beside its state so that a restart publishes the sensor
+    // where it was published before, until the next joint solve.
+    std::optional<Pose2D> joint_pose;
+    std::size_t joint_edges = 0;
   };
   std::vector<Persisted> snapshot() const;
   // Restores sensors (their maps stand in until the sensor sends a new one).

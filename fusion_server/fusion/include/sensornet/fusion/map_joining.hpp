@@ -10,6 +10,7 @@
 // No DDS. The driver feeds it what arrives and asks for a solve when the global map is due.
 
 #include <cstdint>
+#include <future>
 #include <map>
 #include <memory>
 #include <optional>
@@ -74,6 +75,15 @@ class MapJoining {
   // Throws std::invalid_argument when not ready() or for a submap grid JointGraph refuses;
   // a solve that threw is not due again until the graph or the locks change.
   JoinedMaps solve(double now, const std::vector<JointSensor>& sensors);
+  // solve() on a thread of its own, for a live server whose loop must not stop for the
+  // seconds the matches take: the graph, the submaps and the sensors' local maps are copied
+  // (what arrives meanwhile goes into the next solve). False, and nothing started, while one
+  // runs or when not ready(). Its result comes from poll().
+  bool start(double now, const std::vector<JointSensor>& sensors);
+  bool running() const { return task_.valid(); }
+  // The started solve's result once it is done (with `wait`, blocks until it is); nullopt
+  // while it runs or when none was started. Rethrows what the solve threw.
+  std::optional<JoinedMaps> poll(bool wait = false);
 
   const MapJoiningOptions& options() const { return options_; }
   uint64_t revision() const { return graph_ ? graph_->revision : 0; }
@@ -85,15 +95,28 @@ class MapJoining {
   MapJoiningOptions options_;
   std::string robot_id_;
   std::optional<RobotGraph> graph_;
+  // What one solve works on, apart from what keeps arriving.
+  struct Task {
+    RobotGraph graph;
+    pose_graph::PoseGraph pose_graph;
+    std::vector<JointSubmap> submaps;
+    std::vector<JointSensor> sensors;
+    std::vector<OccupancyGrid> local_maps;  // owned copies, when run on the worker
+  };
+  Task task_of(double now, const std::vector<JointSensor>& sensors);  // the bookkeeping too
+  JoinedMaps run(const Task& task);
+
   std::optional<pose_graph::PoseGraph> pose_graph_;                   // graph_, for the optimiser
   std::map<uint32_t, std::shared_ptr<const OccupancyGrid>> submaps_;  // by node
-  JointGraph joint_;
+  JointGraph joint_;  // its submap cache: only one solve at a time touches it
   double last_solve_ = 0.0;
   std::size_t solved_graphs_ = 0;  // graphs_ at the last solve
   std::vector<std::string> solved_locked_;
   std::size_t solves_ = 0;  // that succeeded
   std::size_t tries_ = 0;
   std::size_t graphs_ = 0;
+  // Last: destroyed first, so a solve still running is waited for before joint_ goes.
+  std::future<JoinedMaps> task_;
 };
 
 }  // namespace sensornet::fusion
