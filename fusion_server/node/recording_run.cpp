@@ -24,19 +24,25 @@ std::string exact(double v) {
 
 }  // namespace
 
-std::string estimates_csv(const fusion::FusionCore& core) {
+std::string estimates_csv(const FusionDriver& driver) {
   std::string csv = "sensor_id,state,x,y,theta,fit_score,overlap,reason\n";
-  for (const auto& [id, r] : core.sensors()) {
+  for (const auto& [id, r] : driver.core().sensors()) {
     csv += id + ',' + std::string(to_string(r.state)) + ',';
+    // As published: at its joint pose where the map joining placed it.
+    const auto joint = driver.joint_poses().find(id);
+    std::string reason = r.reason;
     if (r.has_estimate) {
-      const Pose2D& p = r.estimate.pose;
+      const Pose2D& p = joint != driver.joint_poses().end() ? joint->second : r.estimate.pose;
       csv += exact(p.x) + ',' + exact(p.y) + ',' + exact(p.theta) + ',';
+      if (joint != driver.joint_poses().end())
+        reason +=
+            "; joint pose: " + std::to_string(driver.joint_edges().at(id)) + " submap matches";
     } else {
       csv += ",,,";
     }
     csv += exact(r.fit_score) + ',' + exact(r.overlap) + ",\"";
     // RFC 4180: the reason is quoted (it holds commas), its quotes doubled.
-    for (const char c : r.reason) csv += c == '"' ? std::string("\"\"") : std::string(1, c);
+    for (const char c : reason) csv += c == '"' ? std::string("\"\"") : std::string(1, c);
     csv += "\"\n";
   }
   return csv;
@@ -135,7 +141,7 @@ RecordingRunResult run_recording(const std::vector<std::filesystem::path>& input
   mcap_file.commit();
   // The final save (state, global map files): its error is the run's.
   if (!driver.save_error().empty()) throw std::runtime_error(driver.save_error());
-  io::write_file(out_dir / "estimates.csv", estimates_csv(driver.core()));
+  io::write_file(out_dir / "estimates.csv", estimates_csv(driver));
 
   RecordingRunResult r;
   r.playback = playback;

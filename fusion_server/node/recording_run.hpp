@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "sensornet/fusion_server/fusion_driver.hpp"
 #include "sensornet/fusion_server/fusion_server_options.hpp"
 #include "sensornet/recording/recording_reader.hpp"
 
@@ -49,7 +50,8 @@ RecordingRunResult run_recording(
 
 // estimates.csv: sensor_id,state,x,y,theta,fit_score,overlap, one row per known sensor in id
 // order, numbers as %.17g (exact: bit-identity is checkable from the text); x, y, theta empty
-// for a sensor with no estimate.
-std::string estimates_csv(const fusion::FusionCore& core);
+// for a sensor with no estimate. A sensor the map joining placed is written as published: at
+// its joint pose, the reason ending "joint pose: N submap matches".
+std::string estimates_csv(const FusionDriver& driver);
 
 }  // namespace sensornet::fusion_server

@@ -303,9 +303,9 @@ bool FusionDriver::join(double now, const Time& stamp, FusionOutputs& out, bool 
   }
   spdlog::info(
       "joint solve of graph revision {}: {} submaps, {} of {} locked sensors placed ({} "
-      "sensor edges of {} matches tried)",
+      "sensor edges of {} matches tried; {:.2f} s{})",
       j->revision, j->submaps, joint_poses_.size(), j->sensors.size(), j->sensor_edges,
-      j->matches_tried);
+      j->matches_tried, j->seconds, setup_.join_in_background ? ", in the background" : "");
   for (const auto& [id, pose] : joint_poses_) {
     SensorPoseEstimate e = core_.estimate_of(core_.sensors().at(id), now);
     e.header.stamp = stamp;

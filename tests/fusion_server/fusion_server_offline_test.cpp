@@ -184,6 +184,48 @@ TEST(FusionServerOffline, PublishesWhatTheLiveNodeWouldOnTheRecordingClock) {
   EXPECT_GT(counters["robot_maps"], 50U);
 }
 
+// robot.mcap holds the back end's submaps and graph (robot_node --input records them): with
+// fusion.joining on, the offline run joins too, the same way every time, and its
+// estimates.csv says where each placed sensor is published. min_inliers 20, not the default
+// 60: against the loop's submaps no match of a sensor keeps 60 inliers (at the default
+// nothing is placed here, and every estimate is the registration's); 20 exercises the
+// placement on this world, no recommendation.
+TEST(FusionServerOffline, JoinsTheSensorsIntoTheRecordedGraphTheSameEveryTime) {
+  const fs::path dir = scratch("joining");
+  std::ofstream(dir / "fusion.yaml") << "fusion: {joining: {enabled: true, min_inliers: 20}}\n";
+  for (const char* out : {"a", "b"}) {
+    const auto r = run(
+        fusion_server(kInputs, dir / out) + " --config '" + (dir / "fusion.yaml").string() + "'",
+        dir / (std::string(out) + ".txt"));
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  }
+  EXPECT_EQ(first_difference(dir / "a", dir / "b"), "");
+  const scenario::ScenarioSpec spec = scenario::load_scenario(kRooms);
+  const auto rows = read_estimates(dir / "a" / "estimates.csv");
+  const auto alone = read_estimates(kDir / "fusion_a" / "estimates.csv");
+  std::size_t placed = 0;
+  for (const scenario::SensorSpec& s : spec.sensors) {
+    ASSERT_EQ(rows.count(s.id), 1U) << s.id;
+    const EstimateRow& r = rows.at(s.id);
+    ASSERT_EQ(r.state, "locked") << s.id;
+    const bool joint = r.reason.find("joint pose: ") != std::string::npos;
+    placed += joint;
+    const double error = std::hypot(r.pose.x - s.pose.x, r.pose.y - s.pose.y);
+    const double heading = std::abs(std::remainder(r.pose.theta - s.pose.theta, 2.0 * M_PI));
+    const EstimateRow& a = alone.at(s.id);
+    std::printf("%s: %s %.1f mm, %.3f deg off (registration alone %.1f mm)\n", s.id.c_str(),
+                joint ? "joint" : "registered", 1e3 * error, heading / kDeg,
+                1e3 * std::hypot(a.pose.x - s.pose.x, a.pose.y - s.pose.y));
+    // The bounds of the run without joining (LocksEverySensorAtItsTruePose).
+    EXPECT_LE(error, 0.06) << s.id;
+    EXPECT_LE(heading, 1.0 * kDeg) << s.id;
+    if (!joint) {
+      EXPECT_EQ(r.pose, a.pose) << s.id << ": not placed, yet moved";
+    }
+  }
+  EXPECT_GE(placed, 1U) << "the joint solve placed no sensor";
+}
+
 TEST(FusionServerOffline, MakesNoDdsParticipant) {
   const fs::path dir = scratch("no_network");
   const std::string preload = "LD_PRELOAD='" + std::string(SENSORNET_NO_NETWORK) + "' ";

@@ -97,6 +97,7 @@ MapJoining::Task MapJoining::task_of(double now, const std::vector<JointSensor>&
 }
 
 JoinedMaps MapJoining::run(const Task& task) {
+  const auto t0 = std::chrono::steady_clock::now();
   const JointResult r = joint_.solve(task.pose_graph, task.submaps, task.sensors);
   std::vector<PlacedMap> placed;
   for (const JointSubmap& s : task.submaps) {
@@ -111,6 +112,7 @@ JoinedMaps MapJoining::run(const Task& task) {
   out.robot_map = join_submaps(placed, task.submaps.front().grid->resolution);
   out.robot_map.map_id = robot_id_;
   out.robot_map.header.frame_id = task.graph.header.frame_id;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
 

@@ -77,6 +77,8 @@ class FusionDriver {
   const fusion::MapJoining& joining() const { return joining_; }
   // The sensors placed by the last joint solve (their estimates carry these poses).
   const std::map<std::string, Pose2D>& joint_poses() const { return joint_poses_; }
+  // How many submaps each of those was matched against.
+  const std::map<std::string, std::size_t>& joint_edges() const { return joint_edges_; }
   uint64_t rejected_inputs() const { return rejections_.total(); }
   const validation::RejectionLog& rejections() const { return rejections_; }
   // What resuming could not restore (a damaged entry or file each).

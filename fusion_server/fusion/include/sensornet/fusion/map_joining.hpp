@@ -49,6 +49,7 @@ struct JoinedMaps {
   std::size_t sensor_edges = 0;
   std::size_t matches_tried = 0;  // sensor-submap pairs whose overlap asked for an ICP
   std::size_t submaps = 0;
+  double seconds = 0.0;  // wall clock of the solve, reports only
 };
 
 class MapJoining {
