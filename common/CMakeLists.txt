@@ -18,6 +18,7 @@ add_subdirectory(robot_sim)
 if(NOT SENSORNET_SENSOR_ONLY)  # sensor_node links neither (no zstd, lz4 on a Pi's link line)
   add_subdirectory(mcap)
   add_subdirectory(recording)
+  add_subdirectory(viz)  # the ROS 2 / Foxglove visualisation channels (docs/foxglove.md)
   add_subdirectory(pose_graph)  # Ceres; the Pi build does not need it
   # Registration (no DDS): global search, then ICP refinement; PCL's as an optional backend
   # (PCL is looked for only here, so the Pi build never looks for it).

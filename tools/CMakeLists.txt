@@ -15,6 +15,7 @@ add_subdirectory(eval)
 add_subdirectory(scenario)
 add_subdirectory(record)
 add_subdirectory(info)
+add_subdirectory(viz)
 
 find_package(ZLIB REQUIRED)
 add_executable(sensornet-world world/world_main.cpp world/corrected_log.cpp)

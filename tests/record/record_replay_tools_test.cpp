@@ -6,6 +6,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <map>
+#include <string>
 
 #include "sensornet/mcap/reader.hpp"
 #include "sensornet/messages/cdr.hpp"
@@ -16,6 +18,7 @@
 #include "sensornet/recording/recording_writer.hpp"
 #include "sensornet/testing/fixtures.hpp"
 #include "sensornet/testing/test_domain.hpp"
+#include "sensornet/viz/ros_messages.hpp"
 
 namespace sensornet {
 namespace {
@@ -239,6 +242,77 @@ TEST_P(RecordReplay, RecordsWireBytesAndReplaysThemWithTheirQos) {
     EXPECT_EQ(grids.front(), map1);
     EXPECT_EQ(grids.back(), map2);
   }
+  fs::remove_all(dir);
+}
+
+// --viz (docs/foxglove.md): next to each raw sample, at its log time, the ROS 2 messages made
+// from it, in ros2msg schemas; a reader of sensornet recordings passes them by.
+TEST_P(RecordReplay, WithVizTheVisualisationChannelsSitBesideTheRawOnes) {
+  const testing::DomainLease domain;
+  const auto dir = temp_dir(std::string("viz-") + std::string(dds::to_string(GetParam())));
+  auto map = testing::make_fixture<OccupancyGrid>("s1", {.grid_width = 40, .grid_height = 30});
+  map.header.frame_id = "s1";
+  SensorPoseEstimate locked;
+  locked.header = {Time::from_seconds(50.0), "map"};
+  locked.sensor_id = "s1";
+  locked.state = RegistrationState::kLocked;
+  locked.pose.pose = {2.0, -1.0, 0.4};
+  {
+    dds::Participant pub(on(GetParam(), domain.id()));
+    dds::Participant rec(on(dds::other(GetParam()), domain.id()));
+    record::RecorderOptions ro;
+    ro.output = dir / "viz.mcap";
+    ro.topics = {"sensornet/sensor/local_map", "sensornet/fusion/sensor_pose"};
+    ro.viz = true;
+    record::Recorder recorder(rec, ro);
+    auto maps = pub.create_writer(topics::kSensorMap);
+    auto poses = pub.create_writer(topics::kSensorPose);
+    ASSERT_TRUE(maps.wait_for_matched(1, 20s));
+    ASSERT_TRUE(poses.wait_for_matched(1, 20s));
+    const auto until = std::chrono::steady_clock::now() + 20s;
+    while (recorder.matched_writers() < 2 && std::chrono::steady_clock::now() < until)
+      recorder.spin_once(20ms);
+    ASSERT_EQ(recorder.matched_writers(), 2);
+    maps.write(map);
+    poses.write(locked);
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    while (recorder.messages() < 2 && std::chrono::steady_clock::now() < deadline)
+      recorder.spin_once(50ms);
+    ASSERT_EQ(recorder.messages(), 2U);
+    EXPECT_EQ(recorder.viz_messages(), 4U);  // local map; scene, pose, tf
+    recorder.close();
+  }
+  mcap::Reader file(dir / "viz.mcap");
+  std::map<std::string, std::string> schema_of;
+  for (const auto& [id, ch] : file.channels()) {
+    const auto& schema = file.schemas().at(ch.schema_id);
+    schema_of[ch.topic] = schema.name;
+    EXPECT_EQ(ch.message_encoding, "cdr") << ch.topic;
+    EXPECT_EQ(schema.encoding, ch.topic[0] == '/' ? "ros2msg" : "omgidl") << ch.topic;
+  }
+  EXPECT_EQ(schema_of, (std::map<std::string, std::string>{
+                           {"sensornet/sensor/local_map", "sensornet::msg::OccupancyGrid"},
+                           {"sensornet/fusion/sensor_pose", "sensornet::msg::SensorPoseEstimate"},
+                           {"/sensors/s1/local_map", "nav_msgs/msg/OccupancyGrid"},
+                           {"/sensors/s1/pose", "geometry_msgs/msg/PoseWithCovarianceStamped"},
+                           {"/sensors/scene", "foxglove_msgs/msg/SceneUpdate"},
+                           {"/tf", "tf2_msgs/msg/TFMessage"}}));
+  const auto raw = file.read_messages({.topics = {"sensornet/sensor/local_map"}});
+  const auto drawn = file.read_messages({.topics = {"/sensors/s1/local_map"}});
+  ASSERT_EQ(raw.size(), 1U);
+  ASSERT_EQ(drawn.size(), 1U);
+  EXPECT_EQ(drawn[0].log_time, raw[0].log_time);
+  EXPECT_EQ(drawn[0].data, viz::occupancy_grid(cdr::decode<OccupancyGrid>(raw[0].data)));
+  // sensornet's own readers see the raw channels alone.
+  recording::RecordingReader reader({dir / "viz.mcap"});
+  EXPECT_EQ(reader.channels().size(), 2U);
+  uint64_t played = 0;
+  const auto stats = reader.play({}, [&](const recording::RecordedMessage&) {
+    ++played;
+    return true;
+  });
+  EXPECT_EQ(played, 2U);
+  EXPECT_EQ(stats.unknown_channels, 4U);
   fs::remove_all(dir);
 }
 

@@ -16,6 +16,7 @@
 #include "sensornet/app/logging.hpp"
 #include "sensornet/app/shutdown.hpp"
 #include "sensornet/record/recorder.hpp"
+#include "sensornet/recording/recording_format.hpp"
 #include "sensornet/version.hpp"
 
 int main(int argc, char** argv) {
@@ -52,6 +53,9 @@ int main(int argc, char** argv) {
   cli.add_option("--progress", progress_s, "s between progress lines on stderr")
       ->check(CLI::PositiveNumber);
   cli.add_flag("--quiet", quiet, "no progress lines");
+  cli.add_flag("--viz", o.viz,
+               "also the ROS 2 / Foxglove visualisation channels: maps, scans, /tf, the robot's "
+               "path, sensor poses and a scene (docs/foxglove.md)");
   cli.add_flag("--list-topics", list, "print the topics the selection records, and exit");
   cli.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   dds.add_to(cli);
@@ -93,9 +97,16 @@ int main(int argc, char** argv) {
     recorder.close();
     for (const auto& [topic, n] : recorder.counts()) spdlog::info("  {:<32} {:>8}", topic, n);
     for (const auto& f : recorder.files()) std::printf("recording: %s\n", f.string().c_str());
+    std::size_t raw_topics = 0;
+    for (const auto& [topic, n] : recorder.counts())
+      raw_topics += recording::find_system_topic(topic) != nullptr;
     std::printf("recorded %llu messages on %zu topics (%llu dropped)\n",
-                static_cast<unsigned long long>(recorder.messages()), recorder.counts().size(),
+                static_cast<unsigned long long>(recorder.messages()), raw_topics,
                 static_cast<unsigned long long>(recorder.dropped()));
+    if (o.viz)
+      std::printf("and %llu visualisation messages on %zu channels (docs/foxglove.md)\n",
+                  static_cast<unsigned long long>(recorder.viz_messages()),
+                  recorder.counts().size() - raw_topics);
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

@@ -42,4 +42,33 @@ void RecordingWriter::write_payload(std::string_view topic, dds::TypeId type,
   ++messages_;
 }
 
+void RecordingWriter::write_foreign(std::string_view topic, const ForeignSchema& schema,
+                                    std::string_view message_encoding,
+                                    std::span<const uint8_t> payload, uint64_t log_time_ns,
+                                    uint64_t publish_time_ns) {
+  if (find_system_topic(topic) != nullptr)
+    throw std::invalid_argument("'" + std::string(topic) + "' is a sensornet topic");
+  auto ch = foreign_channels_.find(topic);
+  if (ch == foreign_channels_.end()) {
+    auto sc = foreign_schemas_.find(schema.name);
+    if (sc == foreign_schemas_.end()) {
+      sc = foreign_schemas_
+               .emplace(std::string(schema.name),
+                        writer_.add_schema(std::string(schema.name), std::string(schema.encoding),
+                                           std::string(schema.text)))
+               .first;
+    }
+    const uint16_t id =
+        writer_.add_channel(sc->second, std::string(topic), std::string(message_encoding));
+    ch = foreign_channels_.emplace(std::string(topic), ForeignChannel{id, std::string(schema.name)})
+             .first;
+  } else if (ch->second.schema != schema.name) {
+    throw std::invalid_argument("topic '" + std::string(topic) + "' was recorded as " +
+                                ch->second.schema + ", not " + std::string(schema.name));
+  }
+  writer_.write(ch->second.id, ch->second.sequence++, log_time_ns, publish_time_ns, payload);
+  ++counts_[ch->first];
+  ++messages_;
+}
+
 }  // namespace sensornet::recording

@@ -30,6 +30,17 @@ class RecordingWriter {
   void write_payload(std::string_view topic, dds::TypeId type, dds::QosProfile profile,
                      std::span<const uint8_t> payload, uint64_t log_time_ns,
                      uint64_t publish_time_ns);
+  // A message of a type sensornet does not define, on a channel of its own (e.g. the ROS 2
+  // visualisation channels of docs/foxglove.md): its schema (by name and encoding, added on
+  // first use) and the channel's message encoding as given. A topic keeps its schema.
+  struct ForeignSchema {
+    std::string_view name;
+    std::string_view encoding;  // e.g. "ros2msg"
+    std::string_view text;
+  };
+  void write_foreign(std::string_view topic, const ForeignSchema& schema,
+                     std::string_view message_encoding, std::span<const uint8_t> payload,
+                     uint64_t log_time_ns, uint64_t publish_time_ns);
   // A message of a system topic (topics.hpp), encoded here; publish time = its header stamp.
   template <class T>
   void write(std::string_view topic, const T& message, uint64_t log_time_ns) {
@@ -55,6 +66,13 @@ class RecordingWriter {
     uint32_t sequence = 0;
   };
   std::map<std::string, ChannelRef, std::less<>> channels_;
+  std::map<std::string, uint16_t, std::less<>> foreign_schemas_;  // by name
+  struct ForeignChannel {
+    uint16_t id;
+    std::string schema;
+    uint32_t sequence = 0;
+  };
+  std::map<std::string, ForeignChannel, std::less<>> foreign_channels_;
   std::map<std::string, uint64_t> counts_;
   uint64_t messages_ = 0;
 };

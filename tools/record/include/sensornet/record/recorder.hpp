@@ -8,12 +8,14 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "sensornet/dds/participant.hpp"
 #include "sensornet/recording/recording_format.hpp"
 #include "sensornet/recording/recording_writer.hpp"
+#include "sensornet/viz/viz_converter.hpp"
 
 namespace sensornet::record {
 
@@ -25,6 +27,9 @@ struct RecorderOptions {
   mcap::SplitOptions split;
   std::size_t queue_capacity = 8192;  // samples held per topic between spins
   double flush_period_s = 2.0;        // a killed recorder loses at most this much
+  // Also the ROS 2 / Foxglove visualisation channels (docs/foxglove.md), each message at its
+  // raw message's log time.
+  bool viz = false;
 };
 
 // The system topics `topics` and `exclude` select; throws std::invalid_argument naming a
@@ -42,7 +47,8 @@ class Recorder {
   void close();
 
   const std::vector<recording::TopicEntry>& topics() const { return topics_; }
-  uint64_t messages() const { return writer_.messages(); }
+  uint64_t messages() const { return writer_.messages() - viz_messages_; }  // raw ones
+  uint64_t viz_messages() const { return viz_messages_; }
   const std::map<std::string, uint64_t>& counts() const { return writer_.counts(); }
   uint64_t dropped() const;  // samples the queues lost because writing fell behind
   int32_t matched_writers() const;
@@ -59,6 +65,8 @@ class Recorder {
   RecorderOptions options_;
   std::vector<recording::TopicEntry> topics_;
   recording::RecordingWriter writer_;
+  std::optional<viz::VizConverter> viz_;
+  uint64_t viz_messages_ = 0;
   std::vector<std::unique_ptr<Subscription>> subscriptions_;
   std::chrono::steady_clock::time_point next_flush_;
   uint64_t dropped_at_close_ = 0;
