@@ -203,7 +203,9 @@ RobotOutputs RobotCore::due(double now, const Time& stamp, bool force) {
   if (s.scans > 0 && (force || now >= next_pose_)) {
     next_pose_ = now + 1.0 / live.pose_rate_hz;
     RobotPose& p = out.pose.emplace();
-    p.header = {stamp, "map"};
+    // The pose at the last scan, stamped with that scan's time (the robot's clock, as its
+    // odometry): a transform lookup pairs it with that scan and the odometry of its time.
+    p.header = {last_scan_stamp_, "map"};
     p.robot_id = live.robot_id;
     p.pose.pose = slam_.pose();
   }

@@ -139,8 +139,8 @@ TEST(RobotNodeOffline, PublishesWhatTheLiveNodeWouldOnTheRecordingClock) {
   bool stamps_are_log_times = true;
   reader.play({}, [&](const recording::RecordedMessage& m) {
     times[m.channel->topic].push_back(m.log_time_ns);
-    // The graph is stamped with the last scan it holds, as live.
-    if (m.channel->topic != graph_topic) {
+    // The graph and the pose are stamped with their last scan's time, as live.
+    if (m.channel->topic != graph_topic && m.channel->topic != topics::kRobotPose.name) {
       std::visit(
           [&](const auto& msg) {
             stamps_are_log_times &=

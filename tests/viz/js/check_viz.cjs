@@ -76,6 +76,9 @@ const REQUIRED = [
 const ANGLE_TOL = 1e-9;
 const ANGLE_MAX_TOL = 1e-6;
 const COMPOSE_TOL = 1e-9;
+// Odometry messages the converter keeps to pair a robot pose with (viz_converter.cpp).
+const ODOM_HELD = 256;
+const stampNs = (t) => BigInt(t.sec) * 1000000000n + BigInt(t.nanosec);
 
 // ---------------------------------------------------------------------------------------
 // Problems: each names channel, message index, log time and field; at most PER_KEY per
@@ -331,7 +334,7 @@ async function main() {
   const latestLocked = new Map(); // sensor id -> estimate entry
   let latestOdom = null;
   let latestRobotPose = null;
-  const recentOdoms = []; // the last few, for a diagnosis of map -> odom
+  const recentOdoms = []; // the last ODOM_HELD, as the converter holds them
   const sensorIds = new Set();
   const robotScanFrames = new Set();
   const sensorScanFrames = new Map(); // sensor id -> Set(frame)
@@ -378,13 +381,19 @@ async function main() {
         entry.want.add("/tf odom -> base_link");
         latestOdom = entry;
         recentOdoms.push(entry);
-        if (recentOdoms.length > 400) recentOdoms.shift();
+        if (recentOdoms.length > ODOM_HELD) recentOdoms.shift();
         break;
-      case RAW.robotPose:
-        entry.odomBefore = latestOdom;
-        if (latestOdom) entry.want.add("/tf map -> odom");
+      case RAW.robotPose: {
+        // The odometry of the pose's time (docs/foxglove.md): the newest of those held whose
+        // stamp is not after the pose's, else the oldest held.
+        const t = stampNs(msg.header.stamp);
+        let at = recentOdoms.length ? recentOdoms[0] : null;
+        for (const od of recentOdoms) if (stampNs(od.msg.header.stamp) <= t) at = od;
+        entry.odomBefore = at;
+        if (at) entry.want.add("/tf map -> odom");
         latestRobotPose = entry;
         break;
+      }
       default: break;
     }
     if (entry.want.size) wanted.push(entry);
