@@ -302,6 +302,46 @@ TEST_F(DemoReplay, TheLiveDemoLocksEverySensorAndRecordsEveryTopic) {
   }
 }
 
+// Issue 14: the demo's recording opens in Foxglove. Its viz.mcap holds exactly the
+// visualisation messages sensornet-viz makes of recording.mcap; those, beside the raw ones,
+// decode with the npm packages Foxglove itself uses and hold what was published
+// (tests/viz/js/check_viz.cjs).
+TEST_F(DemoReplay, TheRecordingOpensInFoxgloveWithEverythingDrawn) {
+  ASSERT_EQ(demo_status_, 0) << *demo_output_;
+  const fs::path live = *dir_ / "live";
+  EXPECT_NE(demo_output_->find("Foxglove / Lichtblick: open " + (live / "viz.mcap").string()),
+            std::string::npos)
+      << *demo_output_;
+  testing::ChildProcess convert({SENSORNET_VIZ, (live / "recording.mcap").string(), "-o",
+                                 (live / "both.mcap").string(), "--quiet"});
+  const std::string convert_output = convert.read_all();
+  ASSERT_EQ(convert.wait(), 0) << convert_output;
+  auto viz_messages = [](const fs::path& file) {
+    mcap::Reader r(file);
+    std::map<std::string, std::vector<std::vector<uint8_t>>> out;
+    for (const auto& m : r.read_messages()) {
+      const auto& ch = r.channels().at(m.channel_id);
+      if (r.schemas().at(ch.schema_id).encoding == "ros2msg") out[ch.topic].push_back(m.data);
+    }
+    return out;
+  };
+  const auto demo_viz = viz_messages(live / "viz.mcap");
+  EXPECT_EQ(demo_viz, viz_messages(live / "both.mcap"));
+  for (const char* t :
+       {"/map", "/robot/map", "/robot/scan", "/robot/path", "/tf", "/tf_static", "/sensors/scene",
+        "/sensors/s-corridor/pose", "/sensors/s-corridor/scan", "/sensors/s-corridor/local_map"}) {
+    EXPECT_TRUE(demo_viz.count(t)) << t;
+  }
+  testing::ChildProcess check({"/usr/bin/env", "node", SENSORNET_CHECK_VIZ_JS, SENSORNET_NPM_DIR,
+                               (live / "both.mcap").string()},
+                              {.stderr_to_stdout = true});
+  const std::string out = check.read_all();
+  const int rc = check.wait();
+  if (rc == 77 || rc == 127) GTEST_SKIP() << "node or the npm packages are missing: " << out;
+  EXPECT_EQ(rc, 0) << out;
+  fs::remove(live / "both.mcap");
+}
+
 TEST_F(DemoReplay, ReplaysAtTenTimesAsFastAsPossibleAndOnceGiveTheLiveEstimates) {
   ASSERT_EQ(demo_status_, 0) << *demo_output_;
   const auto fast = replay("replay-10x", {"--speed", "10"});
