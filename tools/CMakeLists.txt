@@ -16,6 +16,7 @@ add_subdirectory(scenario)
 add_subdirectory(record)
 add_subdirectory(info)
 add_subdirectory(viz)
+add_subdirectory(bridge)
 
 find_package(ZLIB REQUIRED)
 add_executable(sensornet-world world/world_main.cpp world/corrected_log.cpp)

@@ -1,0 +1,70 @@
+#pragma once
+// A server of the Foxglove WebSocket protocol (foxglove.websocket.v1, the protocol Foxglove
+// and Lichtblick open live connections with): serverInfo and advertise on connect,
+// subscribe/unsubscribe, one binary MessageData frame per message (0x01, subscription id,
+// receive time, payload). Latched channels keep their newest message per key (as a DDS
+// topic keeps one per instance) and give them to a new subscriber at once. Each client has
+// a bounded queue: a client that reads too slowly loses message frames (counted), never
+// the others' time. A client that sends what the protocol does not know is closed. No DDS:
+// the bridge (bridge.hpp) feeds it. Boost.Beast over Asio, on a thread of its own.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sensornet::bridge {
+
+struct ServerOptions {
+  std::string address = "127.0.0.1";
+  uint16_t port = 8765;  // 0: any free port (port() says which)
+  std::string name = "sensornet-bridge";
+  // Bytes of message frames a client may have waiting; past them, new ones are dropped for
+  // it. A global map is ~1 MB: this holds a few seconds of everything at the demo's rates.
+  std::size_t client_queue_bytes = 64u << 20;
+  void validate() const;  // throws std::invalid_argument naming the field
+};
+
+struct ChannelInfo {
+  std::string topic;
+  std::string encoding;         // the messages': "cdr"
+  std::string schema_name;      // e.g. "nav_msgs/msg/OccupancyGrid"
+  std::string schema;           // its text
+  std::string schema_encoding;  // "ros2msg", "omgidl"
+  bool latched = false;
+};
+
+struct ServerStats {
+  uint64_t clients_accepted = 0;
+  uint64_t clients_connected = 0;
+  uint64_t clients_refused = 0;     // handshakes without the protocol, or broken
+  uint64_t clients_closed_bad = 0;  // closed for sending what the protocol does not know
+  uint64_t frames_sent = 0;
+  uint64_t frames_dropped = 0;  // queued past a client's client_queue_bytes
+  uint64_t channels = 0;
+};
+
+class FoxgloveServer {
+ public:
+  // Listens at once; throws std::runtime_error naming the address when it cannot.
+  explicit FoxgloveServer(ServerOptions options);
+  ~FoxgloveServer();  // closes every connection
+  FoxgloveServer(const FoxgloveServer&) = delete;
+  FoxgloveServer& operator=(const FoxgloveServer&) = delete;
+
+  uint16_t port() const;
+
+  // Thread-safe. A new channel, advertised to every client now connected and every later one.
+  uint32_t add_channel(const ChannelInfo& channel);
+  // Thread-safe. `key`: a latched channel keeps one message per key.
+  void publish(uint32_t channel, uint64_t time_ns,
+               std::shared_ptr<const std::vector<uint8_t>> payload, const std::string& key = "");
+  ServerStats stats() const;
+
+  struct Impl;
+
+ private:
+  std::shared_ptr<Impl> impl_;
+};
+
+}  // namespace sensornet::bridge
