@@ -12,6 +12,7 @@
 #   deploy/demo.sh BUILD_DIR        (make demo)
 # Knobs (environment): SENSORNET_DOMAIN, SENSORNET_DEMO_SPEED (6), SENSORNET_DEMO_PATH_M (250
 # m of the log's path), SENSORNET_DEMO_SENSORS (8: the first N of deploy/lib/topology.sh's list),
+# SENSORNET_BRIDGE_PORT (8765: the live view's WebSocket port; 0: any free one),
 # SENSORNET_DEMO_OUT (out/demo-DATE), SENSORNET_DEMO_BACKEND (off), SENSORNET_DEMO_JOINING (off;
 # on: fusion_server joins the sensors into the back end's submap graph, and the back end is on).
 set -euo pipefail
@@ -48,6 +49,12 @@ echo "demo: domain $DOMAIN, outputs in $OUT"
 "$BUILD/tools/record/sensornet-record" -o "$OUT/recording.mcap" --dds cyclonedds --domain "$DOMAIN" \
   --loopback --quiet > "$OUT/logs/record.log" 2>&1 &
 RECORD=$!; PIDS+=("$RECORD")
+# The live view: Foxglove / Lichtblick connect to the bridge (docs/foxglove.md). A port in use
+# (another demo) costs the live view only: the demo goes on without it.
+BRIDGE_PORT=${SENSORNET_BRIDGE_PORT:-8765}
+"$BUILD/tools/bridge/sensornet-bridge" --dds fastdds --domain "$DOMAIN" --loopback \
+  --port "$BRIDGE_PORT" > "$OUT/logs/bridge.out" 2> "$OUT/logs/bridge.log" &
+BRIDGE=$!; PIDS+=("$BRIDGE")
 "$BUILD/fusion_server/fusion_server" --config "$OUT/fusion.yaml" > "$OUT/logs/fusion_server.log" 2>&1 &
 FUSION=$!; PIDS+=("$FUSION")
 "$BUILD/robot_node/robot_node" --config "$OUT/robot.yaml" > "$OUT/logs/robot_node.log" 2>&1 &
@@ -57,7 +64,9 @@ while read -r id x y t vendor seed; do
   "$BUILD/sensor_node/sensor_node" --config "$OUT/$id.yaml" > "$OUT/logs/$id.log" 2>&1 &
   SENSOR_PIDS+=($!); PIDS+=($!)
 done <<< "$SENSORS"
-echo "demo: sensornet-record, fusion_server (fastdds), robot_node (cyclonedds), $NSENSORS sensor_nodes (fastdds and cyclonedds) started"
+echo "demo: sensornet-record, sensornet-bridge, fusion_server (fastdds), robot_node (cyclonedds), $NSENSORS sensor_nodes (fastdds and cyclonedds) started"
+bridge_url() { sed -n 's/^bridge: \(ws:[^ ]*\)$/\1/p' "$OUT/logs/bridge.out" 2>/dev/null | head -n 1; }
+BRIDGE_SHOWN=0
 "$BUILD/tools/sim_robot/sensornet-sim-robot" --config "$OUT/sim-robot.yaml" > "$OUT/logs/sim-robot.log" 2>&1 &
 SIM=$!; PIDS+=("$SIM")
 START=$(date +%s)
@@ -69,6 +78,15 @@ locked() {
 while kill -0 "$SIM" 2>/dev/null; do
   sleep 5
   printf 'demo: %3d s, sensors locked: %s/%s\n' "$(( $(date +%s) - START ))" "$(locked)" "$NSENSORS"
+  if [ $BRIDGE_SHOWN -eq 0 ]; then
+    if [ -n "$(bridge_url)" ]; then
+      echo "demo: live in Foxglove / Lichtblick: Open connection -> Foxglove WebSocket -> $(bridge_url) (layout: deploy/foxglove/sensornet.json)"
+      BRIDGE_SHOWN=1
+    elif ! kill -0 "$BRIDGE" 2>/dev/null; then
+      echo "demo: sensornet-bridge did not start (logs/bridge.log): no live view" >&2
+      BRIDGE_SHOWN=1
+    fi
+  fi
 done
 wait "$SIM" || { echo "demo: the simulated robot failed (logs/sim-robot.log)" >&2; exit 1; }
 # The robot is done; the last maps reach fusion_server within a few seconds.
@@ -79,6 +97,8 @@ done
 status=0
 for p in "${SENSOR_PIDS[@]}" "$ROBOT" "$FUSION"; do kill -TERM "$p" 2>/dev/null || true; done
 for p in "${SENSOR_PIDS[@]}" "$ROBOT" "$FUSION"; do wait "$p" || status=1; done
+# The bridge: a clean stop when it ran; one that could not listen was reported above.
+if kill -TERM "$BRIDGE" 2>/dev/null; then wait "$BRIDGE" || status=1; else wait "$BRIDGE" || true; fi
 # The recorder last: it holds the final estimates and maps the others published on the way out.
 kill -TERM "$RECORD" 2>/dev/null || true
 wait "$RECORD" || status=1

@@ -18,6 +18,8 @@ PACKAGES=(
   libpcl-dev
   # map files (tools only; sensor_node does not link it)
   libopencv-dev
+  # the Foxglove bridge (tools/bridge: Boost.Beast and Asio, headers only)
+  libboost-dev
   # tests and benchmarks (clang-format: the format check, ctest repo.format)
   libgtest-dev libgmock-dev libbenchmark-dev clang-format
   # network tests

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <sstream>
@@ -143,6 +145,69 @@ TEST_P(BridgeLive, ALateClientGetsEveryChannelTheLatchedMessagesAndGarbageIsClos
   EXPECT_EQ(bridge.wait(), 0) << rest;
   EXPECT_NE(rest.find("1 closed for bad requests"), std::string::npos) << rest;
   EXPECT_NE(rest.find("3 clients"), std::string::npos) << rest;
+}
+
+// A client that stops reading: the kernel's buffers fill, then its queue in the bridge (1 MiB
+// here), then the bridge drops frames for it alone and counts them; a client connecting after
+// gets the newest map, and the bridge stops cleanly with the stalled one still connected.
+// One vendor pair: the publisher waits for each map's acknowledgement (so that the bridge gets
+// every one), and Fast DDS acknowledges a fragmented sample at its next heartbeat, seconds
+// apart (issue 15); Cyclone DDS at once.
+TEST(BridgeSlowClient, AClientThatStopsReadingLosesFramesAloneAndTheyAreCounted) {
+  const testing::DomainLease domain;
+  const dds::Vendor system = dds::Vendor::kCycloneDds;
+  testing::ChildProcess bridge({SENSORNET_BRIDGE, "--dds",
+                                std::string(dds::to_string(dds::other(system))), "--domain",
+                                std::to_string(domain.id()), "--loopback", "--port", "0", "--stats",
+                                "0", "--client-queue", "1", "--log-level", "warn"});
+  const std::string first = bridge.read_line();
+  ASSERT_EQ(first.rfind("bridge: ws://127.0.0.1:", 0), 0U) << first;
+  const std::string url = first.substr(8);
+  auto map =
+      testing::make_fixture<OccupancyGrid>("fusion", {.grid_width = 500, .grid_height = 500});
+  map.header.frame_id = "map";
+  // Well past what loopback TCP buffers hold (a few MB each way) and the 1 MiB queue: 40 MB.
+  constexpr int kMaps = 160;
+  {
+    dds::Participant pub(testing::loopback_options(system, domain.id()));
+    auto maps = pub.create_writer(topics::kGlobalMap);
+    ASSERT_TRUE(maps.wait_for_matched(1, 30s));
+    maps.write(map);  // the channel exists once the bridge has had one
+    ASSERT_TRUE(maps.wait_for_acks(30s));
+    testing::ChildProcess stalled(
+        {"/usr/bin/env", "node", SENSORNET_WS_CHECK_JS, "--stall", SENSORNET_NPM_DIR, url, "/map"},
+        {.stderr_to_stdout = true});
+    std::string said;
+    if (!stalled.read_until("\"stalled\"", said)) {
+      const int rc = stalled.wait();
+      if (rc == 77 || rc == 127) GTEST_SKIP() << "node or npm packages missing";
+      FAIL() << said;
+    }
+    for (int i = 1; i <= kMaps; ++i) {
+      map.data[0] = static_cast<int8_t>(i % 100);
+      map.header.stamp = Time::from_seconds(100.0 + i);
+      maps.write(map);
+      ASSERT_TRUE(maps.wait_for_acks(30s)) << i;
+    }
+    ClientRun late = client({SENSORNET_NPM_DIR, url, "/map"});
+    ASSERT_EQ(late.exit_code, 0) << late.output;
+    EXPECT_EQ(late.messages["/map"]["message"]["data"]["sum"].get<double>(), sum_of(map.data));
+    bridge.terminate();
+    const std::string rest = bridge.read_all();
+    EXPECT_EQ(bridge.wait(), 0) << rest;
+    const auto at = rest.find(" frames sent, ");
+    ASSERT_NE(at, std::string::npos) << rest;
+    const uint64_t dropped = std::stoull(rest.substr(at + 14));
+    std::printf("%s\n", rest.c_str());
+    EXPECT_GT(dropped, 0U) << rest;
+    // Every map for the stalled client's subscription is either sent (into its buffers) or
+    // dropped; the late client got its one.
+    EXPECT_LE(dropped, static_cast<uint64_t>(kMaps)) << rest;
+    stalled.send_signal(SIGKILL);
+    const std::string stalled_said = stalled.read_all();
+    stalled.wait();
+    EXPECT_EQ(stalled_said.find("FAIL"), std::string::npos) << said << stalled_said;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, BridgeLive,

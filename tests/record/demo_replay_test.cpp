@@ -87,6 +87,7 @@ class DemoReplay : public ::testing::Test {
                                 "SENSORNET_DEMO_SENSORS=" + std::to_string(kSensors),
                                 std::string("SENSORNET_DEMO_PATH_M=") + kPathMetres,
                                 "SENSORNET_DEMO_OUT=" + (*dir_ / "live").string(),
+                                "SENSORNET_BRIDGE_PORT=0",  // any free one: no clash
                                 SENSORNET_DEMO_SH, SENSORNET_BUILD_DIR});
     *demo_output_ = demo.read_all();
     demo_status_ = demo.wait();
@@ -240,6 +241,9 @@ class DemoReplay : public ::testing::Test {
 
   void expect_like_live(const std::map<std::string, fusion::FusionCore::Persisted>& got,
                         const std::string& what) {
+    // The live view was up (the bridge listening, its address given) and stopped cleanly.
+    EXPECT_NE(demo_output_->find("Foxglove WebSocket -> ws://127.0.0.1:"), std::string::npos)
+        << *demo_output_;
     const auto live = estimates(*dir_ / "live" / "state");
     for (const auto& [id, truth] : kTruth) {
       ASSERT_TRUE(got.count(id)) << what << ": no estimate of " << id;

@@ -7,6 +7,7 @@
 // @foxglove/omgidl-serialization (as tests/viz/js/check_viz.cjs does).
 //   node ws_check.cjs NPM_DIR URL TOPIC...
 //   node ws_check.cjs --garbage NPM_DIR URL
+//   node ws_check.cjs --stall NPM_DIR URL TOPIC
 // NPM_DIR holds node_modules installed from tests/mcap/js/package-lock.json
 // (deploy/install-npm-deps.sh). One JSON line per event on stdout:
 //   {"event":"serverInfo","name":...,"capabilities":[...]}
@@ -161,7 +162,8 @@ function makeDecoder(M, ch) {
 
 function usage() {
   process.stderr.write("usage: ws_check.cjs NPM_DIR URL TOPIC...\n" +
-    "       ws_check.cjs --garbage NPM_DIR URL\n");
+    "       ws_check.cjs --garbage NPM_DIR URL\n" +
+    "       ws_check.cjs --stall NPM_DIR URL TOPIC\n");
   process.exit(2);
 }
 
@@ -211,6 +213,36 @@ function garbageMain(M, url) {
     emit({ event: "closed", code });
     process.exit(0);
   });
+}
+
+// --stall: a client that subscribes to TOPIC and then stops reading (its socket paused): what
+// the server sends it piles up in the kernel's buffers and then in the server's queue for it.
+// Prints {"event":"stalled"} once subscribed and waits to be killed.
+function stallMain(M, url, topic) {
+  const ws = connect(M, url);
+  socket = ws;
+  let subscribed = false;
+  ws.on("error", (error) => fail(`connection to ${url}: ${errorText(error)}`));
+  ws.on("message", (data, isBinary) => {
+    if (isBinary || subscribed) return;
+    let msg;
+    try {
+      msg = JSON.parse(data.toString("utf8"));
+    } catch (error) {
+      fail(`a text frame is not JSON: ${error.message}`);
+    }
+    if (!msg || msg.op !== "advertise") return;
+    const ch = msg.channels.find((c) => c.topic === topic);
+    if (!ch) return;
+    subscribed = true;
+    ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id: 1, channelId: ch.id }] }), () => {
+      ws._socket.pause();
+      // A socket that is not read keeps no event loop alive: this does, until the kill.
+      setInterval(() => {}, 1 << 30);
+      emit({ event: "stalled", topic });
+    });
+  });
+  ws.on("close", (code) => fail(`server closed the stalled connection (code ${code})`));
 }
 
 function checkMain(M, url, topics) {
@@ -352,11 +384,14 @@ function checkMain(M, url, topics) {
 function main() {
   const args = process.argv.slice(2);
   const garbage = args[0] === "--garbage";
-  if (garbage) args.shift();
+  const stall = args[0] === "--stall";
+  if (garbage || stall) args.shift();
   const [npmDirArg, url, ...topics] = args;
-  if (!npmDirArg || !url || (garbage ? topics.length > 0 : topics.length === 0)) usage();
-  const M = loadModules(path.resolve(npmDirArg), garbage);
+  if (!npmDirArg || !url) usage();
+  if (garbage ? topics.length > 0 : stall ? topics.length !== 1 : topics.length === 0) usage();
+  const M = loadModules(path.resolve(npmDirArg), garbage || stall);
   if (garbage) garbageMain(M, url);
+  else if (stall) stallMain(M, url, topics[0]);
   else checkMain(M, url, topics);
 }
 

@@ -62,6 +62,12 @@ uint32_t Bridge::channel(const std::string& topic, const ChannelInfo& info) {
 template <class T>
 void Bridge::on_sample(const std::string& topic, bool latched, const T& message, uint64_t time_ns) {
   ++samples_;
+  // Scans, odometry, poses with no one subscribed: nothing to keep, nothing to send. The
+  // converter still sees them (the transforms pair a pose with its odometry).
+  if (!latched && server_.subscriptions() == 0) {
+    viz_.on(topic, message);
+    return;
+  }
   const std::string key = key_of(message);
   const dds::TypeId type = dds::TypeTraits<T>::kId;
   const uint32_t raw =

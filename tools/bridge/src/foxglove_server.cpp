@@ -70,7 +70,8 @@ struct FoxgloveServer::Impl : std::enable_shared_from_this<FoxgloveServer::Impl>
   std::map<uint32_t, ChannelInfo> channels;
   std::map<uint32_t, std::map<std::string, Latched>> latched;
   std::vector<std::weak_ptr<Session>> sessions;
-  std::atomic<uint64_t> accepted{0}, connected{0}, refused{0}, closed_bad{0}, sent{0}, dropped{0};
+  std::atomic<uint64_t> accepted{0}, connected{0}, refused{0}, closed_bad{0}, sent{0}, dropped{0},
+      subscriptions{0};
 
   void accept();
   Json advertise(const std::vector<uint32_t>& ids) const;
@@ -125,6 +126,9 @@ class Session : public std::enable_shared_from_this<Session> {
                const std::shared_ptr<const std::vector<uint8_t>>& payload) {
     if (queued_bytes_ + payload->size() > server_->options.client_queue_bytes) {
       ++server_->dropped;
+      if (dropped_++ == 0)
+        spdlog::warn("client {} reads too slowly: dropping messages for it ({} bytes waiting)",
+                     peer_, queued_bytes_);
       return;
     }
     Frame f{true, {}, payload, nullptr};
@@ -157,6 +161,10 @@ class Session : public std::enable_shared_from_this<Session> {
       return;
     }
     open_ = true;
+    beast::error_code ignore;
+    const auto remote = ws_.next_layer().socket().remote_endpoint(ignore);
+    peer_ = remote.address().to_string() + ":" + std::to_string(remote.port());
+    spdlog::info("client {} connected", peer_);
     ++server_->accepted;
     ++server_->connected;
     server_->sessions.push_back(weak_from_this());
@@ -179,7 +187,7 @@ class Session : public std::enable_shared_from_this<Session> {
 
   void on_read(beast::error_code ec) {
     if (ec) {
-      gone();
+      gone(ec);
       return;
     }
     const bool text = ws_.got_text();
@@ -187,7 +195,9 @@ class Session : public std::enable_shared_from_this<Session> {
     in_.consume(in_.size());
     if (!text || !handle(data)) {
       ++server_->closed_bad;
+      spdlog::warn("client {} sent what the protocol does not know: closed", peer_);
       close(websocket::close_code::policy_error, "not foxglove.websocket.v1");
+      gone();
       return;
     }
     read();
@@ -208,6 +218,7 @@ class Session : public std::enable_shared_from_this<Session> {
             status(2, "subscribe: no channel " + std::to_string(channel));
             continue;
           }
+          if (subscriptions_.emplace(sub, channel).second) ++server_->subscriptions;
           subscriptions_[sub] = channel;
           // What a latched channel holds, at once (to this subscription only).
           const auto l = server_->latched.find(channel);
@@ -218,13 +229,16 @@ class Session : public std::enable_shared_from_this<Session> {
         return true;
       }
       if (op == "unsubscribe") {
-        for (const Json& id : j.at("subscriptionIds")) subscriptions_.erase(id.get<uint32_t>());
+        for (const Json& id : j.at("subscriptionIds"))
+          server_->subscriptions -= subscriptions_.erase(id.get<uint32_t>());
         return true;
       }
     } catch (const Json::exception&) {
       return false;  // a known op with the wrong shape
     }
-    return false;
+    // An op of a capability this server does not announce (a newer client's): said, not fatal.
+    status(1, "op '" + op + "' is not supported by sensornet-bridge");
+    return true;
   }
 
   void status(int level, const std::string& message) {
@@ -251,7 +265,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void on_write(beast::error_code ec) {
     writing_ = false;
     if (ec) {
-      gone();
+      gone(ec);
       return;
     }
     const Frame& f = queue_.front();
@@ -273,9 +287,13 @@ class Session : public std::enable_shared_from_this<Session> {
     ws_.async_close(close_reason_, [self = shared_from_this()](beast::error_code) {});
   }
 
-  void gone() {
+  void gone(const beast::error_code& why = {}) {
     if (counted_gone_) return;
     counted_gone_ = true;
+    server_->subscriptions -= subscriptions_.size();
+    subscriptions_.clear();
+    spdlog::info("client {} gone{} ({} messages dropped for it)", peer_,
+                 why ? ": " + why.message() : std::string(), dropped_);
     open_ = false;
     if (server_->connected > 0) --server_->connected;
   }
@@ -292,6 +310,8 @@ class Session : public std::enable_shared_from_this<Session> {
   bool open_ = false;
   bool counted_gone_ = false;
   bool close_sent_ = false;
+  std::string peer_;
+  uint64_t dropped_ = 0;
   websocket::close_reason close_reason_;
 };
 
@@ -380,6 +400,8 @@ void FoxgloveServer::publish(uint32_t channel, uint64_t time_ns,
     for (auto& s : impl->live_sessions()) s->send_message(channel, time_ns, payload);
   });
 }
+
+uint64_t FoxgloveServer::subscriptions() const { return impl_->subscriptions.load(); }
 
 ServerStats FoxgloveServer::stats() const {
   const Impl& im = *impl_;

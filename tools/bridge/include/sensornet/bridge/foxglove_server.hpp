@@ -60,6 +60,9 @@ class FoxgloveServer {
   void publish(uint32_t channel, uint64_t time_ns,
                std::shared_ptr<const std::vector<uint8_t>> payload, const std::string& key = "");
   ServerStats stats() const;
+  // Thread-safe: subscriptions held by all clients. 0: a message of a channel that is not
+  // latched would go nowhere (the bridge then spares itself encoding it).
+  uint64_t subscriptions() const;
 
   struct Impl;
 
