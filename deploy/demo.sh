@@ -6,8 +6,8 @@
 # stand where intel-20 mounts them (half on Fast DDS, half on Cyclone DDS); fusion_server
 # finds each sensor's pose with no initial guess and joins the maps.
 # Ends with the global map (PNG, PGM + YAML) and each sensor's estimated pose against its
-# true pose, where sensornet-record wrote the recording of every topic, and viz.mcap: the
-# recording as Foxglove draws it (docs/foxglove.md). Every process
+# true pose, and where sensornet-record wrote the recording of every topic, with the
+# visualisation channels Foxglove's 3D panel draws (docs/foxglove.md). Every process
 # must exit cleanly.
 #   deploy/demo.sh BUILD_DIR        (make demo)
 # Knobs (environment): SENSORNET_DOMAIN, SENSORNET_DEMO_SPEED (6), SENSORNET_DEMO_PATH_M (250
@@ -47,7 +47,7 @@ trap cleanup EXIT
 echo "demo: domain $DOMAIN, outputs in $OUT"
 # The recorder first, so it sees every topic from its first sample.
 "$BUILD/tools/record/sensornet-record" -o "$OUT/recording.mcap" --dds cyclonedds --domain "$DOMAIN" \
-  --loopback --quiet > "$OUT/logs/record.log" 2>&1 &
+  --loopback --quiet --viz > "$OUT/logs/record.log" 2>&1 &
 RECORD=$!; PIDS+=("$RECORD")
 # The live view: Foxglove / Lichtblick connect to the bridge (docs/foxglove.md). A port in use
 # (another demo) costs the live view only: the demo goes on without it.
@@ -104,10 +104,6 @@ kill -TERM "$RECORD" 2>/dev/null || true
 wait "$RECORD" || status=1
 trap - EXIT
 [ $status -eq 0 ] || echo "demo: a process did not exit cleanly (see $OUT/logs)" >&2
-# What Foxglove's 3D panel draws (docs/foxglove.md), apart from the raw recording: open the
-# two together, or viz.mcap alone.
-"$BUILD/tools/viz/sensornet-viz" "$OUT/recording.mcap" -o "$OUT/viz.mcap" --viz-only --quiet \
-  > "$OUT/logs/viz.log" 2>&1 || { echo "demo: sensornet-viz failed (logs/viz.log)" >&2; status=1; }
 
 echo
 echo "Sensor poses: fusion_server's estimate against the true pose"
@@ -118,5 +114,5 @@ echo "state (resumable): $OUT/state; logs: $OUT/logs"
 echo "recording: $OUT/recording.mcap ($(grep -o 'recorded [0-9]* messages on [0-9]* topics' "$OUT/logs/record.log" || echo 'see logs/record.log'))"
 echo "  inspect: $BUILD/tools/info/sensornet-info $OUT/recording.mcap"
 echo "  replay:  $BUILD/tools/record/sensornet-replay $OUT/recording.mcap --dds fastdds --domain $DOMAIN --loopback"
-echo "Foxglove / Lichtblick: open $OUT/viz.mcap (with recording.mcap for the raw topics) and the layout $ROOT/deploy/foxglove/sensornet.json"
+echo "  Foxglove / Lichtblick: open it with the layout $ROOT/deploy/foxglove/sensornet.json"
 exit $status

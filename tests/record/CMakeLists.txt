@@ -13,11 +13,10 @@ target_compile_definitions(demo_replay_test PRIVATE
   SENSORNET_REPLAY="$<TARGET_FILE:sensornet-replay>"
   SENSORNET_FUSION_SERVER="$<TARGET_FILE:fusion_server>"
   SENSORNET_ROBOT_NODE="$<TARGET_FILE:robot_node>"
-  SENSORNET_VIZ="$<TARGET_FILE:sensornet-viz>"
   SENSORNET_CHECK_VIZ_JS="${PROJECT_SOURCE_DIR}/tests/viz/js/check_viz.cjs"
   SENSORNET_NPM_DIR="${PROJECT_BINARY_DIR}/npm")
 add_dependencies(demo_replay_test sensornet-replay sensornet-record fusion_server robot_node
-  sensor_node sensornet-sim-robot sensornet-info sensornet-viz)
+  sensor_node sensornet-sim-robot sensornet-info sensornet-bridge)
 add_test(NAME record.demo_replay COMMAND demo_replay_test)
 set_tests_properties(record.demo_replay PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE LABELS record
   FIXTURES_REQUIRED mcap_npm)

@@ -297,7 +297,10 @@ TEST_F(DemoReplay, TheLiveDemoLocksEverySensorAndRecordsEveryTopic) {
     counts[ch.topic] = reader.statistics().channel_message_counts.count(id)
                            ? reader.statistics().channel_message_counts.at(id)
                            : 0;
-    EXPECT_TRUE(ch.metadata.count("reliability")) << ch.topic;
+    // The DDS topics carry their QoS; the visualisation channels (docs/foxglove.md) are none.
+    if (ch.topic.rfind("sensornet/", 0) == 0) {
+      EXPECT_TRUE(ch.metadata.count("reliability")) << ch.topic;
+    }
   }
   for (const char* t : {"sensornet/robot/odom", "sensornet/robot/scan", "sensornet/sensor/scan",
                         "sensornet/sensor/local_map", "sensornet/robot/map",
@@ -306,44 +309,30 @@ TEST_F(DemoReplay, TheLiveDemoLocksEverySensorAndRecordsEveryTopic) {
   }
 }
 
-// Issue 14: the demo's recording opens in Foxglove. Its viz.mcap holds exactly the
-// visualisation messages sensornet-viz makes of recording.mcap; those, beside the raw ones,
-// decode with the npm packages Foxglove itself uses and hold what was published
-// (tests/viz/js/check_viz.cjs).
+// Issue 14: the demo's recording opens in Foxglove. The recorder wrote the visualisation
+// channels beside the raw ones (--viz): each decodes with the npm packages Foxglove itself
+// uses and holds what the raw message beside it holds (tests/viz/js/check_viz.cjs).
 TEST_F(DemoReplay, TheRecordingOpensInFoxgloveWithEverythingDrawn) {
   ASSERT_EQ(demo_status_, 0) << *demo_output_;
-  const fs::path live = *dir_ / "live";
-  EXPECT_NE(demo_output_->find("Foxglove / Lichtblick: open " + (live / "viz.mcap").string()),
-            std::string::npos)
-      << *demo_output_;
-  testing::ChildProcess convert({SENSORNET_VIZ, (live / "recording.mcap").string(), "-o",
-                                 (live / "both.mcap").string(), "--quiet"});
-  const std::string convert_output = convert.read_all();
-  ASSERT_EQ(convert.wait(), 0) << convert_output;
-  auto viz_messages = [](const fs::path& file) {
-    mcap::Reader r(file);
-    std::map<std::string, std::vector<std::vector<uint8_t>>> out;
-    for (const auto& m : r.read_messages()) {
-      const auto& ch = r.channels().at(m.channel_id);
-      if (r.schemas().at(ch.schema_id).encoding == "ros2msg") out[ch.topic].push_back(m.data);
-    }
-    return out;
-  };
-  const auto demo_viz = viz_messages(live / "viz.mcap");
-  EXPECT_EQ(demo_viz, viz_messages(live / "both.mcap"));
+  const fs::path recording = *dir_ / "live" / "recording.mcap";
+  mcap::Reader r(recording);
+  std::map<std::string, std::string> drawn;  // topic -> schema
+  for (const auto& [id, ch] : r.channels()) {
+    const auto& schema = r.schemas().at(ch.schema_id);
+    if (schema.encoding == "ros2msg") drawn[ch.topic] = schema.name;
+  }
   for (const char* t :
        {"/map", "/robot/map", "/robot/scan", "/robot/path", "/tf", "/tf_static", "/sensors/scene",
         "/sensors/s-corridor/pose", "/sensors/s-corridor/scan", "/sensors/s-corridor/local_map"}) {
-    EXPECT_TRUE(demo_viz.count(t)) << t;
+    EXPECT_TRUE(drawn.count(t)) << t;
   }
-  testing::ChildProcess check({"/usr/bin/env", "node", SENSORNET_CHECK_VIZ_JS, SENSORNET_NPM_DIR,
-                               (live / "both.mcap").string()},
-                              {.stderr_to_stdout = true});
+  testing::ChildProcess check(
+      {"/usr/bin/env", "node", SENSORNET_CHECK_VIZ_JS, SENSORNET_NPM_DIR, recording.string()},
+      {.stderr_to_stdout = true});
   const std::string out = check.read_all();
   const int rc = check.wait();
   if (rc == 77 || rc == 127) GTEST_SKIP() << "node or the npm packages are missing: " << out;
   EXPECT_EQ(rc, 0) << out;
-  fs::remove(live / "both.mcap");
 }
 
 TEST_F(DemoReplay, ReplaysAtTenTimesAsFastAsPossibleAndOnceGiveTheLiveEstimates) {
