@@ -59,7 +59,9 @@ void ServerOptions::validate() const {
 class Session;
 
 // Everything below lives on the io thread; the public methods post to it.
-struct FoxgloveServer::Impl : std::enable_shared_from_this<FoxgloveServer::Impl> {
+// Owned by the FoxgloveServer alone: its io_context holds the sessions' pending operations, and
+// each session points back here (no ownership both ways, so that nothing outlives it).
+struct FoxgloveServer::Impl {
   explicit Impl(ServerOptions o) : options(std::move(o)), acceptor(io) {}
 
   ServerOptions options;
@@ -80,8 +82,8 @@ struct FoxgloveServer::Impl : std::enable_shared_from_this<FoxgloveServer::Impl>
 
 class Session : public std::enable_shared_from_this<Session> {
  public:
-  Session(tcp::socket socket, std::shared_ptr<FoxgloveServer::Impl> server)
-      : ws_(std::move(socket)), server_(std::move(server)) {}
+  Session(tcp::socket socket, FoxgloveServer::Impl* server)
+      : ws_(std::move(socket)), server_(server) {}
 
   void start() {
     http::async_read(
@@ -299,7 +301,7 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   websocket::stream<beast::tcp_stream> ws_;
-  std::shared_ptr<FoxgloveServer::Impl> server_;
+  FoxgloveServer::Impl* server_;  // outlives every session (see Impl)
   beast::flat_buffer buffer_;
   http::request<http::string_body> request_;
   beast::flat_buffer in_;
@@ -316,10 +318,10 @@ class Session : public std::enable_shared_from_this<Session> {
 };
 
 void FoxgloveServer::Impl::accept() {
-  acceptor.async_accept([self = shared_from_this()](beast::error_code ec, tcp::socket socket) {
+  acceptor.async_accept([this](beast::error_code ec, tcp::socket socket) {
     if (ec) return;  // closed: the server is stopping
-    std::make_shared<Session>(std::move(socket), self)->start();
-    self->accept();
+    std::make_shared<Session>(std::move(socket), this)->start();
+    accept();
   });
 }
 
@@ -349,7 +351,7 @@ std::vector<std::shared_ptr<Session>> FoxgloveServer::Impl::live_sessions() {
 }
 
 FoxgloveServer::FoxgloveServer(ServerOptions options)
-    : impl_(std::make_shared<Impl>((options.validate(), std::move(options)))) {
+    : impl_(std::make_unique<Impl>((options.validate(), std::move(options)))) {
   Impl& im = *impl_;
   beast::error_code ec;
   const auto address = asio::ip::make_address(im.options.address, ec);
@@ -364,17 +366,17 @@ FoxgloveServer::FoxgloveServer(ServerOptions options)
                              std::to_string(im.options.port) + ": " + ec.message());
   }
   im.accept();
-  im.thread = std::thread([impl = impl_] { impl->io.run(); });
+  im.thread = std::thread([impl = impl_.get()] { impl->io.run(); });
 }
 
 FoxgloveServer::~FoxgloveServer() {
-  asio::post(impl_->io, [impl = impl_] {
+  asio::post(impl_->io, [impl = impl_.get()] {
     beast::error_code ignore;
     impl->acceptor.close(ignore);
     for (auto& s : impl->live_sessions()) s->close(websocket::close_code::going_away, "stopping");
   });
   // The closes have a moment on the io thread; then it stops whatever is left.
-  asio::post(impl_->io, [impl = impl_] { impl->io.stop(); });
+  asio::post(impl_->io, [impl = impl_.get()] { impl->io.stop(); });
   if (impl_->thread.joinable()) impl_->thread.join();
 }
 
@@ -382,7 +384,7 @@ uint16_t FoxgloveServer::port() const { return impl_->acceptor.local_endpoint().
 
 uint32_t FoxgloveServer::add_channel(const ChannelInfo& channel) {
   const uint32_t id = impl_->next_channel++;
-  asio::post(impl_->io, [impl = impl_, id, channel] {
+  asio::post(impl_->io, [impl = impl_.get(), id, channel] {
     impl->channels[id] = channel;
     if (channel.latched) impl->latched[id];
     const Json ad = impl->advertise({id});
@@ -394,7 +396,7 @@ uint32_t FoxgloveServer::add_channel(const ChannelInfo& channel) {
 void FoxgloveServer::publish(uint32_t channel, uint64_t time_ns,
                              std::shared_ptr<const std::vector<uint8_t>> payload,
                              const std::string& key) {
-  asio::post(impl_->io, [impl = impl_, channel, time_ns, payload = std::move(payload), key] {
+  asio::post(impl_->io, [impl = impl_.get(), channel, time_ns, payload = std::move(payload), key] {
     const auto l = impl->latched.find(channel);
     if (l != impl->latched.end()) l->second[key] = {time_ns, payload};
     for (auto& s : impl->live_sessions()) s->send_message(channel, time_ns, payload);

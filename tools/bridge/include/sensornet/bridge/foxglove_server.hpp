@@ -67,7 +67,7 @@ class FoxgloveServer {
   struct Impl;
 
  private:
-  std::shared_ptr<Impl> impl_;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace sensornet::bridge
