@@ -29,20 +29,20 @@ std::string estimates_csv(const FusionDriver& driver) {
   for (const auto& [id, r] : driver.core().sensors()) {
     csv += id + ',' + std::string(to_string(r.state)) + ',';
     // As published: at its joint pose where the map joining placed it.
-    const auto joint = driver.joint_poses().find(id);
-    std::string reason = r.reason;
+    SensorPoseEstimate e;
+    e.sensor_id = id;
+    e.pose = r.estimate;
+    e.reason = r.reason;
     if (r.has_estimate) {
-      const Pose2D& p = joint != driver.joint_poses().end() ? joint->second : r.estimate.pose;
+      driver.place_jointly(e);
+      const Pose2D& p = e.pose.pose;
       csv += exact(p.x) + ',' + exact(p.y) + ',' + exact(p.theta) + ',';
-      if (joint != driver.joint_poses().end())
-        reason +=
-            "; joint pose: " + std::to_string(driver.joint_edges().at(id)) + " submap matches";
     } else {
       csv += ",,,";
     }
     csv += exact(r.fit_score) + ',' + exact(r.overlap) + ",\"";
     // RFC 4180: the reason is quoted (it holds commas), its quotes doubled.
-    for (const char c : reason) csv += c == '"' ? std::string("\"\"") : std::string(1, c);
+    for (const char c : e.reason) csv += c == '"' ? std::string("\"\"") : std::string(1, c);
     csv += "\"\n";
   }
   return csv;

@@ -251,7 +251,7 @@ void FusionDriver::step(double now, const Time& stamp, FusionOutputs& out) {
   }
 }
 
-void FusionDriver::place_jointly(SensorPoseEstimate& e) {
+void FusionDriver::place_jointly(SensorPoseEstimate& e) const {
   const auto it = joint_poses_.find(e.sensor_id);
   if (it == joint_poses_.end()) return;
   e.pose.pose = it->second;

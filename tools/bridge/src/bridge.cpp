@@ -53,10 +53,10 @@ Bridge::Bridge(dds::Participant& participant, FoxgloveServer& server)
 
 Bridge::~Bridge() = default;
 
-uint32_t Bridge::channel(const std::string& topic, const ChannelInfo& info) {
+uint32_t Bridge::channel(const std::string& topic, const std::function<ChannelInfo()>& info) {
   const auto it = channels_.find(topic);
   if (it != channels_.end()) return it->second;
-  return channels_[topic] = server_.add_channel(info);
+  return channels_[topic] = server_.add_channel(info());
 }
 
 template <class T>
@@ -70,16 +70,23 @@ void Bridge::on_sample(const std::string& topic, bool latched, const T& message,
   }
   const std::string key = key_of(message);
   const dds::TypeId type = dds::TypeTraits<T>::kId;
-  const uint32_t raw =
-      channel(topic, {topic, "cdr", recording::schema_name(type), recording::schema_text(type),
-                      std::string(recording::kSchemaEncoding), latched});
+  const uint32_t raw = channel(topic, [&] {
+    return ChannelInfo{topic,
+                       "cdr",
+                       recording::schema_name(type),
+                       recording::schema_text(type),
+                       std::string(recording::kSchemaEncoding),
+                       latched};
+  });
   server_.publish(raw, time_ns, std::make_shared<const std::vector<uint8_t>>(cdr::encode(message)),
                   key);
   for (viz::VizMessage& v : viz_.on(topic, message)) {
-    const bool scan = v.schema == &viz::laser_scan_schema();
-    const uint32_t id =
-        channel(v.topic, {v.topic, std::string(viz::kCdrEncoding), std::string(v.schema->name),
-                          v.schema->text, std::string(viz::kRos2MsgEncoding), !scan});
+    const uint32_t id = channel(v.topic, [&] {
+      const bool scan = v.schema == &viz::laser_scan_schema();
+      return ChannelInfo{
+          v.topic,        std::string(viz::kCdrEncoding),     std::string(v.schema->name),
+          v.schema->text, std::string(viz::kRos2MsgEncoding), !scan};
+    });
     server_.publish(id, time_ns, std::make_shared<const std::vector<uint8_t>>(std::move(v.bytes)),
                     key);
   }

@@ -77,8 +77,9 @@ class FusionDriver {
   const fusion::MapJoining& joining() const { return joining_; }
   // The sensors placed by the last joint solve (their estimates carry these poses).
   const std::map<std::string, Pose2D>& joint_poses() const { return joint_poses_; }
-  // How many submaps each of those was matched against.
-  const std::map<std::string, std::size_t>& joint_edges() const { return joint_edges_; }
+  // A locked sensor's estimate at its joint pose, if it has one (else unchanged): what the
+  // live node publishes and a run over recordings writes.
+  void place_jointly(SensorPoseEstimate& e) const;
   uint64_t rejected_inputs() const { return rejections_.total(); }
   const validation::RejectionLog& rejections() const { return rejections_; }
   // What resuming could not restore (a damaged entry or file each).
@@ -101,8 +102,6 @@ class FusionDriver {
   // The joint solve when due (started in the background, or run now), or the result of the
   // one running (`wait`: now, not later); true when it gave a new robot map.
   bool join(double now, const Time& stamp, FusionOutputs& out, bool wait);
-  // A locked sensor's estimate at its joint pose, if it has one (else unchanged).
-  void place_jointly(SensorPoseEstimate& e);
   void status(double now, const Time& stamp, FusionOutputs& out);
   void save(double now);
   // Passes the input on to `f` unless `rejected`; either a rejection or an exception from

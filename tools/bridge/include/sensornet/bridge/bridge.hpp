@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -38,7 +39,8 @@ class Bridge {
  private:
   template <class T>
   void on_sample(const std::string& topic, bool latched, const T& message, uint64_t time_ns);
-  uint32_t channel(const std::string& topic, const ChannelInfo& info);
+  // The channel of `topic`, added (with `info()`: schema texts are built once) the first time.
+  uint32_t channel(const std::string& topic, const std::function<ChannelInfo()>& info);
 
   dds::Participant& participant_;
   FoxgloveServer& server_;
