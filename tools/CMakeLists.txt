@@ -17,6 +17,7 @@ add_subdirectory(record)
 add_subdirectory(info)
 add_subdirectory(viz)
 add_subdirectory(bridge)
+add_subdirectory(ros2)
 
 find_package(ZLIB REQUIRED)
 add_executable(sensornet-world world/world_main.cpp world/corrected_log.cpp)

@@ -8,7 +8,8 @@ target_include_directories(sensornet_dds_fastdds PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(sensornet_dds_fastdds PUBLIC sensornet_messages PRIVATE sensornet_idl_fastdds)
 sensornet_warnings(sensornet_dds_fastdds)
 
-add_library(sensornet_dds_cyclone STATIC src/cyclone/convert.cpp src/cyclone/participant.cpp)
+add_library(sensornet_dds_cyclone STATIC src/cyclone/convert.cpp src/cyclone/participant.cpp
+  src/cyclone/serialized_type.cpp)
 target_include_directories(sensornet_dds_cyclone PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sensornet_dds_cyclone PUBLIC sensornet_messages PRIVATE sensornet_idl_cyclone)
 sensornet_warnings(sensornet_dds_cyclone)

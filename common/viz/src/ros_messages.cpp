@@ -1,5 +1,6 @@
 #include "sensornet/viz/ros_messages.hpp"
 
+#include <array>
 #include <cmath>
 
 #include "sensornet/viz/ros_cdr.hpp"
@@ -26,6 +27,16 @@ void pose(CdrWriter& w, const Pose2D& p, double z = 0.0) {
   w.f64(0.0);
   w.f64(std::sin(0.5 * p.theta));
   w.f64(std::cos(0.5 * p.theta));
+}
+
+// A planar covariance over (x, y, theta) as ROS's 6x6 over (x, y, z, roll, pitch, yaw): rows
+// and columns 0, 1, 5; the rest zero.
+void covariance6(CdrWriter& w, const std::array<double, 9>& planar) {
+  constexpr std::size_t kRos[3] = {0, 1, 5};
+  double c[36] = {};
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = 0; j < 3; ++j) c[kRos[i] * 6 + kRos[j]] = planar[i * 3 + j];
+  for (const double v : c) w.f64(v);
 }
 
 void colour(CdrWriter& w, const Rgba& c) {
@@ -91,12 +102,24 @@ std::vector<uint8_t> pose_with_covariance(const SensorPoseEstimate& m) {
   CdrWriter w;
   header(w, m.header.stamp, "map");
   pose(w, m.pose.pose);
-  // (x, y, theta) are (x, y, yaw): rows and columns 0, 1, 5 of ROS's 6x6.
-  constexpr std::size_t kRos[3] = {0, 1, 5};
-  double c[36] = {};
-  for (std::size_t i = 0; i < 3; ++i)
-    for (std::size_t j = 0; j < 3; ++j) c[kRos[i] * 6 + kRos[j]] = m.pose.covariance[i * 3 + j];
-  for (const double v : c) w.f64(v);
+  covariance6(w, m.pose.covariance);
+  return w.take();
+}
+
+std::vector<uint8_t> odometry(const Odometry& m, const std::string& child_frame) {
+  CdrWriter w;
+  header(w, m.header.stamp, m.header.frame_id);
+  w.string(child_frame);
+  pose(w, m.pose.pose);
+  covariance6(w, m.pose.covariance);
+  // The twist is in the child frame, as ROS has it: forward, sideways, turn.
+  w.f64(m.twist.vx);
+  w.f64(m.twist.vy);
+  w.f64(0.0);
+  w.f64(0.0);
+  w.f64(0.0);
+  w.f64(m.twist.omega);
+  covariance6(w, {});  // sensornet's odometry carries none for its twist
   return w.take();
 }
 

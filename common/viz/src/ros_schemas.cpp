@@ -24,6 +24,11 @@ const std::map<std::string_view, std::string_view>& definitions() {
       {"geometry_msgs/Transform", "Vector3 translation\nQuaternion rotation\n"},
       {"geometry_msgs/TransformStamped",
        "std_msgs/Header header\nstring child_frame_id\nTransform transform\n"},
+      {"geometry_msgs/Twist", "Vector3 linear\nVector3 angular\n"},
+      {"geometry_msgs/TwistWithCovariance", "Twist twist\nfloat64[36] covariance\n"},
+      {"nav_msgs/Odometry",
+       "std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/PoseWithCovariance pose\n"
+       "geometry_msgs/TwistWithCovariance twist\n"},
       {"tf2_msgs/TFMessage", "geometry_msgs/TransformStamped[] transforms\n"},
       {"nav_msgs/MapMetaData",
        "builtin_interfaces/Time map_load_time\nfloat32 resolution\nuint32 width\nuint32 height\n"
@@ -122,6 +127,17 @@ const RosSchema& pose_with_covariance_stamped_schema() {
       schema_text("geometry_msgs/PoseWithCovarianceStamped",
                   {"std_msgs/Header", "builtin_interfaces/Time", "geometry_msgs/PoseWithCovariance",
                    "geometry_msgs/Pose", "geometry_msgs/Point", "geometry_msgs/Quaternion"})};
+  return s;
+}
+
+const RosSchema& odometry_schema() {
+  static const RosSchema s{
+      "nav_msgs/msg/Odometry",
+      schema_text(
+          "nav_msgs/Odometry",
+          {"std_msgs/Header", "builtin_interfaces/Time", "geometry_msgs/PoseWithCovariance",
+           "geometry_msgs/Pose", "geometry_msgs/Point", "geometry_msgs/Quaternion",
+           "geometry_msgs/TwistWithCovariance", "geometry_msgs/Twist", "geometry_msgs/Vector3"})};
   return s;
 }
 

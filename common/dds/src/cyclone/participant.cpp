@@ -3,6 +3,7 @@
 // count: deleting a Cyclone domain deletes every participant in it.
 
 #include <dds/dds.h>
+#include <dds/ddsi/ddsi_serdata.h>
 
 #include <array>
 #include <chrono>
@@ -14,9 +15,11 @@
 #include <unordered_map>
 
 #include "../publisher_id.hpp"
+#include "../serialized_padding.hpp"
 #include "convert.hpp"
 #include "sensornet/dds/backend.hpp"
 #include "sensornet/dds/error.hpp"
+#include "serialized_type.hpp"
 
 namespace sensornet::dds::detail {
 namespace {
@@ -145,10 +148,24 @@ class CycloneParticipant final : public BackendParticipant,
                                                const QosSettings& qos) override;
   std::unique_ptr<BackendReader> create_reader(TypeId type, std::string_view topic,
                                                const QosSettings& qos, SampleSink sink) override;
+  std::unique_ptr<BackendWriter> create_serialized_writer(std::string_view type_name,
+                                                          std::string_view topic,
+                                                          const QosSettings& qos) override;
+  std::unique_ptr<BackendReader> create_serialized_reader(std::string_view type_name,
+                                                          std::string_view topic,
+                                                          const QosSettings& qos,
+                                                          SampleSink sink) override;
 
   dds_entity_t create_topic(const dds_topic_descriptor_t* desc, std::string_view name) {
     const dds_entity_t topic =
         dds_create_topic(participant_, desc, std::string(name).c_str(), nullptr, nullptr);
+    if (topic < 0) fail("cannot create topic " + std::string(name), topic);
+    return topic;
+  }
+  dds_entity_t create_topic(std::string_view type_name, std::string_view name) {
+    ddsi_sertype* type = cyclone::make_serialized_type(type_name);
+    const dds_entity_t topic = dds_create_topic_sertype(participant_, std::string(name).c_str(),
+                                                        &type, nullptr, nullptr, nullptr);
     if (topic < 0) fail("cannot create topic " + std::string(name), topic);
     return topic;
   }
@@ -159,15 +176,70 @@ class CycloneParticipant final : public BackendParticipant,
   dds_entity_t participant_ = 0;
 };
 
+// How the samples of a writer or reader meet Cyclone: the generated type of an application
+// struct (converted on the way), or a serialized sample as it is (serialized_type.hpp).
 template <class App>
-class CycloneWriter final : public BackendWriter {
+struct GeneratedSupport {
   using W = cyclone::Wire<App>;
+  static dds_entity_t topic(CycloneParticipant& p, std::string_view, std::string_view name) {
+    return p.create_topic(W::descriptor(), name);
+  }
+  static dds_return_t write(dds_entity_t writer, const void* sample) {
+    return W::write(writer, *static_cast<const App*>(sample));
+  }
+  template <class Deliver>
+  static void take(dds_entity_t reader, Deliver&& deliver) {
+    constexpr std::size_t kBatch = 16;
+    for (;;) {
+      std::array<void*, kBatch> samples{};  // null pointers: Cyclone loans its buffers
+      std::array<dds_sample_info_t, kBatch> infos{};
+      const int32_t n = dds_take(reader, samples.data(), infos.data(), kBatch, kBatch);
+      if (n <= 0) return;
+      for (int32_t i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        if (!infos[k].valid_data) continue;
+        App app;
+        W::read(*static_cast<const typename W::Type*>(samples[k]), app);
+        deliver(&app, infos[k]);
+      }
+      dds_return_loan(reader, samples.data(), n);
+    }
+  }
+};
 
+struct SerializedSupport {
+  static dds_entity_t topic(CycloneParticipant& p, std::string_view type_name,
+                            std::string_view name) {
+    return p.create_topic(type_name, name);
+  }
+  static dds_return_t write(dds_entity_t writer, const void* sample) {
+    return dds_write(writer, sample);
+  }
+  template <class Deliver>
+  static void take(dds_entity_t reader, Deliver&& deliver) {
+    for (;;) {
+      ddsi_serdata* data = nullptr;
+      dds_sample_info_t info{};
+      if (dds_takecdr(reader, &data, 1, &info, DDS_ANY_STATE) <= 0) return;
+      if (info.valid_data) {
+        SerializedSample sample;
+        sample.bytes.resize(ddsi_serdata_size(data));
+        ddsi_serdata_to_ser(data, 0, sample.bytes.size(), sample.bytes.data());
+        unpad_from_wire(sample.bytes);
+        deliver(&sample, info);
+      }
+      ddsi_serdata_unref(data);
+    }
+  }
+};
+
+template <class Support>
+class CycloneWriter final : public BackendWriter {
  public:
-  CycloneWriter(std::shared_ptr<CycloneParticipant> owner, std::string_view topic_name,
-                const QosSettings& settings)
+  CycloneWriter(std::shared_ptr<CycloneParticipant> owner, std::string_view type_name,
+                std::string_view topic_name, const QosSettings& settings)
       : owner_(std::move(owner)), name_(topic_name) {
-    topic_ = owner_->create_topic(W::descriptor(), topic_name);
+    topic_ = Support::topic(*owner_, type_name, topic_name);
     Qos qos(settings);
     Listener listener(this);
     dds_lset_publication_matched(listener.listener, &CycloneWriter::on_matched);
@@ -183,7 +255,7 @@ class CycloneWriter final : public BackendWriter {
   }
 
   void write(const void* sample) override {
-    const dds_return_t rc = W::write(writer_, *static_cast<const App*>(sample));
+    const dds_return_t rc = Support::write(writer_, sample);
     if (rc < 0) fail("write failed on " + name_, rc);
   }
   int32_t matched_readers() const override { return matched_.get(); }
@@ -206,15 +278,13 @@ class CycloneWriter final : public BackendWriter {
   dds_entity_t writer_ = 0;
 };
 
-template <class App>
+template <class Support>
 class CycloneReader final : public BackendReader {
-  using W = cyclone::Wire<App>;
-
  public:
-  CycloneReader(std::shared_ptr<CycloneParticipant> owner, std::string_view topic_name,
-                const QosSettings& settings, SampleSink sink)
+  CycloneReader(std::shared_ptr<CycloneParticipant> owner, std::string_view type_name,
+                std::string_view topic_name, const QosSettings& settings, SampleSink sink)
       : owner_(std::move(owner)), sink_(std::move(sink)) {
-    topic_ = owner_->create_topic(W::descriptor(), topic_name);
+    topic_ = Support::topic(*owner_, type_name, topic_name);
     Qos qos(settings);
     Listener listener(this);
     dds_lset_data_available(listener.listener, &CycloneReader::on_data);
@@ -264,22 +334,10 @@ class CycloneReader final : public BackendReader {
   }
 
   void drain(dds_entity_t reader) {
-    constexpr std::size_t kBatch = 16;
-    for (;;) {
-      std::array<void*, kBatch> samples{};  // null pointers: Cyclone loans its buffers
-      std::array<dds_sample_info_t, kBatch> infos{};
-      const int32_t n = dds_take(reader, samples.data(), infos.data(), kBatch, kBatch);
-      if (n <= 0) return;
-      for (int32_t i = 0; i < n; ++i) {
-        const auto k = static_cast<std::size_t>(i);
-        if (!infos[k].valid_data) continue;
-        App app;
-        W::read(*static_cast<const typename W::Type*>(samples[k]), app);
-        sink_(&app, SampleInfo{infos[k].source_timestamp, now_ns(),
-                               publisher(reader, infos[k].publication_handle)});
-      }
-      dds_return_loan(reader, samples.data(), n);
-    }
+    Support::take(reader, [&](void* sample, const dds_sample_info_t& info) {
+      sink_(sample, SampleInfo{info.source_timestamp, now_ns(),
+                               publisher(reader, info.publication_handle)});
+    });
   }
 
   std::shared_ptr<CycloneParticipant> owner_;
@@ -296,7 +354,7 @@ std::unique_ptr<BackendWriter> CycloneParticipant::create_writer(TypeId type,
                                                                  std::string_view topic,
                                                                  const QosSettings& qos) {
   return visit_type(type, [&]<class T>() -> std::unique_ptr<BackendWriter> {
-    return std::make_unique<CycloneWriter<T>>(shared_from_this(), topic, qos);
+    return std::make_unique<CycloneWriter<GeneratedSupport<T>>>(shared_from_this(), "", topic, qos);
   });
 }
 
@@ -305,8 +363,21 @@ std::unique_ptr<BackendReader> CycloneParticipant::create_reader(TypeId type,
                                                                  const QosSettings& qos,
                                                                  SampleSink sink) {
   return visit_type(type, [&]<class T>() -> std::unique_ptr<BackendReader> {
-    return std::make_unique<CycloneReader<T>>(shared_from_this(), topic, qos, std::move(sink));
+    return std::make_unique<CycloneReader<GeneratedSupport<T>>>(shared_from_this(), "", topic, qos,
+                                                                std::move(sink));
   });
+}
+
+std::unique_ptr<BackendWriter> CycloneParticipant::create_serialized_writer(
+    std::string_view type_name, std::string_view topic, const QosSettings& qos) {
+  return std::make_unique<CycloneWriter<SerializedSupport>>(shared_from_this(), type_name, topic,
+                                                            qos);
+}
+
+std::unique_ptr<BackendReader> CycloneParticipant::create_serialized_reader(
+    std::string_view type_name, std::string_view topic, const QosSettings& qos, SampleSink sink) {
+  return std::make_unique<CycloneReader<SerializedSupport>>(shared_from_this(), type_name, topic,
+                                                            qos, std::move(sink));
 }
 
 }  // namespace

@@ -17,12 +17,15 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <chrono>
+#include <cstring>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
 
 #include "../publisher_id.hpp"
+#include "../serialized_padding.hpp"
 #include "convert.hpp"
 #include "sensornet/dds/backend.hpp"
 #include "sensornet/dds/error.hpp"
@@ -69,6 +72,13 @@ class FastParticipant final : public BackendParticipant,
                                                const QosSettings& qos) override;
   std::unique_ptr<BackendReader> create_reader(TypeId type, std::string_view topic,
                                                const QosSettings& qos, SampleSink sink) override;
+  std::unique_ptr<BackendWriter> create_serialized_writer(std::string_view type_name,
+                                                          std::string_view topic,
+                                                          const QosSettings& qos) override;
+  std::unique_ptr<BackendReader> create_serialized_reader(std::string_view type_name,
+                                                          std::string_view topic,
+                                                          const QosSettings& qos,
+                                                          SampleSink sink) override;
 
   fdds::Topic* acquire_topic(const fdds::TypeSupport& type, std::string_view name);
   void release_topic(fdds::Topic* topic);
@@ -76,12 +86,6 @@ class FastParticipant final : public BackendParticipant,
   fdds::Subscriber* subscriber() const { return subscriber_; }
 
  private:
-  template <class App>
-  std::unique_ptr<BackendWriter> make_writer(std::string_view topic, const QosSettings& qos);
-  template <class App>
-  std::unique_ptr<BackendReader> make_reader(std::string_view topic, const QosSettings& qos,
-                                             SampleSink sink);
-
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
@@ -201,15 +205,94 @@ class WriterListener final : public fdds::DataWriterListener {
   MatchCounter matched;
 };
 
-template <class App>
-class FastWriter final : public BackendWriter {
-  using Wire = typename fastdds::WireOf<App>::Type;
-
+// A type the DDS layer knows by name alone: the sample is its serialized bytes (encapsulation
+// header first), copied to and from the payload as they are. Keyless; unbounded, so Fast DDS
+// never takes it for data sharing.
+class SerializedType final : public fdds::TopicDataType {
  public:
-  FastWriter(std::shared_ptr<FastParticipant> owner, std::string_view topic_name,
-             const QosSettings& settings)
+  explicit SerializedType(std::string_view name) {
+    setName(std::string(name).c_str());
+    m_typeSize = 4096;  // the payloads' first allocation; larger ones grow it
+    m_isGetKeyDefined = false;
+  }
+  bool serialize(void* data, frtps::rtps::SerializedPayload_t* payload) override {
+    const std::vector<uint8_t> bytes =
+        pad_for_wire(static_cast<const SerializedSample*>(data)->bytes);
+    if (bytes.size() < 4 || bytes.size() > payload->max_size) return false;
+    std::memcpy(payload->data, bytes.data(), bytes.size());
+    payload->length = static_cast<uint32_t>(bytes.size());
+    payload->encapsulation = bytes[1] == 0 ? CDR_BE : CDR_LE;
+    return true;
+  }
+  bool deserialize(frtps::rtps::SerializedPayload_t* payload, void* data) override {
+    auto& bytes = static_cast<SerializedSample*>(data)->bytes;
+    bytes.assign(payload->data, payload->data + payload->length);
+    unpad_from_wire(bytes);
+    return true;
+  }
+  std::function<uint32_t()> getSerializedSizeProvider(void* data) override {
+    const auto size =
+        static_cast<uint32_t>(static_cast<const SerializedSample*>(data)->bytes.size());
+    return [size] { return (size + 3) / 4 * 4; };  // padded (serialized_padding.hpp)
+  }
+  void* createData() override { return new SerializedSample(); }
+  void deleteData(void* data) override { delete static_cast<SerializedSample*>(data); }
+  bool getKey(void*, frtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
+
+SampleInfo sample_info(const fdds::SampleInfo& info) {
+  return SampleInfo{to_ns(info.source_timestamp), now_ns(),
+                    detail::publisher_id(info.sample_identity.writer_guid().guidPrefix.value)};
+}
+
+// How the samples of a writer or reader meet Fast DDS: the generated type of an application
+// struct (converted on the way), or a serialized sample as it is.
+template <class App>
+struct GeneratedSupport {
+  using Wire = typename fastdds::WireOf<App>::Type;
+  static fdds::TypeSupport make(std::string_view) {
+    return fdds::TypeSupport(new typename fastdds::WireOf<App>::PubSub());
+  }
+  static bool write(fdds::DataWriter* writer, const void* sample) {
+    Wire wire;
+    fastdds::to_wire(*static_cast<const App*>(sample), wire);
+    return static_cast<bool>(writer->write(&wire));
+  }
+  static void take(fdds::DataReader* reader, const SampleSink& sink) {
+    Wire wire;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&wire, &info) == kRetOk) {
+      if (!info.valid_data) continue;
+      App app;
+      fastdds::from_wire(wire, app);
+      sink(&app, sample_info(info));
+    }
+  }
+};
+
+struct SerializedSupport {
+  static fdds::TypeSupport make(std::string_view type_name) {
+    return fdds::TypeSupport(new SerializedType(type_name));
+  }
+  static bool write(fdds::DataWriter* writer, const void* sample) {
+    return static_cast<bool>(writer->write(const_cast<void*>(sample)));
+  }
+  static void take(fdds::DataReader* reader, const SampleSink& sink) {
+    SerializedSample sample;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) == kRetOk) {
+      if (info.valid_data) sink(&sample, sample_info(info));
+    }
+  }
+};
+
+template <class Support>
+class FastWriter final : public BackendWriter {
+ public:
+  FastWriter(std::shared_ptr<FastParticipant> owner, std::string_view type_name,
+             std::string_view topic_name, const QosSettings& settings)
       : owner_(std::move(owner)),
-        type_(new typename fastdds::WireOf<App>::PubSub()),
+        type_(Support::make(type_name)),
         topic_(owner_->acquire_topic(type_, topic_name)) {
     fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
     apply(settings, qos);
@@ -227,9 +310,7 @@ class FastWriter final : public BackendWriter {
   }
 
   void write(const void* sample) override {
-    Wire wire;
-    fastdds::to_wire(*static_cast<const App*>(sample), wire);
-    if (!writer_->write(&wire)) fail("write failed on " + topic_->get_name());
+    if (!Support::write(writer_, sample)) fail("write failed on " + topic_->get_name());
   }
   int32_t matched_readers() const override { return listener_.matched.get(); }
   bool wait_for_matched(int32_t count, Clock::duration timeout) override {
@@ -247,15 +328,13 @@ class FastWriter final : public BackendWriter {
   fdds::DataWriter* writer_ = nullptr;
 };
 
-template <class App>
+template <class Support>
 class FastReader final : public BackendReader, private fdds::DataReaderListener {
-  using Wire = typename fastdds::WireOf<App>::Type;
-
  public:
-  FastReader(std::shared_ptr<FastParticipant> owner, std::string_view topic_name,
-             const QosSettings& settings, SampleSink sink)
+  FastReader(std::shared_ptr<FastParticipant> owner, std::string_view type_name,
+             std::string_view topic_name, const QosSettings& settings, SampleSink sink)
       : owner_(std::move(owner)),
-        type_(new typename fastdds::WireOf<App>::PubSub()),
+        type_(Support::make(type_name)),
         topic_(owner_->acquire_topic(type_, topic_name)),
         sink_(std::move(sink)) {
     fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
@@ -281,18 +360,7 @@ class FastReader final : public BackendReader, private fdds::DataReaderListener 
   int32_t alive_writers() const override { return alive_.get(); }
 
  private:
-  void on_data_available(fdds::DataReader* reader) override {
-    Wire wire;
-    fdds::SampleInfo info;
-    while (reader->take_next_sample(&wire, &info) == kRetOk) {
-      if (!info.valid_data) continue;
-      App app;
-      fastdds::from_wire(wire, app);
-      SampleInfo si{to_ns(info.source_timestamp), now_ns(),
-                    detail::publisher_id(info.sample_identity.writer_guid().guidPrefix.value)};
-      sink_(&app, si);
-    }
-  }
+  void on_data_available(fdds::DataReader* reader) override { Support::take(reader, sink_); }
   void on_subscription_matched(fdds::DataReader*,
                                const fdds::SubscriptionMatchedStatus& status) override {
     matched_.set(status.current_count);
@@ -311,28 +379,34 @@ class FastReader final : public BackendReader, private fdds::DataReaderListener 
   fdds::DataReader* reader_ = nullptr;
 };
 
-template <class App>
-std::unique_ptr<BackendWriter> FastParticipant::make_writer(std::string_view topic,
-                                                            const QosSettings& qos) {
-  return std::make_unique<FastWriter<App>>(shared_from_this(), topic, qos);
-}
-
-template <class App>
-std::unique_ptr<BackendReader> FastParticipant::make_reader(std::string_view topic,
-                                                            const QosSettings& qos,
-                                                            SampleSink sink) {
-  return std::make_unique<FastReader<App>>(shared_from_this(), topic, qos, std::move(sink));
-}
-
 std::unique_ptr<BackendWriter> FastParticipant::create_writer(TypeId type, std::string_view topic,
                                                               const QosSettings& qos) {
-  return visit_type(type, [&]<class T>() { return make_writer<T>(topic, qos); });
+  return visit_type(type, [&]<class T>() -> std::unique_ptr<BackendWriter> {
+    return std::make_unique<FastWriter<GeneratedSupport<T>>>(shared_from_this(), "", topic, qos);
+  });
 }
 
 std::unique_ptr<BackendReader> FastParticipant::create_reader(TypeId type, std::string_view topic,
                                                               const QosSettings& qos,
                                                               SampleSink sink) {
-  return visit_type(type, [&]<class T>() { return make_reader<T>(topic, qos, std::move(sink)); });
+  return visit_type(type, [&]<class T>() -> std::unique_ptr<BackendReader> {
+    return std::make_unique<FastReader<GeneratedSupport<T>>>(shared_from_this(), "", topic, qos,
+                                                             std::move(sink));
+  });
+}
+
+std::unique_ptr<BackendWriter> FastParticipant::create_serialized_writer(std::string_view type_name,
+                                                                         std::string_view topic,
+                                                                         const QosSettings& qos) {
+  return std::make_unique<FastWriter<SerializedSupport>>(shared_from_this(), type_name, topic, qos);
+}
+
+std::unique_ptr<BackendReader> FastParticipant::create_serialized_reader(std::string_view type_name,
+                                                                         std::string_view topic,
+                                                                         const QosSettings& qos,
+                                                                         SampleSink sink) {
+  return std::make_unique<FastReader<SerializedSupport>>(shared_from_this(), type_name, topic, qos,
+                                                         std::move(sink));
 }
 
 }  // namespace

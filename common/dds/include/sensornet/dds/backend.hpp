@@ -18,6 +18,13 @@
 
 namespace sensornet::dds {
 
+// A sample as the wire carries it: XCDR1 with its 4-byte encapsulation header (00 01 00 00:
+// little-endian), of a type the DDS layer knows only by name (the ROS 2 types, docs/ros2.md).
+// Keyless: one instance per topic.
+struct SerializedSample {
+  std::vector<uint8_t> bytes;
+};
+
 struct SampleInfo {
   int64_t source_timestamp_ns = 0;     // writer's clock at write()
   int64_t reception_timestamp_ns = 0;  // reader's clock when taken
@@ -60,7 +67,7 @@ using SampleSink = std::function<void(void* sample, const SampleInfo& info)>;
 class BackendWriter {
  public:
   virtual ~BackendWriter() = default;
-  virtual void write(const void* sample) = 0;  // a const T*
+  virtual void write(const void* sample) = 0;  // a const T* (a SerializedSample* for serialized)
   virtual int32_t matched_readers() const = 0;
   virtual bool wait_for_matched(int32_t count, Clock::duration timeout) = 0;
   virtual bool wait_for_acks(Clock::duration timeout) = 0;
@@ -81,6 +88,16 @@ class BackendParticipant {
                                                        const QosSettings& qos) = 0;
   virtual std::unique_ptr<BackendReader> create_reader(TypeId type, std::string_view topic,
                                                        const QosSettings& qos, SampleSink sink) = 0;
+  // Writers and readers of SerializedSample under the registered type name `type_name`
+  // (e.g. "sensor_msgs::msg::dds_::LaserScan_"). Throws DdsError for a name the backend has
+  // no type support for (Cyclone needs a descriptor: its list is serialized_types.cpp).
+  virtual std::unique_ptr<BackendWriter> create_serialized_writer(std::string_view type_name,
+                                                                  std::string_view topic,
+                                                                  const QosSettings& qos) = 0;
+  virtual std::unique_ptr<BackendReader> create_serialized_reader(std::string_view type_name,
+                                                                  std::string_view topic,
+                                                                  const QosSettings& qos,
+                                                                  SampleSink sink) = 0;
 };
 
 std::shared_ptr<BackendParticipant> make_fastdds_participant(const ParticipantOptions& options);

@@ -10,6 +10,8 @@
 #include <chrono>
 #include <cstddef>
 #include <memory>
+#include <string_view>
+#include <utility>
 
 #include "sensornet/dds/backend.hpp"
 #include "sensornet/dds/dispatcher.hpp"
@@ -48,13 +50,25 @@ class Participant {
   template <class T>
   Reader<T> create_reader(std::string_view topic, const QosSettings& qos,
                           const ReaderOptions& options = {}) {
-    auto queue = std::make_shared<detail::SampleQueue<T>>(options.queue_capacity, dispatcher_);
-    dispatcher_->add(queue);
-    auto sink = [weak = std::weak_ptr(queue)](void* sample, const SampleInfo& info) {
-      if (auto q = weak.lock()) q->push(std::move(*static_cast<T*>(sample)), info);
-    };
-    auto backend = backend_->create_reader(TypeTraits<T>::kId, topic, qos, sink);
-    return Reader<T>(std::move(queue), std::move(backend));
+    return reader_over<T>(options, [&](detail::SampleSink sink) {
+      return backend_->create_reader(TypeTraits<T>::kId, topic, qos, std::move(sink));
+    });
+  }
+
+  // A writer of already serialized samples of a type known by its DDS name alone (the ROS 2
+  // types of docs/ros2.md): the bytes go on the wire as they are.
+  Writer<SerializedSample> create_serialized_writer(std::string_view type_name,
+                                                    std::string_view topic,
+                                                    const QosSettings& qos) {
+    return Writer<SerializedSample>(backend_->create_serialized_writer(type_name, topic, qos));
+  }
+
+  Reader<SerializedSample> create_serialized_reader(std::string_view type_name,
+                                                    std::string_view topic, const QosSettings& qos,
+                                                    const ReaderOptions& options = {}) {
+    return reader_over<SerializedSample>(options, [&](detail::SampleSink sink) {
+      return backend_->create_serialized_reader(type_name, topic, qos, std::move(sink));
+    });
   }
 
   // Runs the callbacks of readers holding samples, on the calling thread; waits up
@@ -67,6 +81,18 @@ class Participant {
   Vendor vendor() const { return options_.vendor; }
 
  private:
+  // A reader of T: its queue, fed by the backend reader `make_backend(sink)` makes.
+  template <class T, class MakeBackend>
+  Reader<T> reader_over(const ReaderOptions& options, MakeBackend&& make_backend) {
+    auto queue = std::make_shared<detail::SampleQueue<T>>(options.queue_capacity, dispatcher_);
+    dispatcher_->add(queue);
+    auto sink = [weak = std::weak_ptr(queue)](void* sample, const SampleInfo& info) {
+      if (auto q = weak.lock()) q->push(std::move(*static_cast<T*>(sample)), info);
+    };
+    auto backend = make_backend(detail::SampleSink(sink));
+    return Reader<T>(std::move(queue), std::move(backend));
+  }
+
   ParticipantOptions options_;
   std::shared_ptr<detail::Dispatcher> dispatcher_;
   std::shared_ptr<detail::BackendParticipant> backend_;

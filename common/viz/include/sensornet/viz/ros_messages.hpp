@@ -28,6 +28,8 @@ std::vector<uint8_t> occupancy_grid(const OccupancyGrid& m);
 std::vector<uint8_t> laser_scan(const LaserScan& m);
 std::vector<uint8_t> path(const Trajectory& m);
 std::vector<uint8_t> pose_with_covariance(const SensorPoseEstimate& m);
+// nav_msgs/Odometry: the pose in the odometry's frame, `child_frame` the robot's base.
+std::vector<uint8_t> odometry(const Odometry& m, const std::string& child_frame);
 std::vector<uint8_t> tf_message(const std::vector<FrameTransform>& transforms);
 // One entity per estimate: an arrow at its pose (none for an unregistered sensor, whose pose
 // means nothing) and a label "<id> <state>", coloured by state.

@@ -20,6 +20,7 @@ const RosSchema& occupancy_grid_schema();
 const RosSchema& laser_scan_schema();
 const RosSchema& path_schema();
 const RosSchema& pose_with_covariance_stamped_schema();
+const RosSchema& odometry_schema();
 const RosSchema& tf_message_schema();
 const RosSchema& scene_update_schema();
 

@@ -1,0 +1,31 @@
+#pragma once
+// A serialized sample on the wire is a whole number of 4-byte words: RTPS gives the reader
+// the submessage's length, so a sample of 37 bytes arrives as 40. The encapsulation header's
+// options say how many of the last bytes are padding (DDS-XTypes 1.3, 7.6.3.1.2: the two low
+// bits of its last byte), so the writer pads and says so, and the reader takes the padding off
+// again: a SerializedSample arrives as it was written. Readers that ignore the options (ROS 2's
+// own deserializers) see at most three zero bytes after the message, which CDR never reads.
+
+#include <cstdint>
+#include <vector>
+
+namespace sensornet::dds::detail {
+
+inline std::vector<uint8_t> pad_for_wire(const std::vector<uint8_t>& bytes) {
+  std::vector<uint8_t> out = bytes;
+  const std::size_t pad = (4 - out.size() % 4) % 4;
+  if (pad == 0 || out.size() < 4) return out;
+  out.resize(out.size() + pad, 0);
+  out[3] = static_cast<uint8_t>((out[3] & ~0x03u) | pad);
+  return out;
+}
+
+inline void unpad_from_wire(std::vector<uint8_t>& bytes) {
+  if (bytes.size() < 4) return;
+  const std::size_t pad = bytes[3] & 0x03u;
+  if (pad == 0 || bytes.size() < 4 + pad) return;
+  bytes.resize(bytes.size() - pad);
+  bytes[3] = static_cast<uint8_t>(bytes[3] & ~0x03u);
+}
+
+}  // namespace sensornet::dds::detail

@@ -1,0 +1,85 @@
+#include "sensornet/ros2/ros2_facade.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <utility>
+
+#include "sensornet/recording/recording_format.hpp"
+#include "sensornet/ros2/ros2_topics.hpp"
+#include "sensornet/viz/ros_messages.hpp"
+#include "sensornet/viz/ros_schemas.hpp"
+
+namespace sensornet::ros2 {
+namespace {
+
+template <class T>
+struct TypedSubscription final : Ros2Facade::Subscription {
+  explicit TypedSubscription(dds::Reader<T> r) : reader(std::move(r)) {}
+  uint64_t dropped() const override { return reader.dropped(); }
+  dds::Reader<T> reader;
+};
+
+}  // namespace
+
+Ros2Facade::Ros2Facade(dds::Participant& sensornet, dds::Participant& ros, FacadeOptions options)
+    : sensornet_(sensornet), ros_(ros), options_(std::move(options)) {
+  for (const recording::TopicEntry& t : recording::system_topics()) {
+    subscriptions_.push_back(dds::visit_type(t.type, [&]<class T>() {
+      auto reader = sensornet_.create_reader<T>(t.name, dds::qos_settings(t.profile),
+                                                {.queue_capacity = 4096});
+      const std::string topic(t.name);
+      reader.on_sample([this, topic](const dds::Sample<T>& s) { on_sample(topic, s.data); });
+      return std::unique_ptr<Subscription>(
+          std::make_unique<TypedSubscription<T>>(std::move(reader)));
+    }));
+  }
+}
+
+Ros2Facade::~Ros2Facade() = default;
+
+template <class T>
+void Ros2Facade::on_sample(const std::string& topic, const T& message) {
+  ++samples_;
+  if constexpr (std::is_same_v<T, Odometry>) {
+    Odometry odom = message;
+    if (odom.header.frame_id.empty()) odom.header.frame_id = "odom";
+    publish("/odom", viz::odometry_schema().name, viz::odometry(odom, options_.base_frame));
+  }
+  for (viz::VizMessage& v : viz_.on(topic, message)) {
+    // The scene is Foxglove's own type; ROS 2 tools draw the poses' ellipses instead.
+    if (v.schema == &viz::scene_update_schema()) continue;
+    publish(v.topic, v.schema->name, std::move(v.bytes));
+  }
+}
+
+void Ros2Facade::publish(const std::string& ros_topic, std::string_view ros_type,
+                         std::vector<uint8_t> bytes) {
+  auto it = writers_.find(ros_topic);
+  if (it == writers_.end()) {
+    const std::string name = dds_topic_name(ros_topic);
+    const std::string type = dds_type_name(ros_type);
+    it = writers_.emplace(ros_topic, ros_.create_serialized_writer(type, name, ros_qos(ros_topic)))
+             .first;
+    spdlog::info("publishing {} ({})", name, type);
+  }
+  it->second.write(dds::SerializedSample{std::move(bytes)});
+  ++published_;
+}
+
+void Ros2Facade::spin_once(std::chrono::steady_clock::duration timeout) {
+  sensornet_.spin_once(timeout);
+}
+
+std::vector<std::string> Ros2Facade::topics() const {
+  std::vector<std::string> out;
+  for (const auto& [ros_topic, writer] : writers_) out.push_back(dds_topic_name(ros_topic));
+  return out;
+}
+
+uint64_t Ros2Facade::dropped() const {
+  uint64_t n = 0;
+  for (const auto& s : subscriptions_) n += s->dropped();
+  return n;
+}
+
+}  // namespace sensornet::ros2
