@@ -81,6 +81,7 @@ while kill -0 "$SIM" 2>/dev/null; do
   if [ $BRIDGE_SHOWN -eq 0 ]; then
     if [ -n "$(bridge_url)" ]; then
       echo "demo: live in Foxglove / Lichtblick: Open connection -> Foxglove WebSocket -> $(bridge_url) (layout: deploy/foxglove/sensornet.json)"
+      echo "demo: live in a browser: http://$(bridge_url | sed 's|^ws://||')/"
       BRIDGE_SHOWN=1
     elif ! kill -0 "$BRIDGE" 2>/dev/null; then
       echo "demo: sensornet-bridge did not start (logs/bridge.log): no live view" >&2

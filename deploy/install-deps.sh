@@ -20,8 +20,9 @@ PACKAGES=(
   libopencv-dev
   # the Foxglove bridge (tools/bridge: Boost.Beast and Asio, headers only)
   libboost-dev
-  # tests and benchmarks (clang-format: the format check, ctest repo.format)
-  libgtest-dev libgmock-dev libbenchmark-dev clang-format
+  # tests and benchmarks (clang-format: the format check, ctest repo.format; chromium: the
+  # bridge's browser page in headless Chromium, ctest BridgePage.*)
+  libgtest-dev libgmock-dev libbenchmark-dev clang-format chromium
   # network tests
   iproute2
   # validating deploy/docker-compose.yml (`docker-compose config`, ctest deploy.compose_config)

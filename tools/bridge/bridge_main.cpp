@@ -1,7 +1,9 @@
 // sensornet-bridge: the live system in Foxglove and Lichtblick. Joins the DDS domain, reads
 // every sensornet topic and serves it over the Foxglove WebSocket protocol
 // (foxglove.websocket.v1) with the visualisation channels made from it (docs/foxglove.md):
-// open "ws://ADDRESS:PORT" in Foxglove (Open connection → Foxglove WebSocket).
+// open "ws://ADDRESS:PORT" in Foxglove (Open connection → Foxglove WebSocket), or
+// "http://ADDRESS:PORT/" in a browser for its own page (the map, the robot, the sensors and
+// the nodes' health).
 // Exit 0 on SIGINT/SIGTERM; 1 when it cannot listen or join the domain (named); 2 bad
 // arguments.
 
@@ -17,6 +19,7 @@
 #include "sensornet/app/shutdown.hpp"
 #include "sensornet/bridge/bridge.hpp"
 #include "sensornet/bridge/foxglove_server.hpp"
+#include "sensornet/bridge/web_page.hpp"
 #include "sensornet/version.hpp"
 
 int main(int argc, char** argv) {
@@ -32,6 +35,7 @@ int main(int argc, char** argv) {
   double queue_mb = static_cast<double>(server_options.client_queue_bytes) / (1 << 20);
   double stats_s = 10.0;
   app::DdsFlags dds;
+  std::string web_root;
   cli.add_option("--address", server_options.address, "address to listen on")
       ->capture_default_str();
   cli.add_option("--port", server_options.port, "TCP port (0: any free one, printed)")
@@ -42,17 +46,24 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   cli.add_option("--stats", stats_s, "s between statistics lines in the log (0: none)")
       ->check(CLI::NonNegativeNumber);
+  cli.add_option("--web-root", web_root,
+                 "serve the browser page from this folder instead of the one built in (for "
+                 "working on tools/bridge/web)")
+      ->check(CLI::ExistingDirectory);
   cli.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   dds.add_to(cli);
   CLI11_PARSE(cli, argc, argv);
   app::setup_logging("sensornet-bridge", log_level);
   server_options.client_queue_bytes = static_cast<std::size_t>(queue_mb * (1 << 20));
   try {
+    server_options.files =
+        web_root.empty() ? bridge::embedded_web_page() : bridge::web_page_from(web_root);
     dds::Participant participant(dds.participant_options("sensornet-bridge"));
     bridge::FoxgloveServer server(server_options);
     bridge::Bridge bridge(participant, server);
-    // The address on stdout, one line, for scripts (make demo prints it to the user).
-    std::printf("bridge: ws://%s:%u\n", server_options.address.c_str(),
+    // The addresses on stdout, a line each, for scripts (make demo prints them to the user).
+    std::printf("bridge: ws://%s:%u\nbridge: http://%s:%u/\n", server_options.address.c_str(),
+                static_cast<unsigned>(server.port()), server_options.address.c_str(),
                 static_cast<unsigned>(server.port()));
     std::fflush(stdout);
     spdlog::info("serving {} domain {} at ws://{}:{}", dds::to_string(participant.vendor()),

@@ -73,7 +73,7 @@ struct FoxgloveServer::Impl {
   std::map<uint32_t, std::map<std::string, Latched>> latched;
   std::vector<std::weak_ptr<Session>> sessions;
   std::atomic<uint64_t> accepted{0}, connected{0}, refused{0}, closed_bad{0}, sent{0}, dropped{0},
-      subscriptions{0};
+      subscriptions{0}, http_requests{0};
 
   void accept();
   Json advertise(const std::vector<uint32_t>& ids) const;
@@ -142,8 +142,11 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   void on_request(beast::error_code ec) {
-    if (ec || !websocket::is_upgrade(request_) ||
-        !offers(std::string(request_[http::field::sec_websocket_protocol]), kSubprotocol)) {
+    if (!ec && !websocket::is_upgrade(request_)) {
+      serve_file();
+      return;
+    }
+    if (ec || !offers(std::string(request_[http::field::sec_websocket_protocol]), kSubprotocol)) {
       ++server_->refused;
       beast::error_code ignore;
       ws_.next_layer().socket().shutdown(tcp::socket::shutdown_both, ignore);
@@ -155,6 +158,44 @@ class Session : public std::enable_shared_from_this<Session> {
     }));
     ws_.async_accept(request_,
                      [self = shared_from_this()](beast::error_code e) { self->on_accept(e); });
+  }
+
+  // A plain HTTP request: one of the server's files, then the connection is closed (a page's
+  // few files do not need keep-alive, and a closed connection holds nothing).
+  void serve_file() {
+    ++server_->http_requests;
+    auto res = std::make_shared<http::response<http::string_body>>();
+    res->version(request_.version());
+    res->set(http::field::server, "sensornet-bridge");
+    res->keep_alive(false);
+    const bool get = request_.method() == http::verb::get;
+    const bool head = request_.method() == http::verb::head;
+    std::string target(request_.target());
+    target = target.substr(0, target.find('?'));
+    const auto f = server_->options.files.find(target);
+    if (!get && !head) {
+      res->result(http::status::method_not_allowed);
+      res->set(http::field::allow, "GET, HEAD");
+      res->set(http::field::content_type, "text/plain");
+      res->body() = "405: only GET and HEAD\n";
+    } else if (f == server_->options.files.end()) {
+      res->result(http::status::not_found);
+      res->set(http::field::content_type, "text/plain");
+      res->body() = "404: " + target + " is not served here\n";
+    } else {
+      res->result(http::status::ok);
+      res->set(http::field::content_type, f->second.content_type);
+      // Always the running bridge's page: a browser must not keep one of another version.
+      res->set(http::field::cache_control, "no-cache");
+      res->body() = f->second.body;
+    }
+    res->prepare_payload();
+    if (head) res->body().clear();  // prepare_payload set the length of the GET's body
+    http::async_write(
+        ws_.next_layer(), *res, [self = shared_from_this(), res](beast::error_code, std::size_t) {
+          beast::error_code ignore;
+          self->ws_.next_layer().socket().shutdown(tcp::socket::shutdown_both, ignore);
+        });
   }
 
   void on_accept(beast::error_code ec) {
@@ -407,8 +448,16 @@ uint64_t FoxgloveServer::subscriptions() const { return impl_->subscriptions.loa
 
 ServerStats FoxgloveServer::stats() const {
   const Impl& im = *impl_;
-  return {im.accepted.load(), im.connected.load(), im.refused.load(),         im.closed_bad.load(),
-          im.sent.load(),     im.dropped.load(),   im.next_channel.load() - 1};
+  ServerStats s;
+  s.clients_accepted = im.accepted.load();
+  s.clients_connected = im.connected.load();
+  s.clients_refused = im.refused.load();
+  s.http_requests = im.http_requests.load();
+  s.clients_closed_bad = im.closed_bad.load();
+  s.frames_sent = im.sent.load();
+  s.frames_dropped = im.dropped.load();
+  s.channels = im.next_channel.load() - 1;
+  return s;
 }
 
 }  // namespace sensornet::bridge

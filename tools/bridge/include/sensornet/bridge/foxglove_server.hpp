@@ -7,13 +7,22 @@
 // a bounded queue: a client that reads too slowly loses message frames (counted), never
 // the others' time. A client that sends what the protocol does not know is closed. No DDS:
 // the bridge (bridge.hpp) feeds it. Boost.Beast over Asio, on a thread of its own.
+// The same port answers plain HTTP GETs with the files it was given (the browser page,
+// web_page.hpp), so a browser needs nothing but the address.
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace sensornet::bridge {
+
+// A file served over plain HTTP at its path ("/", "/app.js").
+struct StaticFile {
+  std::string content_type;  // e.g. "text/html; charset=utf-8"
+  std::string body;
+};
 
 struct ServerOptions {
   std::string address = "127.0.0.1";
@@ -22,6 +31,8 @@ struct ServerOptions {
   // Bytes of message frames a client may have waiting; past them, new ones are dropped for
   // it. A global map is ~1 MB: this holds a few seconds of everything at the demo's rates.
   std::size_t client_queue_bytes = 64u << 20;
+  // Path -> file, answered to GET and HEAD; any other path is 404, any other method 405.
+  std::map<std::string, StaticFile> files;
   void validate() const;  // throws std::invalid_argument naming the field
 };
 
@@ -38,6 +49,7 @@ struct ServerStats {
   uint64_t clients_accepted = 0;
   uint64_t clients_connected = 0;
   uint64_t clients_refused = 0;     // handshakes without the protocol, or broken
+  uint64_t http_requests = 0;       // plain HTTP requests answered (files, 404, 405)
   uint64_t clients_closed_bad = 0;  // closed for sending what the protocol does not know
   uint64_t frames_sent = 0;
   uint64_t frames_dropped = 0;  // queued past a client's client_queue_bytes
