@@ -14,7 +14,9 @@
 # m of the log's path), SENSORNET_DEMO_SENSORS (8: the first N of deploy/lib/topology.sh's list),
 # SENSORNET_BRIDGE_PORT (8765: the live view's WebSocket port; 0: any free one),
 # SENSORNET_DEMO_OUT (out/demo-DATE), SENSORNET_DEMO_BACKEND (off), SENSORNET_DEMO_JOINING (off;
-# on: fusion_server joins the sensors into the back end's submap graph, and the back end is on).
+# on: fusion_server joins the sensors into the back end's submap graph, and the back end is on),
+# SENSORNET_DEMO_ROS2 (off; on: sensornet-ros2 publishes the demo as ROS 2 topics on its domain,
+# docs/ros2.md).
 set -euo pipefail
 BUILD=${1:-build}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -55,6 +57,13 @@ BRIDGE_PORT=${SENSORNET_BRIDGE_PORT:-8765}
 "$BUILD/tools/bridge/sensornet-bridge" --dds fastdds --domain "$DOMAIN" --loopback \
   --port "$BRIDGE_PORT" > "$OUT/logs/bridge.out" 2> "$OUT/logs/bridge.log" &
 BRIDGE=$!; PIDS+=("$BRIDGE")
+ROS2=""
+if [ "${SENSORNET_DEMO_ROS2:-off}" = on ]; then
+  "$BUILD/tools/ros2/sensornet-ros2" --dds cyclonedds --domain "$DOMAIN" --loopback \
+    > "$OUT/logs/ros2.out" 2> "$OUT/logs/ros2.log" &
+  ROS2=$!; PIDS+=("$ROS2")
+  echo "demo: sensornet-ros2 publishes the demo as ROS 2 topics on domain $DOMAIN (ROS_DOMAIN_ID=$DOMAIN; docs/ros2.md)"
+fi
 "$BUILD/fusion_server/fusion_server" --config "$OUT/fusion.yaml" > "$OUT/logs/fusion_server.log" 2>&1 &
 FUSION=$!; PIDS+=("$FUSION")
 "$BUILD/robot_node/robot_node" --config "$OUT/robot.yaml" > "$OUT/logs/robot_node.log" 2>&1 &
@@ -100,6 +109,11 @@ for p in "${SENSOR_PIDS[@]}" "$ROBOT" "$FUSION"; do kill -TERM "$p" 2>/dev/null 
 for p in "${SENSOR_PIDS[@]}" "$ROBOT" "$FUSION"; do wait "$p" || status=1; done
 # The bridge: a clean stop when it ran; one that could not listen was reported above.
 if kill -TERM "$BRIDGE" 2>/dev/null; then wait "$BRIDGE" || status=1; else wait "$BRIDGE" || true; fi
+if [ -n "$ROS2" ]; then
+  kill -TERM "$ROS2" 2>/dev/null || true
+  wait "$ROS2" || status=1
+  echo "demo: $(tail -n 1 "$OUT/logs/ros2.out")"
+fi
 # The recorder last: it holds the final estimates and maps the others published on the way out.
 kill -TERM "$RECORD" 2>/dev/null || true
 wait "$RECORD" || status=1

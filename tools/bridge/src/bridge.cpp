@@ -8,13 +8,6 @@
 namespace sensornet::bridge {
 namespace {
 
-template <class T>
-struct TypedSubscription final : Bridge::Subscription {
-  explicit TypedSubscription(dds::Reader<T> r) : reader(std::move(r)) {}
-  uint64_t dropped() const override { return reader.dropped(); }
-  dds::Reader<T> reader;
-};
-
 // The instance a message is of (what a latched channel keeps one of).
 template <class T>
 std::string key_of(const T& m) {
@@ -45,8 +38,7 @@ Bridge::Bridge(dds::Participant& participant, FoxgloveServer& server)
         on_sample(topic, latched, s.data,
                   static_cast<uint64_t>(std::max<int64_t>(0, s.info.reception_timestamp_ns)));
       });
-      return std::unique_ptr<Subscription>(
-          std::make_unique<TypedSubscription<T>>(std::move(reader)));
+      return dds::hold(std::move(reader));
     }));
   }
 }

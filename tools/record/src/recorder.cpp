@@ -7,18 +7,6 @@
 #include "sensornet/messages/cdr.hpp"
 
 namespace sensornet::record {
-namespace {
-
-template <class T>
-struct TypedSubscription final : Recorder::Subscription {
-  explicit TypedSubscription(dds::Reader<T> r) : reader(std::move(r)) {}
-  uint64_t dropped() const override { return reader.dropped(); }
-  int32_t matched_writers() const override { return reader.matched_writers(); }
-  dds::Reader<T> reader;
-};
-
-}  // namespace
-
 std::vector<recording::TopicEntry> select_topics(const std::vector<std::string>& topics,
                                                  const std::vector<std::string>& exclude) {
   for (const auto& p : topics) {
@@ -62,8 +50,7 @@ Recorder::Recorder(dds::Participant& participant, RecorderOptions options)
           ++viz_messages_;
         }
       });
-      return std::unique_ptr<Subscription>(
-          std::make_unique<TypedSubscription<T>>(std::move(reader)));
+      return dds::hold(std::move(reader));
     }));
   }
 }

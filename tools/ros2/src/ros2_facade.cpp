@@ -10,17 +10,6 @@
 #include "sensornet/viz/ros_schemas.hpp"
 
 namespace sensornet::ros2 {
-namespace {
-
-template <class T>
-struct TypedSubscription final : Ros2Facade::Subscription {
-  explicit TypedSubscription(dds::Reader<T> r) : reader(std::move(r)) {}
-  uint64_t dropped() const override { return reader.dropped(); }
-  dds::Reader<T> reader;
-};
-
-}  // namespace
-
 Ros2Facade::Ros2Facade(dds::Participant& sensornet, dds::Participant& ros, FacadeOptions options)
     : sensornet_(sensornet), ros_(ros), options_(std::move(options)) {
   for (const recording::TopicEntry& t : recording::system_topics()) {
@@ -29,8 +18,7 @@ Ros2Facade::Ros2Facade(dds::Participant& sensornet, dds::Participant& ros, Facad
                                                 {.queue_capacity = 4096});
       const std::string topic(t.name);
       reader.on_sample([this, topic](const dds::Sample<T>& s) { on_sample(topic, s.data); });
-      return std::unique_ptr<Subscription>(
-          std::make_unique<TypedSubscription<T>>(std::move(reader)));
+      return dds::hold(std::move(reader));
     }));
   }
 }

@@ -143,4 +143,31 @@ class Reader {
   std::unique_ptr<detail::BackendReader> backend_;
 };
 
+// A reader of whichever type, held as one object: for tools that read every topic (the
+// recorder, the bridge, sensornet-ros2), whose readers differ in type only.
+class AnyReader {
+ public:
+  virtual ~AnyReader() = default;
+  virtual uint64_t dropped() const = 0;
+  virtual int32_t matched_writers() const = 0;
+};
+
+namespace detail {
+template <class T>
+class HeldReader final : public AnyReader {
+ public:
+  explicit HeldReader(Reader<T> r) : reader_(std::move(r)) {}
+  uint64_t dropped() const override { return reader_.dropped(); }
+  int32_t matched_writers() const override { return reader_.matched_writers(); }
+
+ private:
+  Reader<T> reader_;
+};
+}  // namespace detail
+
+template <class T>
+std::unique_ptr<AnyReader> hold(Reader<T> reader) {
+  return std::make_unique<detail::HeldReader<T>>(std::move(reader));
+}
+
 }  // namespace sensornet::dds

@@ -31,11 +31,6 @@ class Bridge {
   uint64_t samples() const { return samples_; }
   uint64_t dropped() const;  // samples the DDS queues lost because serving fell behind
 
-  struct Subscription {
-    virtual ~Subscription() = default;
-    virtual uint64_t dropped() const = 0;
-  };
-
  private:
   template <class T>
   void on_sample(const std::string& topic, bool latched, const T& message, uint64_t time_ns);
@@ -46,7 +41,7 @@ class Bridge {
   FoxgloveServer& server_;
   viz::VizConverter viz_;
   std::map<std::string, uint32_t> channels_;  // by topic
-  std::vector<std::unique_ptr<Subscription>> subscriptions_;
+  std::vector<std::unique_ptr<dds::AnyReader>> subscriptions_;
   uint64_t samples_ = 0;
 };
 

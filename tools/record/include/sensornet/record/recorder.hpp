@@ -54,12 +54,6 @@ class Recorder {
   int32_t matched_writers() const;
   const std::vector<std::filesystem::path>& files() const { return writer_.files(); }
 
-  struct Subscription {
-    virtual ~Subscription() = default;
-    virtual uint64_t dropped() const = 0;
-    virtual int32_t matched_writers() const = 0;
-  };
-
  private:
   dds::Participant& participant_;
   RecorderOptions options_;
@@ -67,7 +61,7 @@ class Recorder {
   recording::RecordingWriter writer_;
   std::optional<viz::VizConverter> viz_;
   uint64_t viz_messages_ = 0;
-  std::vector<std::unique_ptr<Subscription>> subscriptions_;
+  std::vector<std::unique_ptr<dds::AnyReader>> subscriptions_;
   std::chrono::steady_clock::time_point next_flush_;
   uint64_t dropped_at_close_ = 0;
 };

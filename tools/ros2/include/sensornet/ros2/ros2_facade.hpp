@@ -34,11 +34,6 @@ class Ros2Facade {
   std::vector<std::string> topics() const;           // the rt/ topics written so far
   uint64_t dropped() const;  // samples the DDS queues lost because republishing fell behind
 
-  struct Subscription {
-    virtual ~Subscription() = default;
-    virtual uint64_t dropped() const = 0;
-  };
-
  private:
   template <class T>
   void on_sample(const std::string& topic, const T& message);
@@ -49,7 +44,7 @@ class Ros2Facade {
   FacadeOptions options_;
   viz::VizConverter viz_;
   std::map<std::string, dds::Writer<dds::SerializedSample>> writers_;  // by ROS topic
-  std::vector<std::unique_ptr<Subscription>> subscriptions_;
+  std::vector<std::unique_ptr<dds::AnyReader>> subscriptions_;
   uint64_t samples_ = 0;
   uint64_t published_ = 0;
 };
