@@ -91,15 +91,15 @@ TEST_P(Ros2Wire, EveryTopicArrivesUnderItsRosNameAndTypeWithRos2sBytes) {
   robot_map.map_id = "robot";
   robot_map.header.frame_id = "map";
   auto local = testing::make_fixture<OccupancyGrid>("s1", {.grid_width = 60, .grid_height = 40});
-  local.map_id = "s1";
-  local.header.frame_id = "s1";
+  local.map_id = "s-1";
+  local.header.frame_id = "s-1";
   auto sensor_scan = testing::make_fixture<LaserScan>("s1");
-  sensor_scan.sensor_id = "s1";
-  sensor_scan.header.frame_id = "s1_laser";
+  sensor_scan.sensor_id = "s-1";
+  sensor_scan.header.frame_id = "s-1_laser";
   auto robot_scan = testing::make_fixture<LaserScan>("robot");
   robot_scan.header.frame_id = "laser";
   SensorPoseEstimate e = testing::make_fixture<SensorPoseEstimate>("s1");
-  e.sensor_id = "s1";
+  e.sensor_id = "s-1";
   e.state = RegistrationState::kLocked;
   e.header.frame_id = "map";
   auto odom = testing::make_fixture<Odometry>("robot");
@@ -132,10 +132,10 @@ TEST_P(Ros2Wire, EveryTopicArrivesUnderItsRosNameAndTypeWithRos2sBytes) {
       std::string(viz::odometry_schema().name), {viz::odometry(odom, "base_link")}, {}};
   expected["/map"].expect = grid_expect(global);
   expected["/robot/map"].expect = grid_expect(robot_map);
-  expected["/sensors/s1/local_map"].expect = grid_expect(local);
-  expected["/sensors/s1/scan"].expect = scan_expect(sensor_scan);
+  expected["/sensors/s-1/local_map"].expect = grid_expect(local);
+  expected["/sensors/s-1/scan"].expect = scan_expect(sensor_scan);
   expected["/robot/scan"].expect = scan_expect(robot_scan);
-  expected["/sensors/s1/pose"].expect = {
+  expected["/sensors/s-1/pose"].expect = {
       {"header", {{"frame_id", "map"}}},
       {"pose",
        {{"pose",
@@ -150,8 +150,8 @@ TEST_P(Ros2Wire, EveryTopicArrivesUnderItsRosNameAndTypeWithRos2sBytes) {
        {{"twist", {{"linear", {{"x", odom.twist.vx}}}, {"angular", {{"z", odom.twist.omega}}}}}}}};
   expected["/robot/path"].expect = {{"header", {{"frame_id", "map"}}}};
   for (const std::string t :
-       {"/map", "/robot/map", "/sensors/s1/local_map", "/sensors/s1/scan", "/robot/scan",
-        "/sensors/s1/pose", "/robot/path", "/odom", "/tf", "/tf_static"})
+       {"/map", "/robot/map", "/sensors/s-1/local_map", "/sensors/s-1/scan", "/robot/scan",
+        "/sensors/s-1/pose", "/robot/path", "/odom", "/tf", "/tf_static"})
     ASSERT_TRUE(expected.count(t)) << t << ": common/viz made nothing for it";
 
   dds::Participant p(testing::loopback_options(system, domain.id(), "ros2_test"));
@@ -161,8 +161,10 @@ TEST_P(Ros2Wire, EveryTopicArrivesUnderItsRosNameAndTypeWithRos2sBytes) {
   std::map<std::string, Bytes> received;
   std::vector<dds::Reader<dds::SerializedSample>> readers;
   for (const auto& [topic, x] : expected) {
+    // A sensor id ROS 2 cannot take as it is ("s-1"): its topics are under a legal name.
+    const std::string ros_topic = ros2::ros_topic_name(topic);
     readers.push_back(p.create_serialized_reader(
-        ros2::dds_type_name(x.type), ros2::dds_topic_name(topic), ros2::ros_qos(topic)));
+        ros2::dds_type_name(x.type), ros2::dds_topic_name(ros_topic), ros2::ros_qos(ros_topic)));
     readers.back().on_sample(
         [&received, topic = topic](const dds::Sample<dds::SerializedSample>& s) {
           received[topic] = s.data.bytes;
@@ -214,8 +216,9 @@ TEST_P(Ros2Wire, EveryTopicArrivesUnderItsRosNameAndTypeWithRos2sBytes) {
     std::ofstream(dir / file, std::ios::binary)
         .write(reinterpret_cast<const char*>(received[topic].data()),
                static_cast<std::streamsize>(received[topic].size()));
-    manifest["messages"].push_back({{"topic", topic},
-                                    {"dds_topic", ros2::dds_topic_name(topic)},
+    const std::string ros_topic = ros2::ros_topic_name(topic);
+    manifest["messages"].push_back({{"topic", ros_topic},
+                                    {"dds_topic", ros2::dds_topic_name(ros_topic)},
                                     {"type", x.type},
                                     {"dds_type", ros2::dds_type_name(x.type)},
                                     {"file", file},
@@ -243,9 +246,18 @@ TEST(Ros2Names, TopicsAndTypesAreNamedAsRos2NamesThem) {
     EXPECT_THROW(ros2::dds_type_name(bad), std::invalid_argument) << bad;
 }
 
+TEST(Ros2Names, TopicsAreMadeLegalRos2Names) {
+  EXPECT_EQ(ros2::ros_topic_name("/sensors/e-room-s/scan"), "/sensors/e_room_s/scan");
+  EXPECT_EQ(ros2::ros_topic_name("/sensors/3/pose"), "/sensors/_3/pose");
+  EXPECT_EQ(ros2::ros_topic_name("/sensors/s 1.a/scan"), "/sensors/s_1_a/scan");
+  EXPECT_EQ(ros2::ros_topic_name("/sensors//x/"), "/sensors/x");
+  EXPECT_EQ(ros2::ros_topic_name("/map"), "/map");
+  EXPECT_EQ(ros2::ros_topic_name("/tf_static"), "/tf_static");
+}
+
 TEST(Ros2Names, QosIsWhatARos2PublisherOfEachOffers) {
   using Q = dds::QosSettings;
-  EXPECT_EQ(ros2::ros_qos("/sensors/s1/scan"),
+  EXPECT_EQ(ros2::ros_qos("/sensors/s-1/scan"),
             (Q{.reliable = false, .transient_local = false, .depth = 5}));
   EXPECT_EQ(ros2::ros_qos("/tf"), (Q{.reliable = true, .transient_local = false, .depth = 100}));
   EXPECT_EQ(ros2::ros_qos("/tf_static"),

@@ -40,15 +40,24 @@ void Ros2Facade::on_sample(const std::string& topic, const T& message) {
   }
 }
 
-void Ros2Facade::publish(const std::string& ros_topic, std::string_view ros_type,
+void Ros2Facade::publish(const std::string& topic, std::string_view ros_type,
                          std::vector<uint8_t> bytes) {
-  auto it = writers_.find(ros_topic);
+  auto it = writers_.find(topic);
   if (it == writers_.end()) {
+    if (failed_.count(topic)) return;
+    const std::string ros_topic = ros_topic_name(topic);
     const std::string name = dds_topic_name(ros_topic);
-    const std::string type = dds_type_name(ros_type);
-    it = writers_.emplace(ros_topic, ros_.create_serialized_writer(type, name, ros_qos(ros_topic)))
-             .first;
-    spdlog::info("publishing {} ({})", name, type);
+    try {
+      const std::string type = dds_type_name(ros_type);
+      it = writers_.emplace(topic, ros_.create_serialized_writer(type, name, ros_qos(ros_topic)))
+               .first;
+      spdlog::info("publishing {} ({})", name, type);
+    } catch (const std::exception& e) {
+      // A topic the vendor refuses costs that topic alone, said once; the others go on.
+      failed_.insert(topic);
+      spdlog::error("{}: not published: {}", name, e.what());
+      return;
+    }
   }
   it->second.write(dds::SerializedSample{std::move(bytes)});
   ++published_;
@@ -60,7 +69,7 @@ void Ros2Facade::spin_once(std::chrono::steady_clock::duration timeout) {
 
 std::vector<std::string> Ros2Facade::topics() const {
   std::vector<std::string> out;
-  for (const auto& [ros_topic, writer] : writers_) out.push_back(dds_topic_name(ros_topic));
+  for (const auto& [topic, writer] : writers_) out.push_back(dds_topic_name(ros_topic_name(topic)));
   return out;
 }
 

@@ -11,6 +11,25 @@ bool ends_with(std::string_view s, std::string_view suffix) {
 
 }  // namespace
 
+std::string ros_topic_name(std::string_view topic) {
+  std::string out;
+  bool token_start = true;
+  for (const char c : topic) {
+    const bool alnum = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+    if (c == '/') {
+      if (!out.empty() && out.back() == '/') continue;  // no empty token
+      out += '/';
+      token_start = true;
+      continue;
+    }
+    if (token_start && c >= '0' && c <= '9') out += '_';
+    out += alnum || c == '_' ? c : '_';
+    token_start = false;
+  }
+  if (out.size() > 1 && out.back() == '/') out.pop_back();
+  return out;
+}
+
 std::string dds_topic_name(std::string_view ros_topic) {
   return std::string(ros_topic.starts_with('/') ? "rt" : "rt/") + std::string(ros_topic);
 }

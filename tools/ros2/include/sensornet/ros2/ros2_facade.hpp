@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -37,13 +38,14 @@ class Ros2Facade {
  private:
   template <class T>
   void on_sample(const std::string& topic, const T& message);
-  void publish(const std::string& ros_topic, std::string_view ros_type, std::vector<uint8_t> bytes);
+  void publish(const std::string& topic, std::string_view ros_type, std::vector<uint8_t> bytes);
 
   dds::Participant& sensornet_;
   dds::Participant& ros_;
   FacadeOptions options_;
   viz::VizConverter viz_;
-  std::map<std::string, dds::Writer<dds::SerializedSample>> writers_;  // by ROS topic
+  std::map<std::string, dds::Writer<dds::SerializedSample>> writers_;  // by common/viz topic
+  std::set<std::string> failed_;  // topics the vendor refused a writer for
   std::vector<std::unique_ptr<dds::AnyReader>> subscriptions_;
   uint64_t samples_ = 0;
   uint64_t published_ = 0;

@@ -11,6 +11,12 @@
 
 namespace sensornet::ros2 {
 
+// A topic of common/viz as a legal ROS 2 name: ROS allows letters, digits, '_' and '/', and no
+// token starting with a digit, so "/sensors/e-room-s/scan" becomes "/sensors/e_room_s/scan" and
+// "/sensors/3/scan" "/sensors/_3/scan". (Two ids that differ only there would share topics:
+// sensor ids are the integrator's to choose, and docs/ros2.md says so.)
+std::string ros_topic_name(std::string_view topic);
+
 // "/map" -> "rt/map" (ROS 2's prefix for topics; a name without '/' gets one).
 std::string dds_topic_name(std::string_view ros_topic);
 
