@@ -17,5 +17,6 @@ endif()
 
 
 add_subdirectory(mapping)
+add_subdirectory(ws_libs)
 add_subdirectory(slam)
 add_subdirectory(registration)

@@ -20,6 +20,8 @@ PACKAGES=(
   libopencv-dev
   # the Foxglove bridge (tools/bridge: Boost.Beast and Asio, headers only)
   libboost-dev
+  # the bridge's WebSocket library measured against its peers (bench/ws_libs)
+  libwebsocketpp-dev libwebsockets-dev
   # tests and benchmarks (clang-format: the format check, ctest repo.format; chromium: the
   # bridge's browser page in headless Chromium, ctest BridgePage.*)
   libgtest-dev libgmock-dev libbenchmark-dev clang-format chromium

@@ -152,6 +152,10 @@ class Session : public std::enable_shared_from_this<Session> {
       ws_.next_layer().socket().shutdown(tcp::socket::shutdown_both, ignore);
       return;
     }
+    // One frame per message, written in one gather write: Beast's default cuts a message into
+    // frames of its 4 kB buffer, each its own write, which made a 1 MB map cost 3-7x the
+    // time and 7x the CPU (bench/ws_libs, docs/benchmarks.md).
+    ws_.auto_fragment(false);
     ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
       res.set(http::field::sec_websocket_protocol, std::string(kSubprotocol));
       res.set(http::field::server, "sensornet-bridge");
