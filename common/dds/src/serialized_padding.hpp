@@ -7,14 +7,29 @@
 // own deserializers) see at most three zero bytes after the message, which CDR never reads.
 
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace sensornet::dds::detail {
 
+inline std::size_t wire_padding(std::size_t size) { return size < 4 ? 0 : (4 - size % 4) % 4; }
+
+// `bytes`, padded, into `out` (room for bytes.size() + wire_padding(bytes.size())); returns
+// the length written.
+inline std::size_t write_padded(const std::vector<uint8_t>& bytes, uint8_t* out) {
+  std::memcpy(out, bytes.data(), bytes.size());
+  const std::size_t pad = wire_padding(bytes.size());
+  if (pad > 0) {
+    std::memset(out + bytes.size(), 0, pad);
+    out[3] = static_cast<uint8_t>((out[3] & ~0x03u) | pad);
+  }
+  return bytes.size() + pad;
+}
+
 inline std::vector<uint8_t> pad_for_wire(const std::vector<uint8_t>& bytes) {
   std::vector<uint8_t> out = bytes;
-  const std::size_t pad = (4 - out.size() % 4) % 4;
-  if (pad == 0 || out.size() < 4) return out;
+  const std::size_t pad = wire_padding(out.size());
+  if (pad == 0) return out;
   out.resize(out.size() + pad, 0);
   out[3] = static_cast<uint8_t>((out[3] & ~0x03u) | pad);
   return out;

@@ -216,11 +216,10 @@ class SerializedType final : public fdds::TopicDataType {
     m_isGetKeyDefined = false;
   }
   bool serialize(void* data, frtps::rtps::SerializedPayload_t* payload) override {
-    const std::vector<uint8_t> bytes =
-        pad_for_wire(static_cast<const SerializedSample*>(data)->bytes);
-    if (bytes.size() < 4 || bytes.size() > payload->max_size) return false;
-    std::memcpy(payload->data, bytes.data(), bytes.size());
-    payload->length = static_cast<uint32_t>(bytes.size());
+    const auto& bytes = static_cast<const SerializedSample*>(data)->bytes;
+    if (bytes.size() < 4 || bytes.size() + wire_padding(bytes.size()) > payload->max_size)
+      return false;
+    payload->length = static_cast<uint32_t>(write_padded(bytes, payload->data));
     payload->encapsulation = bytes[1] == 0 ? CDR_BE : CDR_LE;
     return true;
   }
