@@ -16,7 +16,9 @@
 # SENSORNET_DEMO_OUT (out/demo-DATE), SENSORNET_DEMO_BACKEND (off), SENSORNET_DEMO_JOINING (off;
 # on: fusion_server joins the sensors into the back end's submap graph, and the back end is on),
 # SENSORNET_DEMO_ROS2 (off; on: sensornet-ros2 publishes the demo as ROS 2 topics on its domain,
-# docs/ros2.md).
+# docs/ros2.md), SENSORNET_DEMO_PAGE_CHECK (off; on: the bridge's browser page is loaded in
+# headless Chromium while the demo runs and checked: map drawn, robot shown, every node listed;
+# page.png; needs node, playwright-core in BUILD/npm and Debian's chromium).
 set -euo pipefail
 BUILD=${1:-build}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -76,6 +78,13 @@ done <<< "$SENSORS"
 echo "demo: sensornet-record, sensornet-bridge, fusion_server (fastdds), robot_node (cyclonedds), $NSENSORS sensor_nodes (fastdds and cyclonedds) started"
 bridge_url() { sed -n 's/^bridge: \(ws:[^ ]*\)$/\1/p' "$OUT/logs/bridge.out" 2>/dev/null | head -n 1; }
 BRIDGE_SHOWN=0
+PAGE_CHECK=""
+# What the page must list: fusion_server and every sensor (the robot is checked as drawn).
+page_expect() {
+  local nodes='"fusion_server"'
+  while read -r id _; do nodes+=", \"$id\""; done <<< "$SENSORS"
+  printf '{"nodes": [%s], "occupied": [], "free": [], "robot": true}\n' "$nodes"
+}
 "$BUILD/tools/sim_robot/sensornet-sim-robot" --config "$OUT/sim-robot.yaml" > "$OUT/logs/sim-robot.log" 2>&1 &
 SIM=$!; PIDS+=("$SIM")
 START=$(date +%s)
@@ -92,6 +101,13 @@ while kill -0 "$SIM" 2>/dev/null; do
       echo "demo: live in Foxglove / Lichtblick: Open connection -> Foxglove WebSocket -> $(bridge_url) (layout: deploy/foxglove/sensornet.json)"
       echo "demo: live in a browser: http://$(bridge_url | sed 's|^ws://||')/"
       BRIDGE_SHOWN=1
+      if [ "${SENSORNET_DEMO_PAGE_CHECK:-off}" = on ]; then
+        page_expect > "$OUT/page_expect.json"
+        node "$ROOT/tests/bridge/js/page_check.cjs" --url "http://$(bridge_url | sed 's|^ws://||')/" \
+          --expect "$OUT/page_expect.json" --screenshot "$OUT/page.png" --npm-dir "$BUILD/npm" \
+          --timeout-s 120 > "$OUT/logs/page_check.log" 2>&1 &
+        PAGE_CHECK=$!; PIDS+=("$PAGE_CHECK")
+      fi
     elif ! kill -0 "$BRIDGE" 2>/dev/null; then
       echo "demo: sensornet-bridge did not start (logs/bridge.log): no live view" >&2
       BRIDGE_SHOWN=1
@@ -105,6 +121,12 @@ for _ in $(seq 1 10); do
   sleep 2
 done
 status=0
+# The page check ends on its own (all seen, or its give-up bound) while everything still runs.
+if [ -n "$PAGE_CHECK" ]; then
+  page_status=0
+  wait "$PAGE_CHECK" || page_status=$?
+  echo "demo: page check: exit $page_status: $(tail -n 1 "$OUT/logs/page_check.log") (screenshot $OUT/page.png)"
+fi
 for p in "${SENSOR_PIDS[@]}" "$ROBOT" "$FUSION"; do kill -TERM "$p" 2>/dev/null || true; done
 for p in "${SENSOR_PIDS[@]}" "$ROBOT" "$FUSION"; do wait "$p" || status=1; done
 # The bridge: a clean stop when it ran; one that could not listen was reported above.

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <string>
 
@@ -87,7 +88,8 @@ class DemoReplay : public ::testing::Test {
                                 "SENSORNET_DEMO_SENSORS=" + std::to_string(kSensors),
                                 std::string("SENSORNET_DEMO_PATH_M=") + kPathMetres,
                                 "SENSORNET_DEMO_OUT=" + (*dir_ / "live").string(),
-                                "SENSORNET_BRIDGE_PORT=0",  // any free one: no clash
+                                "SENSORNET_BRIDGE_PORT=0",       // any free one: no clash
+                                "SENSORNET_DEMO_PAGE_CHECK=on",  // the page, in Chromium, live
                                 SENSORNET_DEMO_SH, SENSORNET_BUILD_DIR});
     *demo_output_ = demo.read_all();
     demo_status_ = demo.wait();
@@ -333,6 +335,23 @@ TEST_F(DemoReplay, TheRecordingOpensInFoxgloveWithEverythingDrawn) {
   const int rc = check.wait();
   if (rc == 77 || rc == 127) GTEST_SKIP() << "node or the npm packages are missing: " << out;
   EXPECT_EQ(rc, 0) << out;
+}
+
+// The bridge's browser page, loaded in headless Chromium while the demo ran
+// (tests/bridge/js/page_check.cjs, started by demo.sh): it drew the map and the robot and
+// listed fusion_server and every sensor. (BridgePage.* checks its pixels against known walls.)
+TEST_F(DemoReplay, TheLivePageDrewTheMapAndTheRobotAndListedEveryNode) {
+  const std::string marker = "demo: page check: exit ";
+  const auto at = demo_output_->find(marker);
+  ASSERT_NE(at, std::string::npos) << *demo_output_;
+  const std::string line = demo_output_->substr(at, demo_output_->find('\n', at) - at);
+  if (line.rfind(marker + "77", 0) == 0 || line.rfind(marker + "127", 0) == 0)
+    GTEST_SKIP() << "node, playwright-core or chromium missing: " << line;
+  std::ifstream log(*dir_ / "live" / "logs" / "page_check.log");
+  const std::string checked((std::istreambuf_iterator<char>(log)), {});
+  EXPECT_EQ(line.rfind(marker + "0:", 0), 0U) << line << "\n" << checked;
+  EXPECT_NE(line.find(" 0 failed"), std::string::npos) << line;
+  EXPECT_TRUE(fs::exists(*dir_ / "live" / "page.png"));
 }
 
 TEST_F(DemoReplay, ReplaysAtTenTimesAsFastAsPossibleAndOnceGiveTheLiveEstimates) {
