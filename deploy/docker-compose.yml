@@ -1,6 +1,7 @@
 # The demo topology in containers, one image (deploy/docker/Dockerfile), the role chosen
 # by the command: fusion_server, robot_node fed by the simulated robot driving the Intel
-# lab, four simulated URG-04LX sensor units (two on Fast DDS, two on Cyclone DDS).
+# lab, four simulated URG-04LX sensor units (two on Fast DDS, two on Cyclone DDS), and
+# sensornet-bridge: http://localhost:8765/ in a browser, ws://localhost:8765 in Foxglove.
 #
 #   docker-compose -f deploy/docker-compose.yml up --build
 #   docker-compose -f deploy/docker-compose.yml down        (-v also drops fusion's state)
@@ -78,6 +79,23 @@ services:
     healthcheck:
       <<: *health
       test: [CMD, pgrep, -r, "R,S,D", -f, "^/opt/sensornet/bin/sensornet-sim-robot "]
+
+  # The live view (docs/foxglove.md), published on the host's port 8765. It lists every node
+  # as a peer: with unicast discovery, a Fast DDS participant finds only those it or they
+  # list.
+  bridge:
+    <<: *node
+    command: [sensornet-bridge, --address, 0.0.0.0, --port, "8765", --dds, fastdds,
+              --peer, 172.28.0.10, --peer, 172.28.0.11, --peer, 172.28.0.12,
+              --peer, 172.28.0.21, --peer, 172.28.0.22, --peer, 172.28.0.23,
+              --peer, 172.28.0.24]
+    ports: ["8765:8765"]
+    depends_on: [fusion]
+    networks:
+      sensornet: {ipv4_address: 172.28.0.13}
+    healthcheck:
+      <<: *health
+      test: [CMD, pgrep, -r, "R,S,D", -f, "^sensornet-bridge "]
 
   # Fast DDS sensors
   sensor-nw-room:

@@ -15,7 +15,8 @@ if(NOT SENSORNET_SANITIZE)
   add_test(NAME deploy.runtime_packages
     COMMAND ${SENSORNET_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/runtime_packages.sh ${CMAKE_SOURCE_DIR}
             $<TARGET_FILE:sensor_node> $<TARGET_FILE:robot_node> $<TARGET_FILE:fusion_server>
-            $<TARGET_FILE:sensornet-sim-robot>)
+            $<TARGET_FILE:sensornet-sim-robot> $<TARGET_FILE:sensornet-bridge>
+            $<TARGET_FILE:sensornet-ros2>)
   set_tests_properties(deploy.runtime_packages
     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS deploy)
 endif()

@@ -20,7 +20,8 @@ expect() {  # expect file|program PATH
   esac
   if $ok; then echo "ok      $2"; else echo "MISSING $2 ($1)"; fail=1; fi
 }
-for b in sensor_node robot_node fusion_server sensornet-sim-robot sensornet-entrypoint; do
+for b in sensor_node robot_node fusion_server sensornet-sim-robot sensornet-bridge sensornet-ros2 \
+  sensornet-entrypoint; do
   expect program "bin/$b"
 done
 for c in "$SOURCE"/deploy/config/*.yaml; do

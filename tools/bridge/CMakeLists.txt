@@ -40,3 +40,4 @@ target_link_libraries(sensornet-bridge PRIVATE sensornet_bridge sensornet_web_pa
   CLI11::CLI11
   spdlog::spdlog)
 sensornet_warnings(sensornet-bridge)
+install(TARGETS sensornet-bridge RUNTIME DESTINATION bin)

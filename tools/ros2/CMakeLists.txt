@@ -14,3 +14,4 @@ add_executable(sensornet-ros2 ros2_main.cpp)
 target_link_libraries(sensornet-ros2 PRIVATE sensornet_ros2 sensornet_app CLI11::CLI11
   spdlog::spdlog)
 sensornet_warnings(sensornet-ros2)
+install(TARGETS sensornet-ros2 RUNTIME DESTINATION bin)
