@@ -11,7 +11,7 @@
 # must exit cleanly.
 #   deploy/demo.sh BUILD_DIR        (make demo)
 # Knobs (environment): SENSORNET_DOMAIN, SENSORNET_DEMO_SPEED (6), SENSORNET_DEMO_PATH_M (250
-# m of the log's path), SENSORNET_DEMO_SENSORS (8: the first N of deploy/lib/topology.sh's list),
+# m of the log's path), SENSORNET_DEMO_SENSORS (8: the first N, 1 to 8, of deploy/lib/topology.sh's list),
 # SENSORNET_BRIDGE_PORT (8765: the live view's WebSocket port; 0: any free one),
 # SENSORNET_DEMO_OUT (out/demo-DATE), SENSORNET_DEMO_BACKEND (off), SENSORNET_DEMO_JOINING (off;
 # on: fusion_server joins the sensors into the back end's submap graph, and the back end is on),
@@ -29,10 +29,10 @@ DOMAIN=${SENSORNET_DOMAIN:-42}
 FACTOR=${SENSORNET_DEMO_SPEED:-6}
 PATH_M=${SENSORNET_DEMO_PATH_M:-250}
 NSENSORS=${SENSORNET_DEMO_SENSORS:-8}
+SENSORS=$(sn_sensors "$NSENSORS") || exit 2
 OUT=${SENSORNET_DEMO_OUT:-"$ROOT/out/demo-$(date +%Y%m%d-%H%M%S)"}
 mkdir -p "$OUT/logs" "$OUT/state" "$OUT/map"
 
-SENSORS=$(sn_sensors "$NSENSORS")
 dds() { printf 'dds: {vendor: %s, domain: %s, loopback: true}\n' "$1" "$DOMAIN"; }
 sn_write_sim_robot "$OUT/sim-robot.yaml" "$DATA" "$FACTOR" "$(dds fastdds)" "$PATH_M" 2
 JOINING=${SENSORNET_DEMO_JOINING:-off}

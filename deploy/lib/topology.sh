@@ -22,8 +22,18 @@ sn_find_data() {
   echo "$data"
 }
 
-# sn_sensors N: the first N sensor lines of SN_SENSORS_ALL.
-sn_sensors() { head -n "$1" <<< "$SN_SENSORS_ALL"; }
+# sn_sensors N: the first N sensor lines of SN_SENSORS_ALL. N past them (or not a count) is an
+# error naming the range: the topology knows these eight poses only, and a silent cap would
+# run fewer sensors than asked for.
+sn_sensors() {
+  local max
+  max=$(wc -l <<< "$SN_SENSORS_ALL")
+  if ! [[ $1 =~ ^[0-9]+$ ]] || [ "$1" -lt 1 ] || [ "$1" -gt "$max" ]; then
+    echo "SENSORNET_DEMO_SENSORS=$1: the demo topology has 1 to $max sensors (deploy/lib/topology.sh)" >&2
+    return 2
+  fi
+  head -n "$1" <<< "$SN_SENSORS_ALL"
+}
 
 # sn_write_sim_robot FILE DATA FACTOR DDS_LINE [PATH_M [READERS]]: the simulated robot
 # driving the log's poses as waypoints (like a differential drive), up to PATH_M (250) m of

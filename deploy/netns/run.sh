@@ -83,7 +83,7 @@ for tool in ip tc unshare setpriv flock; do
   command -v "$tool" > /dev/null || { echo "netns: $tool not found (iproute2, util-linux)" >&2; exit 2; }
 done
 DATA=$(sn_find_data "$ROOT") || exit 2
-SENSORS=$(sn_sensors "$NSENSORS")
+SENSORS=$(sn_sensors "$NSENSORS") || exit 2
 IDS=$(cut -d' ' -f1 <<< "$SENSORS")
 [ "$KILL_SENSOR" != first ] || KILL_SENSOR=$(sed -n 1p <<< "$IDS")
 [ -n "$LOSS_SENSOR" ] || LOSS_SENSOR=$(sed -n 2p <<< "$IDS")
