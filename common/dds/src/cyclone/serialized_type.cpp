@@ -44,6 +44,7 @@ ddsi_serdata* from_ser(const ddsi_sertype* type, ddsi_serdata_kind kind, const n
   uint32_t done = 0;
   for (const nn_rdata* f = fragchain; f != nullptr; f = f->nextfrag) {
     if (f->maxp1 <= done) continue;
+    if (f->min > done) break;  // a gap (Cyclone hands over complete samples only): zeros stay
     const auto* payload = NN_RMSG_PAYLOADOFF(f->rmsg, NN_RDATA_PAYLOAD_OFF(f));
     const uint32_t end = std::min<uint32_t>(f->maxp1, static_cast<uint32_t>(size));
     if (end > done) std::memcpy(d->bytes.data() + done, payload + (done - f->min), end - done);
