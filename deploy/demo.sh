@@ -99,11 +99,12 @@ while kill -0 "$SIM" 2>/dev/null; do
   if [ $BRIDGE_SHOWN -eq 0 ]; then
     if [ -n "$(bridge_url)" ]; then
       echo "demo: live in Foxglove / Lichtblick: Open connection -> Foxglove WebSocket -> $(bridge_url) (layout: deploy/foxglove/sensornet.json)"
-      echo "demo: live in a browser: http://$(bridge_url | sed 's|^ws://||')/"
+      page_url="http://$(bridge_url | sed 's|^ws://||')/"
+      echo "demo: live in a browser: $page_url"
       BRIDGE_SHOWN=1
       if [ "${SENSORNET_DEMO_PAGE_CHECK:-off}" = on ]; then
         page_expect > "$OUT/page_expect.json"
-        node "$ROOT/tests/bridge/js/page_check.cjs" --url "http://$(bridge_url | sed 's|^ws://||')/" \
+        node "$ROOT/tests/bridge/js/page_check.cjs" --url "$page_url" \
           --expect "$OUT/page_expect.json" --screenshot "$OUT/page.png" --npm-dir "$BUILD/npm" \
           --timeout-s 120 > "$OUT/logs/page_check.log" 2>&1 &
         PAGE_CHECK=$!; PIDS+=("$PAGE_CHECK")

@@ -14,24 +14,29 @@ namespace sensornet::dds::detail {
 
 inline std::size_t wire_padding(std::size_t size) { return size < 4 ? 0 : (4 - size % 4) % 4; }
 
+// The padding's zeros after `size` bytes at `out`, and their count in the header's options.
+inline void pad_in_place(uint8_t* out, std::size_t size, std::size_t pad) {
+  if (pad == 0) return;
+  std::memset(out + size, 0, pad);
+  out[3] = static_cast<uint8_t>((out[3] & ~0x03u) | pad);
+}
+
 // `bytes`, padded, into `out` (room for bytes.size() + wire_padding(bytes.size())); returns
 // the length written.
 inline std::size_t write_padded(const std::vector<uint8_t>& bytes, uint8_t* out) {
-  std::memcpy(out, bytes.data(), bytes.size());
   const std::size_t pad = wire_padding(bytes.size());
-  if (pad > 0) {
-    std::memset(out + bytes.size(), 0, pad);
-    out[3] = static_cast<uint8_t>((out[3] & ~0x03u) | pad);
-  }
+  std::memcpy(out, bytes.data(), bytes.size());
+  pad_in_place(out, bytes.size(), pad);
   return bytes.size() + pad;
 }
 
 inline std::vector<uint8_t> pad_for_wire(const std::vector<uint8_t>& bytes) {
-  std::vector<uint8_t> out = bytes;
-  const std::size_t pad = wire_padding(out.size());
-  if (pad == 0) return out;
-  out.resize(out.size() + pad, 0);
-  out[3] = static_cast<uint8_t>((out[3] & ~0x03u) | pad);
+  const std::size_t pad = wire_padding(bytes.size());
+  std::vector<uint8_t> out;
+  out.reserve(bytes.size() + pad);  // one copy, no growth
+  out.assign(bytes.begin(), bytes.end());
+  out.resize(bytes.size() + pad);
+  pad_in_place(out.data(), bytes.size(), pad);
   return out;
 }
 

@@ -30,16 +30,13 @@ Bridge::Bridge(dds::Participant& participant, FoxgloveServer& server)
     : participant_(participant), server_(server) {
   for (const recording::TopicEntry& t : recording::system_topics()) {
     const bool latched = dds::qos_settings(t.profile).transient_local;
-    subscriptions_.push_back(dds::visit_type(t.type, [&]<class T>() {
-      auto reader = participant_.create_reader<T>(t.name, dds::qos_settings(t.profile),
-                                                  {.queue_capacity = 4096});
-      const std::string topic(t.name);
-      reader.on_sample([this, topic, latched](const dds::Sample<T>& s) {
-        on_sample(topic, latched, s.data,
-                  static_cast<uint64_t>(std::max<int64_t>(0, s.info.reception_timestamp_ns)));
-      });
-      return dds::hold(std::move(reader));
-    }));
+    const std::string topic(t.name);
+    subscriptions_.push_back(dds::subscribe(
+        participant_, t.type, t.name, dds::qos_settings(t.profile), {.queue_capacity = 4096},
+        [this, topic, latched](const auto& s) {
+          on_sample(topic, latched, s.data,
+                    static_cast<uint64_t>(std::max<int64_t>(0, s.info.reception_timestamp_ns)));
+        }));
   }
 }
 

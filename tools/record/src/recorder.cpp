@@ -33,25 +33,22 @@ Recorder::Recorder(dds::Participant& participant, RecorderOptions options)
       next_flush_(std::chrono::steady_clock::now()) {
   if (options_.viz) viz_.emplace();
   for (const recording::TopicEntry& t : topics_) {
-    subscriptions_.push_back(dds::visit_type(t.type, [&]<class T>() {
-      auto reader = participant_.create_reader<T>(t.name, dds::qos_settings(t.profile),
-                                                  {.queue_capacity = options_.queue_capacity});
-      reader.on_sample([this, &t](const dds::Sample<T>& s) {
-        const auto bytes = cdr::encode(s.data);
-        const auto log_time =
-            static_cast<uint64_t>(std::max<int64_t>(0, s.info.reception_timestamp_ns));
-        const auto publish_time =
-            static_cast<uint64_t>(std::max<int64_t>(0, s.info.source_timestamp_ns));
-        writer_.write_payload(t.name, t.type, t.profile, bytes, log_time, publish_time);
-        if (!viz_) return;
-        for (const viz::VizMessage& v : viz_->on(t.name, s.data)) {
-          writer_.write_foreign(v.topic, {v.schema->name, viz::kRos2MsgEncoding, v.schema->text},
-                                viz::kCdrEncoding, v.bytes, log_time, publish_time);
-          ++viz_messages_;
-        }
-      });
-      return dds::hold(std::move(reader));
-    }));
+    subscriptions_.push_back(dds::subscribe(
+        participant_, t.type, t.name, dds::qos_settings(t.profile),
+        {.queue_capacity = options_.queue_capacity}, [this, &t](const auto& s) {
+          const auto bytes = cdr::encode(s.data);
+          const auto log_time =
+              static_cast<uint64_t>(std::max<int64_t>(0, s.info.reception_timestamp_ns));
+          const auto publish_time =
+              static_cast<uint64_t>(std::max<int64_t>(0, s.info.source_timestamp_ns));
+          writer_.write_payload(t.name, t.type, t.profile, bytes, log_time, publish_time);
+          if (!viz_) return;
+          for (const viz::VizMessage& v : viz_->on(t.name, s.data)) {
+            writer_.write_foreign(v.topic, {v.schema->name, viz::kRos2MsgEncoding, v.schema->text},
+                                  viz::kCdrEncoding, v.bytes, log_time, publish_time);
+            ++viz_messages_;
+          }
+        }));
   }
 }
 

@@ -10,16 +10,14 @@
 #include "sensornet/viz/ros_schemas.hpp"
 
 namespace sensornet::ros2 {
+
 Ros2Facade::Ros2Facade(dds::Participant& sensornet, dds::Participant& ros, FacadeOptions options)
     : sensornet_(sensornet), ros_(ros), options_(std::move(options)) {
   for (const recording::TopicEntry& t : recording::system_topics()) {
-    subscriptions_.push_back(dds::visit_type(t.type, [&]<class T>() {
-      auto reader = sensornet_.create_reader<T>(t.name, dds::qos_settings(t.profile),
-                                                {.queue_capacity = 4096});
-      const std::string topic(t.name);
-      reader.on_sample([this, topic](const dds::Sample<T>& s) { on_sample(topic, s.data); });
-      return dds::hold(std::move(reader));
-    }));
+    const std::string topic(t.name);
+    subscriptions_.push_back(dds::subscribe(
+        sensornet_, t.type, t.name, dds::qos_settings(t.profile), {.queue_capacity = 4096},
+        [this, topic](const auto& s) { on_sample(topic, s.data); }));
   }
 }
 

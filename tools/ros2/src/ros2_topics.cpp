@@ -3,14 +3,6 @@
 #include <stdexcept>
 
 namespace sensornet::ros2 {
-namespace {
-
-bool ends_with(std::string_view s, std::string_view suffix) {
-  return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
-}
-
-}  // namespace
-
 std::string ros_topic_name(std::string_view topic) {
   std::string out;
   bool token_start = true;
@@ -51,7 +43,7 @@ dds::QosSettings ros_qos(std::string_view ros_topic) {
   q.reliable = true;
   q.transient_local = false;
   q.depth = 10;
-  if (ends_with(ros_topic, "/scan")) {
+  if (ros_topic.ends_with("/scan")) {
     q.reliable = false;
     q.depth = 5;
   } else if (ros_topic == "/tf") {

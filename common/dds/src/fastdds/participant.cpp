@@ -232,7 +232,7 @@ class SerializedType final : public fdds::TopicDataType {
   std::function<uint32_t()> getSerializedSizeProvider(void* data) override {
     const auto size =
         static_cast<uint32_t>(static_cast<const SerializedSample*>(data)->bytes.size());
-    return [size] { return (size + 3) / 4 * 4; };  // padded (serialized_padding.hpp)
+    return [size] { return static_cast<uint32_t>(size + wire_padding(size)); };
   }
   void* createData() override { return new SerializedSample(); }
   void deleteData(void* data) override { delete static_cast<SerializedSample*>(data); }

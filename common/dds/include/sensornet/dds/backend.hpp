@@ -89,8 +89,8 @@ class BackendParticipant {
   virtual std::unique_ptr<BackendReader> create_reader(TypeId type, std::string_view topic,
                                                        const QosSettings& qos, SampleSink sink) = 0;
   // Writers and readers of SerializedSample under the registered type name `type_name`
-  // (e.g. "sensor_msgs::msg::dds_::LaserScan_"). Throws DdsError for a name the backend has
-  // no type support for (Cyclone needs a descriptor: its list is serialized_types.cpp).
+  // (e.g. "sensor_msgs::msg::dds_::LaserScan_"), keyless, with no generated code: any name
+  // goes. Throws DdsError when the vendor refuses the topic (Cyclone: a name with '-').
   virtual std::unique_ptr<BackendWriter> create_serialized_writer(std::string_view type_name,
                                                                   std::string_view topic,
                                                                   const QosSettings& qos) = 0;

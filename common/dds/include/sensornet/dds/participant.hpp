@@ -98,4 +98,18 @@ class Participant {
   std::shared_ptr<detail::BackendParticipant> backend_;
 };
 
+// A reader of `topic` whose type is known at run time only (tools that read every topic: the
+// recorder, the bridge, sensornet-ros2): `on_sample` is called as on_sample(const Sample<T>&)
+// with that type's T, inside Participant::spin_once().
+template <class OnSample>
+std::unique_ptr<AnyReader> subscribe(Participant& participant, TypeId type, std::string_view topic,
+                                     const QosSettings& qos, const ReaderOptions& options,
+                                     OnSample on_sample) {
+  return visit_type(type, [&]<class T>() {
+    auto reader = participant.create_reader<T>(topic, qos, options);
+    reader.on_sample([on_sample](const Sample<T>& s) { on_sample(s); });
+    return hold(std::move(reader));
+  });
+}
+
 }  // namespace sensornet::dds
