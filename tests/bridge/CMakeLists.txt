@@ -17,4 +17,5 @@ foreach(name bridge_live_test bridge_page_test)
 endforeach()
 
 sensornet_test(foxglove_server_http_test foxglove_server_http_test.cpp)
-target_link_libraries(foxglove_server_http_test PRIVATE sensornet_web_page)
+target_link_libraries(foxglove_server_http_test PRIVATE sensornet_web_page
+  nlohmann_json::nlohmann_json)
