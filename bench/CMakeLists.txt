@@ -15,6 +15,10 @@ if(SENSORNET_BUILD_TESTS)
   set_tests_properties(bench.dds_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
 
+# Map delivery under packet loss (bench/dds/loss_bench.sh runs it in network namespaces).
+add_executable(sensornet-dds-loss-bench dds/loss_bench.cpp)
+target_link_libraries(sensornet-dds-loss-bench PRIVATE sensornet_testing CLI11::CLI11)
+sensornet_warnings(sensornet-dds-loss-bench)
 
 add_subdirectory(mapping)
 add_subdirectory(ws_libs)

@@ -11,7 +11,7 @@
 # must exit cleanly.
 #   deploy/demo.sh BUILD_DIR        (make demo)
 # Knobs (environment): SENSORNET_DOMAIN, SENSORNET_DEMO_SPEED (6), SENSORNET_DEMO_PATH_M (250
-# m of the log's path), SENSORNET_DEMO_SENSORS (8: the first N, 1 to 8, of deploy/lib/topology.sh's list),
+# m of the log's path), SENSORNET_DEMO_SENSORS (8: the first N of deploy/lib/topology.sh's eight; 9 to 240 along the path),
 # SENSORNET_BRIDGE_PORT (8765: the live view's WebSocket port; 0: any free one),
 # SENSORNET_DEMO_OUT (out/demo-DATE), SENSORNET_DEMO_BACKEND (off), SENSORNET_DEMO_JOINING (off;
 # on: fusion_server joins the sensors into the back end's submap graph, and the back end is on),
@@ -29,11 +29,14 @@ DOMAIN=${SENSORNET_DOMAIN:-42}
 FACTOR=${SENSORNET_DEMO_SPEED:-6}
 PATH_M=${SENSORNET_DEMO_PATH_M:-250}
 NSENSORS=${SENSORNET_DEMO_SENSORS:-8}
-SENSORS=$(sn_sensors "$NSENSORS") || exit 2
+SENSORS=$(sn_sensors "$NSENSORS" "$DATA" "$PATH_M") || exit 2
 OUT=${SENSORNET_DEMO_OUT:-"$ROOT/out/demo-$(date +%Y%m%d-%H%M%S)"}
 mkdir -p "$OUT/logs" "$OUT/state" "$OUT/map"
 
-dds() { printf 'dds: {vendor: %s, domain: %s, loopback: true}\n' "$1" "$DOMAIN"; }
+# Unicast discovery on one host probes a port pair per participant: the sensors, and room for
+# the robot, its driver, fusion_server, the recorder, the bridge and tools.
+PER_HOST=$(( NSENSORS + 16 > 32 ? NSENSORS + 16 : 32 ))
+dds() { printf 'dds: {vendor: %s, domain: %s, loopback: true, participants_per_host: %s}\n' "$1" "$DOMAIN" "$PER_HOST"; }
 sn_write_sim_robot "$OUT/sim-robot.yaml" "$DATA" "$FACTOR" "$(dds fastdds)" "$PATH_M" 2
 JOINING=${SENSORNET_DEMO_JOINING:-off}
 BACKEND=${SENSORNET_DEMO_BACKEND:-$JOINING}  # the joining needs the back end's graph
@@ -51,17 +54,19 @@ trap cleanup EXIT
 echo "demo: domain $DOMAIN, outputs in $OUT"
 # The recorder first, so it sees every topic from its first sample.
 "$BUILD/tools/record/sensornet-record" -o "$OUT/recording.mcap" --dds cyclonedds --domain "$DOMAIN" \
-  --loopback --quiet --viz > "$OUT/logs/record.log" 2>&1 &
+  --loopback --participants-per-host "$PER_HOST" --quiet --viz > "$OUT/logs/record.log" 2>&1 &
 RECORD=$!; PIDS+=("$RECORD")
 # The live view: Foxglove / Lichtblick connect to the bridge (docs/foxglove.md). A port in use
 # (another demo) costs the live view only: the demo goes on without it.
 BRIDGE_PORT=${SENSORNET_BRIDGE_PORT:-8765}
 "$BUILD/tools/bridge/sensornet-bridge" --dds fastdds --domain "$DOMAIN" --loopback \
+  --participants-per-host "$PER_HOST" \
   --port "$BRIDGE_PORT" > "$OUT/logs/bridge.out" 2> "$OUT/logs/bridge.log" &
 BRIDGE=$!; PIDS+=("$BRIDGE")
 ROS2=""
 if [ "${SENSORNET_DEMO_ROS2:-off}" = on ]; then
   "$BUILD/tools/ros2/sensornet-ros2" --dds cyclonedds --domain "$DOMAIN" --loopback \
+  --participants-per-host "$PER_HOST" \
     > "$OUT/logs/ros2.out" 2> "$OUT/logs/ros2.log" &
   ROS2=$!; PIDS+=("$ROS2")
   echo "demo: sensornet-ros2 publishes the demo as ROS 2 topics on domain $DOMAIN (ROS_DOMAIN_ID=$DOMAIN; docs/ros2.md)"

@@ -46,6 +46,11 @@ sensornet_test(dds_api_test dds/dds_api_test.cpp)
 sensornet_test(dds_roundtrip_test dds/dds_roundtrip_test.cpp)
 sensornet_test(dds_interop_test dds/dds_interop_test.cpp)
 sensornet_test(dds_serialized_test dds/dds_serialized_test.cpp)
+# Its own main (a network namespace entered before any thread; the peer process is itself).
+add_executable(dds_fragment_test dds/dds_fragment_test.cpp)
+target_link_libraries(dds_fragment_test PRIVATE sensornet_test_support GTest::gtest)
+sensornet_warnings(dds_fragment_test)
+gtest_discover_tests(dds_fragment_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 180)
 # The wire codec against both vendors' serializers (reaches into the backends' private headers).
 foreach(vendor fastdds cyclone)
   add_library(vendor_bytes_${vendor} STATIC dds/vendor_bytes_${vendor}.cpp

@@ -152,3 +152,7 @@ dds:
   domain: 0                  # 0..232
   loopback: true             # 127.0.0.1 only, unicast discovery (all nodes on one machine)
   peers: []
+  max_message_bytes: 0       # largest UDP datagram; 0 = the interfaces' MTU less IP + UDP headers
+                             # (1472 on Ethernet): larger samples go as RTPS fragments
+  participants_per_host: 32  # unicast discovery tries this many participants per peer address
+  discovery_server: ""       # "IP:PORT" of a Fast DDS Discovery Server (docs/benchmarks.md, scale); "" = simple

@@ -61,8 +61,6 @@ wait_for_reader: 10.0        # s to wait for readers of sensornet/robot/scan and
                              # first odometry sample's acknowledgement, before driving (then it
                              # starts anyway, with a warning); 0 = do not wait
 wait_for_readers: 1          # how many readers of each (robot_node; + 1 for a recorder)
-discovery_grace_s: 1.0       # s from those matches to the first odometry sample: a reader may
-                             # not have discovered this writer yet (and would miss the sample)
 status_rate_hz: 1.0          # NodeStatus (role robot-sim) on sensornet/status
 progress_interval: 5.0       # s between progress lines in the log (0 = none)
 
@@ -71,3 +69,7 @@ dds:
   domain: 0                  # 0..232
   loopback: true             # 127.0.0.1 only, unicast discovery (all nodes on one machine)
   peers: []                  # unicast discovery peers (IPv4 addresses)
+  max_message_bytes: 0       # largest UDP datagram; 0 = the interfaces' MTU less IP + UDP headers
+                             # (1472 on Ethernet): larger samples go as RTPS fragments
+  participants_per_host: 32  # unicast discovery tries this many participants per peer address
+  discovery_server: ""       # "IP:PORT" of a Fast DDS Discovery Server (docs/benchmarks.md, scale); "" = simple

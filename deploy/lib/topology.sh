@@ -15,6 +15,22 @@ e-corridor 14.07 -8.18 0.09 cyclonedds 6
 e-room-n 17.68 -5.62 1.73 fastdds 7
 e-room-s 18.13 -12.67 -2.05 cyclonedds 8"
 
+# sn_lease_domain: sets DOMAIN to a DDS domain in [100, 232] leased (flock on LEASE_FD,
+# dropped by the kernel however the script exits) on the same lock files the tests use, so
+# parallel runs and ctest -j never share a domain.
+sn_lease_domain() {
+  local id
+  mkdir -p /tmp/sensornet-test-domains
+  chmod 1777 /tmp/sensornet-test-domains 2> /dev/null || true
+  for id in $(seq 100 232); do
+    exec {LEASE_FD}<> "/tmp/sensornet-test-domains/$id.lock"
+    if flock -n "$LEASE_FD"; then DOMAIN=$id; return 0; fi
+    exec {LEASE_FD}<&-
+  done
+  echo "every DDS domain in [100, 232] is leased" >&2
+  return 1
+}
+
 # sn_find_data ROOT: the Intel log (the world every simulated node sees), as demo.sh finds it.
 sn_find_data() {
   local data="$1/data/carmen/intel-corrected.log.gz"
@@ -22,17 +38,43 @@ sn_find_data() {
   echo "$data"
 }
 
-# sn_sensors N: the first N sensor lines of SN_SENSORS_ALL. N past them (or not a count) is an
-# error naming the range: the topology knows these eight poses only, and a silent cap would
-# run fewer sensors than asked for.
+# sn_sensors N [DATA [PATH_M]]: N sensor lines: the eight of SN_SENSORS_ALL placed by hand
+# (their first N), or past eight (with DATA), N along the robot's path
+# (sn_sensors_along_path). N out of 1..240 (the namespace run's addresses), or past eight
+# without DATA, is an error naming the range: never a silent cap.
+SN_MAX_SENSORS=240
 sn_sensors() {
   local max
   max=$(wc -l <<< "$SN_SENSORS_ALL")
-  if ! [[ $1 =~ ^[0-9]+$ ]] || [ "$1" -lt 1 ] || [ "$1" -gt "$max" ]; then
-    echo "SENSORNET_DEMO_SENSORS=$1: the demo topology has 1 to $max sensors (deploy/lib/topology.sh)" >&2
+  if ! [[ $1 =~ ^[0-9]+$ ]] || [ "$1" -lt 1 ] || [ "$1" -gt "$SN_MAX_SENSORS" ] ||
+    { [ "$1" -gt "$max" ] && [ -z "${2:-}" ]; }; then
+    echo "SENSORNET_DEMO_SENSORS=$1: the demo topology has 1 to $SN_MAX_SENSORS sensors (deploy/lib/topology.sh)" >&2
     return 2
   fi
-  head -n "$1" <<< "$SN_SENSORS_ALL"
+  if [ "$1" -le "$max" ]; then
+    head -n "$1" <<< "$SN_SENSORS_ALL"
+  else
+    sn_sensors_along_path "$2" "$1" "${3:-250}"
+  fi
+}
+
+# sn_sensors_along_path DATA N [PATH_M [SEED]]: N sensor lines (as SN_SENSORS_ALL: id x y
+# theta vendor seed) for a building with more sensors than the eight placed by hand: at N
+# equal steps of arc length along the first PATH_M (250) m of the log's path, the part the
+# simulated robot drives (so every one stands in free space the robot maps), each facing a
+# random heading (SEED, 1), vendors alternating. Ids s001, s002, ...
+sn_sensors_along_path() {
+  local data=$1 n=$2 path_m=${3:-250} seed=${4:-1}
+  zcat "$data" | awk -v n="$n" -v max="$path_m" -v seed="$seed" '
+    /^FLASER/ && !done { k = $2; x = $(k + 3); y = $(k + 4)
+      if (m > 0) { len += sqrt((x - px[m])^2 + (y - py[m])^2); if (len > max) { done = 1; next } }
+      m++; px[m] = x; py[m] = y; s[m] = len }
+    END { srand(seed); j = 1
+      for (i = 0; i < n; i++) {
+        want = (i + 0.5) * len / n
+        while (j < m && s[j] < want) j++
+        printf "s%03d %.2f %.2f %.2f %s %d\n", i + 1, px[j], py[j], (2 * rand() - 1) * 3.14159, \
+          (i % 2 == 0 ? "fastdds" : "cyclonedds"), i + 1 } }'
 }
 
 # sn_write_sim_robot FILE DATA FACTOR DDS_LINE [PATH_M [READERS]]: the simulated robot

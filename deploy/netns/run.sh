@@ -17,7 +17,8 @@
 #     --kill-fusion         SIGKILL fusion_server once its state lists half the sensors
 #                           locked (after the sensor fault); restart it 2 s later on the same state dir
 #     --loss[=PCT]          PCT % packet loss (default 10; netem, else htb + BPF) on one sensor's link, in
-#                           both directions (--loss-sensor ID; default: the second sensor)
+#                           both directions (--loss-sensor ID; default: the first Fast DDS sensor
+#                           not killed)
 #     --faults              all three: --kill-sensor --kill-fusion --loss=10
 #     --discovery MODE      multicast (default: SPDP multicast on the bridge) or unicast
 #                           (every node lists fusion_server's and the robot's addresses)
@@ -25,6 +26,8 @@
 #                           [100, 232] the way the tests lease theirs)
 #     --speed F             the simulated robot's real-time factor (default
 #                           $SENSORNET_DEMO_SPEED, else 6)
+# Environment: SENSORNET_DEMO_PATH_M (250 m of path; past eight sensors they stand along
+# it), SENSORNET_SENSOR_LOG_LEVEL (warn; bench/scale reads the sensors' info lines).
 # Exit status: 0 every process exited cleanly; 1 one did not; 2 usage or setup error;
 # 3 a fault asked for was never injected (its condition did not occur).
 set -euo pipefail
@@ -34,6 +37,7 @@ usage() { sed -n '2,/^set -euo/p' "$0" | sed -e '$d' -e 's/^# \{0,1\}//'; }
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 # shellcheck source=deploy/lib/topology.sh
 . "$ROOT/deploy/lib/topology.sh"
+. "$ROOT/deploy/lib/loss.sh"
 
 BUILD=""
 OUT=""
@@ -83,9 +87,12 @@ for tool in ip tc unshare setpriv flock; do
   command -v "$tool" > /dev/null || { echo "netns: $tool not found (iproute2, util-linux)" >&2; exit 2; }
 done
 DATA=$(sn_find_data "$ROOT") || exit 2
-SENSORS=$(sn_sensors "$NSENSORS") || exit 2
+SENSORS=$(sn_sensors "$NSENSORS" "$DATA" "${SENSORNET_DEMO_PATH_M:-250}") || exit 2
 IDS=$(cut -d' ' -f1 <<< "$SENSORS")
 [ "$KILL_SENSOR" != first ] || KILL_SENSOR=$(sed -n 1p <<< "$IDS")
+# The lossy sensor: by default the first Fast DDS one not killed (Fast DDS is the vendor whose
+# large samples a lossy link used to stop: it sent a 58 kB map as one datagram).
+[ -n "$LOSS_SENSOR" ] || LOSS_SENSOR=$(awk -v k="$KILL_SENSOR" '$5 == "fastdds" && $1 != k { print $1; exit }' <<< "$SENSORS")
 [ -n "$LOSS_SENSOR" ] || LOSS_SENSOR=$(sed -n 2p <<< "$IDS")
 for id in $KILL_SENSOR $LOSS_SENSOR; do
   grep -qx "$id" <<< "$IDS" || { echo "netns: no sensor $id among the $NSENSORS (${IDS//$'\n'/ })" >&2; exit 2; }
@@ -106,16 +113,7 @@ event() { printf '%4d s  %s\n' "$(( $(date +%s) - START ))" "$*" | tee -a "$OUT/
 # The DDS domain: a lease (flock, dropped by the kernel however we exit) on the same lock
 # files the tests use, so parallel runs and ctest -j never share a domain. The namespaces
 # already keep runs apart on the wire; the domain keeps Fast DDS's shared-memory ports apart.
-if [ -z "$DOMAIN" ]; then
-  mkdir -p /tmp/sensornet-test-domains
-  chmod 1777 /tmp/sensornet-test-domains 2> /dev/null || true
-  for id in $(seq 100 232); do
-    exec {LEASE_FD}<> "/tmp/sensornet-test-domains/$id.lock"
-    if flock -n "$LEASE_FD"; then DOMAIN=$id; break; fi
-    exec {LEASE_FD}<&-
-  done
-  [ -n "$DOMAIN" ] || { echo "netns: every domain in [100, 232] is leased" >&2; exit 2; }
-fi
+[ -n "$DOMAIN" ] || sn_lease_domain || exit 2
 
 # --- the LAN ------------------------------------------------------------------------------
 # Names carry a run id so parallel runs never collide: namespaces sn<RUN>-<node>. The bridge
@@ -225,10 +223,6 @@ done
 # class per sensor, chosen by source address (u32), the rest in class 1:1. Nothing is shaped
 # (every class may use 10 Gbit/s); `tc -s class` gives the bytes and packets of each. It
 # shows the data flow per sensor, and that the restarted sensor's data arrives again.
-# htb_class NS DEV CLASSID: a class that never limits what passes.
-htb_class() {
-  tc -n "$1" class add dev "$2" parent 1: classid "$3" htb rate 10gbit burst 1m cburst 1m quantum 1514
-}
 tc -n "$LAN" qdisc add dev fusion root handle 1: htb default 1
 htb_class "$LAN" fusion 1:1
 i=0
@@ -245,38 +239,6 @@ to_fusion() {
     awk '/Sent/ { print $2, $4; exit }'
 }
 
-# add_loss NS DEV: LOSS % of the packets DEV sends are dropped. netem where the kernel has
-# it (tc qdisc ... netem loss); else the same with what every kernel with HTB has: a class
-# whose queue holds nothing (pfifo limit 0), and a classic-BPF classifier that sends a
-# packet there when the kernel's random number (ld rand) is below LOSS % of 2^32.
-LOSS_METHOD=""
-add_loss() {
-  if tc -n "$1" qdisc add dev "$2" root netem loss "$LOSS%" 2> /dev/null; then
-    LOSS_METHOD=netem
-    return
-  fi
-  local k
-  k=$(awk -v p="$LOSS" 'BEGIN { printf "%d", p / 100 * 4294967296 }')
-  # ld rand; jge k ? ret 0 (no match: class 1:1) : ret -1 (the filter's class, 1:2: dropped)
-  if ! { tc -n "$1" qdisc add dev "$2" root handle 1: htb default 1 &&
-         htb_class "$1" "$2" 1:1 && htb_class "$1" "$2" 1:2 &&
-         tc -n "$1" qdisc add dev "$2" parent 1:2 handle 2: pfifo limit 0 &&
-         tc -n "$1" filter add dev "$2" parent 1: protocol all prio 1 \
-           bpf bytecode "4,32 0 0 4294963256,53 0 1 $k,6 0 0 0,6 0 0 4294967295" classid 1:2; }; then
-    echo "netns: cannot make packet loss: this kernel has neither sch_netem nor sch_htb + cls_bpf" >&2
-    exit 2
-  fi
-  LOSS_METHOD="htb + bpf: no sch_netem in this kernel"
-}
-# loss_text NS DEV: "D of N packets dropped (P %)" on DEV so far (netem, or the drop class).
-loss_text() {
-  tc -n "$1" -s qdisc show dev "$2" | awk '
-    /^qdisc/ { q = $2 " " $3 }
-    /Sent/ { gsub(/[(),]/, " ")
-             if (q ~ /^netem/ || q ~ /^htb 1:/) sent = $4
-             if (q ~ /^netem/ || q ~ /^pfifo 2:/) drop = $7 }
-    END { n = sent + drop; printf "%d of %d packets dropped (%.1f %%)", drop, n, n ? 100 * drop / n : 0 }'
-}
 if [ "$LOSS" != 0 ]; then
   # Both directions of the link: the sensor's egress, and the bridge port's egress to it.
   add_loss "sn$RUN-$LOSS_SENSOR" eth0
@@ -296,7 +258,7 @@ sn_write_robot "$C/robot.yaml" "$(dds cyclonedds)"
 sn_write_fusion "$C/fusion.yaml" "$OUT/state" "$OUT/map" "$(dds fastdds)"
 while read -r id x y t vendor seed; do
   # info for the killed sensor: its log then says when each instance ran and stopped.
-  level=warn
+  level=${SENSORNET_SENSOR_LOG_LEVEL:-warn}
   [ "$id" != "$KILL_SENSOR" ] || level=info
   sn_write_sensor "$C/$id.yaml" "$id" "$x" "$y" "$t" "$seed" "$DATA" "$(dds "$vendor")" "$level"
 done <<< "$SENSORS"

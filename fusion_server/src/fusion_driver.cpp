@@ -96,8 +96,14 @@ std::optional<validation::Rejection> FusionDriver::named_as_robot(const std::str
 std::optional<validation::Rejection> FusionDriver::claim(const std::string& id, uint64_t publisher,
                                                          double now, bool sensor) {
   if (publisher == 0) return std::nullopt;
-  auto [it, first] = (sensor ? claims_ : robot_claims_).try_emplace(id, Claim{publisher, now});
+  auto& claims = sensor ? claims_ : robot_claims_;
+  auto [it, first] = claims.try_emplace(id, Claim{publisher, now});
   Claim& c = it->second;
+  if (first) {
+    // When each peer was first heard: the scale bench reads discovery times off these.
+    spdlog::info("{} {}: first heard (participant {:016x}; {} known)", sensor ? "sensor" : "robot",
+                 id, publisher, claims.size());
+  }
   if (first || c.publisher == publisher) {
     c.last_heard = now;
     return std::nullopt;

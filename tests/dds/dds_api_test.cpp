@@ -54,6 +54,8 @@ TEST(Qos, PresetsMatchTheReadmeTable) {
             (dds::QosSettings{.reliable = true, .transient_local = true, .depth = 1}));
   EXPECT_EQ(dds::qos_settings(QosProfile::kReliableStream),
             (dds::QosSettings{.reliable = true, .transient_local = false, .depth = 100}));
+  EXPECT_EQ(dds::qos_settings(QosProfile::kReliableHistory),
+            (dds::QosSettings{.reliable = true, .transient_local = true, .depth = 200}));
   EXPECT_EQ(dds::qos_settings(QosProfile::kStatus),
             (dds::QosSettings{
                 .reliable = true, .transient_local = true, .depth = 1, .liveliness_lease_s = 3.0}));
@@ -65,6 +67,9 @@ TEST(Topics, ScansAreBestEffortAndMapsLatched) {
   EXPECT_TRUE(dds::qos_settings(topics::kGlobalMap.qos).transient_local);
   EXPECT_TRUE(dds::qos_settings(topics::kSensorPose.qos).transient_local);
   EXPECT_GT(dds::qos_settings(topics::kStatus.qos).liveliness_lease_s, 0.0);
+  // What SLAM runs on reaches a robot_node that discovers its driver late (RobotNodeLate).
+  EXPECT_EQ(topics::kRobotOdometry.qos, dds::QosProfile::kReliableHistory);
+  EXPECT_EQ(topics::kRobotScan.qos, dds::QosProfile::kReliableHistory);
   EXPECT_EQ(dds::type_name(dds::TypeId::kOccupancyGrid), "sensornet::msg::OccupancyGrid");
 }
 

@@ -8,11 +8,11 @@ add_test(NAME deploy.install_layout
 # More sensors than the demo topology has poses for: refused, naming the range, before any
 # process starts or any folder is made (it used to cap at eight in silence).
 add_test(NAME deploy.demo_refuses_more_sensors_than_it_has
-  COMMAND ${CMAKE_COMMAND} -E env SENSORNET_DEMO_SENSORS=20
+  COMMAND ${CMAKE_COMMAND} -E env SENSORNET_DEMO_SENSORS=300
           SENSORNET_DEMO_OUT=${CMAKE_CURRENT_BINARY_DIR}/demo-refused
           ${SENSORNET_BASH} ${CMAKE_SOURCE_DIR}/deploy/demo.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(deploy.demo_refuses_more_sensors_than_it_has PROPERTIES
-  WILL_FAIL FALSE PASS_REGULAR_EXPRESSION "SENSORNET_DEMO_SENSORS=20: the demo topology has 1 to 8 sensors"
+  WILL_FAIL FALSE PASS_REGULAR_EXPRESSION "SENSORNET_DEMO_SENSORS=300: the demo topology has 1 to 240 sensors"
   LABELS deploy TIMEOUT 60)
 add_test(NAME deploy.compose_config
   COMMAND ${SENSORNET_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/compose_config.sh ${CMAKE_SOURCE_DIR})

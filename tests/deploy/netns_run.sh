@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # ctest deploy.netns: deploy/netns/run.sh with every fault on (a sensor SIGKILLed and
 # restarted, fusion_server SIGKILLed and restarted on its state dir, 10 % packet loss on
-# another sensor's link), then checks from its outputs that:
+# another sensor's link: a Fast DDS one, whose 58 kB local maps now cross it as RTPS
+# fragments below the MTU), then checks from its outputs that:
 #   - discovery and data flow worked: fusion_server named every sensor, each sensor's data
 #     reached fusion's link (traffic.csv) and its map is in the persisted state, and the
 #     robot's map arrived (fusion_server locked sensors before the restart);
@@ -72,6 +73,11 @@ loss_ok() {  # both directions of the lossy link lost 5-15 % of their packets
     awk 'NF == 2 && $1 >= 5 && $1 <= 15 && $2 >= 5 && $2 <= 15 { ok = 1 } END { exit !ok }'
 }
 check "packet loss was in effect ($(grep -o 'loss (.*' "$EVENTS" || echo none))" loss_ok
+lossy=$(sed -n "s/.*loss (.*) on \([^ ]*\)'s link.*/\1/p" "$EVENTS")
+check "the lossy sensor (${lossy:-none}) is a Fast DDS one" grep -q "vendor: fastdds" "$OUT/config/${lossy:-none}.yaml"
+# Its local map crossed the 10 % loss (before the fragments fit the MTU, it never did: the
+# sensor stayed unregistered): fusion_server persisted it, and it locks below like the others.
+check "the lossy sensor's local map reached fusion_server" sh -c 'ls "$1"/state/maps/gen-*/"$2".yaml > /dev/null 2>&1' - "$OUT" "${lossy:-none}"
 
 # fusion_server resumed from its state.
 locked_before=$(sed -n 's/.*fault: state.yaml lists \([0-9]*\) locked; SIGKILL fusion_server/\1/p' "$EVENTS")

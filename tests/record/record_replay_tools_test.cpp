@@ -203,7 +203,6 @@ TEST_P(RecordReplay, RecordsWireBytesAndReplaysThemWithTheirQos) {
     // a volatile sample written before that is lost to them.
     po.wait_for_readers = 2;
     po.wait_timeout_s = 20.0;
-    po.discovery_grace_s = 0.0;  // the readers' side is awaited below, before run()
     // Start just after the 25th odometry sample was received.
     mcap::Reader file(dir / "run.mcap");
     const auto odoms = file.read_messages({.topics = {"sensornet/robot/odom"}});

@@ -5,6 +5,14 @@ target_compile_definitions(robot_node_live_test PRIVATE SENSORNET_DATA_DIR="${SE
   SENSORNET_ROBOT_NODE="$<TARGET_FILE:robot_node>" SENSORNET_SIM_ROBOT="$<TARGET_FILE:sensornet-sim-robot>")
 add_dependencies(robot_node_live_test robot_node sensornet-sim-robot)
 
+# The start-up race forced on every vendor pair: robot_node started after the driver's first
+# samples went out still places the first scan.
+sensornet_test(robot_node_late_test robot_node_late_test.cpp)
+target_link_libraries(robot_node_late_test PRIVATE sensornet_robot_sim sensornet_worlds)
+target_compile_definitions(robot_node_late_test PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}"
+  SENSORNET_ROBOT_NODE="$<TARGET_FILE:robot_node>")
+add_dependencies(robot_node_late_test robot_node)
+
 sensornet_cli_tests(robot_node)
 
 # Offline mode writes every file the issue names, and the map is a real map.

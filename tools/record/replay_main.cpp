@@ -53,10 +53,6 @@ int main(int argc, char** argv) {
   cli.add_option("--wait-for-readers", o.wait_for_readers,
                  "wait until this many readers match (all topics together) before playing")
       ->check(CLI::NonNegativeNumber);
-  cli.add_option("--discovery-grace", o.discovery_grace_s,
-                 "s between those matches and the first sample (the readers' side of discovery)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
   cli.add_option("--wait-timeout", o.wait_timeout_s, "s to wait for them")
       ->check(CLI::PositiveNumber);
   cli.add_option("--linger", linger,

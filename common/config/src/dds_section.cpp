@@ -18,6 +18,26 @@ DdsSection read_dds_section(const ConfigNode& root, const DdsSection& defaults) 
   });
   o.loopback = dds.get("loopback", o.loopback);
   o.peers = dds.get("peers", o.peers);
+  o.max_message_bytes =
+      dds.get<uint32_t>("max_message_bytes", o.max_message_bytes, [](const uint32_t& b) {
+        // Below 576 B (the smallest datagram IPv4 hosts must take) RTPS fragments would be
+        // mostly headers; above 65500 B the vendors' UDP transports refuse it.
+        return b == 0 || (b >= 576 && b <= 65500) ? std::string()
+                                                  : std::string("must be 0 or in [576, 65500]");
+      });
+  o.participants_per_host =
+      dds.get<int32_t>("participants_per_host", o.participants_per_host, [](const int32_t& n) {
+        // Each index is a pair of ports, 250 ports per domain: past 120 the ports of one
+        // domain run into the next's (fine on a host that uses one domain).
+        return n >= 1 && n <= 1000 ? std::string() : std::string("must be in [1, 1000]");
+      });
+  o.discovery_server =
+      dds.get<std::string>("discovery_server", o.discovery_server, [](const std::string& a) {
+        const auto colon = a.rfind(':');
+        return a.empty() || (colon != std::string::npos && colon > 0 && colon + 1 < a.size())
+                   ? std::string()
+                   : "must be \"IP:PORT\" or \"\" (is '" + a + "')";
+      });
   return o;
 }
 

@@ -1,5 +1,7 @@
 #include "sensornet/dds/participant.hpp"
 
+#include "sensornet/dds/path_mtu.hpp"
+
 namespace sensornet::dds {
 
 namespace detail {
@@ -32,10 +34,21 @@ TransportOptions TransportOptions::loopback() {
   return t;
 }
 
+namespace {
+
+// The backends get the datagram limit resolved: the path MTU's unless one was set.
+ParticipantOptions resolved(ParticipantOptions o) {
+  if (o.transport.max_message_bytes == 0)
+    o.transport.max_message_bytes = udp_payload_limit(o.transport.interfaces).value_or(0);
+  return o;
+}
+
+}  // namespace
+
 Participant::Participant(const ParticipantOptions& options)
-    : options_(options), dispatcher_(std::make_shared<detail::Dispatcher>()) {
-  backend_ = options.vendor == Vendor::kFastDds ? detail::make_fastdds_participant(options)
-                                                : detail::make_cyclone_participant(options);
+    : options_(resolved(options)), dispatcher_(std::make_shared<detail::Dispatcher>()) {
+  backend_ = options_.vendor == Vendor::kFastDds ? detail::make_fastdds_participant(options_)
+                                                 : detail::make_cyclone_participant(options_);
 }
 
 Participant::~Participant() = default;

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -45,6 +46,24 @@ std::string key_of(const recording::AnyMessage& m) {
       m);
 }
 
+// The recorded QoS, raised to what this version's readers of a system topic ask for: DDS
+// matches a writer only if it offers at least that, and a recording made before a topic
+// became reliable or transient local (robot/odom, robot/scan) must still reach them.
+dds::QosSettings offered_qos(const recording::RecordedChannel& ch) {
+  dds::QosSettings q = ch.qos;
+  if (const recording::TopicEntry* t = recording::find_system_topic(ch.topic)) {
+    const dds::QosSettings now = dds::qos_settings(t->profile);
+    q.reliable = q.reliable || now.reliable;
+    q.transient_local = q.transient_local || now.transient_local;
+    q.depth = std::max(q.depth, now.depth);
+    if (now.liveliness_lease_s > 0.0)
+      q.liveliness_lease_s = q.liveliness_lease_s > 0.0
+                                 ? std::min(q.liveliness_lease_s, now.liveliness_lease_s)
+                                 : now.liveliness_lease_s;
+  }
+  return q;
+}
+
 uint64_t to_ns(double s) {
   if (!std::isfinite(s)) return std::numeric_limits<uint64_t>::max();
   return static_cast<uint64_t>(std::max(0.0, s) * 1e9);
@@ -81,12 +100,14 @@ Replayer::Replayer(dds::Participant& participant, ReplayOptions options)
       continue;
     const auto r = options_.remap.find(ch.topic);
     const std::string name = r == options_.remap.end() ? ch.topic : r->second;
+    const dds::QosSettings qos = offered_qos(ch);
     auto pub = dds::visit_type(ch.type, [&]<class T>() {
       return std::unique_ptr<Publisher>(
-          std::make_unique<TypedPublisher<T>>(participant_.create_writer<T>(name, ch.qos)));
+          std::make_unique<TypedPublisher<T>>(participant_.create_writer<T>(name, qos)));
     });
-    pub->reliable = ch.qos.reliable;
-    pub->transient_local = ch.qos.transient_local;
+    pub->reliable = qos.reliable;
+    // Latched state only: a stream kept for late readers (odometry) is not a latest value.
+    pub->transient_local = qos.transient_local && qos.depth == 1;
     published_name_[ch.topic] = name;
     publishers_[ch.topic] = std::move(pub);
   }
@@ -198,7 +219,6 @@ ReplayStats Replayer::run(const std::atomic<bool>& stop) {
     if (matched() < options_.wait_for_readers)
       spdlog::warn("only {} of {} readers matched after {} s; replaying anyway", matched(),
                    options_.wait_for_readers, options_.wait_timeout_s);
-    std::this_thread::sleep_for(std::chrono::duration<double>(options_.discovery_grace_s));
   }
   do {
     stats.latched_at_start += publish_latched_before(start_ns, stop);

@@ -136,11 +136,9 @@ bool SimRobotNode::run(const std::atomic<bool>& stop) {
       // held until it is acknowledged (below).
       reader_ready = odom_writer_.wait_for_matched(
           options_.wait_for_readers, std::max(Clock::duration::zero(), deadline - Clock::now()));
-      // Matched here is not discovered there: a volatile Cyclone reader that learns of this
-      // writer after its first sample starts past it, and acknowledges it all the same (the
-      // demo's robot_node then lost the first odometry, could not place the first scan, and
-      // its FastSLAM took another course). There is no signal for the far side's discovery.
-      if (reader_ready) sleep_until(Clock::now() + app::seconds(options_.discovery_grace_s), stop);
+      // Matched here is not yet discovered there: a reader may learn of these writers after
+      // the first samples. Their transient-local history (kReliableHistory) delivers those
+      // samples to it all the same, so there is nothing to wait for.
     } else {
       spdlog::warn("{}: no scan reader after {} s, starting anyway", options_.robot_id,
                    options_.wait_for_reader);

@@ -110,7 +110,6 @@ SimRobotNodeOptions parse_sim_robot_options(const std::string& yaml, const std::
   o.realtime_factor = root.get("realtime_factor", o.realtime_factor, positive);
   o.wall_stamps = root.get("stamps", std::string("wall"), one_of({"wall", "path"})) == "wall";
   o.wait_for_reader = root.get("wait_for_reader", o.wait_for_reader, non_negative);
-  o.discovery_grace_s = root.get("discovery_grace_s", o.discovery_grace_s, non_negative);
   o.wait_for_readers = root.get(
       "wait_for_readers", o.wait_for_readers,
       Check<int32_t>([](const int32_t& v) { return std::string(v >= 1 ? "" : "must be >= 1"); }));

@@ -5,6 +5,7 @@
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_serdata.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <map>
@@ -34,6 +35,17 @@ dds_duration_t to_dds(Clock::duration d) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(d).count();
 }
 
+// Cyclone 0.10's defaults (ddsi_config_init_default).
+constexpr uint32_t kCycloneMaxMessage = 14720;
+constexpr uint32_t kCycloneRexmit = 1456;
+constexpr uint32_t kCycloneFragment = 1344;
+// RTPS header, INFO_DST, INFO_TS and DATA_FRAG with its inline QoS (key hash, status info).
+constexpr uint32_t kFragmentHeaders = 128;
+
+bool cuts_datagrams(const TransportOptions& t) {
+  return t.max_message_bytes > kFragmentHeaders && t.max_message_bytes < kCycloneMaxMessage;
+}
+
 std::string domain_config(const TransportOptions& t) {
   std::ostringstream xml;
   xml << "<CycloneDDS><Domain id=\"any\"><General>";
@@ -43,6 +55,15 @@ std::string domain_config(const TransportOptions& t) {
     xml << "</Interfaces>";
   }
   xml << "<AllowMulticast>" << (t.multicast ? "default" : "false") << "</AllowMulticast>";
+  if (cuts_datagrams(t)) {
+    // Cyclone packs up to 14720 B in a datagram (~10 IP fragments on Ethernet); its
+    // retransmits already stay under 1456 B. Fragments keep room for the submessage headers.
+    xml << "<MaxMessageSize>" << t.max_message_bytes << "B</MaxMessageSize>";
+    xml << "<MaxRexmitMessageSize>" << std::min(t.max_message_bytes, kCycloneRexmit)
+        << "B</MaxRexmitMessageSize>";
+    xml << "<FragmentSize>" << std::min(kCycloneFragment, t.max_message_bytes - kFragmentHeaders)
+        << "B</FragmentSize>";
+  }
   xml << "</General><Discovery>";
   // Several participants per host (one per node) need distinct unicast ports.
   xml << "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>"
@@ -70,8 +91,8 @@ class DomainRegistry {
     std::lock_guard lock(mutex_);
     auto& use = domains_[id];
     if (use.users++ > 0) return;
-    const bool custom =
-        !transport.interfaces.empty() || !transport.peers.empty() || !transport.multicast;
+    const bool custom = !transport.interfaces.empty() || !transport.peers.empty() ||
+                        !transport.multicast || cuts_datagrams(transport);
     // Without custom transport settings, CYCLONEDDS_URI (or Cyclone's defaults) apply.
     const std::string config = custom ? domain_config(transport) : std::string();
     use.entity = dds_create_domain(id, custom ? config.c_str() : nullptr);
@@ -105,6 +126,13 @@ struct Qos {
     dds_qset_durability(
         qos, s.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
     dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, s.depth);
+    // What a transient-local writer keeps for late readers is the durability service's
+    // history, keep last 1 by default: the whole depth is meant (odometry for a robot_node
+    // that discovers its driver late got only the newest sample).
+    if (s.transient_local) {
+      dds_qset_durability_service(qos, 0, DDS_HISTORY_KEEP_LAST, s.depth, DDS_LENGTH_UNLIMITED,
+                                  DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+    }
     if (s.liveliness_lease_s > 0) {
       dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC,
                           static_cast<dds_duration_t>(s.liveliness_lease_s * 1e9));
@@ -128,6 +156,10 @@ class CycloneParticipant final : public BackendParticipant,
                                  public std::enable_shared_from_this<CycloneParticipant> {
  public:
   explicit CycloneParticipant(const ParticipantOptions& options) : domain_(options.domain_id) {
+    if (!options.transport.discovery_server.empty())
+      throw DdsError(
+          "cyclonedds: no Discovery Server (a Fast DDS protocol); list the peers "
+          "instead (dds.peers), or run this node on fastdds");
     DomainRegistry::instance().acquire(domain_, options.transport);
     dds_qos_t* qos = dds_create_qos();
     dds_qset_entity_name(qos, options.name.c_str());

@@ -1,6 +1,7 @@
 // Fast DDS 2.9 backend: one DomainParticipant with one Publisher and one
 // Subscriber; writers and readers per topic; listeners feed the shared counters.
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -16,6 +17,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <charconv>
 #include <chrono>
 #include <cstring>
 #include <functional>
@@ -97,7 +99,12 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
   fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
   qos.name(options.name);
   const auto& t = options.transport;
-  const bool custom = !t.interfaces.empty() || !t.peers.empty() || !t.multicast || !t.shared_memory;
+  // Fast DDS sends a sample of up to 64 kB as one datagram (a 58 kB map: ~40 IP fragments,
+  // nearly never whole over a lossy link); below that limit it cuts DATA_FRAGs to fit.
+  const bool limit = t.max_message_bytes > 0 &&
+                     t.max_message_bytes < eprosima::fastdds::rtps::s_maximumMessageSize;
+  const bool custom = !t.interfaces.empty() || !t.peers.empty() || !t.multicast ||
+                      !t.shared_memory || limit || !t.discovery_server.empty();
   if (!custom) return qos;
 
   qos.transport().use_builtin_transports = false;
@@ -106,6 +113,8 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
   udp->maxInitialPeersRange = static_cast<uint32_t>(t.max_participants_per_host);
   udp->receiveBufferSize = t.socket_buffer_bytes;
   udp->sendBufferSize = t.socket_buffer_bytes;
+  // The participant's fragment size is the smallest of its transports' (shared memory too).
+  if (limit) udp->maxMessageSize = t.max_message_bytes;
   qos.transport().user_transports.push_back(udp);
   if (t.shared_memory) {
     auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
@@ -119,6 +128,28 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
     frtps::rtps::IPLocator::setIPv4(locator, peer);
     if (!frtps::rtps::IPLocator::isIPv4(peer)) fail("peer '" + peer + "' is not an IPv4 address");
     qos.wire_protocol().builtin.initialPeersList.push_back(locator);
+  }
+  if (!t.discovery_server.empty()) {
+    const auto colon = t.discovery_server.rfind(':');
+    const std::string ip = t.discovery_server.substr(0, colon);
+    int port = 0;
+    if (colon != std::string::npos) {
+      const std::string p = t.discovery_server.substr(colon + 1);
+      std::from_chars(p.data(), p.data() + p.size(), port);
+    }
+    if (colon == std::string::npos || !frtps::rtps::IPLocator::isIPv4(ip) || port <= 0 ||
+        port > 65535)
+      fail("discovery server '" + t.discovery_server + "' is not IPv4:PORT");
+    auto& discovery = qos.wire_protocol().builtin.discovery_config;
+    discovery.discoveryProtocol = frtps::rtps::DiscoveryProtocol_t::CLIENT;
+    frtps::rtps::RemoteServerAttributes server;
+    // Server 0's well-known GUID prefix, as `fastdds discovery -i 0` uses.
+    frtps::rtps::get_server_client_default_guidPrefix(0, server.guidPrefix);
+    eprosima::fastrtps::rtps::Locator_t locator;
+    frtps::rtps::IPLocator::setIPv4(locator, ip);
+    locator.port = static_cast<uint32_t>(port);
+    server.metatrafficUnicastLocatorList.push_back(locator);
+    discovery.m_DiscoveryServers.push_back(server);
   }
   if (!t.multicast) {
     // Discovery then reaches peers by unicast only: the initial peers above.
@@ -295,6 +326,10 @@ class FastWriter final : public BackendWriter {
         topic_(owner_->acquire_topic(type_, topic_name)) {
     fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
     apply(settings, qos);
+    // A lost fragment, and the history a late reader asks for, wait for the writer's next
+    // heartbeat: Fast DDS's 3 s default made a robot_node that joined late wait 9 s for its
+    // driver's odometry. Cyclone's period, 100 ms; heartbeats stop once all is acknowledged.
+    qos.reliable_writer_qos().times.heartbeatPeriod = Duration(0, 100'000'000);
     writer_ = owner_->publisher()->create_datawriter(topic_, qos, &listener_,
                                                      fdds::StatusMask::publication_matched());
     if (writer_ == nullptr) {

@@ -1,5 +1,6 @@
 #pragma once
-// The DDS flags every node takes: --dds, --domain, --loopback, --peer.
+// The DDS flags every node takes: --dds, --domain, --loopback, --peer, --participants-per-host,
+// --discovery-server.
 
 #include <CLI/CLI.hpp>
 
@@ -17,6 +18,8 @@ struct DdsFlags {
   uint32_t domain = 0;
   bool loopback = false;
   std::vector<std::string> peers;
+  int32_t participants_per_host = config::DdsSection{}.participants_per_host;
+  std::string discovery_server;
 
   void add_to(CLI::App& cli) {
     cli.add_option("--dds", vendor,
@@ -25,6 +28,12 @@ struct DdsFlags {
     cli.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
     cli.add_flag("--loopback", loopback, "stay on 127.0.0.1 with unicast discovery (one machine)");
     cli.add_option("--peer", peers, "unicast discovery peer address (repeatable)");
+    cli.add_option("--participants-per-host", participants_per_host,
+                   "participants unicast discovery tries per peer address")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    cli.add_option("--discovery-server", discovery_server,
+                   "IP:PORT of a Fast DDS Discovery Server (default: simple discovery)");
   }
 
   dds::ParticipantOptions participant_options(const std::string& name) const;
@@ -39,11 +48,21 @@ inline dds::ParticipantOptions participant_options(const config::DdsSection& d,
   o.name = name;
   if (d.loopback) o.transport = dds::TransportOptions::loopback();
   for (const auto& p : d.peers) o.transport.peers.push_back(p);
+  o.transport.max_message_bytes = d.max_message_bytes;
+  o.transport.max_participants_per_host = d.participants_per_host;
+  o.transport.discovery_server = d.discovery_server;
   return o;
 }
 
 inline dds::ParticipantOptions DdsFlags::participant_options(const std::string& name) const {
-  return app::participant_options(config::DdsSection{vendor, domain, loopback, peers}, name);
+  config::DdsSection d;
+  d.vendor = vendor;
+  d.domain = domain;
+  d.loopback = loopback;
+  d.peers = peers;
+  d.participants_per_host = participants_per_host;
+  d.discovery_server = discovery_server;
+  return app::participant_options(d, name);
 }
 
 }  // namespace sensornet::app

@@ -44,6 +44,15 @@ struct TransportOptions {
   // Socket buffers asked for (the kernel caps them at net.core.rmem_max/wmem_max).
   // The vendors' defaults (~200 kB) overflow on a burst of map fragments.
   uint32_t socket_buffer_bytes = 4U << 20;
+  // Largest UDP datagram sent; larger samples go as RTPS fragments, so that reliability
+  // repairs the fragments lost, not whole samples. 0: the path MTU of the interfaces used,
+  // less the IP and UDP headers (dds::udp_payload_limit: 1472 on Ethernet; on loopback the
+  // vendors' own limits stand). Set it below that for a path with a smaller MTU (a tunnel).
+  uint32_t max_message_bytes = 0;
+  // "IP:PORT" of a Fast DDS Discovery Server (`fastdds discovery -i 0 -l IP -p PORT`): the
+  // participant finds the others through it instead of announcing itself to every peer
+  // (simple discovery is O(N^2) in messages). Fast DDS only; empty: simple discovery.
+  std::string discovery_server;
 
   // Loopback only, unicast discovery: what tests and the one-machine demo use.
   static TransportOptions loopback();

@@ -8,10 +8,12 @@ namespace sensornet::dds {
 // The kinds of topic sensornet has. Every topic picks one; the QoS of each kind is
 // defined once, in qos_settings(), and listed in the README.
 enum class QosProfile {
-  kSensorData,      // high-rate measurements: losing one is better than waiting
-  kLatchedState,    // maps, estimates: late joiners must get the latest per key
-  kReliableStream,  // odometry, events: every sample matters, nothing kept for late joiners
-  kStatus,          // node health: latest per node, writers assert liveliness
+  kSensorData,       // high-rate measurements: losing one is better than waiting
+  kLatchedState,     // maps, estimates: late joiners must get the latest per key
+  kReliableStream,   // every sample matters, nothing kept for late joiners (the DDS bench)
+  kReliableHistory,  // odometry, the scans SLAM runs on, events: every sample matters, and a
+                     // reader the writer meets late still gets the last `depth` of them
+  kStatus,           // node health: latest per node, writers assert liveliness
 };
 
 struct QosSettings {

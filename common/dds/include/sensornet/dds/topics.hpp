@@ -25,12 +25,14 @@ inline constexpr Topic<LaserScan> kSensorScan{"sensornet/sensor/scan", QosProfil
 inline constexpr Topic<OccupancyGrid> kSensorMap{"sensornet/sensor/local_map",
                                                  QosProfile::kLatchedState};
 inline constexpr Topic<MotionEvent> kSensorMotion{"sensornet/sensor/motion",
-                                                  QosProfile::kReliableStream};
+                                                  QosProfile::kReliableHistory};
 
-// robot driver / simulator -> robot_node
+// robot driver / simulator -> robot_node. FastSLAM places each scan by the odometry around
+// it and anchors its map at the first one, so neither may be lost, even to a robot_node that
+// discovers the driver after it started (the first scan would land at a later pose).
 inline constexpr Topic<Odometry> kRobotOdometry{"sensornet/robot/odom",
-                                                QosProfile::kReliableStream};
-inline constexpr Topic<LaserScan> kRobotScan{"sensornet/robot/scan", QosProfile::kSensorData};
+                                                QosProfile::kReliableHistory};
+inline constexpr Topic<LaserScan> kRobotScan{"sensornet/robot/scan", QosProfile::kReliableHistory};
 
 // robot_node
 inline constexpr Topic<RobotPose> kRobotPose{"sensornet/robot/pose", QosProfile::kSensorData};

@@ -32,9 +32,6 @@ struct ReplayOptions {
   std::map<std::string, std::string> remap;  // recorded topic -> published topic
   int32_t wait_for_readers = 0;              // per topic... total readers matched first
   double wait_timeout_s = 10.0;
-  // s after those matches before the first sample: matched here is not discovered there, and
-  // a reader that learns of a writer after its first volatile sample never gets it.
-  double discovery_grace_s = 1.0;
   double progress_s = 5.0;  // 0: silent
 };
 

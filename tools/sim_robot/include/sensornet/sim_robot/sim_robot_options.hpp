@@ -49,9 +49,6 @@ struct SimRobotNodeOptions {
   bool wall_stamps = true;        // stamps: wall (shifted to start now) | path
   double wait_for_reader = 10.0;  // s; 0 = do not wait
   int32_t wait_for_readers = 1;   // readers of scan and odometry each (a recorder is one more)
-  // s between our writers matching the readers and the first odometry sample: a Cyclone
-  // reader that has not yet discovered the writer acknowledges the sample without having it.
-  double discovery_grace_s = 1.0;
   double status_rate_hz = 1.0;
   double progress_interval = 5.0;  // s between progress lines; 0 = none
 
