@@ -46,6 +46,12 @@ sensornet_test(dds_api_test dds/dds_api_test.cpp)
 sensornet_test(dds_roundtrip_test dds/dds_roundtrip_test.cpp)
 sensornet_test(dds_interop_test dds/dds_interop_test.cpp)
 sensornet_test(dds_serialized_test dds/dds_serialized_test.cpp)
+# Fast DDS Discovery Server clients (the server is fastdds-tools' `fastdds discovery`).
+# The server binary itself: the `fastdds` wrapper (python) does not pass SIGTERM on.
+find_program(SENSORNET_FASTDDS_TOOL fast-discovery-server)
+sensornet_test(dds_discovery_server_test dds/dds_discovery_server_test.cpp)
+target_compile_definitions(dds_discovery_server_test PRIVATE
+  SENSORNET_FASTDDS_TOOL="$<IF:$<BOOL:${SENSORNET_FASTDDS_TOOL}>,${SENSORNET_FASTDDS_TOOL},/nonexistent/fastdds>")
 # Its own main (a network namespace entered before any thread; the peer process is itself).
 add_executable(dds_fragment_test dds/dds_fragment_test.cpp)
 target_link_libraries(dds_fragment_test PRIVATE sensornet_test_support GTest::gtest)

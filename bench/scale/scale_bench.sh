@@ -50,10 +50,11 @@ MODE=$([ "$NETNS" = 1 ] && echo netns || echo "$DISCOVERY")
 OUT=${OUT:-$ROOT/out/scale-$N-$MODE-$(date +%Y%m%d-%H%M%S)}
 mkdir -p "$OUT"
 OUT=$(cd "$OUT" && pwd)
+# A fresh run: a state left by an earlier one would be resumed.
+[ -z "$(ls -A "$OUT")" ] || { echo "scale: $OUT is not empty" >&2; exit 2; }
 ms() { date +%s%3N; }
-# spdlog's "YYYY-MM-DD HH:MM:SS.mmm" at the start of a line, as epoch ms.
-stamp_ms() { awk '{ split($1, d, "-"); split($2, t, "[:.]");
-  printf "%d\n", mktime(d[1] " " d[2] " " d[3] " " t[1] " " t[2] " " t[3]) * 1000 + t[4] }'; }
+# spdlog's "YYYY-MM-DD HH:MM:SS.mmm" (local time) at the start of a line, as epoch ms.
+stamp_ms() { local d t _; read -r d t _ || return 0; date -d "$d $t" +%s%3N; }
 PIDS=()
 cleanup() { for p in "${PIDS[@]}"; do kill "$p" 2> /dev/null || true; done; }
 trap cleanup EXIT
@@ -86,13 +87,16 @@ else
   sn_lease_domain
   PER_HOST=$((N + 8))
   SERVER_PORT=$((20000 + DOMAIN))
+  # No shared memory: sensor units are hosts of their own, and UDP is what they would use
+  # (Fast DDS 2.9's shared-memory ports also abort a participant, "Interprocess mutex timeout
+  # when locking", when ~100 starved processes of one host contend for them).
   dds() {
     if [ "$DISCOVERY" = server ]; then
-      printf 'dds: {vendor: fastdds, domain: %s, loopback: true, discovery_server: "127.0.0.1:%s"}\n' \
+      printf 'dds: {vendor: fastdds, domain: %s, loopback: true, shared_memory: false, discovery_server: "127.0.0.1:%s"}\n' \
         "$DOMAIN" "$SERVER_PORT"
     else
-      printf 'dds: {vendor: %s, domain: %s, loopback: true, participants_per_host: %s}\n' "$1" \
-        "$DOMAIN" "$PER_HOST"
+      printf 'dds: {vendor: %s, domain: %s, loopback: true, shared_memory: false, participants_per_host: %s}\n' \
+        "$1" "$DOMAIN" "$PER_HOST"
     fi
   }
   sn_write_sim_robot "$OUT/sim-robot.yaml" "$DATA" "$FACTOR" "$(dds fastdds)" "$PATH_M"
@@ -102,7 +106,8 @@ else
     sn_write_sensor "$OUT/$id.yaml" "$id" "$x" "$y" "$t" "$seed" "$DATA" "$(dds "$vendor")" info
   done <<< "$SENSORS"
   if [ "$DISCOVERY" = server ]; then
-    fastdds discovery -i 0 -l 127.0.0.1 -p "$SERVER_PORT" > "$LOGS/discovery_server.log" 2>&1 &
+    # The server itself (the `fastdds discovery` wrapper does not pass SIGTERM on).
+    fast-discovery-server -i 0 -l 127.0.0.1 -p "$SERVER_PORT" > "$LOGS/discovery_server.log" 2>&1 &
     PIDS+=($!)
   fi
   "$BUILD/fusion_server/fusion_server" --config "$OUT/fusion.yaml" > "$FUSION_LOG" 2>&1 &
@@ -181,7 +186,9 @@ read -r D_P50 D_MAX < <(sort -n "$OUT/discovery.txt" | awk '{ v[NR] = $1 } END {
 HEARD=$(heard_count)
 LAST_HEARD=$(grep " sensor [^ ]*: first heard" "$FUSION_LOG" | sed -n "${N}p" | stamp_ms || true)
 ALL_AFTER=$([ -n "$LAST_HEARD" ] && echo $((LAST_HEARD - T_LAST)) || echo -)
-MAPS=$(ls "$STATE"/maps/gen-*/ 2> /dev/null | grep -c '^s[0-9]*\.yaml$' || true)
+# The newest generation of fusion_server's persisted state: the maps it holds now.
+GEN=$(ls -d "$STATE"/maps/gen-* 2> /dev/null | sort -V | tail -n 1)
+MAPS=$(ls "${GEN:-/nonexistent}" 2> /dev/null | grep -c '^s[0-9]*\.yaml$' || true)
 LOCKED=$(locked)
 LAST_LOCK=$({ grep ": locked at" "$FUSION_LOG" || true; } | tail -n 1 | stamp_ms || true)
 LOCK_S=$([ -n "$LAST_LOCK" ] && awk -v a="$T_ROBOT" -v b="$LAST_LOCK" 'BEGIN { printf "%.1f", (b - a) / 1000 }' || echo -)

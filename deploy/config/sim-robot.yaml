@@ -73,3 +73,4 @@ dds:
                              # (1472 on Ethernet): larger samples go as RTPS fragments
   participants_per_host: 32  # unicast discovery tries this many participants per peer address
   discovery_server: ""       # "IP:PORT" of a Fast DDS Discovery Server (docs/benchmarks.md, scale); "" = simple
+  shared_memory: true        # Fast DDS shared memory between participants of one host

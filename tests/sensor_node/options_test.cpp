@@ -47,6 +47,29 @@ TEST(SensorNodeOptions, RelativePathsAreTakenFromTheConfigFilesFolder) {
   EXPECT_EQ(o.source.carmen.file, "/etc/sn/logs/a.log");
 }
 
+// The transport keys of the dds: section every node shares (config/dds_section.cpp).
+TEST(SensorNodeOptions, DdsTransportKeysAreReadAndCheckedByName) {
+  const auto o = parse_sensor_node_options(
+      "node_id: s\nsource: {type: hokuyo}\ndds: {max_message_bytes: 1400, "
+      "participants_per_host: 210, discovery_server: \"10.0.0.1:11811\", shared_memory: false}\n",
+      "t.yaml", "/");
+  EXPECT_EQ(o.dds.max_message_bytes, 1400U);
+  EXPECT_EQ(o.dds.participants_per_host, 210);
+  EXPECT_EQ(o.dds.discovery_server, "10.0.0.1:11811");
+  EXPECT_FALSE(o.dds.shared_memory);
+  const auto d = parse_sensor_node_options("node_id: s\nsource: {type: hokuyo}\n", "t.yaml", "/");
+  EXPECT_EQ(d.dds.max_message_bytes, 0U) << "0: derived from the path MTU";
+  EXPECT_TRUE(d.dds.shared_memory);
+  for (const char* bad : {"max_message_bytes: 100", "max_message_bytes: 70000",
+                          "participants_per_host: 0", "discovery_server: nowhere"}) {
+    const std::string key = std::string(bad).substr(0, std::string(bad).find(':'));
+    EXPECT_NE(error_of(std::string("node_id: s\nsource: {type: hokuyo}\ndds: {") + bad + "}\n")
+                  .find("dds." + key),
+              std::string::npos)
+        << bad;
+  }
+}
+
 TEST(SensorNodeOptions, BadInputNamesTheKey) {
   EXPECT_NE(error_of("source: {type: hokuyo}\n").find("node_id: is required"), std::string::npos);
   EXPECT_NE(error_of("node_id: s\nsource: {type: hokuyo}\nmap: {resolutoin: 0.1}\n")

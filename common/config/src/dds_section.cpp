@@ -31,6 +31,7 @@ DdsSection read_dds_section(const ConfigNode& root, const DdsSection& defaults) 
         // domain run into the next's (fine on a host that uses one domain).
         return n >= 1 && n <= 1000 ? std::string() : std::string("must be in [1, 1000]");
       });
+  o.shared_memory = dds.get("shared_memory", o.shared_memory);
   o.discovery_server =
       dds.get<std::string>("discovery_server", o.discovery_server, [](const std::string& a) {
         const auto colon = a.rfind(':');

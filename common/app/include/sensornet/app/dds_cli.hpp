@@ -51,6 +51,7 @@ inline dds::ParticipantOptions participant_options(const config::DdsSection& d,
   o.transport.max_message_bytes = d.max_message_bytes;
   o.transport.max_participants_per_host = d.participants_per_host;
   o.transport.discovery_server = d.discovery_server;
+  o.transport.shared_memory = d.shared_memory;
   return o;
 }
 

@@ -9,6 +9,7 @@
 //     max_message_bytes: 0  # largest datagram; 0 = the interfaces' MTU less IP + UDP
 //     participants_per_host: 32  # unicast discovery probes this many per peer address
 //     discovery_server: ""  # "IP:PORT" of a Fast DDS Discovery Server; "" = simple discovery
+//     shared_memory: true  # Fast DDS shared memory between participants of one host
 
 #include <cstdint>
 #include <filesystem>
@@ -27,6 +28,7 @@ struct DdsSection {
   uint32_t max_message_bytes = 0;      // dds::TransportOptions::max_message_bytes
   int32_t participants_per_host = 32;  // dds::TransportOptions::max_participants_per_host
   std::string discovery_server;        // dds::TransportOptions::discovery_server
+  bool shared_memory = true;           // dds::TransportOptions::shared_memory
 };
 
 // Reads root["dds"]; errors name the key.
