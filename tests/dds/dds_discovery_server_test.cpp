@@ -67,6 +67,8 @@ TEST(DiscoveryServer, AnAddressWithoutAPortIsRefused) {
   testing::DomainLease domain;
   EXPECT_THROW(dds::Participant(client(dds::Vendor::kFastDds, domain.id(), "127.0.0.1")),
                dds::DdsError);
+  EXPECT_THROW(dds::Participant(client(dds::Vendor::kFastDds, domain.id(), "127.0.0.1:12ab")),
+               dds::DdsError);
 }
 
 }  // namespace

@@ -244,6 +244,44 @@ TEST_P(RecordReplay, RecordsWireBytesAndReplaysThemWithTheirQos) {
   fs::remove_all(dir);
 }
 
+// A recording made when robot/odom was volatile (reliable-stream) still reaches a reader with
+// today's QoS (reliable-history: transient local), which a volatile writer never matches: the
+// replayer offers at least what today's readers of a system topic ask for.
+TEST_P(RecordReplay, AnOldRecordingsWeakerQosIsRaisedToTodaysReaders) {
+  const testing::DomainLease domain;
+  const auto dir = temp_dir(std::string("oldqos-") + std::string(dds::to_string(GetParam())));
+  {
+    recording::RecordingWriter w(dir / "old.mcap");
+    for (int i = 0; i < 10; ++i) {
+      w.write_payload("sensornet/robot/odom", dds::TypeId::kOdometry,
+                      dds::QosProfile::kReliableStream, cdr::encode(odom(i)),
+                      1000 + 10 * static_cast<uint64_t>(i), 0);
+    }
+  }
+  dds::Participant player(on(dds::other(GetParam()), domain.id()));
+  dds::Participant sub(on(GetParam(), domain.id()));
+  auto reader = sub.create_reader(topics::kRobotOdometry, {.queue_capacity = 100});
+  record::ReplayOptions po;
+  po.files = {dir / "old.mcap"};
+  po.speed = 0.0;
+  po.progress_s = 0.0;
+  po.wait_for_readers = 1;
+  po.wait_timeout_s = 20.0;
+  record::Replayer replayer(player, po);
+  ASSERT_TRUE(reader.wait_for_matched(1, 20s)) << "today's reader never matched the replay";
+  const std::atomic<bool> stop{false};
+  replayer.run(stop);
+  EXPECT_TRUE(replayer.wait_for_acks(10.0));
+  std::vector<double> xs;
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (xs.size() < 10 && std::chrono::steady_clock::now() < deadline) {
+    reader.wait(200ms);
+    for (auto& s : reader.take()) xs.push_back(s.data.pose.pose.x);
+  }
+  EXPECT_EQ(xs, (std::vector<double>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  fs::remove_all(dir);
+}
+
 // --viz (docs/foxglove.md): next to each raw sample, at its log time, the ROS 2 messages made
 // from it, in ros2msg schemas; a reader of sensornet recordings passes them by.
 TEST_P(RecordReplay, WithVizTheVisualisationChannelsSitBesideTheRawOnes) {

@@ -134,8 +134,10 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
     const std::string ip = t.discovery_server.substr(0, colon);
     int port = 0;
     if (colon != std::string::npos) {
+      // The whole rest must be the number ("127.0.0.1:12ab" is refused, not port 12).
       const std::string p = t.discovery_server.substr(colon + 1);
-      std::from_chars(p.data(), p.data() + p.size(), port);
+      const auto [end, ec] = std::from_chars(p.data(), p.data() + p.size(), port);
+      if (ec != std::errc() || end != p.data() + p.size()) port = 0;
     }
     if (colon == std::string::npos || !frtps::rtps::IPLocator::isIPv4(ip) || port <= 0 ||
         port > 65535)
