@@ -37,7 +37,6 @@ mkdir -p "$OUT/logs" "$OUT/state" "$OUT/map"
 # the robot, its driver, fusion_server, the recorder, the bridge and tools.
 PER_HOST=$(( NSENSORS + 16 > 32 ? NSENSORS + 16 : 32 ))
 dds() { printf 'dds: {vendor: %s, domain: %s, loopback: true, participants_per_host: %s}\n' "$1" "$DOMAIN" "$PER_HOST"; }
-sn_write_sim_robot "$OUT/sim-robot.yaml" "$DATA" "$FACTOR" "$(dds fastdds)" "$PATH_M" 2
 JOINING=${SENSORNET_DEMO_JOINING:-off}
 BACKEND=${SENSORNET_DEMO_BACKEND:-$JOINING}  # the joining needs the back end's graph
 [ "$JOINING" = on ] && [ "$BACKEND" != on ] &&
@@ -90,6 +89,15 @@ page_expect() {
   while read -r id _; do nodes+=", \"$id\""; done <<< "$SENSORS"
   printf '{"nodes": [%s], "occupied": [], "free": [], "robot": true}\n' "$nodes"
 }
+# The robot drives once every reader of its scans and odometry has acknowledged its first
+# odometry sample: robot_node, the recorder, the bridge if it is up (a port in use ends it),
+# sensornet-ros2 if on. Transient-local history would give a late reader the samples it
+# missed, but only the last 200 (a third of a second of odometry at 6x), and the recording
+# must hold the path from its first sample.
+READERS=2
+kill -0 "$BRIDGE" 2>/dev/null && READERS=$((READERS + 1))
+[ -n "$ROS2" ] && READERS=$((READERS + 1))
+sn_write_sim_robot "$OUT/sim-robot.yaml" "$DATA" "$FACTOR" "$(dds fastdds)" "$PATH_M" "$READERS"
 "$BUILD/tools/sim_robot/sensornet-sim-robot" --config "$OUT/sim-robot.yaml" > "$OUT/logs/sim-robot.log" 2>&1 &
 SIM=$!; PIDS+=("$SIM")
 START=$(date +%s)

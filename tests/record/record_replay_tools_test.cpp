@@ -180,7 +180,8 @@ TEST_P(RecordReplay, RecordsWireBytesAndReplaysThemWithTheirQos) {
     for (const auto& m : file.read_messages({.topics = {"sensornet/robot/odom"}})) {
       EXPECT_EQ(m.data, cdr::encode(odom(i))) << "odometry " << i;
       EXPECT_EQ(m.sequence, static_cast<uint32_t>(i));
-      EXPECT_GE(m.log_time, m.publish_time - 1'000'000'000ULL);
+      // One clock, written after the recorder started: the source time is the log time.
+      EXPECT_EQ(m.log_time, m.publish_time);
       ++i;
     }
     EXPECT_EQ(i, kOdometry);
@@ -356,6 +357,31 @@ TEST_P(RecordReplay, WithVizTheVisualisationChannelsSitBesideTheRawOnes) {
 INSTANTIATE_TEST_SUITE_P(Vendors, RecordReplay,
                          ::testing::Values(dds::Vendor::kFastDds, dds::Vendor::kCycloneDds),
                          [](const auto& p) { return std::string(dds::to_string(p.param)); });
+
+// The forced race in one function: odometry written at 10.0 s and 10.1 s whose history the
+// recorder got only at 11.0 s, after a pose written at 10.5 s that it got at once. Reception
+// order would put the pose first; the source times keep the odometry before it.
+TEST(RecordLogTime, ALateHistoryKeepsItsPlaceOnTheTimeline) {
+  constexpr int64_t kS = 1'000'000'000;
+  const int64_t started = 9 * kS;
+  const auto at = [&](int64_t written, int64_t received) {
+    return record::log_time_of({.source_timestamp_ns = written, .reception_timestamp_ns = received},
+                               started);
+  };
+  const uint64_t odom0 = at(10 * kS, 11 * kS);
+  const uint64_t odom1 = at(10 * kS + kS / 10, 11 * kS);
+  const uint64_t pose = at(10 * kS + kS / 2, 10 * kS + kS / 2 + 1000);
+  EXPECT_EQ(odom0, static_cast<uint64_t>(10 * kS));
+  EXPECT_LT(odom0, odom1);
+  EXPECT_LT(odom1, pose);
+  // Before the recorder started (a latched map from long ago, a clock in 1970): reception.
+  EXPECT_EQ(at(5 * kS, 9 * kS + 7), static_cast<uint64_t>(9 * kS + 7));
+  EXPECT_EQ(at(0, 10 * kS), static_cast<uint64_t>(10 * kS));
+  // A writer's clock ahead of the recorder's: reception.
+  EXPECT_EQ(at(12 * kS, 10 * kS), static_cast<uint64_t>(10 * kS));
+  // No reception time (never negative on the timeline).
+  EXPECT_EQ(at(10 * kS, -1), 0U);
+}
 
 TEST(ReplayOptions, RemapRulesAndBadRanges) {
   EXPECT_EQ(record::parse_remap("a/b:=c/d"), (std::pair<std::string, std::string>{"a/b", "c/d"}));

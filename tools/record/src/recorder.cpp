@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "sensornet/messages/cdr.hpp"
+#include "sensornet/messages/common.hpp"
 
 namespace sensornet::record {
 std::vector<recording::TopicEntry> select_topics(const std::vector<std::string>& topics,
@@ -25,8 +26,15 @@ std::vector<recording::TopicEntry> select_topics(const std::vector<std::string>&
   return out;
 }
 
+uint64_t log_time_of(const dds::SampleInfo& info, int64_t started_ns) {
+  const int64_t received = std::max<int64_t>(0, info.reception_timestamp_ns);
+  const int64_t written = info.source_timestamp_ns;
+  return static_cast<uint64_t>(written >= started_ns && written <= received ? written : received);
+}
+
 Recorder::Recorder(dds::Participant& participant, RecorderOptions options)
     : participant_(participant),
+      started_ns_(Time::now().nanoseconds()),
       options_(std::move(options)),
       topics_(select_topics(options_.topics, options_.exclude)),
       writer_(options_.output, options_.mcap, options_.split),
@@ -37,8 +45,7 @@ Recorder::Recorder(dds::Participant& participant, RecorderOptions options)
         participant_, t.type, t.name, dds::qos_settings(t.profile),
         {.queue_capacity = options_.queue_capacity}, [this, &t](const auto& s) {
           const auto bytes = cdr::encode(s.data);
-          const auto log_time =
-              static_cast<uint64_t>(std::max<int64_t>(0, s.info.reception_timestamp_ns));
+          const auto log_time = log_time_of(s.info, started_ns_);
           const auto publish_time =
               static_cast<uint64_t>(std::max<int64_t>(0, s.info.source_timestamp_ns));
           writer_.write_payload(t.name, t.type, t.profile, bytes, log_time, publish_time);

@@ -2,8 +2,9 @@
 // How sensornet lays DDS traffic out in MCAP (docs/mcap.md): one schema per type (encoding
 // "omgidl", the IDL text with its includes folded in), one channel per topic (encoding
 // "cdr": the serialized payload with its encapsulation header, as on the wire), the
-// topic's QoS in the channel's metadata. log_time is when the recorder received a sample,
-// publish_time the writer's source timestamp. No DDS here: offline runs use it too.
+// topic's QoS in the channel's metadata. publish_time is the writer's source timestamp,
+// log_time the recorder's place for it on the timeline (record::log_time_of). No DDS here: offline
+// runs use it too.
 
 #include <map>
 #include <optional>

@@ -1,7 +1,7 @@
 #pragma once
 // sensornet-record's work: a reader per selected topic, each sample re-encoded (the codec
 // reproduces the wire bytes exactly, tests/dds/cdr_test.cpp) into a recording::RecordingWriter with
-// the reception time as log time and the writer's source time as publish time.
+// the writer's source time as publish time and, as log time, log_time_of below.
 
 #include <chrono>
 #include <cstdint>
@@ -37,6 +37,16 @@ struct RecorderOptions {
 std::vector<recording::TopicEntry> select_topics(const std::vector<std::string>& topics,
                                                  const std::vector<std::string>& exclude);
 
+// A sample's log time: the writer's source time when it lies between the recorder's start
+// and the sample's reception, else the reception time. Reception order alone puts causes
+// after effects whenever a reader discovers a writer late and gets its transient-local
+// history then: odometry arrived a second after the poses robot_node had computed from it,
+// and replays and Foxglove saw them in that order. One clock (one host, or synchronised
+// hosts) makes source times the order things happened in. A source time before the start
+// (a latched map from long ago, a device whose clock is off) or after the reception (a
+// clock ahead) says nothing about order here, so reception stands for it.
+uint64_t log_time_of(const dds::SampleInfo& info, int64_t started_ns);
+
 class Recorder {
  public:
   Recorder(dds::Participant& participant, RecorderOptions options);
@@ -56,6 +66,7 @@ class Recorder {
 
  private:
   dds::Participant& participant_;
+  int64_t started_ns_;  // the recorder's clock when it started (log_time_of)
   RecorderOptions options_;
   std::vector<recording::TopicEntry> topics_;
   recording::RecordingWriter writer_;
