@@ -5,9 +5,12 @@
 //   sensornet-dds-bench --role pong|sink   the other process (started by the driver)
 //
 // Latency is the round trip (ping -> pong -> ping) as ddsperf reports it, through
-// the full application API (conversion, queue, callback on the spinning thread).
-// Throughput is what the reader receives while the writer publishes as fast as it
-// can with the system's reliable-stream QoS.
+// the full application API (conversion, then the callback), for each way a reader can
+// deliver: "spin", queued for the application's spinning thread (the nodes' way), and
+// "vendor", the callback on the vendor's delivery thread (ReaderOptions::on_vendor_thread;
+// ddsperf's own ping and pong answer from its delivery thread too). Throughput is what the
+// reader receives while the writer publishes as fast as it can with the system's
+// reliable-stream QoS.
 
 #include <poll.h>
 #include <unistd.h>
@@ -15,9 +18,12 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <fstream>
+#include <mutex>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -68,8 +74,8 @@ OccupancyGrid map_payload() {
 // --- the other process -------------------------------------------------------------
 
 template <class T>
-int run_pong(dds::Participant& p, const BenchTopics<T>& t) {
-  auto reader = p.create_reader(t.ping);
+int run_pong(dds::Participant& p, const BenchTopics<T>& t, bool on_vendor_thread) {
+  auto reader = p.create_reader(t.ping, {.on_vendor_thread = on_vendor_thread});
   auto writer = p.create_writer(t.pong);
   reader.on_sample([&](const dds::Sample<T>& s) { writer.write(s.data); });
   std::printf("ready\n");
@@ -79,18 +85,22 @@ int run_pong(dds::Participant& p, const BenchTopics<T>& t) {
 }
 
 template <class T>
-int run_sink(dds::Participant& p, const BenchTopics<T>& t) {
-  auto reader = p.create_reader(t.flood, {.queue_capacity = 100});
+int run_sink(dds::Participant& p, const BenchTopics<T>& t, bool on_vendor_thread) {
+  auto reader =
+      p.create_reader(t.flood, {.queue_capacity = 100, .on_vendor_thread = on_vendor_thread});
+  std::mutex mutex;  // the vendor may deliver on more than one thread
   uint64_t count = 0;
   int64_t first = 0;
   int64_t last = 0;
   reader.on_sample([&](const dds::Sample<T>& s) {
+    std::lock_guard lock(mutex);
     if (count++ == 0) first = s.info.reception_timestamp_ns;
     last = s.info.reception_timestamp_ns;
   });
   std::printf("ready\n");
   std::fflush(stdout);
   while (!stdin_closed_or_line(0ms)) p.spin_once(50ms);
+  std::lock_guard lock(mutex);
   std::printf("%llu %lld %lld\n", static_cast<unsigned long long>(count),
               static_cast<long long>(first), static_cast<long long>(last));
   std::fflush(stdout);
@@ -110,10 +120,56 @@ double percentile(std::vector<double> v, double q) {
   return v[i];
 }
 
+// ddsperf's way: each pong's callback, on the vendor's thread, times it and sends the next
+// ping; the driver's thread only waits for the end.
 template <class T>
-Latency ping(dds::Participant& p, const BenchTopics<T>& t, T payload, int rounds) {
+std::vector<double> ping_from_callback(dds::Writer<T>& writer, dds::Reader<T>& reader, T& payload,
+                                       int warmup, int rounds) {
+  std::vector<double> rtts;
+  rtts.reserve(static_cast<std::size_t>(rounds));
+  std::mutex mutex;
+  std::condition_variable done;
+  std::atomic<int> next{0};
+  std::atomic<Clock::rep> sent{0};  // when the ping now out was written
+  auto elapsed_us = [&] {
+    const Clock::time_point t{Clock::duration(sent.load())};
+    return std::chrono::duration<double, std::micro>(Clock::now() - t).count();
+  };
+  reader.on_sample([&](const dds::Sample<T>& s) {
+    if (s.data.header.stamp.sec != next.load()) return;  // a repeat of the first ping
+    const double dt = elapsed_us();
+    if (next.load() >= warmup) rtts.push_back(dt);
+    if (next.load() + 1 == warmup + rounds) {
+      std::lock_guard lock(mutex);
+      next.store(warmup + rounds);
+      done.notify_all();
+      return;
+    }
+    payload.header.stamp.sec = next.load() + 1;
+    sent.store(Clock::now().time_since_epoch().count());
+    next.fetch_add(1);
+    writer.write(payload);
+  });
+  payload.header.stamp.sec = 0;
+  sent.store(Clock::now().time_since_epoch().count());
+  writer.write(payload);
+  std::unique_lock lock(mutex);
+  for (int seen = -1; next.load() < warmup + rounds; seen = next.load()) {
+    if (!done.wait_for(lock, 5s, [&] { return next.load() == warmup + rounds; }) &&
+        next.load() == seen) {
+      reader.on_sample({});
+      throw std::runtime_error("ping: no pong within 5 s");
+    }
+  }
+  reader.on_sample({});
+  return rtts;
+}
+
+template <class T>
+Latency ping(dds::Participant& p, const BenchTopics<T>& t, T payload, int rounds,
+             bool on_vendor_thread) {
   auto writer = p.create_writer(t.ping);
-  auto reader = p.create_reader(t.pong);
+  auto reader = p.create_reader(t.pong, {.on_vendor_thread = on_vendor_thread});
   if (!writer.wait_for_matched(1, 30s) || !reader.wait_for_matched(1, 30s)) {
     throw std::runtime_error("ping: pong process did not match");
   }
@@ -128,6 +184,10 @@ Latency ping(dds::Participant& p, const BenchTopics<T>& t, T payload, int rounds
   }
   std::vector<double> rtts;
   const int warmup = std::max(5, rounds / 10);
+  if (on_vendor_thread) {
+    rtts = ping_from_callback(writer, reader, payload, warmup, rounds);
+    return {percentile(rtts, 0.5), percentile(rtts, 0.99)};
+  }
   for (int i = 0; i < warmup + rounds; ++i) {
     payload.header.stamp.sec = i;
     const auto t0 = Clock::now();
@@ -227,6 +287,7 @@ std::size_t map_bytes(const OccupancyGrid& m) {
 struct Row {
   std::string payload;
   std::string pair;
+  std::string delivery;  // spin or vendor (the reader's callback thread)
   Latency lat;
   Throughput thr;
 };
@@ -234,25 +295,35 @@ struct Row {
 template <class T>
 Row measure(const std::string& self, const std::string& payload_name, const BenchTopics<T>& topics,
             const T& payload, std::size_t bytes, dds::Vendor writer_v, dds::Vendor reader_v,
-            int rounds, double seconds) {
+            int rounds, double seconds, bool on_vendor_thread) {
   Row row{payload_name,
           std::string(dds::to_string(writer_v)) + " -> " + std::string(dds::to_string(reader_v)),
+          on_vendor_thread ? "vendor" : "spin",
           {},
           {}};
+  auto peer = [&](const char* role, uint32_t domain) {
+    std::vector<std::string> argv = {self,
+                                     "--role",
+                                     role,
+                                     "--vendor",
+                                     std::string(dds::to_string(reader_v)),
+                                     "--domain",
+                                     std::to_string(domain),
+                                     "--payload",
+                                     payload_name};
+    if (on_vendor_thread) argv.emplace_back("--on-vendor-thread");
+    return argv;
+  };
   {
     testing::DomainLease domain;
-    testing::ChildProcess pong({self, "--role", "pong", "--vendor",
-                                std::string(dds::to_string(reader_v)), "--domain",
-                                std::to_string(domain.id()), "--payload", payload_name});
+    testing::ChildProcess pong(peer("pong", domain.id()));
     if (pong.read_line() != "ready") throw std::runtime_error("pong process failed to start");
     dds::Participant p(options(writer_v, domain.id(), "bench_ping"));
-    row.lat = ping(p, topics, payload, rounds);
+    row.lat = ping(p, topics, payload, rounds, on_vendor_thread);
   }
   {
     testing::DomainLease domain;
-    testing::ChildProcess sink({self, "--role", "sink", "--vendor",
-                                std::string(dds::to_string(reader_v)), "--domain",
-                                std::to_string(domain.id()), "--payload", payload_name});
+    testing::ChildProcess sink(peer("sink", domain.id()));
     if (sink.read_line() != "ready") throw std::runtime_error("sink process failed to start");
     dds::Participant p(options(writer_v, domain.id(), "bench_flood"));
     row.thr = flood(p, topics, payload, bytes, sink, seconds);
@@ -280,12 +351,16 @@ int run_driver(const std::string& self, bool quick) {
   for (const auto& [w, r] : pairs) {
     std::fprintf(stderr, "measuring %s -> %s ...\n", std::string(dds::to_string(w)).c_str(),
                  std::string(dds::to_string(r)).c_str());
-    rows.push_back(measure(self, "scan", kScanTopics, scan, sb, w, r, scan_rounds, seconds));
-    rows.push_back(measure(self, "map", kMapTopics, map, mb, w, r, map_rounds, seconds));
+    for (bool vendor_thread : {false, true}) {
+      rows.push_back(
+          measure(self, "scan", kScanTopics, scan, sb, w, r, scan_rounds, seconds, vendor_thread));
+      rows.push_back(
+          measure(self, "map", kMapTopics, map, mb, w, r, map_rounds, seconds, vendor_thread));
+    }
   }
   std::fprintf(stderr, "measuring ddsperf baseline ...\n");
-  Row base_scan{"scan", "ddsperf (cyclone)", {}, {}};
-  Row base_map{"map", "ddsperf (cyclone)", {}, {}};
+  Row base_scan{"scan", "ddsperf (cyclone)", "vendor", {}, {}};
+  Row base_map{"map", "ddsperf (cyclone)", "vendor", {}, {}};
   {
     testing::DomainLease d;
     base_scan.lat = ddsperf_latency(d.id(), sb, perf_seconds);
@@ -304,21 +379,19 @@ int run_driver(const std::string& self, bool quick) {
   }
 
   std::printf("payload sizes: scan %zu B (683 beams), map %zu B (1000 x 1000 cells)\n", sb, mb);
-  std::printf("%-6s %-24s %11s %11s %9s %12s %10s %9s\n", "data", "writer -> reader", "RTT p50 us",
-              "RTT p99 us", "p50/base", "samples/s", "Mbit/s", "thr/base");
+  std::printf("%-6s %-24s %-8s %11s %11s %9s %12s %10s %9s\n", "data", "writer -> reader",
+              "delivery", "RTT p50 us", "RTT p99 us", "p50/base", "samples/s", "Mbit/s",
+              "thr/base");
   auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
-  for (const auto& row : rows) {
-    const Row& base = row.payload == "scan" ? base_scan : base_map;
-    std::printf("%-6s %-24s %11.1f %11.1f %8.2fx %12.0f %10.1f %8.2fx\n", row.payload.c_str(),
-                row.pair.c_str(), row.lat.median_us, row.lat.p99_us,
+  auto print = [&](const Row& row, const Row& base) {
+    std::printf("%-6s %-24s %-8s %11.1f %11.1f %8.2fx %12.0f %10.1f %8.2fx\n", row.payload.c_str(),
+                row.pair.c_str(), row.delivery.c_str(), row.lat.median_us, row.lat.p99_us,
                 ratio(row.lat.median_us, base.lat.median_us), row.thr.samples_per_s,
                 row.thr.mbit_per_s, ratio(row.thr.samples_per_s, base.thr.samples_per_s));
-  }
-  for (const Row* b : {&base_scan, &base_map}) {
-    std::printf("%-6s %-24s %11.1f %11.1f %8.2fx %12.0f %10.1f %8.2fx\n", b->payload.c_str(),
-                b->pair.c_str(), b->lat.median_us, b->lat.p99_us, 1.0, b->thr.samples_per_s,
-                b->thr.mbit_per_s, 1.0);
-  }
+  };
+  for (const auto& row : rows) print(row, row.payload == "scan" ? base_scan : base_map);
+  print(base_scan, base_scan);
+  print(base_map, base_map);
   return 0;
 }
 
@@ -334,12 +407,15 @@ int main(int argc, char** argv) {
   std::string payload = "scan";
   uint32_t domain = 0;
   bool quick = false;
+  bool on_vendor_thread = false;
   cli.add_option("--role", role, "driver (default), or pong/sink (the other process)")
       ->check(CLI::IsMember({"driver", "pong", "sink"}));
   cli.add_option("--vendor", vendor, "vendor of the pong/sink process");
   cli.add_option("--domain", domain, "domain of the pong/sink process");
   cli.add_option("--payload", payload, "scan or map")->check(CLI::IsMember({"scan", "map"}));
   cli.add_flag("--quick", quick, "few rounds: checks that the benchmark runs");
+  cli.add_flag("--on-vendor-thread", on_vendor_thread,
+               "pong/sink: run the callback on the vendor's thread, not the spinning one");
   CLI11_PARSE(cli, argc, argv);
   try {
     if (role == "driver") {
@@ -350,11 +426,11 @@ int main(int argc, char** argv) {
     }
     dds::Participant p(bench::options(dds::parse_vendor(vendor), domain, "bench_peer"));
     if (role == "pong") {
-      return payload == "scan" ? bench::run_pong(p, bench::kScanTopics)
-                               : bench::run_pong(p, bench::kMapTopics);
+      return payload == "scan" ? bench::run_pong(p, bench::kScanTopics, on_vendor_thread)
+                               : bench::run_pong(p, bench::kMapTopics, on_vendor_thread);
     }
-    return payload == "scan" ? bench::run_sink(p, bench::kScanTopics)
-                             : bench::run_sink(p, bench::kMapTopics);
+    return payload == "scan" ? bench::run_sink(p, bench::kScanTopics, on_vendor_thread)
+                             : bench::run_sink(p, bench::kMapTopics, on_vendor_thread);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "sensornet-dds-bench: %s\n", e.what());
     return 1;

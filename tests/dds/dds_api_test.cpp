@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <map>
 
+#include <condition_variable>
+#include <mutex>
 #include <thread>
 
 #include "sensornet/dds/participant.hpp"
@@ -107,6 +109,53 @@ TEST_P(Dispatch, CallbacksRunOnTheSpinningThread) {
   }
   ASSERT_EQ(threads.size(), 1U);
   EXPECT_EQ(threads[0], std::this_thread::get_id());
+}
+
+// ReaderOptions::on_vendor_thread: the callback runs as each sample arrives, with nobody
+// spinning; samples that came before the callback was set wait for
+// spin_once() as before, and none is lost or run twice.
+TEST_P(Dispatch, VendorThreadCallbacksRunWithoutSpinning) {
+  testing::DomainLease domain;
+  dds::Participant participant(testing::loopback_options(GetParam(), domain.id()));
+  auto writer = participant.create_writer(topics::kSensorPose);
+  auto reader = participant.create_reader(topics::kSensorPose, {.on_vendor_thread = true});
+  ASSERT_TRUE(writer.wait_for_matched(1, 30s));
+  SensorPoseEstimate e;
+  e.sensor_id = "early";
+  writer.write(e);
+  ASSERT_TRUE(reader.wait(30s));  // queued: no callback yet
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::vector<std::pair<std::string, std::thread::id>> got;
+  reader.on_sample([&](const dds::Sample<SensorPoseEstimate>& s) {
+    std::lock_guard lock(mutex);
+    got.emplace_back(s.data.sensor_id, std::this_thread::get_id());
+    cv.notify_all();
+  });
+  // Written from another thread: a writer in this process may deliver inside write()
+  // (both vendors do, within a process), so the callback runs there or on a vendor thread,
+  // never on this one, which neither spins nor writes.
+  std::thread([&] {
+    for (const char* id : {"s1", "s2", "s3"}) {
+      e.sensor_id = id;
+      writer.write(e);
+    }
+  }).join();
+  {
+    std::unique_lock lock(mutex);
+    ASSERT_TRUE(cv.wait_for(lock, 30s, [&] { return got.size() == 3; }));
+    for (const auto& [id, thread] : got) EXPECT_NE(thread, std::this_thread::get_id()) << id;
+    EXPECT_EQ(got[0].first, "s1");
+    EXPECT_EQ(got[2].first, "s3");
+  }
+  // The early sample, on the spinning thread.
+  EXPECT_EQ(participant.spin_once(0ms), 1U);
+  std::lock_guard lock(mutex);
+  ASSERT_EQ(got.size(), 4U);
+  EXPECT_EQ(got[3].first, "early");
+  EXPECT_EQ(got[3].second, std::this_thread::get_id());
+  EXPECT_EQ(reader.received(), 4U);
+  EXPECT_EQ(reader.dropped(), 0U);
 }
 
 // Entities may be destroyed in any order relative to their participant.

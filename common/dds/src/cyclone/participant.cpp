@@ -11,8 +11,10 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <unordered_map>
 
 #include "../publisher_id.hpp"
@@ -20,6 +22,7 @@
 #include "convert.hpp"
 #include "sensornet/dds/backend.hpp"
 #include "sensornet/dds/error.hpp"
+#include "sensornet/messages/cdr.hpp"
 #include "serialized_type.hpp"
 
 namespace sensornet::dds::detail {
@@ -219,8 +222,19 @@ struct GeneratedSupport {
   static dds_return_t write(dds_entity_t writer, const void* sample) {
     return W::write(writer, *static_cast<const App*>(sample));
   }
+  // Scans and maps are decoded from the received CDR straight into the application struct:
+  // one copy of their sequences, where a loaned generated sample and then std::vector made
+  // two (a 1 MB map, docs/benchmarks.md). Cyclone has checked the bytes against the type on
+  // arrival (dds_stream_normalize), and cdr::decode is held to its encoding by cdr_test.
+  static constexpr bool kFromCdr =
+      std::is_same_v<App, LaserScan> || std::is_same_v<App, OccupancyGrid>;
+
   template <class Deliver>
   static void take(dds_entity_t reader, Deliver&& deliver) {
+    if constexpr (kFromCdr) {
+      take_cdr(reader, deliver);
+      return;
+    }
     constexpr std::size_t kBatch = 16;
     for (;;) {
       std::array<void*, kBatch> samples{};  // null pointers: Cyclone loans its buffers
@@ -235,6 +249,28 @@ struct GeneratedSupport {
         deliver(&app, infos[k]);
       }
       dds_return_loan(reader, samples.data(), n);
+    }
+  }
+
+  template <class Deliver>
+  static void take_cdr(dds_entity_t reader, Deliver& deliver) {
+    for (;;) {
+      ddsi_serdata* data = nullptr;
+      dds_sample_info_t info{};
+      if (dds_takecdr(reader, &data, 1, &info, DDS_ANY_STATE) <= 0) return;
+      std::optional<App> app;
+      if (info.valid_data) {
+        ddsrt_iovec_t ref{};
+        ddsi_serdata* held = ddsi_serdata_to_ser_ref(data, 0, ddsi_serdata_size(data), &ref);
+        try {
+          app = cdr::decode<App>({static_cast<const uint8_t*>(ref.iov_base), ref.iov_len});
+        } catch (const cdr::DecodeError&) {
+          // Not reachable with bytes Cyclone accepted; a C callback must not throw.
+        }
+        ddsi_serdata_to_ser_unref(held, &ref);
+      }
+      ddsi_serdata_unref(data);
+      if (app) deliver(&*app, info);
     }
   }
 };

@@ -1,5 +1,7 @@
 #include "convert.hpp"
 
+#include <utility>
+
 namespace sensornet::dds::fastdds {
 namespace {
 
@@ -70,7 +72,7 @@ void to_wire(const LaserScan& in, msg::LaserScan& out) {
   out.intensities(in.intensities);
 }
 
-void from_wire(const msg::LaserScan& in, LaserScan& out) {
+void from_wire(msg::LaserScan&& in, LaserScan& out) {
   out.header = app(in.header());
   out.sensor_id = in.sensor_id();
   out.angle_min = in.angle_min();
@@ -79,8 +81,8 @@ void from_wire(const msg::LaserScan& in, LaserScan& out) {
   out.scan_time = in.scan_time();
   out.range_min = in.range_min();
   out.range_max = in.range_max();
-  out.ranges = in.ranges();
-  out.intensities = in.intensities();
+  out.ranges = std::move(in.ranges());
+  out.intensities = std::move(in.intensities());
 }
 
 void to_wire(const OccupancyGrid& in, msg::OccupancyGrid& out) {
@@ -93,14 +95,14 @@ void to_wire(const OccupancyGrid& in, msg::OccupancyGrid& out) {
   out.data(in.data);
 }
 
-void from_wire(const msg::OccupancyGrid& in, OccupancyGrid& out) {
+void from_wire(msg::OccupancyGrid&& in, OccupancyGrid& out) {
   out.header = app(in.header());
   out.map_id = in.map_id();
   out.resolution = in.resolution();
   out.width = in.width();
   out.height = in.height();
   out.origin = app(in.origin());
-  out.data = in.data();
+  out.data = std::move(in.data());
 }
 
 void to_wire(const Odometry& in, msg::Odometry& out) {

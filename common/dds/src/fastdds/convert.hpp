@@ -25,8 +25,9 @@ void to_wire(const NodeStatus& in, msg::NodeStatus& out);
 void to_wire(const MotionEvent& in, msg::MotionEvent& out);
 void to_wire(const RobotGraph& in, msg::RobotGraph& out);
 
-void from_wire(const msg::LaserScan& in, LaserScan& out);
-void from_wire(const msg::OccupancyGrid& in, OccupancyGrid& out);
+// The large sequences move out of the sample just taken (a 1 MB map is not copied twice).
+void from_wire(msg::LaserScan&& in, LaserScan& out);
+void from_wire(msg::OccupancyGrid&& in, OccupancyGrid& out);
 void from_wire(const msg::Odometry& in, Odometry& out);
 void from_wire(const msg::RobotPose& in, RobotPose& out);
 void from_wire(const msg::Trajectory& in, Trajectory& out);

@@ -291,12 +291,11 @@ struct GeneratedSupport {
     return static_cast<bool>(writer->write(&wire));
   }
   static void take(fdds::DataReader* reader, const SampleSink& sink) {
-    Wire wire;
     fdds::SampleInfo info;
-    while (reader->take_next_sample(&wire, &info) == kRetOk) {
+    for (Wire wire; reader->take_next_sample(&wire, &info) == kRetOk; wire = Wire()) {
       if (!info.valid_data) continue;
       App app;
-      fastdds::from_wire(wire, app);
+      fastdds::from_wire(std::move(wire), app);  // moves what it can, copies the rest
       sink(&app, sample_info(info));
     }
   }

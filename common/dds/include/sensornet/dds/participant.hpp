@@ -84,7 +84,8 @@ class Participant {
   // A reader of T: its queue, fed by the backend reader `make_backend(sink)` makes.
   template <class T, class MakeBackend>
   Reader<T> reader_over(const ReaderOptions& options, MakeBackend&& make_backend) {
-    auto queue = std::make_shared<detail::SampleQueue<T>>(options.queue_capacity, dispatcher_);
+    auto queue = std::make_shared<detail::SampleQueue<T>>(options.queue_capacity, dispatcher_,
+                                                          options.on_vendor_thread);
     dispatcher_->add(queue);
     auto sink = [weak = std::weak_ptr(queue)](void* sample, const SampleInfo& info) {
       if (auto q = weak.lock()) q->push(std::move(*static_cast<T*>(sample)), info);

@@ -24,19 +24,30 @@ struct Sample {
 namespace detail {
 
 // Samples delivered by the vendor, waiting for the application. Bounded: when the
-// application falls behind, the oldest samples go first and are counted.
+// application falls behind, the oldest samples go first and are counted. With
+// `on_vendor_thread`, a callback runs in push() itself and nothing waits.
 template <class T>
 class SampleQueue final : public QueueBase {
  public:
   using Callback = std::function<void(const Sample<T>&)>;
 
-  SampleQueue(std::size_t capacity, std::weak_ptr<Dispatcher> dispatcher)
-      : capacity_(capacity), dispatcher_(std::move(dispatcher)) {}
+  SampleQueue(std::size_t capacity, std::weak_ptr<Dispatcher> dispatcher, bool on_vendor_thread)
+      : capacity_(capacity),
+        on_vendor_thread_(on_vendor_thread),
+        dispatcher_(std::move(dispatcher)) {}
 
   void push(T&& value, const SampleInfo& info) {
     bool has_callback = false;
     {
-      std::lock_guard lock(mutex_);
+      std::unique_lock lock(mutex_);
+      if (on_vendor_thread_ && callback_) {
+        // The shared callback outlives a set_callback() racing with this delivery.
+        const std::shared_ptr<const Callback> callback = callback_;
+        ++received_;
+        lock.unlock();
+        (*callback)(Sample<T>{std::move(value), info});
+        return;
+      }
       if (samples_.size() >= capacity_) {
         samples_.pop_front();
         ++dropped_;
@@ -66,12 +77,13 @@ class SampleQueue final : public QueueBase {
 
   void set_callback(Callback callback) {
     std::lock_guard lock(mutex_);
-    callback_ = std::move(callback);
+    callback_ = callback ? std::make_shared<const Callback>(std::move(callback)) : nullptr;
   }
 
+  // Samples queued before a vendor-thread callback was set still run on the spinning thread.
   std::size_t dispatch() override {
     std::vector<Sample<T>> batch;
-    Callback callback;
+    std::shared_ptr<const Callback> callback;
     {
       std::lock_guard lock(mutex_);
       if (!callback_) return 0;
@@ -80,7 +92,7 @@ class SampleQueue final : public QueueBase {
                    std::make_move_iterator(samples_.end()));
       samples_.clear();
     }
-    for (const auto& s : batch) callback(s);
+    for (const auto& s : batch) (*callback)(s);
     return batch.size();
   }
 
@@ -95,11 +107,12 @@ class SampleQueue final : public QueueBase {
 
  private:
   const std::size_t capacity_;
+  const bool on_vendor_thread_;
   std::weak_ptr<Dispatcher> dispatcher_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<Sample<T>> samples_;
-  Callback callback_;
+  std::shared_ptr<const Callback> callback_;
   uint64_t received_ = 0;
   uint64_t dropped_ = 0;
 };
@@ -108,11 +121,19 @@ class SampleQueue final : public QueueBase {
 
 struct ReaderOptions {
   std::size_t queue_capacity = 256;  // samples held for the application
+  // Run the on_sample() callback on the vendor's delivery thread, as the sample arrives,
+  // instead of queueing it for Participant::spin_once(): no hand-off between threads (a
+  // wake-up costs 10-30 us, most of a scan's round trip, docs/benchmarks.md), but the
+  // callback must be quick, thread-safe against the application's own threads, and must
+  // not block on this participant (it holds up the vendor's receive path while it runs). A
+  // writer in the same process may deliver inside its write(), on the writer's thread.
+  bool on_vendor_thread = false;
 };
 
 // Receives samples of one topic. Samples wait in a queue until the application
 // takes them (take(), wait()) or a callback set with on_sample() runs them inside
-// Participant::spin_once() on the application's thread.
+// Participant::spin_once() on the application's thread (or at once on the vendor's,
+// ReaderOptions::on_vendor_thread).
 template <class T>
 class Reader {
  public:
