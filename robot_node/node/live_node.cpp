@@ -82,6 +82,9 @@ void LiveNode::run(const std::atomic<bool>& stop) {
     // A few scans per pass, then back to the DDS queues (FastSLAM costs ms per scan).
     publish(core_.tick(now(), Time::now(), kScansPerPass));
   }
+  // What the readers have already received goes into the final map and path too: a writer
+  // that saw its samples acknowledged must find them there.
+  participant_.spin_once(0ms);
   publish(core_.finish(now(), Time::now()));
   // Latched topics: late readers get them from this writer only while it lives.
   map_writer_.wait_for_acks(2s);

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -63,6 +64,7 @@ TEST_P(RobotNodeLate, PlacesTheFirstScanItWasNeverOnlineFor) {
   auto scan_writer = driver.create_writer(topics::kRobotScan);
   dds::Participant observer(testing::loopback_options(driver_vendor, domain.id(), "observer"));
   auto trajectories = observer.create_reader(topics::kRobotTrajectory);
+  auto statuses = observer.create_reader(topics::kStatus, {.queue_capacity = 100});
 
   std::map<int64_t, Pose2D> odometry_at;  // every odometry sample written, by stamp
   std::optional<Time> first_scan;
@@ -94,6 +96,19 @@ TEST_P(RobotNodeLate, PlacesTheFirstScanItWasNeverOnlineFor) {
   // yet has acknowledged nothing), then robot_node stops and publishes its final path.
   ASSERT_TRUE(odom_writer.wait_for_acks(60s));
   ASSERT_TRUE(scan_writer.wait_for_acks(60s));
+  // And robot_node has taken every scan in (placed, or waiting for odometry past its end):
+  // a loaded machine may still hold some in its queues (a CI run saw 21 of 30 placed).
+  const auto busy_until = std::chrono::steady_clock::now() + 60s;
+  for (uint64_t taken = 0;
+       taken < static_cast<uint64_t>(scans) && std::chrono::steady_clock::now() < busy_until;) {
+    statuses.wait(100ms);
+    for (const auto& st : statuses.take()) {
+      if (st.data.role != "robot") continue;
+      std::map<std::string, uint64_t> c;
+      for (const auto& kv : st.data.counters) c[kv.name] = kv.value;
+      taken = std::max(taken, c["scans"] + c["scans_dropped"] + c["scans_pending"]);
+    }
+  }
   node.terminate();
   EXPECT_EQ(node.wait(), 0);
 
