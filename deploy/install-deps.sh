@@ -16,6 +16,8 @@ PACKAGES=(
   libceres-dev
   # registration baseline (fusion_server's alternate ICP backend)
   libpcl-dev
+  # sensornet-pki runs the openssl tool (keys, certificates, S/MIME signing) at run time
+  openssl
   # map files (tools only; sensor_node does not link it)
   libopencv-dev
   # the Foxglove bridge (tools/bridge: Boost.Beast and Asio, headers only)

@@ -91,6 +91,21 @@ sensornet_test(config_node_test config/config_node_test.cpp)
 target_link_libraries(config_node_test PRIVATE sensornet_config)
 sensornet_test(config_helpers_test config/config_helpers_test.cpp)
 target_link_libraries(config_helpers_test PRIVATE sensornet_config)
+# sensornet-pki (tools/pki): the role table, the documents, the deployment file, and init /
+# check / rotate / revoke / add with the real openssl (the binary run for its exit codes).
+sensornet_test(pki_test pki/pki_test.cpp)
+target_link_libraries(pki_test PRIVATE sensornet_pki)
+target_compile_definitions(pki_test PRIVATE SENSORNET_PKI="$<TARGET_FILE:sensornet-pki>")
+add_dependencies(pki_test sensornet-pki)
+sensornet_cli_tests(sensornet-pki)
+# DDS Security on both vendors, with identities sensornet-pki makes.
+sensornet_test(dds_security_test dds/dds_security_test.cpp)
+add_executable(dds_security_peer dds/dds_security_peer.cpp)
+target_link_libraries(dds_security_peer PRIVATE sensornet_test_support)
+sensornet_warnings(dds_security_peer)
+target_compile_definitions(dds_security_test PRIVATE SENSORNET_PKI="$<TARGET_FILE:sensornet-pki>"
+  SENSORNET_SECURITY_PEER="$<TARGET_FILE:dds_security_peer>")
+add_dependencies(dds_security_test sensornet-pki dds_security_peer)
 add_subdirectory(io)
 add_subdirectory(validation)
 add_subdirectory(mapping)

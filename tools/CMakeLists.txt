@@ -18,6 +18,7 @@ add_subdirectory(info)
 add_subdirectory(viz)
 add_subdirectory(bridge)
 add_subdirectory(ros2)
+add_subdirectory(pki)
 
 find_package(ZLIB REQUIRED)
 add_executable(sensornet-world world/world_main.cpp world/corrected_log.cpp)

@@ -22,7 +22,7 @@ target_link_libraries(sensornet_dds_tables PUBLIC sensornet_messages)
 sensornet_warnings(sensornet_dds_tables)
 
 add_library(sensornet_dds STATIC src/vendor.cpp src/dispatcher.cpp src/participant.cpp
-  src/path_mtu.cpp)
+  src/path_mtu.cpp src/security.cpp)
 target_link_libraries(sensornet_dds
   PUBLIC sensornet_messages sensornet_dds_tables Threads::Threads
   PRIVATE sensornet_dds_fastdds sensornet_dds_cyclone)

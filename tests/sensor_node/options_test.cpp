@@ -70,6 +70,25 @@ TEST(SensorNodeOptions, DdsTransportKeysAreReadAndCheckedByName) {
   }
 }
 
+// dds.security: the six files of a node's identity, all or none (docs/security.md).
+TEST(SensorNodeOptions, DdsSecurityTakesAllSixFilesOrNone) {
+  const std::string head = "node_id: s\nsource: {type: hokuyo}\ndds: {security: {";
+  const std::string six =
+      "identity_ca: a.pem, certificate: c.pem, private_key: k.pem, permissions_ca: p.pem, "
+      "governance: g.p7s, permissions: q.p7s";
+  const auto o = parse_sensor_node_options(head + six + "}}\n", "t.yaml", "/");
+  EXPECT_EQ(o.dds.security.identity_ca, "a.pem");
+  EXPECT_EQ(o.dds.security.private_key, "k.pem");
+  EXPECT_EQ(o.dds.security.permissions, "q.p7s");
+  const auto off = parse_sensor_node_options("node_id: s\nsource: {type: hokuyo}\n", "t.yaml", "/");
+  EXPECT_TRUE(off.dds.security.certificate.empty());
+  EXPECT_NE(error_of(head + "identity_ca: a.pem}}\n").find("dds.security.certificate: is required"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + six + ", password: x}}\n").find("dds.security.password"),
+            std::string::npos)
+      << "an unknown key is named";
+}
+
 TEST(SensorNodeOptions, BadInputNamesTheKey) {
   EXPECT_NE(error_of("source: {type: hokuyo}\n").find("node_id: is required"), std::string::npos);
   EXPECT_NE(error_of("node_id: s\nsource: {type: hokuyo}\nmap: {resolutoin: 0.1}\n")

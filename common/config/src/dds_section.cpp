@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 namespace sensornet::config {
 
@@ -39,6 +40,23 @@ DdsSection read_dds_section(const ConfigNode& root, const DdsSection& defaults) 
                    ? std::string()
                    : "must be \"IP:PORT\" or \"\" (is '" + a + "')";
       });
+  const ConfigNode sec = dds["security"];
+  auto& z = o.security;
+  const std::pair<const char*, std::string*> files[] = {
+      {"identity_ca", &z.identity_ca}, {"certificate", &z.certificate},
+      {"private_key", &z.private_key}, {"permissions_ca", &z.permissions_ca},
+      {"governance", &z.governance},   {"permissions", &z.permissions}};
+  bool any = false;
+  for (const auto& [key, value] : files) {
+    *value = sec.get<std::string>(key, *value);
+    any = any || !value->empty();
+  }
+  // Half a security section would start a node that trusts nobody, or no one at all.
+  for (const auto& [key, value] : files) {
+    if (any && value->empty())
+      throw ConfigError(sec.path() + "." + key + ": is required when any of " + sec.path() +
+                        " is set (all six files, or none)");
+  }
   return o;
 }
 

@@ -47,6 +47,7 @@ ParticipantOptions resolved(ParticipantOptions o) {
 
 Participant::Participant(const ParticipantOptions& options)
     : options_(resolved(options)), dispatcher_(std::make_shared<detail::Dispatcher>()) {
+  check_security_files(options_.security);
   backend_ = options_.vendor == Vendor::kFastDds ? detail::make_fastdds_participant(options_)
                                                  : detail::make_cyclone_participant(options_);
 }

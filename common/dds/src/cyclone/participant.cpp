@@ -4,10 +4,12 @@
 
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_serdata.h>
+#include <dlfcn.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -155,6 +157,47 @@ struct Listener {
   dds_listener_t* listener;
 };
 
+// Where Debian keeps Cyclone's security plugins: beside libddsc, in its package's own folder
+// (/usr/lib/<triplet>/libddsc0debian/), which the loader's search path does not include.
+std::string security_plugin(const char* name) {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&dds_create_participant), &info) != 0 &&
+      info.dli_fname != nullptr) {
+    const std::filesystem::path dir = std::filesystem::path(info.dli_fname).parent_path();
+    for (const auto& candidate : {dir / "libddsc0debian" / ("lib" + std::string(name) + ".so"),
+                                  dir / ("lib" + std::string(name) + ".so")}) {
+      if (std::filesystem::exists(candidate)) return candidate.string();
+    }
+  }
+  return name;  // the loader's search path
+}
+
+// The builtin security plugins as participant QoS properties (Cyclone 0.10,
+// dds_security_api_defs.h: dds.sec.auth.*, dds.sec.access.*, dds.sec.crypto.*).
+void add_security(const SecurityOptions& s, dds_qos_t* qos) {
+  if (!s.enabled()) return;
+  auto file = [](const std::string& path) {
+    return "file:" + std::filesystem::absolute(path).lexically_normal().string();
+  };
+  auto plugin = [&](const std::string& kind, const char* library, const char* what) {
+    dds_qset_prop(qos, ("dds.sec." + kind + ".library.path").c_str(),
+                  security_plugin(library).c_str());
+    dds_qset_prop(qos, ("dds.sec." + kind + ".library.init").c_str(),
+                  ("init_" + std::string(what)).c_str());
+    dds_qset_prop(qos, ("dds.sec." + kind + ".library.finalize").c_str(),
+                  ("finalize_" + std::string(what)).c_str());
+  };
+  plugin("auth", "dds_security_auth", "authentication");
+  plugin("access", "dds_security_ac", "access_control");
+  plugin("crypto", "dds_security_crypto", "crypto");
+  dds_qset_prop(qos, "dds.sec.auth.identity_ca", file(s.identity_ca).c_str());
+  dds_qset_prop(qos, "dds.sec.auth.identity_certificate", file(s.certificate).c_str());
+  dds_qset_prop(qos, "dds.sec.auth.private_key", file(s.private_key).c_str());
+  dds_qset_prop(qos, "dds.sec.access.permissions_ca", file(s.permissions_ca).c_str());
+  dds_qset_prop(qos, "dds.sec.access.governance", file(s.governance).c_str());
+  dds_qset_prop(qos, "dds.sec.access.permissions", file(s.permissions).c_str());
+}
+
 class CycloneParticipant final : public BackendParticipant,
                                  public std::enable_shared_from_this<CycloneParticipant> {
  public:
@@ -166,12 +209,15 @@ class CycloneParticipant final : public BackendParticipant,
     DomainRegistry::instance().acquire(domain_, options.transport);
     dds_qos_t* qos = dds_create_qos();
     dds_qset_entity_name(qos, options.name.c_str());
+    add_security(options.security, qos);
     participant_ = dds_create_participant(domain_, qos, nullptr);
     dds_delete_qos(qos);
     if (participant_ < 0) {
       const auto rc = participant_;
       DomainRegistry::instance().release(domain_);
-      fail("cannot create participant on domain " + std::to_string(domain_), rc);
+      fail("cannot create participant on domain " + std::to_string(domain_) +
+               security_refusal(options.security),
+           rc);
     }
   }
   ~CycloneParticipant() override {

@@ -20,6 +20,7 @@
 #include <charconv>
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -95,9 +96,32 @@ class FastParticipant final : public BackendParticipant,
   std::map<std::string, TopicUse, std::less<>> topics_;
 };
 
+// The builtin security plugins by their Fast DDS property names (Fast DDS 2.9 docs,
+// "Security": dds.sec.auth.builtin.PKI-DH.*, dds.sec.access.builtin.Access-Permissions.*).
+void add_security(const SecurityOptions& s, fdds::DomainParticipantQos& qos) {
+  if (!s.enabled()) return;
+  auto& props = qos.properties().properties();
+  auto file = [](const std::string& path) {
+    // "file://" then the absolute path: PKIDH.cpp takes nothing else ("Unsupported URI").
+    return "file://" + std::filesystem::absolute(path).lexically_normal().string();
+  };
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+  const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+  props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  props.emplace_back(auth + "identity_ca", file(s.identity_ca));
+  props.emplace_back(auth + "identity_certificate", file(s.certificate));
+  props.emplace_back(auth + "private_key", file(s.private_key));
+  props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  props.emplace_back(access + "permissions_ca", file(s.permissions_ca));
+  props.emplace_back(access + "governance", file(s.governance));
+  props.emplace_back(access + "permissions", file(s.permissions));
+  props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
   fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
   qos.name(options.name);
+  add_security(options.security, qos);
   const auto& t = options.transport;
   // Fast DDS sends a sample of up to 64 kB as one datagram (a 58 kB map: ~40 IP fragments,
   // nearly never whole over a lossy link); below that limit it cuts DATA_FRAGs to fit.
@@ -165,7 +189,8 @@ FastParticipant::FastParticipant(const ParticipantOptions& options) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   participant_ = factory->create_participant(options.domain_id, participant_qos(options));
   if (participant_ == nullptr) {
-    fail("cannot create participant on domain " + std::to_string(options.domain_id));
+    fail("cannot create participant on domain " + std::to_string(options.domain_id) +
+         security_refusal(options.security));
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

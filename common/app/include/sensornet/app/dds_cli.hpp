@@ -52,6 +52,9 @@ inline dds::ParticipantOptions participant_options(const config::DdsSection& d,
   o.transport.max_participants_per_host = d.participants_per_host;
   o.transport.discovery_server = d.discovery_server;
   o.transport.shared_memory = d.shared_memory;
+  const auto& z = d.security;
+  o.security = {z.identity_ca,    z.certificate, z.private_key,
+                z.permissions_ca, z.governance,  z.permissions};
   return o;
 }
 

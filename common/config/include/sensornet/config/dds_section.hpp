@@ -10,6 +10,14 @@
 //     participants_per_host: 32  # unicast discovery probes this many per peer address
 //     discovery_server: ""  # "IP:PORT" of a Fast DDS Discovery Server; "" = simple discovery
 //     shared_memory: true  # Fast DDS shared memory between participants of one host
+//     security:         # DDS Security (docs/security.md); absent: off. All six, or none:
+//       identity_ca: ""     #   sensornet-pki's nodes/NAME/identity_ca.pem
+//       certificate: ""     #   nodes/NAME/cert.pem
+//       private_key: ""     #   nodes/NAME/key.pem
+//       permissions_ca: ""  #   nodes/NAME/permissions_ca.pem
+//       governance: ""      #   nodes/NAME/governance.p7s
+//       permissions: ""     #   nodes/NAME/permissions.p7s
+//     (paths absolute or relative to the node's working directory)
 
 #include <cstdint>
 #include <filesystem>
@@ -29,6 +37,9 @@ struct DdsSection {
   int32_t participants_per_host = 32;  // dds::TransportOptions::max_participants_per_host
   std::string discovery_server;        // dds::TransportOptions::discovery_server
   bool shared_memory = true;           // dds::TransportOptions::shared_memory
+  struct Security {                    // dds::SecurityOptions
+    std::string identity_ca, certificate, private_key, permissions_ca, governance, permissions;
+  } security;
 };
 
 // Reads root["dds"]; errors name the key.

@@ -58,11 +58,49 @@ struct TransportOptions {
   static TransportOptions loopback();
 };
 
+// DDS Security 1.1 with the vendors' builtin plugins (PKI-DH authentication, access
+// control by signed governance and permissions, AES-GCM crypto): six files, as
+// `sensornet-pki` writes them for a node (docs/security.md). All empty: no security. Both
+// vendors take them as participant properties (dds.sec.*), so one process may hold
+// participants of different identities.
+struct SecurityOptions {
+  std::string identity_ca;     // PEM: the CA that signed every participant's certificate
+  std::string certificate;     // PEM: this participant's identity certificate
+  std::string private_key;     // PEM: its private key
+  std::string permissions_ca;  // PEM: the CA that signed governance and permissions
+  std::string governance;      // S/MIME-signed governance document
+  std::string permissions;     // S/MIME-signed permissions document of this participant
+
+  bool enabled() const {
+    return !identity_ca.empty() || !certificate.empty() || !private_key.empty() ||
+           !permissions_ca.empty() || !governance.empty() || !permissions.empty();
+  }
+};
+
+// Throws DdsError naming the file (and the option it is given as) when security is on and a
+// file is missing, unreadable or not what it should hold (PEM certificate, PEM private key,
+// S/MIME signed document): the vendors' own errors name no file.
+void check_security_files(const SecurityOptions& security);
+
+namespace detail {
+// What a backend adds to "cannot create participant" when security is on: the files the
+// vendor may have refused (it does not say which), and the command that tells.
+// (Inline: both backends' libraries use it, and sit below the library of security.cpp.)
+inline std::string security_refusal(const SecurityOptions& s) {
+  if (!s.enabled()) return "";
+  return ": the vendor refused the security files (certificate '" + s.certificate +
+         "', permissions '" + s.permissions + "', governance '" + s.governance +
+         "'): a signature, a validity period or the subject does not hold "
+         "(`sensornet-pki check` names the file)";
+}
+}  // namespace detail
+
 struct ParticipantOptions {
   Vendor vendor = Vendor::kFastDds;
   uint32_t domain_id = 0;
   std::string name = "sensornet";
   TransportOptions transport;
+  SecurityOptions security;
 };
 
 namespace detail {

@@ -1,0 +1,46 @@
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include "sensornet/dds/backend.hpp"
+#include "sensornet/dds/error.hpp"
+
+namespace sensornet::dds {
+namespace {
+
+// What the first bytes of each file must hold; the vendors would refuse a wrong file with a
+// handshake error that names neither the file nor the option.
+struct Expected {
+  const char* option;
+  const std::string* path;
+  const char* marker;
+  const char* what;
+};
+
+}  // namespace
+
+void check_security_files(const SecurityOptions& s) {
+  if (!s.enabled()) return;
+  const Expected files[] = {
+      {"identity_ca", &s.identity_ca, "-----BEGIN CERTIFICATE-----", "a PEM certificate"},
+      {"certificate", &s.certificate, "-----BEGIN CERTIFICATE-----", "a PEM certificate"},
+      {"private_key", &s.private_key, "PRIVATE KEY-----", "a PEM private key"},
+      {"permissions_ca", &s.permissions_ca, "-----BEGIN CERTIFICATE-----", "a PEM certificate"},
+      {"governance", &s.governance, "multipart/signed", "an S/MIME signed document"},
+      {"permissions", &s.permissions, "multipart/signed", "an S/MIME signed document"},
+  };
+  for (const auto& f : files) {
+    const std::string where = std::string("dds.security.") + f.option;
+    if (f.path->empty())
+      throw DdsError(where + " is not set: security needs all six files (docs/security.md)");
+    std::ifstream in(*f.path, std::ios::binary);
+    if (!in) throw DdsError(where + ": cannot read '" + *f.path + "'");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (text.str().find(f.marker) == std::string::npos)
+      throw DdsError(where + ": '" + *f.path + "' is not " + f.what);
+  }
+}
+
+}  // namespace sensornet::dds

@@ -1,0 +1,74 @@
+// One participant of dds_security_test, in a process of its own as on a device: Cyclone
+// 0.10 applies the first participant's security to every participant of its domain in a
+// process (a second identity's reader was "Not Allowed By Security"), and crashed holding
+// secured and unsecured participants together.
+//   dds_security_peer VENDOR DOMAIN NODE STAMP COUNT [PKI]
+// NODE s1 (a sensor: a scan writer), fusion (a scan reader) with PKI's identity of that name,
+// or open (no security: both). Prints "ready" once its writer has matched a reader (at once
+// without a writer); on a line on stdin writes COUNT scans stamped STAMP.. and waits for
+// their acks ("written"); on the next prints its reader's matched writers and the stamps it
+// received.
+
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "sensornet/dds/participant.hpp"
+#include "sensornet/testing/test_domain.hpp"
+
+int main(int argc, char** argv) {
+  using namespace sensornet;
+  using namespace std::chrono_literals;
+  if (argc < 6) {
+    std::fprintf(stderr, "usage: dds_security_peer VENDOR DOMAIN NODE STAMP COUNT [PKI]\n");
+    return 2;
+  }
+  try {
+    const std::string node = argv[3];
+    const int stamp = std::stoi(argv[4]);
+    const int count = std::stoi(argv[5]);
+    dds::ParticipantOptions o = testing::loopback_options(
+        dds::parse_vendor(argv[1]), static_cast<uint32_t>(std::stoul(argv[2])), "peer_" + node);
+    if (argc > 6) {
+      const std::filesystem::path d = std::filesystem::path(argv[6]) / "nodes" / node;
+      o.security = {(d / "identity_ca.pem").string(), (d / "cert.pem").string(),
+                    (d / "key.pem").string(),         (d / "permissions_ca.pem").string(),
+                    (d / "governance.p7s").string(),  (d / "permissions.p7s").string()};
+    }
+    dds::Participant participant(o);
+    std::optional<dds::Writer<LaserScan>> writer;
+    std::optional<dds::Reader<LaserScan>> reader;
+    if (node != "fusion") writer.emplace(participant.create_writer(topics::kSensorScan));
+    if (node != "s1")
+      reader.emplace(participant.create_reader(topics::kSensorScan, {.queue_capacity = 100}));
+    if (writer && !writer->wait_for_matched(1, 60s))
+      throw std::runtime_error("its writer never matched a reader");
+    std::printf("ready\n");
+    std::fflush(stdout);
+    std::string line;
+    if (std::getline(std::cin, line) && writer) {
+      for (int i = 0; i < count; ++i) {
+        LaserScan s;
+        s.sensor_id = "s1";
+        s.header.stamp.sec = stamp + i;
+        s.ranges.assign(100, 1.5F + static_cast<float>(i));
+        writer->write(s);
+      }
+      if (!writer->wait_for_acks(60s)) throw std::runtime_error("its scans were not acknowledged");
+    }
+    std::printf("written\n");
+    std::fflush(stdout);
+    std::getline(std::cin, line);  // "report"
+    std::string got;
+    if (reader)
+      for (const auto& s : reader->take()) got += " " + std::to_string(s.data.header.stamp.sec);
+    std::printf("matched %d received%s\n", reader ? reader->matched_writers() : 0, got.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dds_security_peer: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,200 @@
+// DDS Security on both vendors (issue 16): identities from `sensornet-pki`, the builtin
+// plugins configured through dds::SecurityOptions. What a secured sensor publishes reaches a
+// secured fusion_server of the same vendor; a participant without a certificate, or with
+// one from another CA, neither receives nor injects anything; a sensor may not write a topic
+// its permissions do not grant; a tampered or missing file stops the participant, named.
+//
+// Across vendors the handshake fails whenever the Fast DDS side begins it (the participant
+// whose GUID, derived from its certificate's subject, is lower): Fast DDS 2.9 offers only
+// DH+MODP-2048 and sends its key in a form Cyclone 0.10 cannot read ("Failed to convert octet
+// sequence to ASN1 integer"; eProsima/Fast-DDS#3802, eclipse-cyclonedds/cyclonedds#1547).
+// A pair works or fails by its subjects alone, so secured deployments run one vendor
+// (docs/security.md).
+//
+// "Nothing arrives" is checked once the permitted reader, which joined after the intruder,
+// has everything the writer sent and acknowledged: no sleeps.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "sensornet/dds/participant.hpp"
+#include "sensornet/testing/child_process.hpp"
+#include "sensornet/testing/test_domain.hpp"
+
+namespace sensornet {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+// A deployment's PKI for `domain`, made by the tool users run (ctest runs each test in a
+// process of its own: each makes its own, in a folder named after its domain).
+fs::path make_pki(const fs::path& dir, const std::string& deployment, uint32_t domain) {
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "deployment.yaml")
+      << "deployment: " << deployment << "\ndomain: " << domain << "\nprotection: encrypt\nnodes:\n"
+      << "  - {name: s1, role: sensor}\n  - {name: fusion, role: fusion}\n"
+      << "  - {name: recorder, role: recorder}\n";
+  testing::ChildProcess pki(
+      {SENSORNET_PKI, "init", (dir / "deployment.yaml").string(), (dir / "pki").string()});
+  const std::string out = pki.read_all();
+  EXPECT_EQ(pki.wait(), 0) << out;
+  return dir / "pki";
+}
+
+dds::SecurityOptions identity(const fs::path& pki, const std::string& node) {
+  const fs::path d = pki / "nodes" / node;
+  return {(d / "identity_ca.pem").string(), (d / "cert.pem").string(),
+          (d / "key.pem").string(),         (d / "permissions_ca.pem").string(),
+          (d / "governance.p7s").string(),  (d / "permissions.p7s").string()};
+}
+
+dds::ParticipantOptions secured(dds::Vendor v, uint32_t domain, const dds::SecurityOptions& s,
+                                const char* name) {
+  dds::ParticipantOptions o = testing::loopback_options(v, domain, name);
+  o.security = s;
+  return o;
+}
+
+class Security : public ::testing::TestWithParam<dds::Vendor> {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("sensornet-security-" + std::to_string(domain_.id()));
+    ours_ = make_pki(dir_ / "ours", "ours", domain_.id());
+    theirs_ = make_pki(dir_ / "theirs", "theirs", domain_.id());  // another CA
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  const testing::DomainLease domain_;
+  fs::path dir_, ours_, theirs_;
+};
+
+// Every participant but fusion_server's in a process of its own (dds_security_peer), as on
+// devices. The intruders are of the same vendor (the strongest case: a foreign vendor would
+// fail the handshake for the reason above): one with no certificate, and another
+// deployment's sensor and fusion_server, whose certificates are valid but of another CA.
+TEST_P(Security, OnlyAuthenticatedPermittedParticipantsExchangeSamples) {
+  const dds::Vendor vendor = GetParam();
+  const std::string v(dds::to_string(vendor));
+  const std::string d = std::to_string(domain_.id());
+  auto peer = [&](const char* node, const char* stamp, const char* count, const fs::path& pki) {
+    std::vector<std::string> argv = {SENSORNET_SECURITY_PEER, v, d, node, stamp, count};
+    if (!pki.empty()) argv.push_back(pki.string());
+    return argv;
+  };
+  testing::ChildProcess open(peer("open", "100", "5", {}));
+  testing::ChildProcess foreign_fusion(peer("fusion", "0", "0", theirs_));
+  testing::ChildProcess foreign_sensor(peer("s1", "200", "5", theirs_));
+  // Each intruder side works among itself: what it does not get below is refused, not late.
+  ASSERT_EQ(open.read_line(), "ready");
+  ASSERT_EQ(foreign_fusion.read_line(), "ready");
+  ASSERT_EQ(foreign_sensor.read_line(), "ready") << "the other deployment never matched";
+
+  dds::Participant fusion(secured(vendor, domain_.id(), identity(ours_, "fusion"), "fusion"));
+  auto reader = fusion.create_reader(topics::kSensorScan, {.queue_capacity = 100});
+  constexpr int kScans = 20;
+  testing::ChildProcess sensor(peer("s1", "0", "20", ours_));
+  ASSERT_EQ(sensor.read_line(), "ready") << "the secured pair never matched";
+  // Everyone writes (the intruders fake scans of the same sensor) and has it acknowledged.
+  for (auto* p : {&open, &foreign_fusion, &foreign_sensor, &sensor}) {
+    ASSERT_EQ(::write(p->stdin_fd(), "write\n", 6), 6);
+    ASSERT_EQ(p->read_line(), "written");
+  }
+  std::vector<int> got;
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (got.size() < static_cast<std::size_t>(kScans) &&
+         std::chrono::steady_clock::now() < deadline) {
+    reader.wait(100ms);
+    for (const auto& s : reader.take()) got.push_back(s.data.header.stamp.sec);
+  }
+  ASSERT_EQ(got.size(), static_cast<std::size_t>(kScans));
+  for (int i = 0; i < kScans; ++i) EXPECT_EQ(got[static_cast<std::size_t>(i)], i);
+  for (const auto& s : reader.take())
+    ADD_FAILURE() << "an intruder's scan " << s.data.header.stamp.sec;
+  EXPECT_EQ(reader.matched_writers(), 1) << "an intruder's writer matched fusion_server";
+  // The intruders' readers hear their own side only, never the secured sensor's 0..19.
+  // The readers report while every writer still lives (a writer that ends is unmatched).
+  for (auto* p : {&open, &foreign_fusion}) ASSERT_EQ(::write(p->stdin_fd(), "report\n", 7), 7);
+  EXPECT_EQ(open.read_line(), "matched 1 received 100 101 102 103 104");
+  EXPECT_EQ(foreign_fusion.read_line(), "matched 1 received 200 201 202 203 204");
+  for (auto* p : {&foreign_sensor, &sensor}) ASSERT_EQ(::write(p->stdin_fd(), "report\n", 7), 7);
+  for (auto* p : {&open, &foreign_fusion, &foreign_sensor, &sensor}) EXPECT_EQ(p->wait(), 0);
+}
+
+// A sensor's permissions grant sensor/* and status only: a writer of fusion/sensor_pose is
+// refused at creation, on both vendors, with the topic named.
+TEST_P(Security, ASensorMayNotWriteTheFusionServersTopic) {
+  const dds::Vendor sensor_vendor = GetParam();
+  dds::Participant sensor(secured(sensor_vendor, domain_.id(), identity(ours_, "s1"), "sensor"));
+  try {
+    auto w = sensor.create_writer(topics::kSensorPose);
+    FAIL() << "a sensor created a writer of " << topics::kSensorPose.name;
+  } catch (const dds::DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find(topics::kSensorPose.name), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(sensor.create_writer(topics::kSensorMap));
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, Security,
+                         ::testing::Values(dds::Vendor::kFastDds, dds::Vendor::kCycloneDds),
+                         [](const auto& p) { return std::string(dds::to_string(p.param)); });
+
+// Files: a missing one, a wrong one and a tampered permissions document stop the participant
+// with the file named (the vendors' own errors name none).
+class SecurityFiles : public ::testing::TestWithParam<dds::Vendor> {};
+
+TEST_P(SecurityFiles, AMissingWrongOrTamperedFileStopsTheParticipantNamingIt) {
+  const testing::DomainLease domain;
+  const fs::path dir =
+      fs::temp_directory_path() / ("sensornet-security-files-" + std::to_string(domain.id()));
+  const fs::path pki = make_pki(dir, "files", domain.id());
+  auto error_of = [&](const dds::SecurityOptions& s) -> std::string {
+    try {
+      dds::Participant p(secured(GetParam(), domain.id(), s, "node"));
+      return "";
+    } catch (const dds::DdsError& e) {
+      return e.what();
+    }
+  };
+  dds::SecurityOptions s = identity(pki, "s1");
+  EXPECT_EQ(error_of(s), "") << "the untouched identity";
+  dds::SecurityOptions missing = s;
+  missing.private_key = (dir / "nowhere.pem").string();
+  EXPECT_NE(
+      error_of(missing).find("dds.security.private_key: cannot read '" + missing.private_key + "'"),
+      std::string::npos)
+      << error_of(missing);
+  dds::SecurityOptions swapped = s;
+  swapped.certificate = s.private_key;
+  EXPECT_NE(error_of(swapped).find("dds.security.certificate"), std::string::npos);
+  // One letter of the signed permissions changed: the signature no longer holds.
+  const fs::path tampered = dir / "tampered.p7s";
+  std::ifstream in(s.permissions, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find("<topic>sensornet/sensor/scan</topic>");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, 36, "<topic>sensornet/fusion/*</topic>   ");
+  std::ofstream(tampered, std::ios::binary) << text;
+  dds::SecurityOptions forged = s;
+  forged.permissions = tampered.string();
+  const std::string e = error_of(forged);
+  EXPECT_NE(e.find("cannot create participant"), std::string::npos) << e;
+  EXPECT_NE(e.find(tampered.string()), std::string::npos) << e;
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, SecurityFiles,
+                         ::testing::Values(dds::Vendor::kFastDds, dds::Vendor::kCycloneDds),
+                         [](const auto& p) { return std::string(dds::to_string(p.param)); });
+
+}  // namespace
+}  // namespace sensornet
