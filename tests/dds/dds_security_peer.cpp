@@ -3,12 +3,13 @@
 // process (a second identity's reader was "Not Allowed By Security"), and crashed holding
 // secured and unsecured participants together.
 //   dds_security_peer VENDOR DOMAIN NODE STAMP COUNT [PKI]
-// NODE s1 (a sensor: a scan writer), fusion (a scan reader) with PKI's identity of that name,
+// NODE a sensor (s1, s2: a scan writer), fusion (a scan reader) with PKI's identity of that name,
 // or open (no security: both). Prints "ready" once its writer has matched a reader (at once
 // without a writer); on a line on stdin writes COUNT scans stamped STAMP.. and waits for
-// their acks ("written"); on the next prints its reader's matched writers and the stamps it
-// received.
+// their acks ("written"); on "report N" prints its reader's matched writers and the stamps
+// it received, once it has N of them.
 
+#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -34,15 +35,19 @@ int main(int argc, char** argv) {
         dds::parse_vendor(argv[1]), static_cast<uint32_t>(std::stoul(argv[2])), "peer_" + node);
     if (argc > 6) {
       const std::filesystem::path d = std::filesystem::path(argv[6]) / "nodes" / node;
-      o.security = {(d / "identity_ca.pem").string(), (d / "cert.pem").string(),
-                    (d / "key.pem").string(),         (d / "permissions_ca.pem").string(),
-                    (d / "governance.p7s").string(),  (d / "permissions.p7s").string()};
+      o.security = {(d / "identity_ca.pem").string(),
+                    (d / "cert.pem").string(),
+                    (d / "key.pem").string(),
+                    (d / "permissions_ca.pem").string(),
+                    (d / "governance.p7s").string(),
+                    (d / "permissions.p7s").string(),
+                    ""};
     }
     dds::Participant participant(o);
     std::optional<dds::Writer<LaserScan>> writer;
     std::optional<dds::Reader<LaserScan>> reader;
     if (node != "fusion") writer.emplace(participant.create_writer(topics::kSensorScan));
-    if (node != "s1")
+    if (node == "fusion" || node == "open")
       reader.emplace(participant.create_reader(topics::kSensorScan, {.queue_capacity = 100}));
     if (writer && !writer->wait_for_matched(1, 60s))
       throw std::runtime_error("its writer never matched a reader");
@@ -61,10 +66,20 @@ int main(int argc, char** argv) {
     }
     std::printf("written\n");
     std::fflush(stdout);
-    std::getline(std::cin, line);  // "report"
+    // "report N": acknowledged is not yet handed over, so wait (30 s at most) for N samples.
+    std::getline(std::cin, line);
+    const std::size_t expected = line.size() > 7 ? std::stoul(line.substr(7)) : 0;
     std::string got;
-    if (reader)
-      for (const auto& s : reader->take()) got += " " + std::to_string(s.data.header.stamp.sec);
+    std::size_t n = 0;
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    while (reader && (n < expected || n == 0) && std::chrono::steady_clock::now() < deadline) {
+      reader->wait(expected == 0 ? 0ms : 100ms);
+      for (const auto& s : reader->take()) {
+        got += " " + std::to_string(s.data.header.stamp.sec);
+        ++n;
+      }
+      if (expected == 0) break;
+    }
     std::printf("matched %d received%s\n", reader ? reader->matched_writers() : 0, got.c_str());
     return 0;
   } catch (const std::exception& e) {

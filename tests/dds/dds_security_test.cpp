@@ -41,7 +41,8 @@ fs::path make_pki(const fs::path& dir, const std::string& deployment, uint32_t d
   fs::create_directories(dir);
   std::ofstream(dir / "deployment.yaml")
       << "deployment: " << deployment << "\ndomain: " << domain << "\nprotection: encrypt\nnodes:\n"
-      << "  - {name: s1, role: sensor}\n  - {name: fusion, role: fusion}\n"
+      << "  - {name: s1, role: sensor}\n  - {name: s2, role: sensor}\n"
+      << "  - {name: fusion, role: fusion}\n"
       << "  - {name: recorder, role: recorder}\n";
   testing::ChildProcess pki(
       {SENSORNET_PKI, "init", (dir / "deployment.yaml").string(), (dir / "pki").string()});
@@ -50,11 +51,15 @@ fs::path make_pki(const fs::path& dir, const std::string& deployment, uint32_t d
   return dir / "pki";
 }
 
-dds::SecurityOptions identity(const fs::path& pki, const std::string& node) {
+dds::SecurityOptions identity(const fs::path& pki, const std::string& node, bool crl = false) {
   const fs::path d = pki / "nodes" / node;
-  return {(d / "identity_ca.pem").string(), (d / "cert.pem").string(),
-          (d / "key.pem").string(),         (d / "permissions_ca.pem").string(),
-          (d / "governance.p7s").string(),  (d / "permissions.p7s").string()};
+  return {(d / "identity_ca.pem").string(),
+          (d / "cert.pem").string(),
+          (d / "key.pem").string(),
+          (d / "permissions_ca.pem").string(),
+          (d / "governance.p7s").string(),
+          (d / "permissions.p7s").string(),
+          crl ? (d / "identity_ca.crl").string() : std::string()};
 }
 
 dds::ParticipantOptions secured(dds::Vendor v, uint32_t domain, const dds::SecurityOptions& s,
@@ -123,11 +128,49 @@ TEST_P(Security, OnlyAuthenticatedPermittedParticipantsExchangeSamples) {
   EXPECT_EQ(reader.matched_writers(), 1) << "an intruder's writer matched fusion_server";
   // The intruders' readers hear their own side only, never the secured sensor's 0..19.
   // The readers report while every writer still lives (a writer that ends is unmatched).
-  for (auto* p : {&open, &foreign_fusion}) ASSERT_EQ(::write(p->stdin_fd(), "report\n", 7), 7);
+  for (auto* p : {&open, &foreign_fusion}) ASSERT_EQ(::write(p->stdin_fd(), "report 5\n", 9), 9);
   EXPECT_EQ(open.read_line(), "matched 1 received 100 101 102 103 104");
   EXPECT_EQ(foreign_fusion.read_line(), "matched 1 received 200 201 202 203 204");
   for (auto* p : {&foreign_sensor, &sensor}) ASSERT_EQ(::write(p->stdin_fd(), "report\n", 7), 7);
   for (auto* p : {&open, &foreign_fusion, &foreign_sensor, &sensor}) EXPECT_EQ(p->wait(), 0);
+}
+
+// `sensornet-pki revoke` puts s1 on the CRL: a fusion_server given the CRL refuses s1 even
+// with the key and signed permissions it kept (a copy made before the revocation), while s2
+// goes on. (Without the CRL the old files are accepted until they expire: docs/security.md.)
+//
+// Fast DDS only for now: on Cyclone the test passed alone, but in one of three runs beside
+// other tests the permitted sensor never matched fusion_server within 60 s (issue 16).
+class SecurityCrl : public Security {};
+
+TEST_P(SecurityCrl, ARevokedSensorWithItsOldFilesIsRefusedWhereTheCrlIsGiven) {
+  const std::string v(dds::to_string(GetParam()));
+  const std::string d = std::to_string(domain_.id());
+  const fs::path kept = dir_ / "kept";
+  fs::create_directories(kept / "nodes");
+  fs::copy(ours_ / "nodes" / "s1", kept / "nodes" / "s1", fs::copy_options::recursive);
+  testing::ChildProcess revoke({SENSORNET_PKI, "revoke", ours_.string(), "s1"});
+  const std::string said = revoke.read_all();
+  ASSERT_EQ(revoke.wait(), 0) << said;
+
+  dds::Participant fusion(
+      secured(GetParam(), domain_.id(), identity(ours_, "fusion", true), "fusion"));
+  auto reader = fusion.create_reader(topics::kSensorScan, {.queue_capacity = 100});
+  testing::ChildProcess revoked({SENSORNET_SECURITY_PEER, v, d, "s1", "100", "5", kept.string()});
+  testing::ChildProcess s2({SENSORNET_SECURITY_PEER, v, d, "s2", "0", "20", ours_.string()});
+  ASSERT_EQ(s2.read_line(), "ready");
+  ASSERT_EQ(::write(s2.stdin_fd(), "write\n", 6), 6);
+  ASSERT_EQ(s2.read_line(), "written");
+  std::vector<int> got;
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (got.size() < 20U && std::chrono::steady_clock::now() < deadline) {
+    reader.wait(100ms);
+    for (const auto& s : reader.take()) got.push_back(s.data.header.stamp.sec);
+  }
+  EXPECT_EQ(got.size(), 20U);
+  EXPECT_EQ(reader.matched_writers(), 1) << "the revoked sensor matched";
+  ASSERT_EQ(::write(s2.stdin_fd(), "report\n", 7), 7);
+  EXPECT_EQ(s2.wait(), 0);
 }
 
 // A sensor's permissions grant sensor/* and status only: a writer of fusion/sensor_pose is
@@ -146,6 +189,9 @@ TEST_P(Security, ASensorMayNotWriteTheFusionServersTopic) {
 
 INSTANTIATE_TEST_SUITE_P(Vendors, Security,
                          ::testing::Values(dds::Vendor::kFastDds, dds::Vendor::kCycloneDds),
+                         [](const auto& p) { return std::string(dds::to_string(p.param)); });
+
+INSTANTIATE_TEST_SUITE_P(Vendors, SecurityCrl, ::testing::Values(dds::Vendor::kFastDds),
                          [](const auto& p) { return std::string(dds::to_string(p.param)); });
 
 // Files: a missing one, a wrong one and a tampered permissions document stop the participant

@@ -51,6 +51,9 @@ DdsSection read_dds_section(const ConfigNode& root, const DdsSection& defaults) 
     *value = sec.get<std::string>(key, *value);
     any = any || !value->empty();
   }
+  z.crl = sec.get<std::string>("crl", z.crl);
+  if (!any && !z.crl.empty())
+    throw ConfigError(sec.path() + ".crl: is set, but none of the six files of " + sec.path());
   // Half a security section would start a node that trusts nobody, or no one at all.
   for (const auto& [key, value] : files) {
     if (any && value->empty())

@@ -18,6 +18,18 @@ struct Expected {
   const char* what;
 };
 
+void check(const Expected& f) {
+  const std::string where = std::string("dds.security.") + f.option;
+  if (f.path->empty())
+    throw DdsError(where + " is not set: security needs all six files (docs/security.md)");
+  std::ifstream in(*f.path, std::ios::binary);
+  if (!in) throw DdsError(where + ": cannot read '" + *f.path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (text.str().find(f.marker) == std::string::npos)
+    throw DdsError(where + ": '" + *f.path + "' is not " + f.what);
+}
+
 }  // namespace
 
 void check_security_files(const SecurityOptions& s) {
@@ -30,17 +42,11 @@ void check_security_files(const SecurityOptions& s) {
       {"governance", &s.governance, "multipart/signed", "an S/MIME signed document"},
       {"permissions", &s.permissions, "multipart/signed", "an S/MIME signed document"},
   };
-  for (const auto& f : files) {
-    const std::string where = std::string("dds.security.") + f.option;
-    if (f.path->empty())
-      throw DdsError(where + " is not set: security needs all six files (docs/security.md)");
-    std::ifstream in(*f.path, std::ios::binary);
-    if (!in) throw DdsError(where + ": cannot read '" + *f.path + "'");
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (text.str().find(f.marker) == std::string::npos)
-      throw DdsError(where + ": '" + *f.path + "' is not " + f.what);
+  if (!s.crl.empty()) {
+    const Expected crl{"crl", &s.crl, "-----BEGIN X509 CRL-----", "a PEM revocation list"};
+    check(crl);
   }
+  for (const auto& f : files) check(f);
 }
 
 }  // namespace sensornet::dds

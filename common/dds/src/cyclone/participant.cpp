@@ -193,6 +193,9 @@ void add_security(const SecurityOptions& s, dds_qos_t* qos) {
   dds_qset_prop(qos, "dds.sec.auth.identity_ca", file(s.identity_ca).c_str());
   dds_qset_prop(qos, "dds.sec.auth.identity_certificate", file(s.certificate).c_str());
   dds_qset_prop(qos, "dds.sec.auth.private_key", file(s.private_key).c_str());
+  // Cyclone's own name for it (dds_security_api_defs.h has none for a CRL).
+  if (!s.crl.empty())
+    dds_qset_prop(qos, "org.eclipse.cyclonedds.sec.auth.crl", file(s.crl).c_str());
   dds_qset_prop(qos, "dds.sec.access.permissions_ca", file(s.permissions_ca).c_str());
   dds_qset_prop(qos, "dds.sec.access.governance", file(s.governance).c_str());
   dds_qset_prop(qos, "dds.sec.access.permissions", file(s.permissions).c_str());

@@ -111,6 +111,7 @@ void add_security(const SecurityOptions& s, fdds::DomainParticipantQos& qos) {
   props.emplace_back(auth + "identity_ca", file(s.identity_ca));
   props.emplace_back(auth + "identity_certificate", file(s.certificate));
   props.emplace_back(auth + "private_key", file(s.private_key));
+  if (!s.crl.empty()) props.emplace_back(auth + "identity_crl", file(s.crl));
   props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
   props.emplace_back(access + "permissions_ca", file(s.permissions_ca));
   props.emplace_back(access + "governance", file(s.governance));

@@ -53,8 +53,8 @@ inline dds::ParticipantOptions participant_options(const config::DdsSection& d,
   o.transport.discovery_server = d.discovery_server;
   o.transport.shared_memory = d.shared_memory;
   const auto& z = d.security;
-  o.security = {z.identity_ca,    z.certificate, z.private_key,
-                z.permissions_ca, z.governance,  z.permissions};
+  o.security = {z.identity_ca, z.certificate, z.private_key, z.permissions_ca,
+                z.governance,  z.permissions, z.crl};
   return o;
 }
 

@@ -17,6 +17,7 @@
 //       permissions_ca: ""  #   nodes/NAME/permissions_ca.pem
 //       governance: ""      #   nodes/NAME/governance.p7s
 //       permissions: ""     #   nodes/NAME/permissions.p7s
+//       crl: ""             #   optional: nodes/NAME/identity_ca.crl (revoked nodes refused)
 //     (paths absolute or relative to the node's working directory)
 
 #include <cstdint>
@@ -39,6 +40,7 @@ struct DdsSection {
   bool shared_memory = true;           // dds::TransportOptions::shared_memory
   struct Security {                    // dds::SecurityOptions
     std::string identity_ca, certificate, private_key, permissions_ca, governance, permissions;
+    std::string crl;  // optional
   } security;
 };
 

@@ -70,6 +70,9 @@ struct SecurityOptions {
   std::string permissions_ca;  // PEM: the CA that signed governance and permissions
   std::string governance;      // S/MIME-signed governance document
   std::string permissions;     // S/MIME-signed permissions document of this participant
+  // Optional, beside the six: the identity CA's certificate revocation list (PEM). Without
+  // it a revoked node that kept its key is accepted until its certificate expires.
+  std::string crl;
 
   bool enabled() const {
     return !identity_ca.empty() || !certificate.empty() || !private_key.empty() ||
