@@ -216,6 +216,9 @@ if [ ! -f "$SHIM" ] || [ "$SHIM_SRC" -nt "$SHIM" ]; then
     || fail "building $SHIM"
 fi
 QEMU+=(-E "LD_PRELOAD=$SHIM")
+# No Fast DDS shared memory under qemu-user: one CI run of 2026-12-25 aborted in Boost.Interprocess
+# (mem_algo_common.hpp assert_alignment) mapping the segment, and passed when run again;
+# the native tests cover the shared-memory transport, this run covers the arm64 build.
 reader_pid=
 trap '[ -z "$reader_pid" ] || kill "$reader_pid" 2> /dev/null || true' EXIT
 for vendor in fastdds cyclonedds; do
@@ -225,7 +228,7 @@ for vendor in fastdds cyclonedds; do
   cat > "$config" << EOF
 node_id: arm64-$vendor
 log_level: info
-dds: {vendor: $vendor, domain: $DOMAIN, loopback: true}
+dds: {vendor: $vendor, domain: $DOMAIN, loopback: true, shared_memory: false}
 source:
   type: sim
   sim:
