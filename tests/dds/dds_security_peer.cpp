@@ -12,12 +12,12 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
-#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
 
 #include "sensornet/dds/participant.hpp"
+#include "sensornet/testing/pki_identity.hpp"
 #include "sensornet/testing/test_domain.hpp"
 
 int main(int argc, char** argv) {
@@ -33,16 +33,7 @@ int main(int argc, char** argv) {
     const int count = std::stoi(argv[5]);
     dds::ParticipantOptions o = testing::loopback_options(
         dds::parse_vendor(argv[1]), static_cast<uint32_t>(std::stoul(argv[2])), "peer_" + node);
-    if (argc > 6) {
-      const std::filesystem::path d = std::filesystem::path(argv[6]) / "nodes" / node;
-      o.security = {(d / "identity_ca.pem").string(),
-                    (d / "cert.pem").string(),
-                    (d / "key.pem").string(),
-                    (d / "permissions_ca.pem").string(),
-                    (d / "governance.p7s").string(),
-                    (d / "permissions.p7s").string(),
-                    ""};
-    }
+    if (argc > 6) o.security = testing::pki_identity(argv[6], node);
     dds::Participant participant(o);
     std::optional<dds::Writer<LaserScan>> writer;
     std::optional<dds::Reader<LaserScan>> reader;

@@ -26,6 +26,7 @@
 
 #include "sensornet/dds/participant.hpp"
 #include "sensornet/testing/child_process.hpp"
+#include "sensornet/testing/pki_identity.hpp"
 #include "sensornet/testing/test_domain.hpp"
 
 namespace sensornet {
@@ -49,17 +50,6 @@ fs::path make_pki(const fs::path& dir, const std::string& deployment, uint32_t d
   const std::string out = pki.read_all();
   EXPECT_EQ(pki.wait(), 0) << out;
   return dir / "pki";
-}
-
-dds::SecurityOptions identity(const fs::path& pki, const std::string& node, bool crl = false) {
-  const fs::path d = pki / "nodes" / node;
-  return {(d / "identity_ca.pem").string(),
-          (d / "cert.pem").string(),
-          (d / "key.pem").string(),
-          (d / "permissions_ca.pem").string(),
-          (d / "governance.p7s").string(),
-          (d / "permissions.p7s").string(),
-          crl ? (d / "identity_ca.crl").string() : std::string()};
 }
 
 dds::ParticipantOptions secured(dds::Vendor v, uint32_t domain, const dds::SecurityOptions& s,
@@ -104,7 +94,8 @@ TEST_P(Security, OnlyAuthenticatedPermittedParticipantsExchangeSamples) {
   ASSERT_EQ(foreign_fusion.read_line(), "ready");
   ASSERT_EQ(foreign_sensor.read_line(), "ready") << "the other deployment never matched";
 
-  dds::Participant fusion(secured(vendor, domain_.id(), identity(ours_, "fusion"), "fusion"));
+  dds::Participant fusion(
+      secured(vendor, domain_.id(), testing::pki_identity(ours_, "fusion"), "fusion"));
   auto reader = fusion.create_reader(topics::kSensorScan, {.queue_capacity = 100});
   constexpr int kScans = 20;
   testing::ChildProcess sensor(peer("s1", "0", "20", ours_));
@@ -154,7 +145,7 @@ TEST_P(SecurityCrl, ARevokedSensorWithItsOldFilesIsRefusedWhereTheCrlIsGiven) {
   ASSERT_EQ(revoke.wait(), 0) << said;
 
   dds::Participant fusion(
-      secured(GetParam(), domain_.id(), identity(ours_, "fusion", true), "fusion"));
+      secured(GetParam(), domain_.id(), testing::pki_identity(ours_, "fusion", true), "fusion"));
   auto reader = fusion.create_reader(topics::kSensorScan, {.queue_capacity = 100});
   testing::ChildProcess revoked({SENSORNET_SECURITY_PEER, v, d, "s1", "100", "5", kept.string()});
   testing::ChildProcess s2({SENSORNET_SECURITY_PEER, v, d, "s2", "0", "20", ours_.string()});
@@ -177,7 +168,8 @@ TEST_P(SecurityCrl, ARevokedSensorWithItsOldFilesIsRefusedWhereTheCrlIsGiven) {
 // refused at creation, on both vendors, with the topic named.
 TEST_P(Security, ASensorMayNotWriteTheFusionServersTopic) {
   const dds::Vendor sensor_vendor = GetParam();
-  dds::Participant sensor(secured(sensor_vendor, domain_.id(), identity(ours_, "s1"), "sensor"));
+  dds::Participant sensor(
+      secured(sensor_vendor, domain_.id(), testing::pki_identity(ours_, "s1"), "sensor"));
   try {
     auto w = sensor.create_writer(topics::kSensorPose);
     FAIL() << "a sensor created a writer of " << topics::kSensorPose.name;
@@ -211,7 +203,7 @@ TEST_P(SecurityFiles, AMissingWrongOrTamperedFileStopsTheParticipantNamingIt) {
       return e.what();
     }
   };
-  dds::SecurityOptions s = identity(pki, "s1");
+  dds::SecurityOptions s = testing::pki_identity(pki, "s1");
   EXPECT_EQ(error_of(s), "") << "the untouched identity";
   dds::SecurityOptions missing = s;
   missing.private_key = (dir / "nowhere.pem").string();

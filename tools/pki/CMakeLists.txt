@@ -11,6 +11,6 @@ sensornet_warnings(sensornet_pki)
 
 add_executable(sensornet-pki pki_main.cpp)
 target_include_directories(sensornet-pki PRIVATE ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(sensornet-pki PRIVATE sensornet_pki CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(sensornet-pki PRIVATE sensornet_pki sensornet_app_logging CLI11::CLI11)
 sensornet_warnings(sensornet-pki)
 install(TARGETS sensornet-pki RUNTIME DESTINATION bin)

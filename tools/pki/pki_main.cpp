@@ -17,14 +17,15 @@
 // SHA-256 of the certificate's subject: a Fast DDS node and a Cyclone node authenticate
 // only when the Cyclone node's subject hashes lower. Same-vendor pairs are not affected.
 
-#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
+#include "sensornet/app/logging.hpp"
 #include "sensornet/pki/deployment.hpp"
 #include "sensornet/pki/pki.hpp"
 #include "sensornet/version.hpp"
@@ -33,21 +34,6 @@ namespace {
 
 constexpr int kFailed = 1;
 constexpr int kBadInput = 2;
-
-// The log format of every sensornet binary (app::setup_logging), without linking DDS.
-bool setup_logging(const std::string& level) {
-  const auto parsed = spdlog::level::from_str(level);
-  if (parsed == spdlog::level::off && level != "off") {
-    std::fprintf(stderr, "unknown log level '%s' (trace, debug, info, warn, error, off)\n",
-                 level.c_str());
-    return false;
-  }
-  auto logger = spdlog::stderr_color_mt("sensornet-pki");
-  logger->set_pattern("%Y-%m-%d %H:%M:%S.%e %^%-5l%$ [%n] %v");
-  logger->set_level(parsed);
-  spdlog::set_default_logger(logger);
-  return true;
-}
 
 void print(const sensornet::pki::Summary& lines) {
   for (const auto& line : lines) std::printf("%s\n", line.c_str());
@@ -111,7 +97,12 @@ int main(int argc, char** argv) {
     const int rc = cli.exit(e);
     return rc == 0 ? 0 : kBadInput;
   }
-  if (!setup_logging(log_level)) return kBadInput;
+  try {
+    sensornet::app::setup_logging("sensornet-pki", log_level);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kBadInput;
+  }
 
   try {
     if (*init) {
