@@ -18,7 +18,12 @@
 # SENSORNET_DEMO_ROS2 (off; on: sensornet-ros2 publishes the demo as ROS 2 topics on its domain,
 # docs/ros2.md), SENSORNET_DEMO_PAGE_CHECK (off; on: the bridge's browser page is loaded in
 # headless Chromium while the demo runs and checked: map drawn, robot shown, every node listed;
-# page.png; needs node, playwright-core in BUILD/npm and Debian's chromium).
+# page.png; needs node, playwright-core in BUILD/npm and Debian's chromium),
+# SENSORNET_DEMO_VENDOR (mixed; fastdds or cyclonedds: every process on that vendor),
+# SENSORNET_SECURE (0; 1: DDS Security on every participant, authenticated, access-controlled
+# and encrypted, with a PKI sensornet-pki makes for this topology in OUT/pki; one vendor,
+# SENSORNET_DEMO_VENDOR or else fastdds, as the two vendors do not interoperate secured:
+# docs/security.md).
 set -euo pipefail
 BUILD=${1:-build}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -32,19 +37,45 @@ NSENSORS=${SENSORNET_DEMO_SENSORS:-8}
 SENSORS=$(sn_sensors "$NSENSORS" "$DATA" "$PATH_M") || exit 2
 OUT=${SENSORNET_DEMO_OUT:-"$ROOT/out/demo-$(date +%Y%m%d-%H%M%S)"}
 mkdir -p "$OUT/logs" "$OUT/state" "$OUT/map"
-
+SECURE=${SENSORNET_SECURE:-0}
+[ "$SECURE" = 0 ] || [ "$SECURE" = 1 ] || { echo "demo: SENSORNET_SECURE must be 0 or 1" >&2; exit 2; }
+ONE_VENDOR=${SENSORNET_DEMO_VENDOR:-}
+[ "$SECURE" = 1 ] && ONE_VENDOR=${ONE_VENDOR:-fastdds}
+case "$ONE_VENDOR" in "" | fastdds | cyclonedds) ;; *)
+  echo "demo: SENSORNET_DEMO_VENDOR must be fastdds or cyclonedds" >&2; exit 2 ;; esac
+# The vendor of a process: its own in the mixed demo, else the one vendor.
+vendor() { echo "${ONE_VENDOR:-$1}"; }
+if [ "$SECURE" = 1 ]; then
+  # One identity per process, each with its role's permissions (docs/security.md).
+  {
+    printf 'deployment: sensornet-demo\ndomain: %s\nprotection: encrypt\nnodes:\n' "$DOMAIN"
+    while read -r id _; do printf '  - {name: %s, role: sensor}\n' "$id"; done <<< "$SENSORS"
+    printf '  - {name: %s, role: %s}\n' robot robot driver driver fusion fusion recorder recorder \
+      bridge bridge ros2 ros2 replayer replayer
+  } > "$OUT/pki.yaml"
+  "$BUILD/tools/pki/sensornet-pki" --log-level warn init "$OUT/pki.yaml" "$OUT/pki" \
+    > "$OUT/logs/pki.log" 2>&1 || { cat "$OUT/logs/pki.log" >&2; echo "demo: sensornet-pki failed" >&2; exit 1; }
+  echo "demo: DDS Security on ($ONE_VENDOR): sensornet-pki made the PKI of $(grep -c 'name:' "$OUT/pki.yaml") identities in $OUT/pki"
+fi
+# A process's security: its identity's folder, in its YAML (sec_yaml) or on its command line.
+sec_yaml() { [ "$SECURE" = 1 ] && printf ', security: {folder: %s}' "$OUT/pki/nodes/$1"; true; }
+sec_flag() { [ "$SECURE" = 1 ] && printf -- '--security\n%s\n' "$OUT/pki/nodes/$1"; true; }
 # Unicast discovery on one host probes a port pair per participant: the sensors, and room for
 # the robot, its driver, fusion_server, the recorder, the bridge and tools.
 PER_HOST=$(( NSENSORS + 16 > 32 ? NSENSORS + 16 : 32 ))
-dds() { printf 'dds: {vendor: %s, domain: %s, loopback: true, participants_per_host: %s}\n' "$1" "$DOMAIN" "$PER_HOST"; }
+# dds VENDOR NODE: the `dds:` line of NODE's YAML.
+dds() {
+  printf 'dds: {vendor: %s, domain: %s, loopback: true, participants_per_host: %s%s}\n' \
+    "$(vendor "$1")" "$DOMAIN" "$PER_HOST" "$(sec_yaml "$2")"
+}
 JOINING=${SENSORNET_DEMO_JOINING:-off}
 BACKEND=${SENSORNET_DEMO_BACKEND:-$JOINING}  # the joining needs the back end's graph
 [ "$JOINING" = on ] && [ "$BACKEND" != on ] &&
   { echo "demo: SENSORNET_DEMO_JOINING=on needs the back end (SENSORNET_DEMO_BACKEND=on)" >&2; exit 2; }
-sn_write_robot "$OUT/robot.yaml" "$(dds cyclonedds)" "$BACKEND"
-sn_write_fusion "$OUT/fusion.yaml" "$OUT/state" "$OUT/map" "$(dds fastdds)" "$JOINING"
-while read -r id x y t vendor seed; do
-  sn_write_sensor "$OUT/$id.yaml" "$id" "$x" "$y" "$t" "$seed" "$DATA" "$(dds "$vendor")"
+sn_write_robot "$OUT/robot.yaml" "$(dds cyclonedds robot)" "$BACKEND"
+sn_write_fusion "$OUT/fusion.yaml" "$OUT/state" "$OUT/map" "$(dds fastdds fusion)" "$JOINING"
+while read -r id x y t v seed; do
+  sn_write_sensor "$OUT/$id.yaml" "$id" "$x" "$y" "$t" "$seed" "$DATA" "$(dds "$v" "$id")"
 done <<< "$SENSORS"
 
 PIDS=()
@@ -52,20 +83,23 @@ cleanup() { for p in "${PIDS[@]}"; do kill "$p" 2>/dev/null || true; done; }
 trap cleanup EXIT
 echo "demo: domain $DOMAIN, outputs in $OUT"
 # The recorder first, so it sees every topic from its first sample.
-"$BUILD/tools/record/sensornet-record" -o "$OUT/recording.mcap" --dds cyclonedds --domain "$DOMAIN" \
-  --loopback --participants-per-host "$PER_HOST" --quiet --viz > "$OUT/logs/record.log" 2>&1 &
+mapfile -t SEC < <(sec_flag recorder)
+"$BUILD/tools/record/sensornet-record" -o "$OUT/recording.mcap" --dds "$(vendor cyclonedds)" --domain "$DOMAIN" \
+  --loopback --participants-per-host "$PER_HOST" "${SEC[@]}" --quiet --viz > "$OUT/logs/record.log" 2>&1 &
 RECORD=$!; PIDS+=("$RECORD")
 # The live view: Foxglove / Lichtblick connect to the bridge (docs/foxglove.md). A port in use
 # (another demo) costs the live view only: the demo goes on without it.
 BRIDGE_PORT=${SENSORNET_BRIDGE_PORT:-8765}
-"$BUILD/tools/bridge/sensornet-bridge" --dds fastdds --domain "$DOMAIN" --loopback \
-  --participants-per-host "$PER_HOST" \
+mapfile -t SEC < <(sec_flag bridge)
+"$BUILD/tools/bridge/sensornet-bridge" --dds "$(vendor fastdds)" --domain "$DOMAIN" --loopback \
+  --participants-per-host "$PER_HOST" "${SEC[@]}" \
   --port "$BRIDGE_PORT" > "$OUT/logs/bridge.out" 2> "$OUT/logs/bridge.log" &
 BRIDGE=$!; PIDS+=("$BRIDGE")
 ROS2=""
 if [ "${SENSORNET_DEMO_ROS2:-off}" = on ]; then
-  "$BUILD/tools/ros2/sensornet-ros2" --dds cyclonedds --domain "$DOMAIN" --loopback \
-  --participants-per-host "$PER_HOST" \
+  mapfile -t SEC < <(sec_flag ros2)
+  "$BUILD/tools/ros2/sensornet-ros2" --dds "$(vendor cyclonedds)" --domain "$DOMAIN" --loopback \
+    --participants-per-host "$PER_HOST" "${SEC[@]}" \
     > "$OUT/logs/ros2.out" 2> "$OUT/logs/ros2.log" &
   ROS2=$!; PIDS+=("$ROS2")
   echo "demo: sensornet-ros2 publishes the demo as ROS 2 topics on domain $DOMAIN (ROS_DOMAIN_ID=$DOMAIN; docs/ros2.md)"
@@ -75,11 +109,15 @@ FUSION=$!; PIDS+=("$FUSION")
 "$BUILD/robot_node/robot_node" --config "$OUT/robot.yaml" > "$OUT/logs/robot_node.log" 2>&1 &
 ROBOT=$!; PIDS+=("$ROBOT")
 SENSOR_PIDS=()
-while read -r id x y t vendor seed; do
+while read -r id _; do
   "$BUILD/sensor_node/sensor_node" --config "$OUT/$id.yaml" > "$OUT/logs/$id.log" 2>&1 &
   SENSOR_PIDS+=($!); PIDS+=($!)
 done <<< "$SENSORS"
-echo "demo: sensornet-record, sensornet-bridge, fusion_server (fastdds), robot_node (cyclonedds), $NSENSORS sensor_nodes (fastdds and cyclonedds) started"
+if [ -n "$ONE_VENDOR" ]; then
+  echo "demo: sensornet-record, sensornet-bridge, fusion_server, robot_node, $NSENSORS sensor_nodes ($ONE_VENDOR) started"
+else
+  echo "demo: sensornet-record, sensornet-bridge, fusion_server (fastdds), robot_node (cyclonedds), $NSENSORS sensor_nodes (fastdds and cyclonedds) started"
+fi
 bridge_url() { sed -n 's/^bridge: \(ws:[^ ]*\)$/\1/p' "$OUT/logs/bridge.out" 2>/dev/null | head -n 1; }
 BRIDGE_SHOWN=0
 PAGE_CHECK=""
@@ -97,7 +135,7 @@ page_expect() {
 READERS=2
 kill -0 "$BRIDGE" 2>/dev/null && READERS=$((READERS + 1))
 [ -n "$ROS2" ] && READERS=$((READERS + 1))
-sn_write_sim_robot "$OUT/sim-robot.yaml" "$DATA" "$FACTOR" "$(dds fastdds)" "$PATH_M" "$READERS"
+sn_write_sim_robot "$OUT/sim-robot.yaml" "$DATA" "$FACTOR" "$(dds fastdds driver)" "$PATH_M" "$READERS"
 "$BUILD/tools/sim_robot/sensornet-sim-robot" --config "$OUT/sim-robot.yaml" > "$OUT/logs/sim-robot.log" 2>&1 &
 SIM=$!; PIDS+=("$SIM")
 START=$(date +%s)
@@ -164,6 +202,6 @@ echo "global map: $OUT/map/global.png (and global.pgm + global.yaml, map_server)
 echo "state (resumable): $OUT/state; logs: $OUT/logs"
 echo "recording: $OUT/recording.mcap ($(grep -o 'recorded [0-9]* messages on [0-9]* topics' "$OUT/logs/record.log" || echo 'see logs/record.log'))"
 echo "  inspect: $BUILD/tools/info/sensornet-info $OUT/recording.mcap"
-echo "  replay:  $BUILD/tools/record/sensornet-replay $OUT/recording.mcap --dds fastdds --domain $DOMAIN --loopback"
+echo "  replay:  $BUILD/tools/record/sensornet-replay $OUT/recording.mcap --dds $(vendor fastdds) --domain $DOMAIN --loopback$([ "$SECURE" = 1 ] && echo " --security $OUT/pki/nodes/replayer")"
 echo "  Foxglove / Lichtblick: open it with the layout $ROOT/deploy/foxglove/sensornet.json"
 exit $status

@@ -103,9 +103,20 @@ sensornet_test(dds_security_test dds/dds_security_test.cpp)
 add_executable(dds_security_peer dds/dds_security_peer.cpp)
 target_link_libraries(dds_security_peer PRIVATE sensornet_test_support)
 sensornet_warnings(dds_security_peer)
+target_link_libraries(dds_security_test PRIVATE sensornet_mcap)
 target_compile_definitions(dds_security_test PRIVATE SENSORNET_PKI="$<TARGET_FILE:sensornet-pki>"
-  SENSORNET_SECURITY_PEER="$<TARGET_FILE:dds_security_peer>")
-add_dependencies(dds_security_test sensornet-pki dds_security_peer)
+  SENSORNET_SECURITY_PEER="$<TARGET_FILE:dds_security_peer>"
+  SENSORNET_RECORD="$<TARGET_FILE:sensornet-record>")
+add_dependencies(dds_security_test sensornet-pki dds_security_peer sensornet-record)
+# No plaintext scan ranges on the wire with payload encryption (its own main: a network
+# namespace entered before any thread; its peers are itself).
+add_executable(dds_security_wire_test dds/dds_security_wire_test.cpp)
+target_link_libraries(dds_security_wire_test PRIVATE sensornet_test_support GTest::gtest)
+sensornet_warnings(dds_security_wire_test)
+target_compile_definitions(dds_security_wire_test PRIVATE
+  SENSORNET_PKI="$<TARGET_FILE:sensornet-pki>")
+add_dependencies(dds_security_wire_test sensornet-pki)
+gtest_discover_tests(dds_security_wire_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 180)
 add_subdirectory(io)
 add_subdirectory(validation)
 add_subdirectory(mapping)

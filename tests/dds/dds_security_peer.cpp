@@ -5,9 +5,9 @@
 //   dds_security_peer VENDOR DOMAIN NODE STAMP COUNT [PKI]
 // NODE a sensor (s1, s2: a scan writer), fusion (a scan reader) with PKI's identity of that name,
 // or open (no security: both). Prints "ready" once its writer has matched a reader (at once
-// without a writer); on a line on stdin writes COUNT scans stamped STAMP.. and waits for
-// their acks ("written"); on "report N" prints its reader's matched writers and the stamps
-// it received, once it has N of them.
+// without a writer); on each "write" line on stdin writes COUNT scans stamped STAMP.. and
+// waits for their acks ("written"); on "report N" prints its reader's matched writers and the
+// stamps it received, once it has N of them.
 
 #include <chrono>
 #include <cstdio>
@@ -45,20 +45,20 @@ int main(int argc, char** argv) {
     std::printf("ready\n");
     std::fflush(stdout);
     std::string line;
-    if (std::getline(std::cin, line) && writer) {
-      for (int i = 0; i < count; ++i) {
+    while (std::getline(std::cin, line) && line.starts_with("write")) {
+      for (int i = 0; writer && i < count; ++i) {
         LaserScan s;
         s.sensor_id = "s1";
         s.header.stamp.sec = stamp + i;
         s.ranges.assign(100, 1.5F + static_cast<float>(i));
         writer->write(s);
       }
-      if (!writer->wait_for_acks(60s)) throw std::runtime_error("its scans were not acknowledged");
+      if (writer && !writer->wait_for_acks(60s))
+        throw std::runtime_error("its scans were not acknowledged");
+      std::printf("written\n");
+      std::fflush(stdout);
     }
-    std::printf("written\n");
-    std::fflush(stdout);
     // "report N": acknowledged is not yet handed over, so wait (30 s at most) for N samples.
-    std::getline(std::cin, line);
     const std::size_t expected = line.size() > 7 ? std::stoul(line.substr(7)) : 0;
     std::string got;
     std::size_t n = 0;

@@ -19,12 +19,15 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <unistd.h>
 
 #include "sensornet/dds/participant.hpp"
+#include "sensornet/mcap/reader.hpp"
 #include "sensornet/testing/child_process.hpp"
 #include "sensornet/testing/pki_identity.hpp"
 #include "sensornet/testing/test_domain.hpp"
@@ -44,7 +47,7 @@ fs::path make_pki(const fs::path& dir, const std::string& deployment, uint32_t d
       << "deployment: " << deployment << "\ndomain: " << domain << "\nprotection: encrypt\nnodes:\n"
       << "  - {name: s1, role: sensor}\n  - {name: s2, role: sensor}\n"
       << "  - {name: fusion, role: fusion}\n"
-      << "  - {name: recorder, role: recorder}\n";
+      << "  - {name: recorder, role: recorder}\n  - {name: robot, role: robot}\n";
   testing::ChildProcess pki(
       {SENSORNET_PKI, "init", (dir / "deployment.yaml").string(), (dir / "pki").string()});
   const std::string out = pki.read_all();
@@ -176,7 +179,116 @@ TEST_P(Security, ASensorMayNotWriteTheFusionServersTopic) {
   } catch (const dds::DdsError& e) {
     EXPECT_NE(std::string(e.what()).find(topics::kSensorPose.name), std::string::npos) << e.what();
   }
+  try {
+    auto w = sensor.create_writer(topics::kRobotMap);
+    FAIL() << "a sensor created a writer of " << topics::kRobotMap.name;
+  } catch (const dds::DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find(topics::kRobotMap.name), std::string::npos) << e.what();
+  }
   EXPECT_NO_THROW(sensor.create_writer(topics::kSensorMap));
+}
+
+// Whether a recording (uncompressed) holds the plaintext ranges of any of the peer's `count`
+// scans (scan i's 100 ranges are all 1.5F + i): 16 of them in a row.
+bool holds_plaintext_ranges(const fs::path& mcap, int count) {
+  std::ifstream in(mcap, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (int i = 0; i < count; ++i) {
+    std::string ranges;
+    const float r = 1.5F + static_cast<float>(i);
+    for (int k = 0; k < 16; ++k) ranges.append(reinterpret_cast<const char*>(&r), sizeof r);
+    if (bytes.find(ranges) != std::string::npos) return true;
+  }
+  return false;
+}
+
+// What a recording of a secured run holds is what the recorder's identity may read:
+// sensornet-record as the deployment's recorder gets every scan in plaintext; as robot_node
+// (a role that reads the robot's inputs, not the sensors' scans) it records what robot_node
+// may read, names sensor/scan as not permitted and holds no scan; with no certificate it
+// holds nothing. The permitted recorder is the sensor's only match, so the scans are written
+// once it listens; the others are stopped once it has some.
+TEST_P(Security, ARecordingHoldsOnlyWhatItsIdentityMayRead) {
+  const std::string v(dds::to_string(GetParam()));
+  const std::string d = std::to_string(domain_.id());
+  auto record = [&](const std::string& name, const std::string& identity) {
+    std::vector<std::string> argv = {SENSORNET_RECORD,
+                                     "-o",
+                                     (dir_ / (name + ".mcap")).string(),
+                                     "--compression",
+                                     "none",
+                                     "--dds",
+                                     v,
+                                     "--domain",
+                                     d,
+                                     "--loopback",
+                                     "--progress",
+                                     "0.1",
+                                     "--duration",
+                                     "120"};
+    if (!identity.empty())
+      argv.insert(argv.end(), {"--security", (ours_ / "nodes" / identity).string()});
+    return argv;
+  };
+  const testing::ChildOptions merged{.stderr_to_stdout = true};
+  testing::ChildProcess recorder(record("recorder", "recorder"), merged);
+  testing::ChildProcess as_robot(record("as_robot", "robot"), merged);
+  testing::ChildProcess intruder(record("intruder", ""), merged);
+  std::string out_recorder, out_robot, out_intruder;
+  for (auto [p, out] : {std::pair{&recorder, &out_recorder}, std::pair{&as_robot, &out_robot},
+                        std::pair{&intruder, &out_intruder}})
+    ASSERT_TRUE(p->read_until(" topics on ", *out)) << *out;
+  constexpr int kScans = 20;
+  testing::ChildProcess sensor(
+      {SENSORNET_SECURITY_PEER, v, d, "s1", "0", std::to_string(kScans), ours_.string()});
+  ASSERT_EQ(sensor.read_line(), "ready") << "the recorder never matched the sensor";
+  ASSERT_EQ(::write(sensor.stdin_fd(), "write\n", 6), 6);
+  ASSERT_EQ(sensor.read_line(), "written");
+  // The scan topic is best effort, as sensors send it, and a Cyclone reader matched before
+  // it has the writer's keys drops what it cannot decrypt yet (seen: a whole first burst):
+  // the sensor sends another burst on each of the recorder's progress lines that still
+  // shows nothing, and the recorder is stopped once it has any. The refusals below are not a
+  // matter of time: the others' readers were refused at creation, or never authenticated.
+  int bursts = 1;
+  for (std::string line; (line = recorder.read_line()) != "";) {
+    out_recorder += line + "\n";
+    const auto end = line.find(" messages, ");
+    if (!line.starts_with("record: ") || end == std::string::npos) continue;
+    const auto start = line.rfind(' ', end - 1);
+    if (std::stoul(line.substr(start + 1, end - start - 1)) > 0) break;
+    if (bursts++ == 100) break;
+    ASSERT_EQ(::write(sensor.stdin_fd(), "write\n", 6), 6);
+    ASSERT_EQ(sensor.read_line(), "written");
+  }
+  for (auto* p : {&recorder, &as_robot, &intruder}) p->terminate();
+  out_recorder += recorder.read_all();
+  out_robot += as_robot.read_all();
+  out_intruder += intruder.read_all();
+  EXPECT_EQ(recorder.wait(), 0) << out_recorder;
+  EXPECT_EQ(as_robot.wait(), 0) << out_robot;
+  EXPECT_EQ(intruder.wait(), 0) << out_intruder;
+  ASSERT_EQ(::write(sensor.stdin_fd(), "report\n", 7), 7);
+  EXPECT_EQ(sensor.wait(), 0);
+
+  auto scans = [&](const std::string& name) {
+    mcap::Reader r(dir_ / (name + ".mcap"));
+    return r.read_messages({.topics = {std::string(topics::kSensorScan.name)}}).size();
+  };
+  const std::size_t recorded = scans("recorder");
+  EXPECT_GE(recorded, 1U) << bursts << " bursts\n" << out_recorder;
+  EXPECT_LE(recorded, static_cast<std::size_t>(kScans * bursts));
+  EXPECT_TRUE(holds_plaintext_ranges(dir_ / "recorder.mcap", kScans));
+  EXPECT_EQ(scans("as_robot"), 0U);
+  EXPECT_FALSE(holds_plaintext_ranges(dir_ / "as_robot.mcap", kScans));
+  EXPECT_NE(out_robot.find("not recording " + std::string(topics::kSensorScan.name)),
+            std::string::npos)
+      << out_robot;
+  EXPECT_EQ(out_robot.find("not recording " + std::string(topics::kRobotOdometry.name)),
+            std::string::npos)
+      << "robot_node's identity may read the odometry:\n"
+      << out_robot;
+  EXPECT_EQ(mcap::Reader(dir_ / "intruder.mcap").statistics().message_count, 0U);
+  EXPECT_FALSE(holds_plaintext_ranges(dir_ / "intruder.mcap", kScans));
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, Security,

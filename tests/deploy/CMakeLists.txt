@@ -54,3 +54,15 @@ add_test(NAME deploy.netns
 set_tests_properties(deploy.netns PROPERTIES
   SKIP_RETURN_CODE 77 TIMEOUT 420 LABELS deploy RUN_SERIAL TRUE
   REQUIRED_FILES "$<TARGET_FILE:sensor_node>;$<TARGET_FILE:robot_node>;$<TARGET_FILE:fusion_server>;$<TARGET_FILE:sensornet-sim-robot>")
+
+# deploy.secure_demo.VENDOR: `SENSORNET_SECURE=1 make demo`, shortened, on one vendor (the
+# two do not interoperate secured: docs/security.md), with an unauthenticated sensor_node
+# and recorder on its domain; every sensor locked, nothing exchanged with the intruders.
+# Both cores for a minute or two: run alone, like record.demo_replay.
+foreach(vendor fastdds cyclonedds)
+  add_test(NAME deploy.secure_demo.${vendor}
+    COMMAND ${SENSORNET_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/secure_demo.sh ${CMAKE_SOURCE_DIR}
+            ${CMAKE_BINARY_DIR} ${vendor})
+  set_tests_properties(deploy.secure_demo.${vendor} PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
+    LABELS deploy)
+endforeach()

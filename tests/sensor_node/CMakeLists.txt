@@ -4,7 +4,7 @@ target_link_libraries(sensor_local_mapper_test PRIVATE sensornet_sensor_node sen
 target_compile_definitions(sensor_local_mapper_test PRIVATE SENSORNET_DATA_DIR="${SENSORNET_DATA_DIR}")
 
 sensornet_test(sensor_node_options_test options_test.cpp)
-target_link_libraries(sensor_node_options_test PRIVATE sensornet_sensor_node)
+target_link_libraries(sensor_node_options_test PRIVATE sensornet_sensor_node sensornet_app)
 target_compile_definitions(sensor_node_options_test PRIVATE SENSORNET_CONFIG_DIR="${PROJECT_SOURCE_DIR}/deploy/config")
 
 sensornet_test(sensor_node_dds_test sensor_node_dds_test.cpp)

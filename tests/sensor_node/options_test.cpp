@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
+#include "sensornet/app/dds_cli.hpp"
 #include "sensornet/config/config_node.hpp"
 #include "sensornet/sensor_node/sensor_node_options.hpp"
 
@@ -39,6 +43,38 @@ TEST(SensorNodeOptions, DefaultsApplyToAMinimalFile) {
   EXPECT_DOUBLE_EQ(o.map.resolution, 0.05);
   EXPECT_DOUBLE_EQ(o.map.range_cutoff, 5.0);
   EXPECT_FALSE(o.initial_guess.has_value());
+}
+
+// dds.security.folder: a node's folder from sensornet-pki stands for its six files (and its
+// CRL when the folder has one); a file set on its own replaces the folder's.
+TEST(SensorNodeOptions, DdsSecurityFolderStandsForTheSixFiles) {
+  const std::string head = "node_id: s\nsource: {type: hokuyo}\ndds: {security: {";
+  const auto dir = std::filesystem::temp_directory_path() / "sensornet-options-folder";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "identity_ca.crl") << "crl";
+  const auto o =
+      parse_sensor_node_options(head + "folder: " + dir.string() + "}}\n", "t.yaml", "/");
+  dds::SecurityOptions s = app::participant_options(o.dds, "s").security;
+  EXPECT_EQ(s.identity_ca, (dir / "identity_ca.pem").string());
+  EXPECT_EQ(s.certificate, (dir / "cert.pem").string());
+  EXPECT_EQ(s.private_key, (dir / "key.pem").string());
+  EXPECT_EQ(s.permissions_ca, (dir / "permissions_ca.pem").string());
+  EXPECT_EQ(s.governance, (dir / "governance.p7s").string());
+  EXPECT_EQ(s.permissions, (dir / "permissions.p7s").string());
+  EXPECT_EQ(s.crl, (dir / "identity_ca.crl").string());
+  const auto mixed = parse_sensor_node_options(
+      head + "folder: " + dir.string() + ", certificate: /etc/new.pem}}\n", "t.yaml", "/");
+  s = app::participant_options(mixed.dds, "s").security;
+  EXPECT_EQ(s.certificate, "/etc/new.pem");
+  EXPECT_EQ(s.private_key, (dir / "key.pem").string());
+  std::filesystem::remove(dir / "identity_ca.crl");
+  s = app::participant_options(o.dds, "s").security;
+  EXPECT_TRUE(s.crl.empty()) << "no CRL in the folder: none given";
+  EXPECT_TRUE(
+      app::participant_options(
+          parse_sensor_node_options("node_id: s\nsource: {type: hokuyo}\n", "t.yaml", "/").dds, "s")
+          .security.certificate.empty());
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SensorNodeOptions, RelativePathsAreTakenFromTheConfigFilesFolder) {

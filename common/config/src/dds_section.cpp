@@ -52,13 +52,15 @@ DdsSection read_dds_section(const ConfigNode& root, const DdsSection& defaults) 
     any = any || !value->empty();
   }
   z.crl = sec.get<std::string>("crl", z.crl);
-  if (!any && !z.crl.empty())
+  z.folder = sec.get<std::string>("folder", z.folder);
+  if (!any && !z.crl.empty() && z.folder.empty())
     throw ConfigError(sec.path() + ".crl: is set, but none of the six files of " + sec.path());
-  // Half a security section would start a node that trusts nobody, or no one at all.
+  // Half a security section would start a node that trusts nobody, or no one at all. With a
+  // folder, the files set one by one replace the folder's.
   for (const auto& [key, value] : files) {
-    if (any && value->empty())
+    if (any && z.folder.empty() && value->empty())
       throw ConfigError(sec.path() + "." + key + ": is required when any of " + sec.path() +
-                        " is set (all six files, or none)");
+                        " is set (all six files, or a folder, or none)");
   }
   return o;
 }

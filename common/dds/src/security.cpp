@@ -1,3 +1,4 @@
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -47,6 +48,20 @@ void check_security_files(const SecurityOptions& s) {
     check(crl);
   }
   for (const auto& f : files) check(f);
+}
+
+SecurityOptions security_from_folder(const std::string& folder) {
+  const std::filesystem::path d(folder);
+  const auto at = [&d](const char* name) { return (d / name).string(); };
+  SecurityOptions s{at("identity_ca.pem"),
+                    at("cert.pem"),
+                    at("key.pem"),
+                    at("permissions_ca.pem"),
+                    at("governance.p7s"),
+                    at("permissions.p7s"),
+                    ""};
+  if (std::filesystem::exists(d / "identity_ca.crl")) s.crl = at("identity_ca.crl");
+  return s;
 }
 
 }  // namespace sensornet::dds

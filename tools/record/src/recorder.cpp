@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "sensornet/dds/error.hpp"
 #include "sensornet/messages/cdr.hpp"
 #include "sensornet/messages/common.hpp"
 
@@ -41,22 +42,38 @@ Recorder::Recorder(dds::Participant& participant, RecorderOptions options)
       next_flush_(std::chrono::steady_clock::now()) {
   if (options_.viz) viz_.emplace();
   for (const recording::TopicEntry& t : topics_) {
-    subscriptions_.push_back(dds::subscribe(
-        participant_, t.type, t.name, dds::qos_settings(t.profile),
-        {.queue_capacity = options_.queue_capacity}, [this, &t](const auto& s) {
-          const auto bytes = cdr::encode(s.data);
-          const auto log_time = log_time_of(s.info, started_ns_);
-          const auto publish_time =
-              static_cast<uint64_t>(std::max<int64_t>(0, s.info.source_timestamp_ns));
-          writer_.write_payload(t.name, t.type, t.profile, bytes, log_time, publish_time);
-          if (!viz_) return;
-          for (const viz::VizMessage& v : viz_->on(t.name, s.data)) {
-            writer_.write_foreign(v.topic, {v.schema->name, viz::kRos2MsgEncoding, v.schema->text},
-                                  viz::kCdrEncoding, v.bytes, log_time, publish_time);
-            ++viz_messages_;
-          }
-        }));
+    try {
+      subscribe(t);
+    } catch (const dds::DdsError& e) {
+      // With DDS Security a recorder's permissions may grant some topics only (a recorder
+      // role reads all; a node's own identity reads its role's): it records those, and says
+      // which it may not. Without security a reader that cannot be made is a real fault.
+      if (!participant_.options().security.enabled()) throw;
+      spdlog::warn("not recording {}: this identity may not read it ({})", t.name, e.what());
+      denied_.push_back(t.name);
+    }
   }
+  if (!topics_.empty() && denied_.size() == topics_.size())
+    throw std::runtime_error("this identity's permissions grant none of the " +
+                             std::to_string(topics_.size()) + " topics to record");
+}
+
+void Recorder::subscribe(const recording::TopicEntry& t) {
+  subscriptions_.push_back(dds::subscribe(
+      participant_, t.type, t.name, dds::qos_settings(t.profile),
+      {.queue_capacity = options_.queue_capacity}, [this, &t](const auto& s) {
+        const auto bytes = cdr::encode(s.data);
+        const auto log_time = log_time_of(s.info, started_ns_);
+        const auto publish_time =
+            static_cast<uint64_t>(std::max<int64_t>(0, s.info.source_timestamp_ns));
+        writer_.write_payload(t.name, t.type, t.profile, bytes, log_time, publish_time);
+        if (!viz_) return;
+        for (const viz::VizMessage& v : viz_->on(t.name, s.data)) {
+          writer_.write_foreign(v.topic, {v.schema->name, viz::kRos2MsgEncoding, v.schema->text},
+                                viz::kCdrEncoding, v.bytes, log_time, publish_time);
+          ++viz_messages_;
+        }
+      }));
 }
 
 Recorder::~Recorder() {

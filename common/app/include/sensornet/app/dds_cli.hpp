@@ -1,10 +1,11 @@
 #pragma once
 // The DDS flags every node takes: --dds, --domain, --loopback, --peer, --participants-per-host,
-// --discovery-server.
+// --discovery-server, --security.
 
 #include <CLI/CLI.hpp>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sensornet/config/dds_section.hpp"
@@ -20,6 +21,7 @@ struct DdsFlags {
   std::vector<std::string> peers;
   int32_t participants_per_host = config::DdsSection{}.participants_per_host;
   std::string discovery_server;
+  std::string security;  // a sensornet-pki node folder; empty: no security
 
   void add_to(CLI::App& cli) {
     cli.add_option("--dds", vendor,
@@ -34,6 +36,10 @@ struct DdsFlags {
         ->capture_default_str();
     cli.add_option("--discovery-server", discovery_server,
                    "IP:PORT of a Fast DDS Discovery Server (default: simple discovery)");
+    cli.add_option("--security", security,
+                   "DDS Security: this node's folder made by sensornet-pki (OUT/nodes/NAME: "
+                   "its certificate, key, signed permissions and governance; docs/security.md)")
+        ->check(CLI::ExistingDirectory);
   }
 
   dds::ParticipantOptions participant_options(const std::string& name) const;
@@ -53,8 +59,17 @@ inline dds::ParticipantOptions participant_options(const config::DdsSection& d,
   o.transport.discovery_server = d.discovery_server;
   o.transport.shared_memory = d.shared_memory;
   const auto& z = d.security;
-  o.security = {z.identity_ca, z.certificate, z.private_key, z.permissions_ca,
-                z.governance,  z.permissions, z.crl};
+  if (!z.folder.empty()) o.security = dds::security_from_folder(z.folder);
+  const std::pair<const std::string*, std::string*> files[] = {
+      {&z.identity_ca, &o.security.identity_ca},
+      {&z.certificate, &o.security.certificate},
+      {&z.private_key, &o.security.private_key},
+      {&z.permissions_ca, &o.security.permissions_ca},
+      {&z.governance, &o.security.governance},
+      {&z.permissions, &o.security.permissions},
+      {&z.crl, &o.security.crl}};
+  for (const auto& [set, file] : files)
+    if (!set->empty()) *file = *set;
   return o;
 }
 
@@ -66,6 +81,7 @@ inline dds::ParticipantOptions DdsFlags::participant_options(const std::string& 
   d.peers = peers;
   d.participants_per_host = participants_per_host;
   d.discovery_server = discovery_server;
+  d.security.folder = security;
   return app::participant_options(d, name);
 }
 

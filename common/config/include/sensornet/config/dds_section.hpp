@@ -10,7 +10,9 @@
 //     participants_per_host: 32  # unicast discovery probes this many per peer address
 //     discovery_server: ""  # "IP:PORT" of a Fast DDS Discovery Server; "" = simple discovery
 //     shared_memory: true  # Fast DDS shared memory between participants of one host
-//     security:         # DDS Security (docs/security.md); absent: off. All six, or none:
+//     security:         # DDS Security (docs/security.md); absent: off. A folder, all six, or none:
+//       folder: ""          #   sensornet-pki's nodes/NAME: its six files (and its crl if there);
+//                           #   any of the keys below set too replaces the folder's file
 //       identity_ca: ""     #   sensornet-pki's nodes/NAME/identity_ca.pem
 //       certificate: ""     #   nodes/NAME/cert.pem
 //       private_key: ""     #   nodes/NAME/key.pem
@@ -40,7 +42,8 @@ struct DdsSection {
   bool shared_memory = true;           // dds::TransportOptions::shared_memory
   struct Security {                    // dds::SecurityOptions
     std::string identity_ca, certificate, private_key, permissions_ca, governance, permissions;
-    std::string crl;  // optional
+    std::string crl;     // optional
+    std::string folder;  // dds::security_from_folder; the files set one by one win
   } security;
 };
 

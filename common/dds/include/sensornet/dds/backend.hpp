@@ -85,6 +85,11 @@ struct SecurityOptions {
 // S/MIME signed document): the vendors' own errors name no file.
 void check_security_files(const SecurityOptions& security);
 
+// A node's files by the names `sensornet-pki` gives them in its folder OUT/nodes/NAME
+// (identity_ca.pem, cert.pem, key.pem, permissions_ca.pem, governance.p7s, permissions.p7s),
+// and identity_ca.crl when the folder has one: one setting per device instead of seven.
+SecurityOptions security_from_folder(const std::string& folder);
+
 namespace detail {
 // What a backend adds to "cannot create participant" when security is on: the files the
 // vendor may have refused (it does not say which), and the command that tells.

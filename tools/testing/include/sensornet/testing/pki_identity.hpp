@@ -11,14 +11,9 @@ namespace sensornet::testing {
 
 inline dds::SecurityOptions pki_identity(const std::filesystem::path& pki, const std::string& node,
                                          bool with_crl = false) {
-  const std::filesystem::path d = pki / "nodes" / node;
-  return {(d / "identity_ca.pem").string(),
-          (d / "cert.pem").string(),
-          (d / "key.pem").string(),
-          (d / "permissions_ca.pem").string(),
-          (d / "governance.p7s").string(),
-          (d / "permissions.p7s").string(),
-          with_crl ? (d / "identity_ca.crl").string() : std::string()};
+  dds::SecurityOptions s = dds::security_from_folder((pki / "nodes" / node).string());
+  if (!with_crl) s.crl.clear();
+  return s;
 }
 
 }  // namespace sensornet::testing
