@@ -10,6 +10,9 @@ cmake -S . -B "$BUILD" > /dev/null   # MRPT is found now: the SLAM comparison ge
 cmake --build "$BUILD"
 echo "== DDS latency and throughput vs ddsperf"
 "$BUILD/bench/sensornet-dds-bench"
+echo "== DDS Security cost: off / authentication only / encryption, each vendor"
+"$BUILD/bench/sensornet-dds-bench" --security
+bench/dds/security_cpu.sh "$BUILD" 30
 echo "== local map update per scan vs the naive insert"
 "$BUILD/bench/mapping/mapping_update_bench"
 echo "== FastSLAM vs MRPT rbpf-slam on the three CARMEN logs"

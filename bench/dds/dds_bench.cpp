@@ -1,8 +1,9 @@
 // DDS layer latency and throughput between two processes, for every writer/reader
 // vendor pair, next to Cyclone's own ddsperf measured in the same run.
 //
-//   sensornet-dds-bench [--quick]          the whole table (driver)
-//   sensornet-dds-bench --role pong|sink   the other process (started by the driver)
+//   sensornet-dds-bench [--quick]              the whole table (driver)
+//   sensornet-dds-bench --security [--quick]   the cost of DDS Security instead (below)
+//   sensornet-dds-bench --role pong|sink       the other process (started by the driver)
 //
 // Latency is the round trip (ping -> pong -> ping) as ddsperf reports it, through
 // the full application API (conversion, then the callback), for each way a reader can
@@ -11,6 +12,15 @@
 // ddsperf's own ping and pong answer from its delivery thread too). Throughput is what the
 // reader receives while the writer publishes as fast as it can with the system's
 // reliable-stream QoS.
+//
+// --security: the same measurements, spin delivery, for each same-vendor pair (secured Fast
+// DDS <-> Cyclone does not interoperate: docs/security.md) in three modes measured in one
+// run: off, auth (governance `protection: none`: authentication and access control, no data
+// protection) and encrypt (`protection: encrypt`), as ratios against off. The driver makes
+// two PKIs with sensornet-pki (two nodes of role bench, the domains it leases) and runs each
+// vendor and mode in a process of its own (--role measure), with its pong/sink as ever:
+// Cyclone takes the first participant's security for the whole process and crashed with
+// secured and unsecured participants in one.
 
 #include <poll.h>
 #include <unistd.h>
@@ -22,8 +32,10 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -34,6 +46,10 @@
 #include "sensornet/testing/fixtures.hpp"
 #include "sensornet/testing/test_domain.hpp"
 #include "sensornet/version.hpp"
+
+#ifndef SENSORNET_PKI
+#define SENSORNET_PKI "sensornet-pki"
+#endif
 
 namespace sensornet::bench {
 namespace {
@@ -61,8 +77,11 @@ bool stdin_closed_or_line(std::chrono::milliseconds timeout) {
   return ::poll(&p, 1, static_cast<int>(timeout.count())) > 0;
 }
 
-dds::ParticipantOptions options(dds::Vendor vendor, uint32_t domain, const char* name) {
+// `security_folder`: a sensornet-pki node folder (--security); empty: no security.
+dds::ParticipantOptions options(dds::Vendor vendor, uint32_t domain, const char* name,
+                                const std::string& security_folder = {}) {
   dds::ParticipantOptions o = testing::loopback_options(vendor, domain, name);
+  if (!security_folder.empty()) o.security = dds::security_from_folder(security_folder);
   return o;
 }
 
@@ -176,7 +195,9 @@ Latency ping(dds::Participant& p, const BenchTopics<T>& t, T payload, int rounds
   // Until the pong process has discovered us too, pings may be dropped (volatile
   // data before mutual discovery): repeat the first one until it comes back.
   payload.header.stamp.sec = -1;
+  const auto first_deadline = Clock::now() + 30s;
   for (bool answered = false; !answered;) {
+    if (Clock::now() > first_deadline) throw std::runtime_error("ping: no first pong in 30 s");
     writer.write(payload);
     if (reader.wait(200ms)) {
       for (const auto& s : reader.take()) answered = answered || s.data.header.stamp.sec == -1;
@@ -292,10 +313,38 @@ struct Row {
   Throughput thr;
 };
 
+// --security: where a measurement runs (domains the permissions name) and both sides'
+// identities (empty folders: security off).
+struct Placement {
+  uint32_t ping_domain = 0;
+  uint32_t flood_domain = 0;
+  std::string self_folder;  // the driver side's node folder
+  std::string peer_folder;  // the pong/sink's
+};
+
+// A leased domain, or the placement's.
+class Domain {
+ public:
+  explicit Domain(std::optional<uint32_t> fixed) {
+    if (fixed) {
+      id_ = *fixed;
+    } else {
+      lease_.emplace();
+      id_ = lease_->id();
+    }
+  }
+  uint32_t id() const { return id_; }
+
+ private:
+  std::optional<testing::DomainLease> lease_;
+  uint32_t id_ = 0;
+};
+
 template <class T>
 Row measure(const std::string& self, const std::string& payload_name, const BenchTopics<T>& topics,
             const T& payload, std::size_t bytes, dds::Vendor writer_v, dds::Vendor reader_v,
-            int rounds, double seconds, bool on_vendor_thread) {
+            int rounds, double seconds, bool on_vendor_thread,
+            const Placement* placement = nullptr) {
   Row row{payload_name,
           std::string(dds::to_string(writer_v)) + " -> " + std::string(dds::to_string(reader_v)),
           on_vendor_thread ? "vendor" : "spin",
@@ -312,29 +361,46 @@ Row measure(const std::string& self, const std::string& payload_name, const Benc
                                      "--payload",
                                      payload_name};
     if (on_vendor_thread) argv.emplace_back("--on-vendor-thread");
+    if (placement && !placement->peer_folder.empty()) {
+      argv.emplace_back("--security-folder");
+      argv.push_back(placement->peer_folder);
+    }
     return argv;
   };
+  const std::string self_folder = placement ? placement->self_folder : std::string();
+  auto fixed = [&](uint32_t Placement::*domain) {
+    return placement ? std::optional<uint32_t>(placement->*domain) : std::nullopt;
+  };
   {
-    testing::DomainLease domain;
+    const Domain domain(fixed(&Placement::ping_domain));
     testing::ChildProcess pong(peer("pong", domain.id()));
     if (pong.read_line() != "ready") throw std::runtime_error("pong process failed to start");
-    dds::Participant p(options(writer_v, domain.id(), "bench_ping"));
+    dds::Participant p(options(writer_v, domain.id(), "bench_ping", self_folder));
     row.lat = ping(p, topics, payload, rounds, on_vendor_thread);
+    // A clean end (a killed Fast DDS process leaves its shared memory behind).
+    (void)::write(pong.stdin_fd(), "stop\n", 5);
+    pong.wait();
   }
   {
-    testing::DomainLease domain;
+    const Domain domain(fixed(&Placement::flood_domain));
     testing::ChildProcess sink(peer("sink", domain.id()));
     if (sink.read_line() != "ready") throw std::runtime_error("sink process failed to start");
-    dds::Participant p(options(writer_v, domain.id(), "bench_flood"));
+    dds::Participant p(options(writer_v, domain.id(), "bench_flood", self_folder));
     row.thr = flood(p, topics, payload, bytes, sink, seconds);
+    sink.wait();
   }
   return row;
 }
 
+struct Rounds {
+  int scan_rounds;
+  int map_rounds;
+  double seconds;
+};
+Rounds rounds_for(bool quick) { return quick ? Rounds{50, 5, 0.5} : Rounds{2000, 100, 3.0}; }
+
 int run_driver(const std::string& self, bool quick) {
-  const int scan_rounds = quick ? 50 : 2000;
-  const int map_rounds = quick ? 5 : 100;
-  const double seconds = quick ? 0.5 : 3.0;
+  const auto [scan_rounds, map_rounds, seconds] = rounds_for(quick);
   const int perf_seconds = quick ? 2 : 5;
   ::setenv("CYCLONEDDS_URI", cyclone_loopback_uri().c_str(), 1);
 
@@ -395,6 +461,180 @@ int run_driver(const std::string& self, bool quick) {
   return 0;
 }
 
+// --- --security ----------------------------------------------------------------------
+
+// The modes, in the order measured and printed; the governance protection of each.
+struct SecurityMode {
+  const char* name;
+  const char* protection;  // nullptr: no security
+};
+constexpr std::array<SecurityMode, 3> kSecurityModes{
+    {{"off", nullptr}, {"auth", "none"}, {"encrypt", "encrypt"}}};
+
+// One vendor and mode (--role measure): the scan and map rows, spin delivery, one line each:
+// "row PAYLOAD P50 P99 SAMPLES_PER_S MBIT_PER_S".
+int run_measure(const std::string& self, dds::Vendor vendor, const Placement& placement,
+                bool quick) {
+  const auto [scan_rounds, map_rounds, seconds] = rounds_for(quick);
+  const LaserScan scan = scan_payload();
+  const OccupancyGrid map = map_payload();
+  const std::array<Row, 2> rows{measure(self, "scan", kScanTopics, scan, scan_bytes(scan), vendor,
+                                        vendor, scan_rounds, seconds, false, &placement),
+                                measure(self, "map", kMapTopics, map, map_bytes(map), vendor,
+                                        vendor, map_rounds, seconds, false, &placement)};
+  for (const auto& r : rows) {
+    std::printf("row %s %.3f %.3f %.3f %.3f\n", r.payload.c_str(), r.lat.median_us, r.lat.p99_us,
+                r.thr.samples_per_s, r.thr.mbit_per_s);
+  }
+  std::fflush(stdout);
+  return 0;
+}
+
+// A folder removed with everything in it when the object goes.
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern =
+        (std::filesystem::temp_directory_path() / "sensornet-dds-bench-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    path_ = pattern;
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// `sensornet-pki init` of two bench nodes for `domains` with `protection`: the PKI's folder.
+std::filesystem::path make_pki(const std::string& pki_tool, const std::filesystem::path& dir,
+                               const char* protection, const std::vector<uint32_t>& domains) {
+  const std::filesystem::path yaml = dir / (std::string(protection) + ".yaml");
+  const std::filesystem::path out = dir / protection;
+  {
+    std::ofstream f(yaml);
+    f << "deployment: sensornet-dds-bench\ndomain: [";
+    for (std::size_t i = 0; i < domains.size(); ++i) f << (i ? ", " : "") << domains[i];
+    f << "]\nprotection: " << protection
+      << "\nnodes:\n  - {name: bench_a, role: bench}\n  - {name: bench_b, role: bench}\n";
+  }
+  testing::ChildProcess pki({pki_tool, "--log-level", "warn", "init", yaml.string(), out.string()},
+                            {.stderr_to_stdout = true});
+  const std::string log = pki.read_all();
+  if (pki.wait() != 0) throw std::runtime_error(pki_tool + " init failed:\n" + log);
+  return out;
+}
+
+struct SecurityRow {
+  std::string payload;
+  dds::Vendor vendor = dds::Vendor::kFastDds;
+  std::string mode;
+  Latency lat;
+  Throughput thr;
+  std::string error;  // the mode failed: why
+};
+
+int run_security_driver(const std::string& self, const std::string& pki_tool, bool quick) {
+  ::setenv("CYCLONEDDS_URI", cyclone_loopback_uri().c_str(), 1);
+  // Held for the whole run: the permissions name the domains.
+  const testing::DomainLease ping_domain;
+  const testing::DomainLease flood_domain;
+  const TempDir dir;
+  std::fprintf(stderr, "making the PKIs (sensornet-pki, domains %u and %u) ...\n", ping_domain.id(),
+               flood_domain.id());
+  std::vector<std::pair<std::string, std::filesystem::path>> pkis;  // mode -> PKI
+  for (const auto& m : kSecurityModes) {
+    if (m.protection != nullptr) {
+      pkis.emplace_back(m.name, make_pki(pki_tool, dir.path(), m.protection,
+                                         {ping_domain.id(), flood_domain.id()}));
+    }
+  }
+  std::vector<SecurityRow> rows;
+  for (const dds::Vendor v : {dds::Vendor::kFastDds, dds::Vendor::kCycloneDds}) {
+    const std::string vendor(dds::to_string(v));
+    for (const auto& m : kSecurityModes) {
+      std::fprintf(stderr, "measuring %s -> %s, security %s ...\n", vendor.c_str(), vendor.c_str(),
+                   m.name);
+      std::vector<std::string> argv = {self,
+                                       "--role",
+                                       "measure",
+                                       "--vendor",
+                                       vendor,
+                                       "--ping-domain",
+                                       std::to_string(ping_domain.id()),
+                                       "--flood-domain",
+                                       std::to_string(flood_domain.id())};
+      if (quick) argv.emplace_back("--quick");
+      for (const auto& [mode, pki] : pkis) {
+        if (mode != m.name) continue;
+        for (const auto& [flag, node] : {std::pair{"--security-folder", "bench_a"},
+                                         std::pair{"--peer-security-folder", "bench_b"}}) {
+          argv.emplace_back(flag);
+          argv.push_back((pki / "nodes" / node).string());
+        }
+      }
+      testing::ChildProcess child(argv);
+      std::vector<SecurityRow> got;
+      for (std::string line = child.read_line(); !line.empty(); line = child.read_line()) {
+        std::istringstream in(line);
+        std::string tag;
+        SecurityRow r{{}, v, m.name, {}, {}, {}};
+        in >> tag >> r.payload >> r.lat.median_us >> r.lat.p99_us >> r.thr.samples_per_s >>
+            r.thr.mbit_per_s;
+        if (tag == "row" && in) got.push_back(r);
+      }
+      const int rc = child.wait();
+      for (const char* payload : {"scan", "map"}) {
+        auto it = std::find_if(got.begin(), got.end(),
+                               [&](const SecurityRow& r) { return r.payload == payload; });
+        if (it != got.end()) {
+          rows.push_back(*it);
+        } else {
+          rows.push_back({payload, v, m.name, {}, {}, "failed (exit " + std::to_string(rc) + ")"});
+        }
+      }
+    }
+  }
+
+  std::printf(
+      "DDS Security cost, same-vendor pairs, spin delivery: off, auth (authentication + "
+      "access control, protection: none), encrypt (protection: encrypt)\n");
+  std::printf("payload sizes: scan %zu B (683 beams), map %zu B (1000 x 1000 cells)\n",
+              scan_bytes(scan_payload()), map_bytes(map_payload()));
+  std::printf("%-6s %-24s %-8s %11s %11s %8s %12s %10s %8s\n", "data", "writer -> reader",
+              "security", "RTT p50 us", "RTT p99 us", "p50/off", "samples/s", "Mbit/s", "thr/off");
+  auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
+  for (const char* payload : {"scan", "map"}) {
+    for (const auto& r : rows) {
+      if (r.payload != payload) continue;
+      const std::string pair =
+          std::string(dds::to_string(r.vendor)) + " -> " + std::string(dds::to_string(r.vendor));
+      if (!r.error.empty()) {
+        std::printf("%-6s %-24s %-8s %s\n", r.payload.c_str(), pair.c_str(), r.mode.c_str(),
+                    r.error.c_str());
+        continue;
+      }
+      auto off = std::find_if(rows.begin(), rows.end(), [&](const SecurityRow& o) {
+        return o.payload == r.payload && o.vendor == r.vendor && o.mode == "off";
+      });
+      const SecurityRow none{};  // off failed: no ratios (0.00x)
+      const SecurityRow& base = off != rows.end() && off->error.empty() ? *off : none;
+      std::printf("%-6s %-24s %-8s %11.1f %11.1f %7.2fx %12.0f %10.1f %7.2fx\n", r.payload.c_str(),
+                  pair.c_str(), r.mode.c_str(), r.lat.median_us, r.lat.p99_us,
+                  ratio(r.lat.median_us, base.lat.median_us), r.thr.samples_per_s, r.thr.mbit_per_s,
+                  ratio(r.thr.samples_per_s, base.thr.samples_per_s));
+    }
+  }
+  const bool all =
+      std::all_of(rows.begin(), rows.end(), [](const SecurityRow& r) { return r.error.empty(); });
+  return all ? 0 : 1;
+}
+
 }  // namespace
 }  // namespace sensornet::bench
 
@@ -408,23 +648,42 @@ int main(int argc, char** argv) {
   uint32_t domain = 0;
   bool quick = false;
   bool on_vendor_thread = false;
-  cli.add_option("--role", role, "driver (default), or pong/sink (the other process)")
-      ->check(CLI::IsMember({"driver", "pong", "sink"}));
+  bool security = false;
+  std::string pki_tool = SENSORNET_PKI;
+  bench::Placement placement;
+  cli.add_option("--role", role,
+                 "driver (default), or pong/sink (the other process), measure (--security: one "
+                 "vendor and mode)")
+      ->check(CLI::IsMember({"driver", "pong", "sink", "measure"}));
   cli.add_option("--vendor", vendor, "vendor of the pong/sink process");
   cli.add_option("--domain", domain, "domain of the pong/sink process");
+  cli.add_flag("--security", security,
+               "the cost of DDS Security instead: off, auth and encrypt, same-vendor pairs");
+  cli.add_option("--pki", pki_tool, "--security: the sensornet-pki binary")->capture_default_str();
+  cli.add_option("--security-folder", placement.self_folder,
+                 "this process's sensornet-pki node folder (pong/sink, measure)");
+  cli.add_option("--peer-security-folder", placement.peer_folder,
+                 "measure: the pong/sink's node folder");
+  cli.add_option("--ping-domain", placement.ping_domain, "measure: the latency's domain");
+  cli.add_option("--flood-domain", placement.flood_domain, "measure: the throughput's domain");
   cli.add_option("--payload", payload, "scan or map")->check(CLI::IsMember({"scan", "map"}));
   cli.add_flag("--quick", quick, "few rounds: checks that the benchmark runs");
   cli.add_flag("--on-vendor-thread", on_vendor_thread,
                "pong/sink: run the callback on the vendor's thread, not the spinning one");
   CLI11_PARSE(cli, argc, argv);
   try {
+    char exe[4096] = {};
+    const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+    const std::string self = n > 0 ? std::string(exe, static_cast<std::size_t>(n)) : argv[0];
     if (role == "driver") {
-      char self[4096] = {};
-      const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
-      return bench::run_driver(n > 0 ? std::string(self, static_cast<std::size_t>(n)) : argv[0],
-                               quick);
+      return security ? bench::run_security_driver(self, pki_tool, quick)
+                      : bench::run_driver(self, quick);
     }
-    dds::Participant p(bench::options(dds::parse_vendor(vendor), domain, "bench_peer"));
+    if (role == "measure") {
+      return bench::run_measure(self, dds::parse_vendor(vendor), placement, quick);
+    }
+    dds::Participant p(
+        bench::options(dds::parse_vendor(vendor), domain, "bench_peer", placement.self_folder));
     if (role == "pong") {
       return payload == "scan" ? bench::run_pong(p, bench::kScanTopics, on_vendor_thread)
                                : bench::run_pong(p, bench::kMapTopics, on_vendor_thread);

@@ -14,11 +14,8 @@
 #include <gtest/gtest.h>
 #include <linux/if_packet.h>
 #include <net/ethernet.h>
-#include <net/if.h>
 #include <netinet/ip.h>
 #include <poll.h>
-#include <sched.h>
-#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -32,6 +29,7 @@
 #include "sensornet/dds/participant.hpp"
 #include "sensornet/dds/path_mtu.hpp"
 #include "sensornet/testing/child_process.hpp"
+#include "sensornet/testing/loopback_namespace.hpp"
 #include "sensornet/testing/test_domain.hpp"
 
 namespace sensornet {
@@ -78,18 +76,7 @@ struct Capture {
   int packets = 0;
   int fragments = 0;
   int largest = 0;
-  Capture() {
-    fd = ::socket(AF_PACKET, SOCK_DGRAM, htons(ETH_P_IP));
-    if (fd < 0) return;
-    sockaddr_ll a{};
-    a.sll_family = AF_PACKET;
-    a.sll_protocol = htons(ETH_P_IP);
-    a.sll_ifindex = static_cast<int>(::if_nametoindex("lo"));
-    if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0) {
-      ::close(fd);
-      fd = -1;
-    }
-  }
+  Capture() { fd = testing::open_loopback_capture(); }
   ~Capture() {
     if (fd >= 0) ::close(fd);
   }
@@ -171,25 +158,6 @@ INSTANTIATE_TEST_SUITE_P(
                        ::testing::Values(dds::Vendor::kFastDds, dds::Vendor::kCycloneDds)),
     pair_name);
 
-// A network namespace of this process's own, entered before any thread exists (the vendors'
-// threads and the peer processes inherit it), with loopback up at Ethernet's MTU.
-bool enter_namespace() {
-  if (::unshare(CLONE_NEWNET) != 0) return false;
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  if (fd < 0) return false;
-  ifreq r{};
-  std::strncpy(r.ifr_name, "lo", IFNAMSIZ - 1);
-  r.ifr_mtu = kMtu;
-  bool ok = ::ioctl(fd, SIOCSIFMTU, &r) == 0;
-  std::memset(&r, 0, sizeof(r));
-  std::strncpy(r.ifr_name, "lo", IFNAMSIZ - 1);
-  ok = ok && ::ioctl(fd, SIOCGIFFLAGS, &r) == 0;
-  r.ifr_flags = static_cast<short>(r.ifr_flags | IFF_UP);
-  ok = ok && ::ioctl(fd, SIOCSIFFLAGS, &r) == 0;
-  ::close(fd);
-  return ok;
-}
-
 }  // namespace
 }  // namespace sensornet
 
@@ -199,6 +167,7 @@ int main(int argc, char** argv) {
   sensornet::g_self = std::filesystem::read_symlink("/proc/self/exe").string();
   ::testing::InitGoogleTest(&argc, argv);
   // gtest_discover_tests lists the tests without running them: no namespace needed for that.
-  if (!::testing::GTEST_FLAG(list_tests)) sensornet::g_in_namespace = sensornet::enter_namespace();
+  if (!::testing::GTEST_FLAG(list_tests))
+    sensornet::g_in_namespace = sensornet::testing::enter_loopback_namespace(sensornet::kMtu);
   return RUN_ALL_TESTS();
 }

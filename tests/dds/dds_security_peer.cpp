@@ -37,9 +37,9 @@ int main(int argc, char** argv) {
     dds::Participant participant(o);
     std::optional<dds::Writer<LaserScan>> writer;
     std::optional<dds::Reader<LaserScan>> reader;
-    if (node != "fusion") writer.emplace(participant.create_writer(topics::kSensorScan));
+    if (node != "fusion") writer.emplace(participant.create_writer(testing::kReliableScan));
     if (node == "fusion" || node == "open")
-      reader.emplace(participant.create_reader(topics::kSensorScan, {.queue_capacity = 100}));
+      reader.emplace(participant.create_reader(testing::kReliableScan, {.queue_capacity = 100}));
     if (writer && !writer->wait_for_matched(1, 60s))
       throw std::runtime_error("its writer never matched a reader");
     std::printf("ready\n");

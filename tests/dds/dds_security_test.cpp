@@ -66,6 +66,7 @@ class Security : public ::testing::TestWithParam<dds::Vendor> {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() / ("sensornet-security-" + std::to_string(domain_.id()));
+    fs::remove_all(dir_);  // what a failed run on this domain kept
     ours_ = make_pki(dir_ / "ours", "ours", domain_.id());
     theirs_ = make_pki(dir_ / "theirs", "theirs", domain_.id());  // another CA
   }
@@ -99,7 +100,7 @@ TEST_P(Security, OnlyAuthenticatedPermittedParticipantsExchangeSamples) {
 
   dds::Participant fusion(
       secured(vendor, domain_.id(), testing::pki_identity(ours_, "fusion"), "fusion"));
-  auto reader = fusion.create_reader(topics::kSensorScan, {.queue_capacity = 100});
+  auto reader = fusion.create_reader(testing::kReliableScan, {.queue_capacity = 100});
   constexpr int kScans = 20;
   testing::ChildProcess sensor(peer("s1", "0", "20", ours_));
   ASSERT_EQ(sensor.read_line(), "ready") << "the secured pair never matched";
@@ -133,8 +134,9 @@ TEST_P(Security, OnlyAuthenticatedPermittedParticipantsExchangeSamples) {
 // with the key and signed permissions it kept (a copy made before the revocation), while s2
 // goes on. (Without the CRL the old files are accepted until they expire: docs/security.md.)
 //
-// Fast DDS only for now: on Cyclone the test passed alone, but in one of three runs beside
-// other tests the permitted sensor never matched fusion_server within 60 s (issue 16).
+// On Cyclone this once failed beside other tests with none of s2's scans arriving, when they
+// went best effort: a secured Cyclone reader drops what it cannot decrypt yet, and a burst
+// written right after the match can come before the keys (now reliable: kReliableScan).
 class SecurityCrl : public Security {};
 
 TEST_P(SecurityCrl, ARevokedSensorWithItsOldFilesIsRefusedWhereTheCrlIsGiven) {
@@ -149,7 +151,7 @@ TEST_P(SecurityCrl, ARevokedSensorWithItsOldFilesIsRefusedWhereTheCrlIsGiven) {
 
   dds::Participant fusion(
       secured(GetParam(), domain_.id(), testing::pki_identity(ours_, "fusion", true), "fusion"));
-  auto reader = fusion.create_reader(topics::kSensorScan, {.queue_capacity = 100});
+  auto reader = fusion.create_reader(testing::kReliableScan, {.queue_capacity = 100});
   testing::ChildProcess revoked({SENSORNET_SECURITY_PEER, v, d, "s1", "100", "5", kept.string()});
   testing::ChildProcess s2({SENSORNET_SECURITY_PEER, v, d, "s2", "0", "20", ours_.string()});
   ASSERT_EQ(s2.read_line(), "ready");
@@ -295,7 +297,8 @@ INSTANTIATE_TEST_SUITE_P(Vendors, Security,
                          ::testing::Values(dds::Vendor::kFastDds, dds::Vendor::kCycloneDds),
                          [](const auto& p) { return std::string(dds::to_string(p.param)); });
 
-INSTANTIATE_TEST_SUITE_P(Vendors, SecurityCrl, ::testing::Values(dds::Vendor::kFastDds),
+INSTANTIATE_TEST_SUITE_P(Vendors, SecurityCrl,
+                         ::testing::Values(dds::Vendor::kFastDds, dds::Vendor::kCycloneDds),
                          [](const auto& p) { return std::string(dds::to_string(p.param)); });
 
 // Files: a missing one, a wrong one and a tampered permissions document stop the participant

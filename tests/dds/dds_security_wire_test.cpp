@@ -33,13 +33,10 @@
 #include <gtest/gtest.h>
 #include <linux/if_packet.h>
 #include <net/ethernet.h>
-#include <net/if.h>
 #include <netinet/ip.h>
 #include <netinet/udp.h>
 #include <poll.h>
-#include <sched.h>
 #include <sys/eventfd.h>
-#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -63,6 +60,7 @@
 
 #include "sensornet/dds/participant.hpp"
 #include "sensornet/testing/child_process.hpp"
+#include "sensornet/testing/loopback_namespace.hpp"
 #include "sensornet/testing/pki_identity.hpp"
 #include "sensornet/testing/test_domain.hpp"
 
@@ -167,21 +165,7 @@ int peer(const std::string& role, const char* vendor, const char* domain, const 
 // start() to stop() so that no packet waits in the socket while the test waits for a peer.
 class Capture {
  public:
-  Capture() {
-    fd_ = ::socket(AF_PACKET, SOCK_DGRAM, htons(ETH_P_IP));
-    if (fd_ < 0) return;
-    const int bytes = 64 << 20;  // above net.core.rmem_max: needs CAP_NET_ADMIN, else capped
-    if (::setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &bytes, sizeof(bytes)) != 0)
-      ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof(bytes));
-    sockaddr_ll a{};
-    a.sll_family = AF_PACKET;
-    a.sll_protocol = htons(ETH_P_IP);
-    a.sll_ifindex = static_cast<int>(::if_nametoindex("lo"));
-    if (::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0) {
-      ::close(fd_);
-      fd_ = -1;
-    }
-  }
+  Capture() { fd_ = testing::open_loopback_capture(64 << 20); }
   ~Capture() {
     stop();
     if (fd_ >= 0) ::close(fd_);
@@ -371,21 +355,6 @@ INSTANTIATE_TEST_SUITE_P(Vendors, SecurityWire,
                          ::testing::Values(dds::Vendor::kFastDds, dds::Vendor::kCycloneDds),
                          [](const auto& p) { return std::string(dds::to_string(p.param)); });
 
-// A network namespace of this process's own, entered before any thread exists (the peer
-// processes inherit it), with loopback up: the capture sees this test's packets alone.
-bool enter_namespace() {
-  if (::unshare(CLONE_NEWNET) != 0) return false;
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  if (fd < 0) return false;
-  ifreq r{};
-  std::strncpy(r.ifr_name, "lo", IFNAMSIZ - 1);
-  bool ok = ::ioctl(fd, SIOCGIFFLAGS, &r) == 0;
-  r.ifr_flags = static_cast<short>(r.ifr_flags | IFF_UP);
-  ok = ok && ::ioctl(fd, SIOCSIFFLAGS, &r) == 0;
-  ::close(fd);
-  return ok;
-}
-
 }  // namespace
 }  // namespace sensornet
 
@@ -395,6 +364,7 @@ int main(int argc, char** argv) {
   sensornet::g_self = std::filesystem::read_symlink("/proc/self/exe").string();
   ::testing::InitGoogleTest(&argc, argv);
   // gtest_discover_tests lists the tests without running them: no namespace needed for that.
-  if (!::testing::GTEST_FLAG(list_tests)) sensornet::g_in_namespace = sensornet::enter_namespace();
+  if (!::testing::GTEST_FLAG(list_tests))
+    sensornet::g_in_namespace = sensornet::testing::enter_loopback_namespace();
   return RUN_ALL_TESTS();
 }

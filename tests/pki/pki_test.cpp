@@ -61,10 +61,12 @@ TEST(pki_roles, EveryRoleHasItsTopics) {
   EXPECT_EQ(role_rules(Role::kBridge).subscribe, (Topics{"sensornet/*"}));
   EXPECT_EQ(role_rules(Role::kRos2).publish, (Topics{"rt/*"}));
   EXPECT_EQ(role_rules(Role::kRos2).subscribe, (Topics{"sensornet/*"}));
+  EXPECT_EQ(role_rules(Role::kBench).publish, (Topics{"sensornet/bench/*"}));
+  EXPECT_EQ(role_rules(Role::kBench).subscribe, (Topics{"sensornet/bench/*"}));
 }
 
 TEST(pki_roles, NamesRoundTrip) {
-  ASSERT_EQ(all_roles().size(), 8u);
+  ASSERT_EQ(all_roles().size(), 9u);
   for (const Role role : all_roles()) EXPECT_EQ(parse_role(to_string(role)), role);
   EXPECT_FALSE(parse_role("Sensor"));
   EXPECT_FALSE(parse_role(""));

@@ -12,7 +12,7 @@
 namespace sensornet::pki {
 namespace {
 
-constexpr std::array<std::pair<Role, std::string_view>, 8> kRoleNames{{
+constexpr std::array<std::pair<Role, std::string_view>, 9> kRoleNames{{
     {Role::kSensor, "sensor"},
     {Role::kDriver, "driver"},
     {Role::kRobot, "robot"},
@@ -21,6 +21,7 @@ constexpr std::array<std::pair<Role, std::string_view>, 8> kRoleNames{{
     {Role::kReplayer, "replayer"},
     {Role::kBridge, "bridge"},
     {Role::kRos2, "ros2"},
+    {Role::kBench, "bench"},
 }};
 
 constexpr std::array<std::pair<Protection, std::string_view>, 3> kProtectionNames{{
@@ -146,6 +147,8 @@ RoleRules role_rules(Role role) {
       return {{}, {"sensornet/*"}};
     case Role::kRos2:  // sensornet-ros2: republishes under the ROS 2 names
       return {{"rt/*"}, {"sensornet/*"}};
+    case Role::kBench:  // sensornet-dds-bench --security: each side both writes and reads
+      return {{"sensornet/bench/*"}, {"sensornet/bench/*"}};
   }
   return {};
 }

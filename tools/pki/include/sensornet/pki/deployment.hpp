@@ -26,7 +26,17 @@ class DeploymentError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class Role { kSensor, kDriver, kRobot, kFusion, kRecorder, kReplayer, kBridge, kRos2 };
+enum class Role {
+  kSensor,
+  kDriver,
+  kRobot,
+  kFusion,
+  kRecorder,
+  kReplayer,
+  kBridge,
+  kRos2,
+  kBench,
+};
 
 // Every role, in the order of the table in role_rules().
 const std::vector<Role>& all_roles();

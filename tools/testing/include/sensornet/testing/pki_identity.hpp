@@ -6,6 +6,7 @@
 #include <string>
 
 #include "sensornet/dds/backend.hpp"
+#include "sensornet/dds/topics.hpp"
 
 namespace sensornet::testing {
 
@@ -15,5 +16,12 @@ inline dds::SecurityOptions pki_identity(const std::filesystem::path& pki, const
   if (!with_crl) s.crl.clear();
   return s;
 }
+
+// The scan topic with reliable QoS (its own is best effort, as sensors send it): the
+// security tests count what arrives and what is refused, and a datagram lost under load,
+// or a first burst a secured Cyclone reader drops before it has the writer's keys, would
+// make those counts luck. Permissions and protection are per topic name, whatever the QoS.
+inline constexpr Topic<LaserScan> kReliableScan{topics::kSensorScan.name,
+                                                dds::QosProfile::kReliableStream};
 
 }  // namespace sensornet::testing
