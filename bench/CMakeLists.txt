@@ -27,6 +27,7 @@ target_link_libraries(sensornet-dds-loss-bench PRIVATE sensornet_testing CLI11::
 sensornet_warnings(sensornet-dds-loss-bench)
 
 add_subdirectory(mapping)
+add_subdirectory(record)
 add_subdirectory(ws_libs)
 add_subdirectory(slam)
 add_subdirectory(registration)

@@ -13,6 +13,8 @@ echo "== DDS latency and throughput vs ddsperf"
 echo "== DDS Security cost: off / authentication only / encryption, each vendor"
 "$BUILD/bench/sensornet-dds-bench" --security
 bench/dds/security_cpu.sh "$BUILD" 30
+echo "== recording: re-encoding each sample vs writing its bytes"
+"$BUILD/bench/record/sensornet-record-bench"
 echo "== local map update per scan vs the naive insert"
 "$BUILD/bench/mapping/mapping_update_bench"
 echo "== FastSLAM vs MRPT rbpf-slam on the three CARMEN logs"

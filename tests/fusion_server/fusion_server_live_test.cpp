@@ -74,7 +74,9 @@ class FusionServerLive : public ::testing::TestWithParam<dds::Vendor> {
 
   std::string fusion_config(const std::string& name = "fusion.yaml") {
     const auto path = dir_ / name;
-    std::ofstream(path) << "log_level: info\n"
+    // Debug: each registration try and why it was rejected (its stderr is the test's), so
+    // that a sensor left searching says why (a CI run once saw s1 stay searching).
+    std::ofstream(path) << "log_level: debug\n"
                         << "server: {robot_id: robot, save_period_s: 5.0}\n"
                         << dds_line(fusion_vendor_, domain_.id());
     return path.string();
