@@ -12,6 +12,10 @@ dds:
   participants_per_host: 32  # unicast discovery tries this many participants per peer address
   discovery_server: ""       # "IP:PORT" of a Fast DDS Discovery Server (docs/benchmarks.md, scale); "" = simple
   shared_memory: true        # Fast DDS shared memory between participants of one host
+  # security:                # DDS Security (docs/security.md); absent: off. This node's folder
+  #   folder: /etc/sensornet/pki   # from sensornet-pki (OUT/nodes/NAME), or the six files one by
+  #                            # one: identity_ca, certificate, private_key, permissions_ca,
+  #                            # governance, permissions (and crl, optional)
 source:
   type: hokuyo
   hokuyo:
