@@ -44,6 +44,7 @@
 #include "sensornet/dds/participant.hpp"
 #include "sensornet/testing/child_process.hpp"
 #include "sensornet/testing/fixtures.hpp"
+#include "sensornet/testing/temp_dir.hpp"
 #include "sensornet/testing/test_domain.hpp"
 #include "sensornet/version.hpp"
 
@@ -490,27 +491,6 @@ int run_measure(const std::string& self, dds::Vendor vendor, const Placement& pl
   return 0;
 }
 
-// A folder removed with everything in it when the object goes.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern =
-        (std::filesystem::temp_directory_path() / "sensornet-dds-bench-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
-
 // `sensornet-pki init` of two bench nodes for `domains` with `protection`: the PKI's folder.
 std::filesystem::path make_pki(const std::string& pki_tool, const std::filesystem::path& dir,
                                const char* protection, const std::vector<uint32_t>& domains) {
@@ -544,7 +524,7 @@ int run_security_driver(const std::string& self, const std::string& pki_tool, bo
   // Held for the whole run: the permissions name the domains.
   const testing::DomainLease ping_domain;
   const testing::DomainLease flood_domain;
-  const TempDir dir;
+  const testing::TempDir dir("sensornet-dds-bench");
   std::fprintf(stderr, "making the PKIs (sensornet-pki, domains %u and %u) ...\n", ping_domain.id(),
                flood_domain.id());
   std::vector<std::pair<std::string, std::filesystem::path>> pkis;  // mode -> PKI

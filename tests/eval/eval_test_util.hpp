@@ -1,8 +1,6 @@
 #pragma once
 // Helpers for the eval tests: building trajectories by hand, temporary files.
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +15,7 @@
 
 #include "sensornet/eval/relations.hpp"
 #include "sensornet/eval/trajectory.hpp"
+#include "sensornet/testing/temp_dir.hpp"
 
 namespace sensornet::eval::testing {
 
@@ -134,29 +133,15 @@ inline std::string trajectory_text(const Trajectory& trajectory, int time_decima
   return text;
 }
 
-// A temporary directory, removed with everything in it.
-class TempDir {
+// A temporary directory, removed with everything in it, that writes text files.
+class TempDir : public sensornet::testing::TempDir {
  public:
-  TempDir() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "sensornet-eval-XXXXXX");
-    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
+  TempDir() : sensornet::testing::TempDir("sensornet-eval") {}
   std::filesystem::path write(const std::string& name, const std::string& text) const {
-    const auto file = path_ / name;
+    const auto file = path() / name;
     std::ofstream(file) << text;
     return file;
   }
-
- private:
-  std::filesystem::path path_;
 };
 
 }  // namespace sensornet::eval::testing

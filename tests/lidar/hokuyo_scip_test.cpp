@@ -2,8 +2,6 @@
 // is on a condition (a scan, a counter, an emulator state), never on elapsed time.
 #include <gtest/gtest.h>
 
-#include <stdlib.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -15,6 +13,7 @@
 
 #include "scip_emulator.hpp"
 #include "sensornet/lidar/hokuyo_scip.hpp"
+#include "sensornet/testing/temp_dir.hpp"
 
 using namespace std::chrono_literals;
 using sensornet::LaserScan;
@@ -23,29 +22,11 @@ using sensornet::lidar::HokuyoOptions;
 using sensornet::lidar::HokuyoScip;
 using sensornet::lidar::testing::EmulatorOptions;
 using sensornet::lidar::testing::ScipEmulator;
+using sensornet::testing::TempDir;
 
 namespace {
 
 constexpr auto kHang = 10s;  // generous bound: a healthy run never gets near it
-
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "sensornet-lidar-XXXXXX").string();
-    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
 
 // A world where every call (one per scan) moves the walls 10 mm further:
 // step s of scan k is 1000 + 3 s + 10 k mm.
@@ -90,7 +71,7 @@ void expect_full_scan(const LaserScan& scan, int k) {
 
 class LidarHokuyo : public ::testing::Test {
  protected:
-  TempDir dir;
+  TempDir dir{"sensornet-lidar"};
   std::filesystem::path link = dir.path() / "ttyACM-urg";
   MovingWall wall;
 };

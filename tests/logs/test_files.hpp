@@ -6,29 +6,16 @@
 
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <string>
+
+#include "sensornet/testing/temp_dir.hpp"
 
 namespace sensornet::logs::logtest {
 
-class TempDir {
+class TempDir : public sensornet::testing::TempDir {
  public:
-  TempDir() {
-    std::random_device rd;
-    path_ = std::filesystem::temp_directory_path() /
-            ("sensornet-logs-" + std::to_string(rd()) + "-" + std::to_string(rd()));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::filesystem::path file(const std::string& name) const { return path_ / name; }
-
- private:
-  std::filesystem::path path_;
+  TempDir() : sensornet::testing::TempDir("sensornet-logs") {}
+  std::filesystem::path file(const std::string& name) const { return path() / name; }
 };
 
 inline std::filesystem::path write_plain(const std::filesystem::path& path,
