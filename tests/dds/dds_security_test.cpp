@@ -293,6 +293,19 @@ TEST_P(Security, ARecordingHoldsOnlyWhatItsIdentityMayRead) {
   EXPECT_FALSE(holds_plaintext_ranges(dir_ / "intruder.mcap", kScans));
 }
 
+// A recorder under an identity that may read no topic at all (a sensor's) records nothing
+// and says so, rather than running with no reader.
+TEST_P(Security, ARecorderWhoseIdentityMayReadNothingStopsSayingSo) {
+  testing::ChildProcess recorder(
+      {SENSORNET_RECORD, "-o", (dir_ / "sensor.mcap").string(), "--dds",
+       std::string(dds::to_string(GetParam())), "--domain", std::to_string(domain_.id()),
+       "--loopback", "--quiet", "--security", (ours_ / "nodes" / "s1").string()},
+      {.stderr_to_stdout = true});
+  const std::string out = recorder.read_all();
+  EXPECT_EQ(recorder.wait(), 1) << out;
+  EXPECT_NE(out.find("this identity's permissions grant none of the"), std::string::npos) << out;
+}
+
 INSTANTIATE_TEST_SUITE_P(Vendors, Security,
                          ::testing::Values(dds::Vendor::kFastDds, dds::Vendor::kCycloneDds),
                          [](const auto& p) { return std::string(dds::to_string(p.param)); });

@@ -41,6 +41,7 @@ Recorder::Recorder(dds::Participant& participant, RecorderOptions options)
       writer_(options_.output, options_.mcap, options_.split),
       next_flush_(std::chrono::steady_clock::now()) {
   if (options_.viz) viz_.emplace();
+  std::size_t denied = 0;
   for (const recording::TopicEntry& t : topics_) {
     try {
       subscribe(t);
@@ -50,10 +51,10 @@ Recorder::Recorder(dds::Participant& participant, RecorderOptions options)
       // which it may not. Without security a reader that cannot be made is a real fault.
       if (!participant_.options().security.enabled()) throw;
       spdlog::warn("not recording {}: this identity may not read it ({})", t.name, e.what());
-      denied_.push_back(t.name);
+      ++denied;
     }
   }
-  if (!topics_.empty() && denied_.size() == topics_.size())
+  if (!topics_.empty() && denied == topics_.size())
     throw std::runtime_error("this identity's permissions grant none of the " +
                              std::to_string(topics_.size()) + " topics to record");
 }

@@ -63,8 +63,6 @@ class Recorder {
   uint64_t dropped() const;  // samples the queues lost because writing fell behind
   int32_t matched_writers() const;
   const std::vector<std::filesystem::path>& files() const { return writer_.files(); }
-  // Topics this identity's DDS Security permissions do not let it read (not recorded).
-  const std::vector<std::string>& denied() const { return denied_; }
 
  private:
   void subscribe(const recording::TopicEntry& t);
@@ -79,7 +77,6 @@ class Recorder {
   std::vector<std::unique_ptr<dds::AnyReader>> subscriptions_;
   std::chrono::steady_clock::time_point next_flush_;
   uint64_t dropped_at_close_ = 0;
-  std::vector<std::string> denied_;
 };
 
 }  // namespace sensornet::record
