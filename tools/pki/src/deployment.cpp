@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <utility>
@@ -29,6 +30,21 @@ constexpr std::array<std::pair<Protection, std::string_view>, 3> kProtectionName
     {Protection::kSign, "sign"},
     {Protection::kNone, "none"},
 }};
+
+// The name of `value` in a table of (value, name), and the value of `name`.
+template <class E, std::size_t N>
+std::string_view name_in(const std::array<std::pair<E, std::string_view>, N>& table, E value) {
+  for (const auto& [v, name] : table)
+    if (v == value) return name;
+  return "unknown";
+}
+template <class E, std::size_t N>
+std::optional<E> value_in(const std::array<std::pair<E, std::string_view>, N>& table,
+                          std::string_view name) {
+  for (const auto& [v, n] : table)
+    if (n == name) return v;
+  return std::nullopt;
+}
 
 std::string role_list() {
   std::string out;
@@ -97,28 +113,14 @@ const std::vector<Role>& all_roles() {
   return roles;
 }
 
-std::string_view to_string(Role role) {
-  for (const auto& [r, name] : kRoleNames)
-    if (r == role) return name;
-  return "unknown";
-}
+std::string_view to_string(Role role) { return name_in(kRoleNames, role); }
 
-std::optional<Role> parse_role(std::string_view text) {
-  for (const auto& [role, name] : kRoleNames)
-    if (name == text) return role;
-  return std::nullopt;
-}
+std::optional<Role> parse_role(std::string_view text) { return value_in(kRoleNames, text); }
 
-std::string_view to_string(Protection protection) {
-  for (const auto& [p, name] : kProtectionNames)
-    if (p == protection) return name;
-  return "unknown";
-}
+std::string_view to_string(Protection protection) { return name_in(kProtectionNames, protection); }
 
 std::optional<Protection> parse_protection(std::string_view text) {
-  for (const auto& [protection, name] : kProtectionNames)
-    if (name == text) return protection;
-  return std::nullopt;
+  return value_in(kProtectionNames, text);
 }
 
 RoleRules role_rules(Role role) {
