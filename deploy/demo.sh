@@ -113,11 +113,7 @@ while read -r id _; do
   "$BUILD/sensor_node/sensor_node" --config "$OUT/$id.yaml" > "$OUT/logs/$id.log" 2>&1 &
   SENSOR_PIDS+=($!); PIDS+=($!)
 done <<< "$SENSORS"
-if [ -n "$ONE_VENDOR" ]; then
-  echo "demo: sensornet-record, sensornet-bridge, fusion_server, robot_node, $NSENSORS sensor_nodes ($ONE_VENDOR) started"
-else
-  echo "demo: sensornet-record, sensornet-bridge, fusion_server (fastdds), robot_node (cyclonedds), $NSENSORS sensor_nodes (fastdds and cyclonedds) started"
-fi
+echo "demo: sensornet-record, sensornet-bridge, fusion_server ($(vendor fastdds)), robot_node ($(vendor cyclonedds)), $NSENSORS sensor_nodes (${ONE_VENDOR:-fastdds and cyclonedds}) started"
 bridge_url() { sed -n 's/^bridge: \(ws:[^ ]*\)$/\1/p' "$OUT/logs/bridge.out" 2>/dev/null | head -n 1; }
 BRIDGE_SHOWN=0
 PAGE_CHECK=""
