@@ -44,6 +44,7 @@
 #include "sensornet/dds/participant.hpp"
 #include "sensornet/testing/child_process.hpp"
 #include "sensornet/testing/fixtures.hpp"
+#include "sensornet/testing/pki_identity.hpp"
 #include "sensornet/testing/temp_dir.hpp"
 #include "sensornet/testing/test_domain.hpp"
 #include "sensornet/version.hpp"
@@ -494,20 +495,12 @@ int run_measure(const std::string& self, dds::Vendor vendor, const Placement& pl
 // `sensornet-pki init` of two bench nodes for `domains` with `protection`: the PKI's folder.
 std::filesystem::path make_pki(const std::string& pki_tool, const std::filesystem::path& dir,
                                const char* protection, const std::vector<uint32_t>& domains) {
-  const std::filesystem::path yaml = dir / (std::string(protection) + ".yaml");
-  const std::filesystem::path out = dir / protection;
-  {
-    std::ofstream f(yaml);
-    f << "deployment: sensornet-dds-bench\ndomain: [";
-    for (std::size_t i = 0; i < domains.size(); ++i) f << (i ? ", " : "") << domains[i];
-    f << "]\nprotection: " << protection
-      << "\nnodes:\n  - {name: bench_a, role: bench}\n  - {name: bench_b, role: bench}\n";
-  }
-  testing::ChildProcess pki({pki_tool, "--log-level", "warn", "init", yaml.string(), out.string()},
-                            {.stderr_to_stdout = true});
-  const std::string log = pki.read_all();
-  if (pki.wait() != 0) throw std::runtime_error(pki_tool + " init failed:\n" + log);
-  return out;
+  std::string yaml = "deployment: sensornet-dds-bench\ndomain: [";
+  for (std::size_t i = 0; i < domains.size(); ++i)
+    yaml += (i ? ", " : "") + std::to_string(domains[i]);
+  yaml += std::string("]\nprotection: ") + protection +
+          "\nnodes:\n  - {name: bench_a, role: bench}\n  - {name: bench_b, role: bench}\n";
+  return testing::make_pki(pki_tool, dir / protection, yaml);
 }
 
 struct SecurityRow {

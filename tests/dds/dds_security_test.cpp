@@ -41,18 +41,13 @@ namespace fs = std::filesystem;
 // A deployment's PKI for `domain`, made by the tool users run (ctest runs each test in a
 // process of its own: each makes its own, in a folder named after its domain).
 fs::path make_pki(const fs::path& dir, const std::string& deployment, uint32_t domain) {
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir / "deployment.yaml")
-      << "deployment: " << deployment << "\ndomain: " << domain << "\nprotection: encrypt\nnodes:\n"
-      << "  - {name: s1, role: sensor}\n  - {name: s2, role: sensor}\n"
-      << "  - {name: fusion, role: fusion}\n"
-      << "  - {name: recorder, role: recorder}\n  - {name: robot, role: robot}\n";
-  testing::ChildProcess pki(
-      {SENSORNET_PKI, "init", (dir / "deployment.yaml").string(), (dir / "pki").string()});
-  const std::string out = pki.read_all();
-  EXPECT_EQ(pki.wait(), 0) << out;
-  return dir / "pki";
+  return testing::make_pki(
+      SENSORNET_PKI, dir,
+      "deployment: " + deployment + "\ndomain: " + std::to_string(domain) +
+          "\nprotection: encrypt\nnodes:\n"
+          "  - {name: s1, role: sensor}\n  - {name: s2, role: sensor}\n"
+          "  - {name: fusion, role: fusion}\n"
+          "  - {name: recorder, role: recorder}\n  - {name: robot, role: robot}\n");
 }
 
 dds::ParticipantOptions secured(dds::Vendor v, uint32_t domain, const dds::SecurityOptions& s,

@@ -273,16 +273,11 @@ class SecurityWire : public ::testing::TestWithParam<dds::Vendor> {
 
   // A deployment of one sensor and fusion_server whose governance asks for `protection`.
   fs::path make_pki(const char* protection) {
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    std::ofstream(dir_ / "deployment.yaml")
-        << "deployment: wire\ndomain: " << domain_.id() << "\nprotection: " << protection
-        << "\nnodes:\n  - {name: s1, role: sensor}\n  - {name: fusion, role: fusion}\n";
-    testing::ChildProcess pki(
-        {SENSORNET_PKI, "init", (dir_ / "deployment.yaml").string(), (dir_ / "pki").string()});
-    const std::string out = pki.read_all();
-    EXPECT_EQ(pki.wait(), 0) << out;
-    return dir_ / "pki";
+    return testing::make_pki(SENSORNET_PKI, dir_,
+                             "deployment: wire\ndomain: " + std::to_string(domain_.id()) +
+                                 "\nprotection: " + protection +
+                                 "\nnodes:\n  - {name: s1, role: sensor}\n"
+                                 "  - {name: fusion, role: fusion}\n");
   }
 
   // The scans from the sensor's process to fusion_server's, captured from before either

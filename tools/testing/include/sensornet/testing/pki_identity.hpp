@@ -1,14 +1,33 @@
 #pragma once
-// The security options of one node of a `sensornet-pki` deployment: the files of its folder
-// OUT/nodes/NAME (docs/security.md), for the tests and their peer processes.
+// A `sensornet-pki` deployment made by the tool users run, and the security options of one
+// of its nodes (the files of its folder OUT/nodes/NAME, docs/security.md), for the tests,
+// their peer processes and the benchmarks.
 
 #include <filesystem>
+#include <fstream>
+#include <stdexcept>
 #include <string>
 
 #include "sensornet/dds/backend.hpp"
 #include "sensornet/dds/topics.hpp"
+#include "sensornet/testing/child_process.hpp"
 
 namespace sensornet::testing {
+
+// `pki_tool init` of `deployment_yaml` (written to DIR/deployment.yaml) into DIR/pki, DIR made
+// afresh: the PKI's folder. Throws with the tool's output when it fails.
+inline std::filesystem::path make_pki(const std::string& pki_tool, const std::filesystem::path& dir,
+                                      const std::string& deployment_yaml) {
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "deployment.yaml") << deployment_yaml;
+  ChildProcess pki({pki_tool, "--log-level", "warn", "init", (dir / "deployment.yaml").string(),
+                    (dir / "pki").string()},
+                   {.stderr_to_stdout = true});
+  const std::string out = pki.read_all();
+  if (pki.wait() != 0) throw std::runtime_error(pki_tool + " init failed:\n" + out);
+  return dir / "pki";
+}
 
 inline dds::SecurityOptions pki_identity(const std::filesystem::path& pki, const std::string& node,
                                          bool with_crl = false) {
