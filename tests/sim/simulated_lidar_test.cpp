@@ -163,5 +163,28 @@ TEST(SimLidar, WalkerCrossesTheBeamAtTheRightTime) {
   EXPECT_FLOAT_EQ(front(6.0), 1.3F);
 }
 
+TEST(SimLidar, WallsCastOnceForAPoseGiveTheScansOfAFreshCast) {
+  // A lidar that keeps its walls across scans, moved between poses and back, with a walker
+  // crossing: every scan equals that of a lidar casting everything anew.
+  auto world = room();
+  Walker person;
+  person.path = {{1.5, -2.0}, {1.5, 2.0}};
+  person.radius = 0.2;
+  world->add_walker(person);
+  SimulatedLidarOptions options;
+  options.noise = false;
+  SimulatedLidar kept(world, DeviceModel::urg_04lx_ug01(), 1, options);
+  const Pose2D a{0.0, 0.0, 0.0};
+  const Pose2D b{-1.0, 0.5, 1.2};
+  const Pose2D poses[] = {a, a, b, a, b, b, a};
+  for (std::size_t k = 0; k < std::size(poses); ++k) {
+    const Time t = Time::from_seconds(1.5 + 0.2 * static_cast<double>(k));
+    SimulatedLidar fresh(world, DeviceModel::urg_04lx_ug01(), 1, options);
+    EXPECT_EQ(kept.scan_at(poses[k], t), fresh.scan_at(poses[k], t)) << "scan " << k;
+  }
+  // The walker shows in the kept lidar's scans (walls alone would be 3.0 m ahead).
+  EXPECT_FLOAT_EQ(kept.scan_at(a, Time::from_seconds(2.0)).ranges[341], 1.3F);
+}
+
 }  // namespace
 }  // namespace sensornet::sim

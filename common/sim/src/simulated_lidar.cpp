@@ -41,15 +41,27 @@ LaserScan empty_scan(const DeviceModel& model, Time stamp, const std::string& fr
   return scan;
 }
 
+const std::vector<double>& SimulatedLidar::walls_from(const Pose2D& pose) {
+  if (walls_pose_ == pose) return walls_;
+  walls_.resize(model_.beams);
+  for (uint32_t i = 0; i < model_.beams; ++i) {
+    walls_[i] = world_->cast(pose.x, pose.y, pose.theta + model_.angle_of(i), model_.range_max);
+  }
+  walls_pose_ = pose;
+  return walls_;
+}
+
 LaserScan SimulatedLidar::scan_at(const Pose2D& sensor_pose, Time stamp) {
   LaserScan scan = empty_scan(model_, stamp, options_.frame_id, options_.sensor_id);
 
   const double t = stamp.seconds();
   const double range_min = model_.range_min;
   const double range_max = model_.range_max;
+  const std::vector<double>& walls = walls_from(sensor_pose);
   for (uint32_t i = 0; i < model_.beams; ++i) {
     const double angle = sensor_pose.theta + model_.angle_of(i);
-    const double d = world_->cast(sensor_pose.x, sensor_pose.y, angle, range_max, t);
+    const double d =
+        std::min(walls[i], world_->cast_walkers(sensor_pose.x, sensor_pose.y, angle, range_max, t));
     const double z = gaussian();  // one draw per beam, hit or not
     if (std::isinf(d)) {
       scan.ranges[i] = std::numeric_limits<float>::infinity();

@@ -169,7 +169,12 @@ double World::cast(double x, double y, double angle, double max_range) const {
 }
 
 double World::cast(double x, double y, double angle, double max_range, double t) const {
-  double best = cast(x, y, angle, max_range);
+  return std::min(cast(x, y, angle, max_range), cast_walkers(x, y, angle, max_range, t));
+}
+
+double World::cast_walkers(double x, double y, double angle, double max_range, double t) const {
+  double best = kNoHit;
+  if (walkers_.empty()) return best;
   const Point2D origin{x, y};
   const Point2D dir{std::cos(angle), std::sin(angle)};
   for (const Walker& walker : walkers_) {

@@ -14,8 +14,10 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "sensornet/messages/common.hpp"
 #include "sensornet/messages/laser_scan.hpp"
@@ -50,11 +52,16 @@ class SimulatedLidar {
 
  private:
   double gaussian();
+  // Distance to the walls along each beam from `pose`, cast once per pose: a fixed sensor's
+  // walls are the same every scan, and casting them is most of a simulated sensor's CPU.
+  const std::vector<double>& walls_from(const Pose2D& pose);
 
   std::shared_ptr<const World> world_;
   DeviceModel model_;
   SimulatedLidarOptions options_;
   std::mt19937_64 rng_;
+  std::optional<Pose2D> walls_pose_;
+  std::vector<double> walls_;
 };
 
 }  // namespace sensornet::sim

@@ -57,6 +57,9 @@ class World {
   double cast(double x, double y, double angle, double max_range) const;
   // Walls and walkers at time t (seconds): the nearest wins.
   double cast(double x, double y, double angle, double max_range, double t) const;
+  // Walkers alone at time t: the distance to the nearest, or kNoHit. The walls do not move,
+  // so a sensor that stands still casts them once and only this per scan.
+  double cast_walkers(double x, double y, double angle, double max_range, double t) const;
 
   void add_walker(Walker walker);  // validated
   const std::vector<Walker>& walkers() const { return walkers_; }
