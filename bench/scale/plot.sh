@@ -2,28 +2,38 @@
 # The scale curve as an SVG: per-sensor costs against the number of sensors, from the
 # scale.csv files of bench/scale/scale_bench.sh runs (one row each, any order).
 #
-#   bench/scale/plot.sh OUT.svg RUN_DIR/scale.csv...
+#   bench/scale/plot.sh OUT.svg [--mode MODE] [--hz F] RUN_DIR/scale.csv...
 #
-# Three series over N: a sensor_node's CPU (% of one core), fusion_server's CPU per sensor
-# (% of one core / N) and the slowest sensor's discovery (s, right axis). A run in which
-# fusion_server did not hear every sensor is drawn hollow.
+# Three series over N, for the runs of one discovery MODE (the csv's mode column; default
+# netns-unicast) and one scan rate F (Hz; default 1): a sensor_node's CPU (% of one core),
+# fusion_server's CPU per sensor (% of one core / N) and the slowest sensor's discovery (s,
+# right axis). A run in which fusion_server did not hear every sensor is drawn hollow.
 set -euo pipefail
-out=${1:?usage: plot.sh OUT.svg scale.csv...}
+out=${1:?usage: plot.sh OUT.svg [--mode MODE] [--hz F] scale.csv...}
 shift
-{ for f in "$@"; do tail -n +2 "$f"; done; } | sort -t, -k1,1n | awk -F, '
-  { n[NR] = $1; mode[NR] = $2; heard[NR] = $3; dmax[NR] = $5 / 1000; scpu[NR] = $7
-    fcpu[NR] = ($1 > 0 ? $9 / $1 : 0); rows = NR
+want=netns-unicast
+hz=1
+while [ $# -gt 0 ]; do
+  case $1 in
+    --mode) want=$2; shift 2 ;;
+    --hz) hz=$2; shift 2 ;;
+    *) break ;;
+  esac
+done
+{ for f in "$@"; do tail -n +2 "$f"; done; } | sort -t, -k1,1n | awk -F, -v want="$want" -v hz="$hz" '
+  $2 != want || ($16 == "" ? 10 : $16) != hz { next }
+  { r = ++rows; n[r] = $1; mode[r] = $2; heard[r] = $3; dmax[r] = $5 / 1000; scpu[r] = $7
+    fcpu[r] = ($1 > 0 ? $9 / $1 : 0)
     if ($1 > nmax) nmax = $1
     if ($7 > ymax) ymax = $7
-    if (fcpu[NR] > ymax) ymax = fcpu[NR]
-    if (dmax[NR] > dm) dm = dmax[NR] }
+    if (fcpu[r] > ymax) ymax = fcpu[r]
+    if (dmax[r] > dm) dm = dmax[r] }
   function X(v) { return 60 + 520 * v / nmax }
   function Y(v) { return 330 - 280 * v / ymax }
   function D(v) { return 330 - 280 * v / dm }
   function series(name, colour, which,   i, path) {
     path = ""
     for (i = 1; i <= rows; i++) {
-      if (mode[i] != "simple") continue
       v = (which == 1 ? scpu[i] : (which == 2 ? fcpu[i] : dmax[i]))
       y = (which == 3 ? D(v) : Y(v))
       path = path sprintf("%s%.1f,%.1f", (path == "" ? "" : " "), X(n[i]), y)
@@ -33,6 +43,7 @@ shift
     printf "<polyline points=\"%s\" fill=\"none\" stroke=\"%s\" stroke-width=\"2\"/>\n", path, colour
   }
   END {
+    if (rows == 0) { print "plot: no run of mode " want " at " hz " Hz" > "/dev/stderr"; exit 1 }
     if (ymax == 0) ymax = 1; if (dm == 0) dm = 1; ymax *= 1.15; dm *= 1.15
     print "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"680\" height=\"400\" font-family=\"sans-serif\" font-size=\"12\">"
     print "<rect width=\"680\" height=\"400\" fill=\"white\"/>"
@@ -42,8 +53,8 @@ shift
       printf "<text x=\"55\" y=\"%.1f\" text-anchor=\"end\">%.2f</text>\n", Y(ymax * k / 4) + 4, ymax * k / 4
       printf "<text x=\"585\" y=\"%.1f\">%.1f</text>\n", D(dm * k / 4) + 4, dm * k / 4
     }
-    for (i = 1; i <= rows; i++) if (mode[i] == "simple") printf "<text x=\"%.1f\" y=\"348\" text-anchor=\"middle\">%d</text>\n", X(n[i]), n[i]
-    print "<text x=\"320\" y=\"368\" text-anchor=\"middle\">sensor_nodes (one process each, loopback, simple discovery)</text>"
+    for (i = 1; i <= rows; i++) printf "<text x=\"%.1f\" y=\"348\" text-anchor=\"middle\">%d</text>\n", X(n[i]), n[i]
+    printf "<text x=\"320\" y=\"368\" text-anchor=\"middle\">sensor_nodes (one process each; %s discovery; scans at %s Hz)</text>\n", want, hz
     print "<text x=\"20\" y=\"190\" transform=\"rotate(-90 20 190)\" text-anchor=\"middle\">% of one core</text>"
     print "<text x=\"660\" y=\"190\" transform=\"rotate(90 660 190)\" text-anchor=\"middle\">slowest discovery (s)</text>"
     series("sensor", "#1f77b4", 1); series("fusion", "#d62728", 2); series("discovery", "#2ca02c", 3)

@@ -5,15 +5,24 @@
 # fusion_server, all on this host's loopback. Sensors stand along the robot's path
 # (sn_sensors_along_path), vendors alternating.
 #
-#   bench/scale/scale_bench.sh BUILD_DIR N [--discovery simple|server] [--netns] [--out DIR]
-#                              [--path-m M] [--speed F]
+#   bench/scale/scale_bench.sh BUILD_DIR N [--discovery MODE] [--netns] [--out DIR]
+#                              [--path-m M] [--speed F] [--scan-interval K]
 #
-#   --netns              each node in a network namespace of its own on one bridge, SPDP
-#                        multicast (deploy/netns/run.sh --sensors N; root)
-#   --discovery simple   every participant finds every other by unicast to 127.0.0.1 ports
-#                        (participants_per_host = N + 8): the default
-#   --discovery server   Fast DDS Discovery Server: one `fastdds discovery` server, every
-#                        node a client of it, all nodes on Fast DDS
+#   --scan-interval K      sensors report one revolution in K + 1 (SCIP 2.0's scan interval;
+#                          default 0: 10 Hz). With K = 9 (1 Hz) 200 sensors fit this 2-core
+#                          machine: at 10 Hz their own mapping alone takes ~1 % of a core each.
+#
+# On loopback (one address, every node its own ports):
+#   --discovery simple     every participant finds every other by unicast to 127.0.0.1 ports
+#                          (participants_per_host = N + 8): the default
+#   --discovery server     Fast DDS Discovery Server: one `fastdds discovery` server, every
+#                          node a client of it, all nodes on Fast DDS
+# --netns: each node in a network namespace of its own (an address of its own) on one bridge,
+# as sensor units on a LAN (deploy/netns/run.sh --sensors N; root):
+#   --discovery multicast  SPDP multicast on the bridge: everyone finds everyone (default)
+#   --discovery unicast    multicast off; every node lists only fusion_server's and the
+#                          robot's addresses as peers, so sensors never discover each other
+#                          (both vendors: the scalable setting for a building)
 #
 # Prints and writes OUT/scale.csv (one row): N, discovery (from each sensor's participant up
 # to fusion_server first hearing from it: p50 and max; and from the last sensor started to
@@ -24,11 +33,12 @@ ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 BUILD=$(cd "${1:?usage: scale_bench.sh BUILD_DIR N [options]}" && pwd)
 N=${2:?usage: scale_bench.sh BUILD_DIR N [options]}
 shift 2
-DISCOVERY=simple
+DISCOVERY=""
 NETNS=0
 OUT=""
 PATH_M=120
 FACTOR=4
+SCAN_INTERVAL=0
 while [ $# -gt 0 ]; do
   case $1 in
     --discovery) DISCOVERY=$2; shift ;;
@@ -36,17 +46,24 @@ while [ $# -gt 0 ]; do
     --out) OUT=$2; shift ;;
     --path-m) PATH_M=$2; shift ;;
     --speed) FACTOR=$2; shift ;;
+    --scan-interval) SCAN_INTERVAL=$2; shift ;;
     *) echo "scale: unknown option $1" >&2; exit 2 ;;
   esac
   shift
 done
 [[ $N =~ ^[0-9]+$ ]] && [ "$N" -ge 1 ] || { echo "scale: N must be a count" >&2; exit 2; }
-case $DISCOVERY in simple | server) ;; *) echo "scale: --discovery simple|server" >&2; exit 2 ;; esac
-[ "$NETNS" = 0 ] || [ "$DISCOVERY" = simple ] || { echo "scale: --netns runs simple (multicast) discovery" >&2; exit 2; }
+[[ $SCAN_INTERVAL =~ ^[0-9]$ ]] || { echo "scale: --scan-interval takes 0..9" >&2; exit 2; }
+if [ "$NETNS" = 1 ]; then
+  DISCOVERY=${DISCOVERY:-multicast}
+  case $DISCOVERY in multicast | unicast) ;; *) echo "scale: --netns --discovery multicast|unicast" >&2; exit 2 ;; esac
+else
+  DISCOVERY=${DISCOVERY:-simple}
+  case $DISCOVERY in simple | server) ;; *) echo "scale: --discovery simple|server" >&2; exit 2 ;; esac
+fi
 # shellcheck source=deploy/lib/topology.sh
 . "$ROOT/deploy/lib/topology.sh"
 DATA=$(sn_find_data "$ROOT")
-MODE=$([ "$NETNS" = 1 ] && echo netns || echo "$DISCOVERY")
+MODE=$([ "$NETNS" = 1 ] && echo "netns-$DISCOVERY" || echo "$DISCOVERY")
 OUT=${OUT:-$ROOT/out/scale-$N-$MODE-$(date +%Y%m%d-%H%M%S)}
 mkdir -p "$OUT"
 OUT=$(cd "$OUT" && pwd)
@@ -67,8 +84,9 @@ if [ "$NETNS" = 1 ]; then
   LOGS=$OUT/logs
   FUSION_LOG=$LOGS/fusion_server.log
   T_FIRST=$(ms)
-  SENSORNET_SENSOR_LOG_LEVEL=info SENSORNET_DEMO_PATH_M=$PATH_M \
-    "$ROOT/deploy/netns/run.sh" --sensors "$N" --speed "$FACTOR" --out "$OUT" "$BUILD" \
+  SENSORNET_SENSOR_LOG_LEVEL=info SENSORNET_DEMO_PATH_M=$PATH_M SENSORNET_SENSOR_SCAN_INTERVAL=$SCAN_INTERVAL \
+    "$ROOT/deploy/netns/run.sh" --sensors "$N" --speed "$FACTOR" --discovery "$DISCOVERY" \
+    --out "$OUT" "$BUILD" \
     > "$OUT/run.log" 2>&1 &
   RUN_PID=$!; PIDS+=("$RUN_PID")
   # Its sensors, once all started (run.sh starts them before the robot).
@@ -77,9 +95,9 @@ if [ "$NETNS" = 1 ]; then
     [ "$(date +%s)" -lt "$deadline" ]; do sleep 0.5; done
   T_LAST=$(ms)
   while read -r id _; do
-    PID_OF[$id]=$(pgrep -f "sensor_node --config $OUT/config/$id.yaml" | head -n 1)
+    PID_OF[$id]=$(pgrep -n -f "sensor_node --config $OUT/config/$id.yaml" || true)
   done <<< "$SENSORS"
-  FUSION=$(pgrep -f "fusion_server --config $OUT/config/fusion.yaml" | head -n 1)
+  FUSION=$(pgrep -n -f "fusion_server --config $OUT/config/fusion.yaml" || true)
 else
   mkdir -p "$OUT/logs" "$OUT/state" "$OUT/map"
   LOGS=$OUT/logs
@@ -102,8 +120,10 @@ else
   sn_write_sim_robot "$OUT/sim-robot.yaml" "$DATA" "$FACTOR" "$(dds fastdds)" "$PATH_M"
   sn_write_robot "$OUT/robot.yaml" "$(dds cyclonedds)"
   sn_write_fusion "$OUT/fusion.yaml" "$OUT/state" "$OUT/map" "$(dds fastdds)"
+  # One world file for all (each sensor building its own from the log: ~0.1 s of CPU each).
+  WORLD=$(sn_build_world "$BUILD" "$DATA" "$OUT/world")
   while read -r id x y t vendor seed; do
-    sn_write_sensor "$OUT/$id.yaml" "$id" "$x" "$y" "$t" "$seed" "$DATA" "$(dds "$vendor")" info
+    sn_write_sensor "$OUT/$id.yaml" "$id" "$x" "$y" "$t" "$seed" "$WORLD" "$(dds "$vendor")" info "$SCAN_INTERVAL"
   done <<< "$SENSORS"
   if [ "$DISCOVERY" = server ]; then
     # The server itself (the `fastdds discovery` wrapper does not pass SIGTERM on).
@@ -124,14 +144,15 @@ fi
 echo "scale: $N sensor_nodes started in $((T_LAST - T_FIRST)) ms ($MODE discovery, outputs in $OUT)"
 
 heard_count() { grep -c " sensor [^ ]*: first heard" "$FUSION_LOG" 2> /dev/null || true; }
-# Discovery: until fusion_server has heard from every sensor (or 300 s).
-deadline=$(( $(date +%s) + 300 ))
-while [ "$(heard_count)" -lt "$N" ] && [ "$(date +%s)" -lt "$deadline" ]; do sleep 0.5; done
-echo "scale: fusion_server heard $(heard_count)/$N sensors"
 if [ "$NETNS" = 0 ]; then
+  # Discovery: until fusion_server has heard from every sensor (or 300 s), then the robot.
+  deadline=$(( $(date +%s) + 300 ))
+  while [ "$(heard_count)" -lt "$N" ] && [ "$(date +%s)" -lt "$deadline" ]; do sleep 0.5; done
+  echo "scale: fusion_server heard $(heard_count)/$N sensors"
   "$BUILD/tools/sim_robot/sensornet-sim-robot" --config "$OUT/sim-robot.yaml" > "$LOGS/sim-robot.log" 2>&1 &
   SIM=$!; PIDS+=("$SIM")
 fi
+# (run.sh starts its robot with the sensors: the measurements below run while it drives.)
 T_ROBOT=$(ms)
 
 # CPU and memory in steady state: CPU over a 20 s window while the robot drives.
@@ -174,10 +195,14 @@ else
   STATE=$OUT/state
 fi
 
-# Discovery per sensor: its participant up ("running on") to fusion_server first hearing it.
+# Discovery per sensor: from its participant and fusion_server's both up ("running on",
+# "registering against") to fusion_server first hearing it. (A sensor up before
+# fusion_server waits for its next announcement: up to 3 s on either vendor.)
 : > "$OUT/discovery.txt"
+FUSION_UP=$(grep -m1 ": registering against" "$FUSION_LOG" 2> /dev/null | stamp_ms || true)
 while read -r id _; do
   up=$(grep -m1 ": running on" "$LOGS/$id.log" 2> /dev/null | stamp_ms || true)
+  [ -z "$FUSION_UP" ] || [ -z "$up" ] || [ "$up" -ge "$FUSION_UP" ] || up=$FUSION_UP
   heard=$(grep -m1 " sensor $id: first heard" "$FUSION_LOG" | stamp_ms || true)
   [ -n "$up" ] && [ -n "$heard" ] && echo "$((heard - up))" >> "$OUT/discovery.txt"
 done <<< "$SENSORS"
@@ -192,6 +217,6 @@ MAPS=$(ls "${GEN:-/nonexistent}" 2> /dev/null | grep -c '^s[0-9]*\.yaml$' || tru
 LOCKED=$(locked)
 LAST_LOCK=$({ grep ": locked at" "$FUSION_LOG" || true; } | tail -n 1 | stamp_ms || true)
 LOCK_S=$([ -n "$LAST_LOCK" ] && awk -v a="$T_ROBOT" -v b="$LAST_LOCK" 'BEGIN { printf "%.1f", (b - a) / 1000 }' || echo -)
-echo "n,mode,heard,sensor_discovery_p50_ms,sensor_discovery_max_ms,all_heard_after_last_start_ms,sensor_cpu_pct,sensor_pss_mb,fusion_cpu_pct,fusion_pss_mb,load,maps_held,locked,last_lock_after_robot_start_s,clean_exit" > "$OUT/scale.csv"
-echo "$N,$MODE,$HEARD,$D_P50,$D_MAX,$ALL_AFTER,$SENSOR_CPU,$SENSOR_PSS,$FUSION_CPU,$FUSION_MB,$LOAD,$MAPS,$LOCKED,$LOCK_S,$([ $status = 0 ] && echo yes || echo no)" >> "$OUT/scale.csv"
+echo "n,mode,heard,sensor_discovery_p50_ms,sensor_discovery_max_ms,all_heard_after_last_start_ms,sensor_cpu_pct,sensor_pss_mb,fusion_cpu_pct,fusion_pss_mb,load,maps_held,locked,last_lock_after_robot_start_s,clean_exit,scan_hz" > "$OUT/scale.csv"
+echo "$N,$MODE,$HEARD,$D_P50,$D_MAX,$ALL_AFTER,$SENSOR_CPU,$SENSOR_PSS,$FUSION_CPU,$FUSION_MB,$LOAD,$MAPS,$LOCKED,$LOCK_S,$([ $status = 0 ] && echo yes || echo no),$(awk -v k="$SCAN_INTERVAL" 'BEGIN { print 10 / (1 + k) }')" >> "$OUT/scale.csv"
 cat "$OUT/scale.csv"

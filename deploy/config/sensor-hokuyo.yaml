@@ -6,7 +6,8 @@ dds:
   vendor: ""                 # "" = $SENSORNET_DDS, else fastdds
   domain: 0
   loopback: false            # a real LAN: multicast discovery
-  peers: []
+  peers: []                  # unicast discovery peers (IPv4 addresses)
+  multicast: true            # false: only the peers listed are discovered (no SPDP multicast)
   max_message_bytes: 0       # largest UDP datagram; 0 = the interfaces' MTU less IP + UDP headers
                              # (1472 on Ethernet): larger samples go as RTPS fragments
   participants_per_host: 32  # unicast discovery tries this many participants per peer address

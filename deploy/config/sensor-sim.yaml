@@ -10,6 +10,7 @@ dds:
   domain: 0                  # 0..232
   loopback: true             # 127.0.0.1 only, unicast discovery (all nodes on one machine)
   peers: []                  # unicast discovery peers (IPv4 addresses)
+  multicast: true            # false: only the peers listed are discovered (no SPDP multicast)
   max_message_bytes: 0       # largest UDP datagram; 0 = the interfaces' MTU less IP + UDP headers
                              # (1472 on Ethernet): larger samples go as RTPS fragments
   participants_per_host: 32  # unicast discovery tries this many participants per peer address
@@ -32,6 +33,7 @@ source:
     seed: 1                  # noise seed: the same seed gives the same scans
     realtime: true           # pace scans to the wall clock at the device's period
     max_scans: 0             # stop after this many scans (0 = never)
+    scan_interval: 0         # revolutions skipped between scans, 0..9 (SCIP 2.0 MD's scan interval): 9 = 1 Hz on a URG-04LX
     walkers: []              # people walking in view: [{radius: 0.2, speed: 1.0, path: [[x, y], ...]}]
   hokuyo:
     device: /dev/ttyACM0     # serial device of the URG (a udev rule can give it a stable name)

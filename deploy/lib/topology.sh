@@ -134,8 +134,13 @@ $4
 YAML
 }
 
-# sn_write_sensor FILE ID X Y THETA SEED DATA DDS_LINE [LOG_LEVEL]: a simulated URG-04LX.
+# sn_write_sensor FILE ID X Y THETA SEED WORLD DDS_LINE [LOG_LEVEL [SCAN_INTERVAL]]: a
+# simulated URG-04LX (SCAN_INTERVAL: revolutions skipped between scans, 0..9; default 0).
+# WORLD: a corrected CARMEN log (the sensor builds the world from it) or a map's YAML
+# (sn_build_world's, built once for many sensors).
 sn_write_sensor() {
+  local world="{carmen: $7}"
+  [[ $7 != *.yaml ]] || world="{yaml: $7}"
   cat > "$1" <<YAML
 node_id: $2
 log_level: ${9:-warn}
@@ -143,11 +148,22 @@ $8
 source:
   type: sim
   sim:
-    world: {carmen: $7}
+    world: $world
     pose: [$3, $4, $5]
     seed: $6
     realtime: true
+    scan_interval: ${10:-0}
 YAML
+}
+
+# sn_build_world BUILD_DIR DATA DIR: the world of the log DATA, built once as DIR/world.yaml
+# (+ PGM) at the resolution a sensor would build it at; prints the YAML's path. For many
+# sensors on one machine: each building its own from the log costs ~0.1 s of CPU at start.
+sn_build_world() {
+  mkdir -p "$3"
+  "$1/tools/sensornet-world" --carmen "$2" --out "$3" --name world --log-level warn \
+    > "$3/world.log" 2>&1 || { cat "$3/world.log" >&2; return 1; }
+  echo "$3/world.yaml"
 }
 
 # sn_pose_table STATE_YAML SENSOR_LINES CSV: prints fusion_server's estimate of each sensor

@@ -11,7 +11,8 @@
 #   deploy/netns/run.sh [options] [BUILD_DIR]        (as root: ip netns, veth, bridge, tc)
 #     --out DIR             outputs (default out/netns-DATE): configs, logs/, state/, map/,
 #                           poses.csv, events.log, traffic.csv, report.txt
-#     --sensors N           sensors, 2..8 (default 8: the first N of deploy/lib/topology.sh)
+#     --sensors N           sensors, 2..240 (default 8: the first N of deploy/lib/topology.sh;
+#                           past eight, N along the robot's path, sharing one world file)
 #     --kill-sensor[=ID]    SIGKILL a sensor once fusion_server has locked it, restart it 5 s
 #                           later (default ID: the first sensor)
 #     --kill-fusion         SIGKILL fusion_server once its state lists half the sensors
@@ -21,13 +22,15 @@
 #                           not killed)
 #     --faults              all three: --kill-sensor --kill-fusion --loss=10
 #     --discovery MODE      multicast (default: SPDP multicast on the bridge) or unicast
-#                           (every node lists fusion_server's and the robot's addresses)
+#                           (multicast off; every node lists fusion_server's and the robot's
+#                           addresses, so sensors never discover each other)
 #     --domain N            DDS domain (default $SENSORNET_DOMAIN, else a free id leased in
 #                           [100, 232] the way the tests lease theirs)
 #     --speed F             the simulated robot's real-time factor (default
 #                           $SENSORNET_DEMO_SPEED, else 6)
 # Environment: SENSORNET_DEMO_PATH_M (250 m of path; past eight sensors they stand along
-# it), SENSORNET_SENSOR_LOG_LEVEL (warn; bench/scale reads the sensors' info lines).
+# it), SENSORNET_SENSOR_LOG_LEVEL (warn; bench/scale reads the sensors' info lines),
+# SENSORNET_SENSOR_SCAN_INTERVAL (0: every revolution; bench/scale's slower sensors).
 # Exit status: 0 every process exited cleanly; 1 one did not; 2 usage or setup error;
 # 3 a fault asked for was never injected (its condition did not occur).
 set -euo pipefail
@@ -76,10 +79,11 @@ while [ $# -gt 0 ]; do
   shift
 done
 BUILD=$(cd "${BUILD:-build}" && pwd)
-[[ $NSENSORS =~ ^[2-8]$ ]] || { echo "netns: --sensors must be 2..8" >&2; exit 2; }
+[[ $NSENSORS =~ ^[0-9]+$ ]] && [ "$NSENSORS" -ge 2 ] && [ "$NSENSORS" -le "$SN_MAX_SENSORS" ] ||
+  { echo "netns: --sensors must be 2..$SN_MAX_SENSORS" >&2; exit 2; }
 [[ $LOSS =~ ^[0-9]+(\.[0-9]+)?$ ]] || { echo "netns: --loss takes a percentage" >&2; exit 2; }
 [[ $DISCOVERY == multicast || $DISCOVERY == unicast ]] || { echo "netns: --discovery multicast|unicast" >&2; exit 2; }
-for b in fusion_server/fusion_server robot_node/robot_node sensor_node/sensor_node tools/sim_robot/sensornet-sim-robot; do
+for b in fusion_server/fusion_server robot_node/robot_node sensor_node/sensor_node tools/sim_robot/sensornet-sim-robot tools/sensornet-world; do
   [ -x "$BUILD/$b" ] || { echo "netns: $BUILD/$b is not built" >&2; exit 2; }
 done
 [ "$(id -u)" -eq 0 ] || { echo "netns: needs root (ip netns, veth pairs, a bridge, tc)" >&2; exit 2; }
@@ -248,19 +252,30 @@ fi
 # --- configs ------------------------------------------------------------------------------
 # loopback: false: real UDP on eth0. Multicast discovery needs no peer lists; unicast lists
 # fusion_server's and the robot's addresses everywhere (as the compose variant does): each
-# sensor announces itself to the core, which learns the sensors from that.
+# sensor announces itself to the core, which learns the sensors from that, and sensors never
+# discover each other (discovery is O(N), not O(N^2)). A host here runs at most two
+# participants (the robot's: robot_node and the simulated robot), so announcements probe
+# the ports of 4 per peer, not the default 32.
 PEERS="[]"
-[ "$DISCOVERY" = multicast ] || PEERS="[$FUSION_ADDR, $ROBOT_ADDR]"
-dds() { printf 'dds: {vendor: %s, domain: %s, loopback: false, peers: %s}\n' "$1" "$DOMAIN" "$PEERS"; }
+MULTICAST=true
+[ "$DISCOVERY" = multicast ] || { PEERS="[$FUSION_ADDR, $ROBOT_ADDR]"; MULTICAST=false; }
+dds() {
+  printf 'dds: {vendor: %s, domain: %s, loopback: false, peers: %s, multicast: %s, participants_per_host: 4}\n' \
+    "$1" "$DOMAIN" "$PEERS" "$MULTICAST"
+}
 C=$OUT/config
-sn_write_sim_robot "$C/sim-robot.yaml" "$DATA" "$FACTOR" "$(dds fastdds)"
+sn_write_sim_robot "$C/sim-robot.yaml" "$DATA" "$FACTOR" "$(dds fastdds)" "${SENSORNET_DEMO_PATH_M:-250}"
+# Past the eight placed by hand, a building's worth: the world built once, not by each sensor.
+WORLD=$DATA
+[ "$NSENSORS" -le 8 ] || WORLD=$(sn_build_world "$BUILD" "$DATA" "$OUT/world") || exit 2
 sn_write_robot "$C/robot.yaml" "$(dds cyclonedds)"
 sn_write_fusion "$C/fusion.yaml" "$OUT/state" "$OUT/map" "$(dds fastdds)"
 while read -r id x y t vendor seed; do
   # info for the killed sensor: its log then says when each instance ran and stopped.
   level=${SENSORNET_SENSOR_LOG_LEVEL:-warn}
   [ "$id" != "$KILL_SENSOR" ] || level=info
-  sn_write_sensor "$C/$id.yaml" "$id" "$x" "$y" "$t" "$seed" "$DATA" "$(dds "$vendor")" "$level"
+  sn_write_sensor "$C/$id.yaml" "$id" "$x" "$y" "$t" "$seed" "$WORLD" "$(dds "$vendor")" "$level" \
+    "${SENSORNET_SENSOR_SCAN_INTERVAL:-0}"
 done <<< "$SENSORS"
 
 # --- processes ----------------------------------------------------------------------------

@@ -108,6 +108,7 @@ std::unique_ptr<lidar::LidarSource> make_source(const SensorNodeOptions& options
       so.realtime = s.realtime;
       so.seed = s.seed;
       if (s.max_scans > 0) so.max_scans = s.max_scans;
+      so.scan_interval = s.scan_interval;
       so.lidar.sensor_id = options.node_id;
       so.lidar.frame_id = options.node_id + "_laser";
       const sim::DeviceModel model =

@@ -26,6 +26,9 @@ void read_sim(const ConfigNode& node, const std::filesystem::path& base, SimSour
   o.seed = node.get("seed", o.seed);
   o.realtime = node.get("realtime", o.realtime);
   o.max_scans = node.get("max_scans", o.max_scans);
+  o.scan_interval = node.get<uint32_t>("scan_interval", o.scan_interval, [](const uint32_t& v) {
+    return v <= 9 ? std::string() : std::string("must be 0..9 (SCIP 2.0's scan interval)");
+  });
   const ConfigNode walkers = node["walkers"];
   for (std::size_t i = 0; i < walkers.size(); ++i) {
     const ConfigNode w = walkers.at(i);

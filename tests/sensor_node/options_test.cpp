@@ -87,15 +87,22 @@ TEST(SensorNodeOptions, RelativePathsAreTakenFromTheConfigFilesFolder) {
 TEST(SensorNodeOptions, DdsTransportKeysAreReadAndCheckedByName) {
   const auto o = parse_sensor_node_options(
       "node_id: s\nsource: {type: hokuyo}\ndds: {max_message_bytes: 1400, "
-      "participants_per_host: 210, discovery_server: \"10.0.0.1:11811\", shared_memory: false}\n",
+      "participants_per_host: 210, discovery_server: \"10.0.0.1:11811\", shared_memory: false, "
+      "loopback: false, peers: [10.0.0.1], multicast: false}\n",
       "t.yaml", "/");
   EXPECT_EQ(o.dds.max_message_bytes, 1400U);
   EXPECT_EQ(o.dds.participants_per_host, 210);
   EXPECT_EQ(o.dds.discovery_server, "10.0.0.1:11811");
   EXPECT_FALSE(o.dds.shared_memory);
+  EXPECT_FALSE(o.dds.multicast);
+  EXPECT_FALSE(app::participant_options(o.dds, "s").transport.multicast);
   const auto d = parse_sensor_node_options("node_id: s\nsource: {type: hokuyo}\n", "t.yaml", "/");
   EXPECT_EQ(d.dds.max_message_bytes, 0U) << "0: derived from the path MTU";
   EXPECT_TRUE(d.dds.shared_memory);
+  EXPECT_TRUE(d.dds.multicast);
+  EXPECT_NE(error_of("node_id: s\nsource: {type: hokuyo}\ndds: {loopback: false, multicast: false}\n")
+                .find("dds.multicast: is false, but no peers"),
+            std::string::npos);
   for (const char* bad : {"max_message_bytes: 100", "max_message_bytes: 70000",
                           "participants_per_host: 0", "discovery_server: nowhere"}) {
     const std::string key = std::string(bad).substr(0, std::string(bad).find(':'));
@@ -142,6 +149,12 @@ TEST(SensorNodeOptions, BadInputNamesTheKey) {
                 .find("source.sim.world"),
             std::string::npos);
   EXPECT_NE(error_of("node_id: s\nsource: {type: hokuyo}\ndds: {domain: 300}\n").find("dds.domain"),
+            std::string::npos);
+  EXPECT_NE(error_of("node_id: s\nsource: {type: hokuyo, sim: {scan_interval: 10}}\n")
+                .find("source.sim.scan_interval: must be 0..9"),
+            std::string::npos);
+  EXPECT_NE(error_of("node_id: s\nsource: {type: hokuyo, sim: {scan_interval: -1}}\n")
+                .find("source.sim.scan_interval"),
             std::string::npos);
   EXPECT_NE(
       error_of("node_id: s\nsource: {type: hokuyo, sim: {modle: x}}\n").find("source.sim.modle"),

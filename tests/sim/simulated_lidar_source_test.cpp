@@ -51,6 +51,24 @@ TEST(SimSource, UtmPeriodAndEndless) {
   EXPECT_EQ(source.next_stamp().nanoseconds(), int64_t{100} * 25'000'000);
 }
 
+TEST(SimSource, ScanIntervalSkipsRevolutions) {
+  // SCIP's scan interval 9 on a URG-04LX (0.1 s a revolution): one scan a second.
+  SimulatedLidarSourceOptions options;
+  options.start_time = Time{7, 0};
+  options.scan_interval = 9;
+  SimulatedLidarSource source(room(), DeviceModel::urg_04lx_ug01(), options);
+  EXPECT_EQ(source.period_ns(), 1'000'000'000);
+  for (int k = 0; k < 3; ++k) {
+    const auto scan = source.next(0ms);
+    ASSERT_TRUE(scan);
+    EXPECT_EQ(scan->header.stamp, (Time{7 + k, 0}));
+    EXPECT_FLOAT_EQ(scan->scan_time, 0.1F);  // a revolution still takes 0.1 s
+  }
+  options.scan_interval = 10;
+  EXPECT_THROW(SimulatedLidarSource(room(), DeviceModel::urg_04lx_ug01(), options),
+               std::invalid_argument);
+}
+
 TEST(SimSource, SameSeedSameScans) {
   SimulatedLidarSourceOptions options;
   options.start_time = Time{};

@@ -1,6 +1,7 @@
 #include "sensornet/sim/simulated_lidar_source.hpp"
 
 #include <cmath>
+#include <stdexcept>
 #include <thread>
 #include <utility>
 
@@ -14,9 +15,13 @@ SimulatedLidarSource::SimulatedLidarSource(std::shared_ptr<const World> world, D
                                            SimulatedLidarSourceOptions options)
     : lidar_(std::move(world), std::move(model), options.seed, options.lidar),
       options_(std::move(options)) {
+  if (options_.scan_interval > 9) {
+    throw std::invalid_argument("SimulatedLidarSource: scan_interval must be 0..9");
+  }
   start_ns_ = options_.start_time ? options_.start_time->nanoseconds() : now_ns();
   // scan_time is a float (0.1F is 0.100000001 s): whole microseconds keep 0.1 s exact.
-  period_ns_ = std::llround(double{lidar_.model().scan_time} * 1e6) * 1000;
+  period_ns_ = std::llround(double{lidar_.model().scan_time} * 1e6) * 1000 *
+               (1 + int64_t{options_.scan_interval});
 }
 
 bool SimulatedLidarSource::finished() const {

@@ -77,6 +77,10 @@ std::string domain_config(const TransportOptions& t) {
     xml << "<Peers>";
     for (const auto& p : t.peers) xml << "<Peer address=\"" << p << "\"/>";
     xml << "</Peers>";
+    // Announced to the peers every 3 s, as Fast DDS does: a peer that comes up after this
+    // participant (fusion_server started after its sensors) hears it within 3 s, not the
+    // ~8 s of Cyclone's default (its lease less a margin).
+    xml << "<SPDPInterval>3 s</SPDPInterval>";
   }
   xml << "</Discovery><Internal>";
   // min="default": a kernel that caps the size must not fail participant creation.

@@ -30,7 +30,8 @@ struct SimSourceOptions {
   Pose2D pose;  // true pose of the sensor in the world
   uint64_t seed = 1;
   bool realtime = true;
-  uint64_t max_scans = 0;  // 0: unlimited
+  uint64_t max_scans = 0;      // 0: unlimited
+  uint32_t scan_interval = 0;  // revolutions skipped between scans (SCIP MD's digit, 0..9)
   std::vector<WalkerOptions> walkers;
 };
 

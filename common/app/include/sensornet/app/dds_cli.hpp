@@ -54,6 +54,7 @@ inline dds::ParticipantOptions participant_options(const config::DdsSection& d,
   o.name = name;
   if (d.loopback) o.transport = dds::TransportOptions::loopback();
   for (const auto& p : d.peers) o.transport.peers.push_back(p);
+  if (!d.multicast) o.transport.multicast = false;
   o.transport.max_message_bytes = d.max_message_bytes;
   o.transport.max_participants_per_host = d.participants_per_host;
   o.transport.discovery_server = d.discovery_server;

@@ -6,6 +6,9 @@
 //     domain: 0         # 0..232
 //     loopback: true    # 127.0.0.1 only, unicast discovery
 //     peers: []         # unicast discovery peers
+//     multicast: true   # SPDP and data multicast; false: only the peers (and those they
+//                       #   announce to) are discovered: a building's sensors then find
+//                       #   the servers they list, never each other
 //     max_message_bytes: 0  # largest datagram; 0 = the interfaces' MTU less IP + UDP
 //     participants_per_host: 32  # unicast discovery probes this many per peer address
 //     discovery_server: ""  # "IP:PORT" of a Fast DDS Discovery Server; "" = simple discovery
@@ -36,6 +39,7 @@ struct DdsSection {
   uint32_t domain = 0;
   bool loopback = true;
   std::vector<std::string> peers;
+  bool multicast = true;  // dds::TransportOptions::multicast
   uint32_t max_message_bytes = 0;      // dds::TransportOptions::max_message_bytes
   int32_t participants_per_host = 32;  // dds::TransportOptions::max_participants_per_host
   std::string discovery_server;        // dds::TransportOptions::discovery_server

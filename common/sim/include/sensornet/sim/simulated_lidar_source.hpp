@@ -1,6 +1,6 @@
 #pragma once
-// A fixed simulated sensor as a lidar::LidarSource: scans every scan_time on a simulated
-// clock.
+// A fixed simulated sensor as a lidar::LidarSource: scans every scan_time (times
+// 1 + scan_interval) on a simulated clock.
 //   realtime = false: next() returns at once; the k-th scan is stamped start_time + k *
 //     scan_time exactly (integer nanoseconds; scan_time rounded to whole microseconds,
 //     so 0.1F gives 100'000'000 ns), whatever the timeout. For tests.
@@ -26,6 +26,9 @@ struct SimulatedLidarSourceOptions {
   std::optional<Time> start_time;  // stamp of the first scan; default: system clock now
   bool realtime = false;
   std::optional<uint64_t> max_scans;  // then finished(); default: endless
+  // Revolutions skipped between the scans reported, as SCIP 2.0's MD command's scan-interval
+  // digit does (0..9): 0 every revolution (10 Hz on a URG-04LX), 9 one in ten (1 Hz).
+  uint32_t scan_interval = 0;
   uint64_t seed = 1;
   SimulatedLidarOptions lidar;  // sensor_id, frame_id, noise
   std::string serial = "simulated";
