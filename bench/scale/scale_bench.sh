@@ -195,28 +195,37 @@ else
   STATE=$OUT/state
 fi
 
-# Discovery per sensor: from its participant and fusion_server's both up ("running on",
-# "registering against") to fusion_server first hearing it. (A sensor up before
-# fusion_server waits for its next announcement: up to 3 s on either vendor.)
-: > "$OUT/discovery.txt"
+# Discovery per sensor, from its participant and fusion_server's both up ("running on",
+# "registering against"; a sensor up before fusion_server waits for its next announcement:
+# up to 3 s on either vendor) to two events in fusion_server's log: its first status taken
+# on the vendor's thread ("ID: discovered": DDS discovery itself), and the first sample its
+# registration logic processes ("sensor ID: first heard": later when its steps are long).
+# discovery_times KIND PATTERN: writes OUT/KIND.txt (ms per sensor heard); prints "count p50 max
+# all_after_last_start" (- where none). PATTERN has @ for the sensor id.
 FUSION_UP=$(grep -m1 ": registering against" "$FUSION_LOG" 2> /dev/null | stamp_ms || true)
-while read -r id _; do
-  up=$(grep -m1 ": running on" "$LOGS/$id.log" 2> /dev/null | stamp_ms || true)
-  [ -z "$FUSION_UP" ] || [ -z "$up" ] || [ "$up" -ge "$FUSION_UP" ] || up=$FUSION_UP
-  heard=$(grep -m1 " sensor $id: first heard" "$FUSION_LOG" | stamp_ms || true)
-  [ -n "$up" ] && [ -n "$heard" ] && echo "$((heard - up))" >> "$OUT/discovery.txt"
-done <<< "$SENSORS"
-read -r D_P50 D_MAX < <(sort -n "$OUT/discovery.txt" | awk '{ v[NR] = $1 } END {
-  if (NR == 0) { print "- -"; exit } printf "%d %d\n", v[int((NR + 1) / 2)], v[NR] }')
-HEARD=$(heard_count)
-LAST_HEARD=$(grep " sensor [^ ]*: first heard" "$FUSION_LOG" | sed -n "${N}p" | stamp_ms || true)
-ALL_AFTER=$([ -n "$LAST_HEARD" ] && echo $((LAST_HEARD - T_LAST)) || echo -)
+discovery_times() {
+  local kind=$1 pattern=$2 id up at last=""
+  : > "$OUT/$kind.txt"
+  while read -r id _; do
+    up=$(grep -m1 ": running on" "$LOGS/$id.log" 2> /dev/null | stamp_ms || true)
+    [ -z "$FUSION_UP" ] || [ -z "$up" ] || [ "$up" -ge "$FUSION_UP" ] || up=$FUSION_UP
+    at=$({ grep -m1 -F "${pattern//@/$id}" "$FUSION_LOG" || true; } | stamp_ms || true)
+    [ -n "$at" ] || continue
+    [ -z "$up" ] || echo "$((at - up))" >> "$OUT/$kind.txt"
+    [ -n "$last" ] && [ "$last" -ge "$at" ] || last=$at
+  done <<< "$SENSORS"
+  sort -n "$OUT/$kind.txt" | awk -v n="$N" -v last="$last" -v t="$T_LAST" '{ v[NR] = $1 } END {
+    if (NR == 0) { print "0 - - -"; exit }
+    printf "%d %d %d %s\n", NR, v[int((NR + 1) / 2)], v[NR], (NR == n ? last - t : "-") }'
+}
+read -r HEARD D_P50 D_MAX ALL_AFTER < <(discovery_times heard " sensor @: first heard")
+read -r FOUND F_P50 F_MAX F_ALL_AFTER < <(discovery_times discovered "] @: discovered (")
 # The newest generation of fusion_server's persisted state: the maps it holds now.
 GEN=$(ls -d "$STATE"/maps/gen-* 2> /dev/null | sort -V | tail -n 1)
 MAPS=$(ls "${GEN:-/nonexistent}" 2> /dev/null | grep -c '^s[0-9]*\.yaml$' || true)
 LOCKED=$(locked)
 LAST_LOCK=$({ grep ": locked at" "$FUSION_LOG" || true; } | tail -n 1 | stamp_ms || true)
 LOCK_S=$([ -n "$LAST_LOCK" ] && awk -v a="$T_ROBOT" -v b="$LAST_LOCK" 'BEGIN { printf "%.1f", (b - a) / 1000 }' || echo -)
-echo "n,mode,heard,sensor_discovery_p50_ms,sensor_discovery_max_ms,all_heard_after_last_start_ms,sensor_cpu_pct,sensor_pss_mb,fusion_cpu_pct,fusion_pss_mb,load,maps_held,locked,last_lock_after_robot_start_s,clean_exit,scan_hz" > "$OUT/scale.csv"
-echo "$N,$MODE,$HEARD,$D_P50,$D_MAX,$ALL_AFTER,$SENSOR_CPU,$SENSOR_PSS,$FUSION_CPU,$FUSION_MB,$LOAD,$MAPS,$LOCKED,$LOCK_S,$([ $status = 0 ] && echo yes || echo no),$(awk -v k="$SCAN_INTERVAL" 'BEGIN { print 10 / (1 + k) }')" >> "$OUT/scale.csv"
+echo "n,mode,heard,sensor_discovery_p50_ms,sensor_discovery_max_ms,all_heard_after_last_start_ms,sensor_cpu_pct,sensor_pss_mb,fusion_cpu_pct,fusion_pss_mb,load,maps_held,locked,last_lock_after_robot_start_s,clean_exit,scan_hz,discovered,dds_discovery_p50_ms,dds_discovery_max_ms,all_discovered_after_last_start_ms" > "$OUT/scale.csv"
+echo "$N,$MODE,$HEARD,$D_P50,$D_MAX,$ALL_AFTER,$SENSOR_CPU,$SENSOR_PSS,$FUSION_CPU,$FUSION_MB,$LOAD,$MAPS,$LOCKED,$LOCK_S,$([ $status = 0 ] && echo yes || echo no),$(awk -v k="$SCAN_INTERVAL" 'BEGIN { print 10 / (1 + k) }'),$FOUND,$F_P50,$F_MAX,$F_ALL_AFTER" >> "$OUT/scale.csv"
 cat "$OUT/scale.csv"

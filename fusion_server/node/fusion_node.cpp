@@ -2,10 +2,13 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cctype>
 #include <stdexcept>
 #include <string>
 
 #include "sensornet/app/dds_cli.hpp"
+#include "sensornet/validation/message_checks.hpp"
 
 namespace sensornet::fusion_server {
 namespace {
@@ -23,16 +26,18 @@ FusionNode::FusionNode(const FusionServerOptions& options)
               {.vendor = std::string(dds::to_string(participant_.vendor())),
                .join_in_background = true},
               0.0),
-      sensor_map_reader_(participant_.create_reader(topics::kSensorMap, {.queue_capacity = 64})),
+      sensor_map_reader_(
+          participant_.create_reader(topics::kSensorMap, {.on_vendor_thread = true})),
       scan_reader_(participant_.create_reader(topics::kSensorScan, {.queue_capacity = 400})),
       motion_reader_(participant_.create_reader(topics::kSensorMotion, {.queue_capacity = 64})),
       status_reader_(participant_.create_reader(topics::kStatus, {.queue_capacity = 64})),
+      discovery_reader_(participant_.create_reader(topics::kStatus, {.on_vendor_thread = true})),
       robot_map_reader_(participant_.create_reader(topics::kRobotMap, {.queue_capacity = 4})),
       estimate_writer_(participant_.create_writer(topics::kSensorPose)),
       global_map_writer_(participant_.create_writer(topics::kGlobalMap)),
       status_writer_(participant_.create_writer(topics::kStatus)) {
   sensor_map_reader_.on_sample([this](const dds::Sample<OccupancyGrid>& s) {
-    driver_.on_local_map(s.data, now(), s.info.publisher);
+    keep_local_map(dds::Sample<OccupancyGrid>(s));
   });
   scan_reader_.on_sample([this](const dds::Sample<LaserScan>& s) {
     driver_.on_scan(s.data, now(), s.info.publisher);
@@ -43,6 +48,8 @@ FusionNode::FusionNode(const FusionServerOptions& options)
   status_reader_.on_sample([this](const dds::Sample<NodeStatus>& s) {
     driver_.on_status(s.data, now(), s.info.publisher);
   });
+  discovery_reader_.on_sample(
+      [this](const dds::Sample<NodeStatus>& s) { note_discovered(s.data, s.info.publisher); });
   robot_map_reader_.on_sample([this](const dds::Sample<OccupancyGrid>& s) {
     driver_.on_robot_map(s.data, now(), s.info.publisher);
   });
@@ -58,6 +65,53 @@ FusionNode::FusionNode(const FusionServerOptions& options)
       driver_.on_robot_submap(s.data, now(), s.info.publisher);
     });
   }
+}
+
+void FusionNode::note_discovered(const NodeStatus& status, uint64_t publisher) {
+  // Bounded: a peer inventing ids (or megabyte ones) cannot grow the set or the log.
+  constexpr std::size_t kMaxNodes = 4096;
+  constexpr std::size_t kMaxId = 64;
+  if (validation::check_status(status) || status.node_id.size() > kMaxId ||
+      !std::all_of(status.node_id.begin(), status.node_id.end(),
+                   [](char c) { return std::isprint(static_cast<unsigned char>(c)); })) {
+    return;  // the status reader on the spinning thread reports why
+  }
+  std::lock_guard lock(discovered_mutex_);
+  if (discovered_.size() >= kMaxNodes || !discovered_.insert(status.node_id).second) return;
+  spdlog::info("{}: discovered (first status over DDS; participant {:016x}; {} nodes)",
+               status.node_id, publisher, discovered_.size());
+}
+
+void FusionNode::keep_local_map(dds::Sample<OccupancyGrid>&& sample) {
+  // Bounded by distinct ids between two steps: a peer inventing ids cannot grow it past this.
+  constexpr std::size_t kMaxPending = 4096;
+  std::lock_guard lock(maps_mutex_);
+  auto it = pending_maps_.find(sample.data.map_id);
+  if (it != pending_maps_.end()) {
+    it->second = std::move(sample);
+    return;
+  }
+  if (pending_maps_.size() >= kMaxPending) {
+    if (!maps_overflow_logged_) {
+      spdlog::warn(
+          "local maps of more than {} sensor ids arrived between two steps; the rest "
+          "wait for their next map",
+          kMaxPending);
+      maps_overflow_logged_ = true;
+    }
+    return;
+  }
+  std::string id = sample.data.map_id;
+  pending_maps_.emplace(std::move(id), std::move(sample));
+}
+
+void FusionNode::take_local_maps() {
+  std::map<std::string, dds::Sample<OccupancyGrid>> maps;
+  {
+    std::lock_guard lock(maps_mutex_);
+    maps.swap(pending_maps_);
+  }
+  for (const auto& [id, s] : maps) driver_.on_local_map(s.data, now(), s.info.publisher);
 }
 
 double FusionNode::now() const {
@@ -76,8 +130,10 @@ void FusionNode::run(const std::atomic<bool>& stop) {
                options_.server.dds.domain);
   while (!stop.load()) {
     participant_.spin_once(50ms);
+    take_local_maps();
     publish(driver_.tick(now(), Time::now()));
   }
+  take_local_maps();
   publish(driver_.finish(now(), Time::now()));
   // Latched topics: late readers get them from this writer only while it lives.
   estimate_writer_.wait_for_acks(2s);

@@ -5,7 +5,12 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstddef>
+#include <map>
+#include <mutex>
 #include <optional>
+#include <string>
+#include <unordered_set>
 
 #include "sensornet/dds/participant.hpp"
 #include "sensornet/fusion_server/fusion_driver.hpp"
@@ -21,15 +26,30 @@ class FusionNode {
  private:
   double now() const;  // s since start (the core's clock)
   void publish(const FusionOutputs& out);
+  // On the vendor's thread: logs the first status of each node as it arrives, before any
+  // queue or registration step can delay it (how long discovery itself took: bench/scale).
+  void note_discovered(const NodeStatus& status, uint64_t publisher);
+  // Local maps are each sensor's latest state: kept newest-per-sensor as they arrive (on the
+  // vendor's thread) and handed to the driver between steps, so that a long registration
+  // step, with hundreds of sensors, drops no sensor's map (a bounded queue of all sensors'
+  // maps would push out the oldest, a whole sensor's).
+  void keep_local_map(dds::Sample<OccupancyGrid>&& sample);
+  void take_local_maps();
 
   FusionServerOptions options_;
   dds::Participant participant_;
   std::chrono::steady_clock::time_point started_;
   FusionDriver driver_;
   dds::Reader<OccupancyGrid> sensor_map_reader_;
+  std::mutex maps_mutex_;
+  std::map<std::string, dds::Sample<OccupancyGrid>> pending_maps_;
+  bool maps_overflow_logged_ = false;
   dds::Reader<LaserScan> scan_reader_;
   dds::Reader<MotionEvent> motion_reader_;
   dds::Reader<NodeStatus> status_reader_;
+  dds::Reader<NodeStatus> discovery_reader_;
+  std::mutex discovered_mutex_;
+  std::unordered_set<std::string> discovered_;
   dds::Reader<OccupancyGrid> robot_map_reader_;
   // fusion.joining only: the back end's graph and submaps (a late joiner receives every
   // finished submap at once: hundreds of ~100 kB grids).
