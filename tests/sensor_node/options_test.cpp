@@ -100,9 +100,10 @@ TEST(SensorNodeOptions, DdsTransportKeysAreReadAndCheckedByName) {
   EXPECT_EQ(d.dds.max_message_bytes, 0U) << "0: derived from the path MTU";
   EXPECT_TRUE(d.dds.shared_memory);
   EXPECT_TRUE(d.dds.multicast);
-  EXPECT_NE(error_of("node_id: s\nsource: {type: hokuyo}\ndds: {loopback: false, multicast: false}\n")
-                .find("dds.multicast: is false, but no peers"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("node_id: s\nsource: {type: hokuyo}\ndds: {loopback: false, multicast: false}\n")
+          .find("dds.multicast: is false, but no peers"),
+      std::string::npos);
   for (const char* bad : {"max_message_bytes: 100", "max_message_bytes: 70000",
                           "participants_per_host: 0", "discovery_server: nowhere"}) {
     const std::string key = std::string(bad).substr(0, std::string(bad).find(':'));

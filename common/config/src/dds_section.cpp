@@ -21,7 +21,8 @@ DdsSection read_dds_section(const ConfigNode& root, const DdsSection& defaults) 
   o.peers = dds.get("peers", o.peers);
   o.multicast = dds.get("multicast", o.multicast);
   if (!o.multicast && !o.loopback && o.peers.empty())
-    throw ConfigError(dds.path() + ".multicast: is false, but no peers are listed: nothing would be "
+    throw ConfigError(dds.path() +
+                      ".multicast: is false, but no peers are listed: nothing would be "
                       "discovered");
   o.max_message_bytes =
       dds.get<uint32_t>("max_message_bytes", o.max_message_bytes, [](const uint32_t& b) {

@@ -39,7 +39,7 @@ struct DdsSection {
   uint32_t domain = 0;
   bool loopback = true;
   std::vector<std::string> peers;
-  bool multicast = true;  // dds::TransportOptions::multicast
+  bool multicast = true;               // dds::TransportOptions::multicast
   uint32_t max_message_bytes = 0;      // dds::TransportOptions::max_message_bytes
   int32_t participants_per_host = 32;  // dds::TransportOptions::max_participants_per_host
   std::string discovery_server;        // dds::TransportOptions::discovery_server
