@@ -7,7 +7,8 @@
 # Three series over N, for the runs of one discovery MODE (the csv's mode column; default
 # netns-unicast) and one scan rate F (Hz; default 1): a sensor_node's CPU (% of one core),
 # fusion_server's CPU per sensor (% of one core / N) and the slowest sensor's discovery (s,
-# right axis). A run in which fusion_server did not hear every sensor is drawn hollow.
+# right axis: DDS discovery where the run logged it, else fusion_server first hearing it). A
+# run in which fusion_server did not hear every sensor is drawn hollow.
 set -euo pipefail
 out=${1:?usage: plot.sh OUT.svg [--mode MODE] [--hz F] scale.csv...}
 shift
@@ -22,7 +23,7 @@ while [ $# -gt 0 ]; do
 done
 { for f in "$@"; do tail -n +2 "$f"; done; } | sort -t, -k1,1n | awk -F, -v want="$want" -v hz="$hz" '
   $2 != want || ($16 == "" ? 10 : $16) != hz { next }
-  { r = ++rows; n[r] = $1; mode[r] = $2; heard[r] = $3; dmax[r] = $5 / 1000; scpu[r] = $7
+  { r = ++rows; n[r] = $1; mode[r] = $2; heard[r] = $3; dmax[r] = ($19 != "" && $19 != "-" ? $19 : $5) / 1000; scpu[r] = $7
     fcpu[r] = ($1 > 0 ? $9 / $1 : 0)
     if ($1 > nmax) nmax = $1
     if ($7 > ymax) ymax = $7
