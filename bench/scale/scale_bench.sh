@@ -143,7 +143,11 @@ else
 fi
 echo "scale: $N sensor_nodes started in $((T_LAST - T_FIRST)) ms ($MODE discovery, outputs in $OUT)"
 
-heard_count() { grep -c " sensor [^ ]*: first heard" "$FUSION_LOG" 2> /dev/null || true; }
+heard_count() {  # 0 until the log exists (grep -c prints nothing for a missing file)
+  local n
+  n=$(grep -c " sensor [^ ]*: first heard" "$FUSION_LOG" 2> /dev/null || true)
+  echo "${n:-0}"
+}
 if [ "$NETNS" = 0 ]; then
   # Discovery: until fusion_server has heard from every sensor (or 300 s), then the robot.
   deadline=$(( $(date +%s) + 300 ))

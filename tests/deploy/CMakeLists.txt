@@ -55,6 +55,15 @@ set_tests_properties(deploy.netns PROPERTIES
   SKIP_RETURN_CODE 77 TIMEOUT 420 LABELS deploy RUN_SERIAL TRUE
   REQUIRED_FILES "$<TARGET_FILE:sensor_node>;$<TARGET_FILE:robot_node>;$<TARGET_FILE:fusion_server>;$<TARGET_FILE:sensornet-sim-robot>")
 
+# deploy.netns_building: 24 sensors in namespaces of their own, multicast off and the two
+# servers as peers (the building configuration): every sensor discovered and its map held,
+# no sensor talking to another, the locks within tolerance. ~1.5 min; alone, like deploy.netns.
+add_test(NAME deploy.netns_building
+  COMMAND ${SENSORNET_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/netns_building.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(deploy.netns_building PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 420 LABELS deploy RUN_SERIAL TRUE
+  REQUIRED_FILES "$<TARGET_FILE:sensor_node>;$<TARGET_FILE:robot_node>;$<TARGET_FILE:fusion_server>;$<TARGET_FILE:sensornet-sim-robot>;$<TARGET_FILE:sensornet-world>")
+
 # deploy.secure_demo.VENDOR: `SENSORNET_SECURE=1 make demo`, shortened, on one vendor (the
 # two do not interoperate secured: docs/security.md), with an unauthenticated sensor_node
 # and recorder on its domain; every sensor locked, nothing exchanged with the intruders.
