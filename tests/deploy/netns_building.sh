@@ -20,21 +20,11 @@ N=24
 TOL_M=0.30
 TOL_DEG=2.0
 
-skip() { echo "deploy.netns_building: SKIPPED: $*"; exit 77; }
-command -v ip > /dev/null || skip "ip (iproute2) not found"
-probe=sn-probe-$$
-if ! err=$(ip netns add "$probe" 2>&1); then
-  skip "cannot create a network namespace here (ip netns add: ${err:-failed})"
-fi
-ip netns del "$probe"
+# shellcheck source=checks.sh
+. "$(dirname "$0")/checks.sh"
+require_netns deploy.netns_building
 
 OUT=$(mktemp -d "$BUILD/tests/deploy/netns-building.XXXXXX" 2> /dev/null || mktemp -d /tmp/sensornet-netns-building.XXXXXX)
-fail=0
-check() {  # check DESCRIPTION COMMAND...
-  local what=$1
-  shift
-  if "$@"; then echo "ok: $what"; else echo "FAILED: $what" >&2; fail=1; fi
-}
 
 echo "deploy.netns_building: deploy/netns/run.sh --sensors $N --discovery unicast --out $OUT"
 SENSORNET_DEMO_PATH_M=120 "$SOURCE/deploy/netns/run.sh" --sensors "$N" --discovery unicast \

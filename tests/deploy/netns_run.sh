@@ -23,21 +23,11 @@ BUILD=$2
 TOL_M=0.30
 TOL_DEG=2.0
 
-skip() { echo "deploy.netns: SKIPPED: $*"; exit 77; }
-command -v ip > /dev/null || skip "ip (iproute2) not found"
-probe=sn-probe-$$
-if ! err=$(ip netns add "$probe" 2>&1); then
-  skip "cannot create a network namespace here (ip netns add: ${err:-failed}; needs root with CAP_SYS_ADMIN and CAP_NET_ADMIN)"
-fi
-ip netns del "$probe"
+# shellcheck source=checks.sh
+. "$(dirname "$0")/checks.sh"
+require_netns deploy.netns
 
 OUT=$(mktemp -d "$BUILD/tests/deploy/netns.XXXXXX" 2> /dev/null || mktemp -d /tmp/sensornet-netns-test.XXXXXX)
-fail=0
-check() {  # check DESCRIPTION COMMAND...: runs COMMAND, records a failure with DESCRIPTION
-  local what=$1
-  shift
-  if "$@"; then echo "ok: $what"; else echo "FAILED: $what" >&2; fail=1; fi
-}
 
 echo "deploy.netns: deploy/netns/run.sh --faults --out $OUT"
 rc=0

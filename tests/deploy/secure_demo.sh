@@ -22,12 +22,8 @@ source "$SOURCE/deploy/lib/topology.sh"
 sn_lease_domain
 DATA=$(sn_find_data "$SOURCE")
 OUT=$(mktemp -d "$BUILD/tests/deploy/secure-demo-$VENDOR.XXXXXX")
-fail=0
-check() {  # check DESCRIPTION COMMAND...
-  local what=$1
-  shift
-  if "$@"; then echo "ok: $what"; else echo "FAILED: $what" >&2; fail=1; fi
-}
+# shellcheck source=checks.sh
+. "$(dirname "$0")/checks.sh"
 
 PIDS=()
 cleanup() { for p in "${PIDS[@]}"; do kill "$p" 2> /dev/null || true; done; }
