@@ -192,6 +192,41 @@ TEST(FusionCore, AtTheEndLockedSensorsAreRefinedOnTheFinalRobotMap) {
   EXPECT_EQ(core.registrations() - before, static_cast<uint64_t>(refined));
 }
 
+// The scans registered on a robot map are the sensor's as of that map's stamp, so how
+// many scans came after the map before the step (a live run, a replay at 10x, one as fast
+// as possible) does not change the result. The same later scans stamped before the map do.
+TEST(FusionCore, ScansStampedAfterTheRobotMapDoNotChangeItsRegistration) {
+  const Placed s = four_sensors()[1];
+  const Pose2D nudged{s.truth.x + 0.04, s.truth.y - 0.03, s.truth.theta + 0.6 * kDeg};
+  OccupancyGrid map = intel();
+  map.header.stamp = Time::from_seconds(120.0);
+  auto registered = [&](double later_from) {
+    FusionCore core;
+    core.on_local_map(local_map(intel_world(), s.truth, 1, 30, s.id), 0.0);
+    double t = 1.0;
+    for (const LaserScan& scan : sensor_scans(intel_world(), s.truth, 2, 100, s.id, 100.0))
+      core.on_scan(scan, t += 0.1);  // 20 kept (0.5 s apart), stamped 100-110 s
+    if (later_from > 0.0) {
+      for (const LaserScan& scan : sensor_scans(intel_world(), nudged, 3, 100, s.id, later_from))
+        core.on_scan(scan, t += 0.1);
+    }
+    core.on_robot_map(map, t);
+    core.step(t);
+    const SensorRecord& r = core.sensors().at(s.id);
+    EXPECT_EQ(r.attempts, 1U);
+    return r.last_result.pose;
+  };
+  const Pose2D alone = registered(0.0);
+  const Pose2D with_later = registered(121.0);    // after the map's stamp
+  const Pose2D with_earlier = registered(110.5);  // before it: they are in the median
+  EXPECT_EQ(with_later.x, alone.x);
+  EXPECT_EQ(with_later.y, alone.y);
+  EXPECT_EQ(with_later.theta, alone.theta);
+  EXPECT_GT(std::hypot(with_earlier.x - alone.x, with_earlier.y - alone.y) +
+                std::abs(with_earlier.theta - alone.theta),
+            1e-4);
+}
+
 TEST(FusionCore, TriggersFireOnMotionOnGrowthAndPeriodically) {
   FusionOptions o;
   o.retry_period = 100.0;

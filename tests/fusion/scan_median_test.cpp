@@ -140,5 +140,27 @@ TEST(ScanMedian, RejectsBadOptions) {
   EXPECT_THROW(ScanMedian{o}, std::invalid_argument);
 }
 
+TEST(ScanMedian, AsOfATimeTakesTheNewestWindowStampedNoLater) {
+  ScanMedian m(window5());  // keeps 10 rows, takes the median of 5
+  for (int k = 0; k < 8; ++k) {
+    const auto r = 0.5F * static_cast<float>(k + 1);
+    m.add(scan3(10.0 + k, r, r, r));  // 0.5, 1.0 .. 4.0 m at 10..17 s
+  }
+  // All: 2.0 .. 4.0 -> 3.0. As of 13.5 s: 0.5 .. 2.0 -> upper median 1.5. As of 15 s:
+  // 1.0 .. 3.0 -> 2.0. Before the first: nothing.
+  EXPECT_EQ(m.scans(), 5U);
+  EXPECT_NEAR(m.points()[1].x, 3.0, 1e-6);
+  EXPECT_EQ(m.scans(13.5), 4U);
+  EXPECT_NEAR(m.points(13.5)[1].x, 1.5, 1e-6);
+  EXPECT_EQ(m.scans(15.0), 5U);
+  EXPECT_NEAR(m.points(15.0)[1].x, 2.0, 1e-6);
+  EXPECT_EQ(m.scans(9.0), 0U);
+  EXPECT_TRUE(m.points(9.0).empty());
+  // Past the rows kept (10, now 14 .. 23 s): the oldest are gone.
+  for (int k = 8; k < 14; ++k) m.add(scan3(10.0 + k, 4.5F, 4.5F, 4.5F));
+  EXPECT_EQ(m.scans(13.5), 0U);
+  EXPECT_EQ(m.scans(15.0), 2U);  // 14 and 15 s
+}
+
 }  // namespace
 }  // namespace sensornet::fusion

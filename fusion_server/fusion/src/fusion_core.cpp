@@ -366,8 +366,14 @@ void FusionCore::attempt(SensorRecord& s, Trigger trigger, double t) {
   } else if (s.guess && !s.rebuilt) {
     window = registrar_->window_around(*s.guess);
   }
+  // The sensor's scans as of the robot map (its stamp: the robot's last scan in it), so
+  // the pace the two streams came at does not change what is registered. When a sensor's
+  // clock runs ahead of the robot's by more than the window, all its scans are taken.
+  const double as_of = robot_map_->header.stamp.seconds();
+  const double up_to =
+      s.median.scans(as_of) >= options_.min_median_scans ? as_of : ScanMedian::kAll;
   std::vector<Point2D> median;
-  if (s.median.scans() >= options_.min_median_scans) median = s.median.points();
+  if (s.median.scans(up_to) >= options_.min_median_scans) median = s.median.points(up_to);
   const RegistrationResult r =
       registrar_->register_map_in(map, window, median.empty() ? nullptr : &median);
   ++registrations_;

@@ -5,9 +5,16 @@
 // local map at 5 cm cells blurs walls over several cells; the per-beam median over 40
 // scans brings the noise down ~5x and is untouched by a robot or a person crossing a
 // beam for less than half the window (20 s by default). ICP aligns these points.
+//
+// The median can be taken as of a time: the newest `window` scans stamped no later than
+// it. fusion_server takes it as of the robot map it registers on, so the scans that
+// arrived after that map (how many depends on the pace: live, a replay at 10x, one as
+// fast as possible) do not change what is registered. It keeps `window` more scans than
+// it uses for that.
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "sensornet/messages/common.hpp"
@@ -29,15 +36,24 @@ class ScanMedian {
   // A scan with another beam layout than the kept ones starts the window over.
   void add(const LaserScan& scan);
   void reset();
-  // The median points in the lidar's frame (empty until a scan was added).
-  std::vector<Point2D> points() const;
-  std::size_t scans() const { return count_; }
+  // The median points in the lidar's frame over the newest `window` scans stamped at or
+  // before `up_to` (s; all kept scans by default). Empty when there are none.
+  std::vector<Point2D> points(double up_to = kAll) const;
+  // How many scans points(up_to) takes the median of.
+  std::size_t scans(double up_to = kAll) const;
+
+  static constexpr double kAll = std::numeric_limits<double>::infinity();
 
  private:
   ScanMedianOptions options_;
   float angle_min_ = 0.0F, angle_increment_ = 0.0F;
   std::size_t beams_ = 0;
-  std::vector<float> ranges_;  // window x beams ring; NaN = no valid return
+  // The rows used for a median as of up_to, newest first.
+  std::vector<std::size_t> rows_up_to(double up_to) const;
+
+  std::vector<float> ranges_;   // capacity x beams ring; NaN = no valid return
+  std::vector<double> stamps_;  // per row
+  std::size_t capacity_ = 0;    // 2 x window: a window as of a time a little back
   std::size_t next_ = 0, count_ = 0;
   double last_stamp_ = -1e300;
 };
