@@ -2,12 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
-#include <cctype>
 #include <stdexcept>
 #include <string>
 
 #include "sensornet/app/dds_cli.hpp"
+#include "sensornet/validation/log_safe.hpp"
 #include "sensornet/validation/message_checks.hpp"
 
 namespace sensornet::fusion_server {
@@ -68,50 +67,25 @@ FusionNode::FusionNode(const FusionServerOptions& options)
 }
 
 void FusionNode::note_discovered(const NodeStatus& status, uint64_t publisher) {
-  // Bounded: a peer inventing ids (or megabyte ones) cannot grow the set or the log.
-  constexpr std::size_t kMaxNodes = 4096;
-  constexpr std::size_t kMaxId = 64;
-  if (validation::check_status(status) || status.node_id.size() > kMaxId ||
-      !std::all_of(status.node_id.begin(), status.node_id.end(),
-                   [](char c) { return std::isprint(static_cast<unsigned char>(c)); })) {
-    return;  // the status reader on the spinning thread reports why
-  }
+  if (validation::check_status(status)) return;  // the status reader on the step thread says why
   std::lock_guard lock(discovered_mutex_);
-  if (discovered_.size() >= kMaxNodes || !discovered_.insert(status.node_id).second) return;
+  if (!discovered_.first(status.node_id)) return;
   spdlog::info("{}: discovered (first status over DDS; participant {:016x}; {} nodes)",
-               status.node_id, publisher, discovered_.size());
+               validation::printable(status.node_id), publisher, discovered_.size());
 }
 
 void FusionNode::keep_local_map(dds::Sample<OccupancyGrid>&& sample) {
-  // Bounded by distinct ids between two steps: a peer inventing ids cannot grow it past this.
-  constexpr std::size_t kMaxPending = 4096;
-  std::lock_guard lock(maps_mutex_);
-  auto it = pending_maps_.find(sample.data.map_id);
-  if (it != pending_maps_.end()) {
-    it->second = std::move(sample);
-    return;
-  }
-  if (pending_maps_.size() >= kMaxPending) {
-    if (!maps_overflow_logged_) {
-      spdlog::warn(
-          "local maps of more than {} sensor ids arrived between two steps; the rest "
-          "wait for their next map",
-          kMaxPending);
-      maps_overflow_logged_ = true;
-    }
-    return;
-  }
-  std::string id = sample.data.map_id;
-  pending_maps_.emplace(std::move(id), std::move(sample));
+  const std::string id = sample.data.map_id;
+  if (pending_maps_.offer(id, std::move(sample)) || maps_overflow_logged_.exchange(true)) return;
+  spdlog::warn(
+      "local maps of more than {} sensor ids arrived between two steps; the rest wait for "
+      "their next map",
+      kMaxPendingMaps);
 }
 
 void FusionNode::take_local_maps() {
-  std::map<std::string, dds::Sample<OccupancyGrid>> maps;
-  {
-    std::lock_guard lock(maps_mutex_);
-    maps.swap(pending_maps_);
-  }
-  for (const auto& [id, s] : maps) driver_.on_local_map(s.data, now(), s.info.publisher);
+  for (const auto& [id, s] : pending_maps_.take())
+    driver_.on_local_map(s.data, now(), s.info.publisher);
 }
 
 double FusionNode::now() const {

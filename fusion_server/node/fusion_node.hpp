@@ -6,15 +6,14 @@
 #include <atomic>
 #include <chrono>
 #include <cstddef>
-#include <map>
 #include <mutex>
 #include <optional>
-#include <string>
-#include <unordered_set>
 
 #include "sensornet/dds/participant.hpp"
 #include "sensornet/fusion_server/fusion_driver.hpp"
 #include "sensornet/fusion_server/fusion_server_options.hpp"
+#include "sensornet/fusion_server/newest_by_key.hpp"
+#include "sensornet/validation/log_safe.hpp"
 
 namespace sensornet::fusion_server {
 
@@ -41,15 +40,15 @@ class FusionNode {
   std::chrono::steady_clock::time_point started_;
   FusionDriver driver_;
   dds::Reader<OccupancyGrid> sensor_map_reader_;
-  std::mutex maps_mutex_;
-  std::map<std::string, dds::Sample<OccupancyGrid>> pending_maps_;
-  bool maps_overflow_logged_ = false;
+  static constexpr std::size_t kMaxPendingMaps = 4096;
+  NewestByKey<dds::Sample<OccupancyGrid>> pending_maps_{kMaxPendingMaps};
+  std::atomic<bool> maps_overflow_logged_{false};
   dds::Reader<LaserScan> scan_reader_;
   dds::Reader<MotionEvent> motion_reader_;
   dds::Reader<NodeStatus> status_reader_;
   dds::Reader<NodeStatus> discovery_reader_;
   std::mutex discovered_mutex_;
-  std::unordered_set<std::string> discovered_;
+  validation::FirstSeen discovered_;
   dds::Reader<OccupancyGrid> robot_map_reader_;
   // fusion.joining only: the back end's graph and submaps (a late joiner receives every
   // finished submap at once: hundreds of ~100 kB grids).

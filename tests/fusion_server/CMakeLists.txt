@@ -4,6 +4,9 @@ target_link_libraries(fusion_server_options_test PRIVATE sensornet_fusion_server
 target_compile_definitions(fusion_server_options_test PRIVATE
   SENSORNET_CONFIG_DIR="${PROJECT_SOURCE_DIR}/deploy/config")
 
+sensornet_test(newest_by_key_test newest_by_key_test.cpp)
+target_link_libraries(newest_by_key_test PRIVATE sensornet_fusion_server)
+
 sensornet_test(fusion_server_live_test fusion_server_live_test.cpp)
 target_link_libraries(fusion_server_live_test PRIVATE sensornet_robot_sim)
 target_compile_definitions(fusion_server_live_test PRIVATE

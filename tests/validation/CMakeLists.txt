@@ -1,3 +1,3 @@
 sensornet_test(validation_test message_checks_test.cpp odometry_gate_test.cpp
-  rejection_log_test.cpp)
+  rejection_log_test.cpp log_safe_test.cpp)
 target_link_libraries(validation_test PRIVATE sensornet_validation)

@@ -6,12 +6,11 @@
 
 #include <cstdint>
 #include <map>
-#include <set>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "sensornet/messages/node_status.hpp"
+#include "sensornet/validation/log_safe.hpp"
 #include "sensornet/validation/message_checks.hpp"
 
 namespace sensornet::validation {
@@ -31,7 +30,7 @@ class RejectionLog {
  private:
   uint64_t total_ = 0;
   std::map<std::string, uint64_t> by_reason_;
-  std::set<std::pair<std::string, std::string>> logged_;  // (source, reason)
+  FirstSeen logged_;  // (source, reason): past its capacity every rejection logs at debug
   std::string last_;
 };
 
