@@ -17,7 +17,7 @@ find_package(Eigen3 REQUIRED)
 target_link_libraries(sensornet_fusion
   PUBLIC sensornet_registration sensornet_mapping sensornet_messages sensornet_geometry
          sensornet_pose_graph
-  PRIVATE sensornet_mapio sensornet_io yaml-cpp Eigen3::Eigen)
+  PRIVATE sensornet_mapio sensornet_io sensornet_parallel yaml-cpp Eigen3::Eigen)
 sensornet_warnings(sensornet_fusion)
 # PCL's ICP / GICP as the alternate refinement backend, where PCL is installed.
 if(TARGET sensornet_registration_pcl)

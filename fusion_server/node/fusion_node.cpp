@@ -115,8 +115,15 @@ void FusionNode::run(const std::atomic<bool>& stop) {
   std::size_t locked = 0;
   const auto& sensors = driver_.core().sensors();
   for (const auto& [id, r] : sensors) locked += r.state == RegistrationState::kLocked;
-  spdlog::info("fusion_server: stopped; {} of {} sensors locked, {} registrations", locked,
-               sensors.size(), driver_.core().registrations());
+  std::string by;
+  const auto& by_trigger = driver_.core().registrations_by_trigger();
+  for (std::size_t k = 1; k < by_trigger.size(); ++k) {
+    if (by_trigger[k] == 0) continue;
+    by += (by.empty() ? "" : ", ") + std::to_string(by_trigger[k]) + " " +
+          std::string(fusion::to_string(static_cast<fusion::Trigger>(k)));
+  }
+  spdlog::info("fusion_server: stopped; {} of {} sensors locked, {} registrations ({})", locked,
+               sensors.size(), driver_.core().registrations(), by);
   // The periodic saves log their failures and go on; the last one is what a restart resumes
   // from, so its failure is the exit code's (1) too.
   if (!driver_.save_error().empty()) {

@@ -387,6 +387,12 @@ void FusionDriver::status(double now, const Time& stamp, FusionOutputs& out) {
                  {"joint_placed", joint_poses_.size()},
                  {"joint_submaps_missing", joining_.missing_submaps()},
                  {"state_problems", state_problems_}};
+  const auto& by_trigger = core_.registrations_by_trigger();
+  for (std::size_t k = 1; k < by_trigger.size(); ++k) {
+    st.counters.push_back(
+        {"registrations." + std::string(fusion::to_string(static_cast<fusion::Trigger>(k))),
+         by_trigger[k]});
+  }
   rejections_.append_counters(st.counters);
 }
 

@@ -57,6 +57,8 @@ TEST(FusionCore, SensorsLockWhenRegistrationsAgainstSuccessiveMapsAgree) {
   core.on_robot_map(intel(), 2.0);
   const auto tried = core.step(3.0);
   EXPECT_EQ(core.registrations(), 4U);
+  const auto& by_trigger = core.registrations_by_trigger();
+  EXPECT_EQ(by_trigger[static_cast<std::size_t>(Trigger::kFirst)], 4U);
   EXPECT_EQ(tried.size(), 4U);  // each is searching now
   int agreed_once = 0;
   for (const Placed& s : sensors) {
@@ -96,6 +98,10 @@ TEST(FusionCore, SensorsLockWhenRegistrationsAgainstSuccessiveMapsAgree) {
   }
   EXPECT_EQ(locked, agreed_once);
   EXPECT_EQ(changed.size(), static_cast<std::size_t>(locked));
+  // Only those that passed once were asked again, to confirm.
+  EXPECT_EQ(by_trigger[static_cast<std::size_t>(Trigger::kConfirm)],
+            static_cast<uint64_t>(agreed_once));
+  EXPECT_EQ(core.registrations(), 4U + static_cast<uint64_t>(agreed_once));
 }
 
 // The Intel map inside a larger grid whose added border is observed free floor (the
@@ -190,6 +196,41 @@ TEST(FusionCore, AtTheEndLockedSensorsAreRefinedOnTheFinalRobotMap) {
   // Already on the current map: nothing to do.
   core.refine_locked(6.0);
   EXPECT_EQ(core.registrations() - before, static_cast<uint64_t>(refined));
+}
+
+// The registrations of one step run over threads; the results are applied in sensor
+// order, so the state after each step is the same with one thread or several.
+TEST(FusionCore, AnyNumberOfThreadsGivesTheSameLocks) {
+  const auto sensors = four_sensors();
+  auto run = [&](unsigned threads) {
+    FusionOptions o;
+    o.threads = threads;
+    FusionCore core(o);
+    feed_maps(core, sensors, 0.0);
+    double t = 1.0;
+    for (const Placed& s : sensors)
+      for (const LaserScan& scan : sensor_scans(intel_world(), s.truth, 7, 60, s.id, 100.0))
+        core.on_scan(scan, t += 0.01);
+    std::vector<std::string> trace;
+    for (int k = 0; k < 3; ++k) {
+      core.on_robot_map(intel(), t += 1.0);
+      for (const SensorPoseEstimate& e : core.step(t)) {
+        char line[160];
+        std::snprintf(line, sizeof line, "%d %s %s %.17g %.17g %.17g", k, e.sensor_id.c_str(),
+                      std::string(to_string(e.state)).c_str(), e.pose.pose.x, e.pose.pose.y,
+                      e.pose.pose.theta);
+        trace.emplace_back(line);
+      }
+    }
+    trace.push_back("registrations " + std::to_string(core.registrations()));
+    return trace;
+  };
+  const auto one = run(1);
+  EXPECT_GE(std::count_if(one.begin(), one.end(),
+                          [](const std::string& l) { return l.find(" locked ") != l.npos; }),
+            2);
+  EXPECT_EQ(run(3), one);
+  EXPECT_EQ(run(2), one);
 }
 
 // The scans registered on a robot map are the sensor's as of that map's stamp, so how

@@ -1,5 +1,7 @@
 #include "sensornet/fusion/fusion_core.hpp"
 
+#include "sensornet/parallel/thread_pool.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -125,6 +127,9 @@ const OccupancyGrid* SensorRecord::map_for_use() const {
 }
 
 FusionCore::FusionCore(const FusionOptions& options) : options_(options) { options_.validate(); }
+FusionCore::~FusionCore() = default;
+FusionCore::FusionCore(FusionCore&&) noexcept = default;
+FusionCore& FusionCore::operator=(FusionCore&&) noexcept = default;
 
 SensorRecord& FusionCore::record(const std::string& id, double t) {
   auto [it, inserted] = sensors_.try_emplace(id);
@@ -353,8 +358,7 @@ Trigger FusionCore::due(const SensorRecord& s, double t) const {
   return Trigger::kNone;
 }
 
-void FusionCore::attempt(SensorRecord& s, Trigger trigger, double t) {
-  ensure_robot_tools();
+RegistrationResult FusionCore::register_now(const SensorRecord& s, Trigger trigger) const {
   const OccupancyGrid& map = *s.map_for_use();
   std::optional<registration::SearchWindow> window;
   if (trigger == Trigger::kRefine) {
@@ -374,9 +378,25 @@ void FusionCore::attempt(SensorRecord& s, Trigger trigger, double t) {
       s.median.scans(as_of) >= options_.min_median_scans ? as_of : ScanMedian::kAll;
   std::vector<Point2D> median;
   if (s.median.scans(up_to) >= options_.min_median_scans) median = s.median.points(up_to);
-  const RegistrationResult r =
-      registrar_->register_map_in(map, window, median.empty() ? nullptr : &median);
+  return registrar_->register_map_in(map, window, median.empty() ? nullptr : &median);
+}
+
+void FusionCore::attempt_all(const std::vector<std::pair<SensorRecord*, Trigger>>& due, double t) {
+  if (due.empty()) return;
+  ensure_robot_tools();
+  // Each registration reads its own sensor and the shared (const) registrar; the results
+  // are applied afterwards in sensor order, so any number of threads gives the same state.
+  std::vector<RegistrationResult> results(due.size());
+  if (!pool_) pool_ = std::make_unique<parallel::ThreadPool>(options_.threads);
+  parallel::parallel_for(*pool_, due.size(), [&](std::size_t i) {
+    results[i] = register_now(*due[i].first, due[i].second);
+  });
+  for (std::size_t i = 0; i < due.size(); ++i) apply(*due[i].first, due[i].second, results[i], t);
+}
+
+void FusionCore::apply(SensorRecord& s, Trigger trigger, const RegistrationResult& r, double t) {
   ++registrations_;
+  ++by_trigger_[static_cast<std::size_t>(trigger)];
   ++s.attempts;
   attempted_.push_back(s.id);
   s.last_trigger = trigger;
@@ -500,22 +520,26 @@ void FusionCore::vote(SensorRecord& s, const RegistrationResult& r, double t) {
 void FusionCore::refine_locked(double t) {
   attempted_.clear();
   if (!robot_map_) return;
+  std::vector<std::pair<SensorRecord*, Trigger>> due;
   for (auto& [id, s] : sensors_) {
     if (s.map_for_use() == nullptr || s.attempt_robot_version == robot_version_) continue;
     if (s.state == RegistrationState::kLocked) {
-      attempt(s, Trigger::kRefine, t);
+      due.emplace_back(&s, Trigger::kRefine);
     } else if (s.candidate_votes > 0 && s.candidate_robot_version != robot_version_) {
-      attempt(s, Trigger::kConfirm, t);  // the final map is one more successive map
+      due.emplace_back(&s, Trigger::kConfirm);  // the final map is one more successive map
     }
   }
+  attempt_all(due, t);
 }
 
 std::vector<SensorPoseEstimate> FusionCore::step(double t) {
   attempted_.clear();
+  std::vector<std::pair<SensorRecord*, Trigger>> due_now;
   for (auto& [id, s] : sensors_) {
     const Trigger trigger = due(s, t);
-    if (trigger != Trigger::kNone) attempt(s, trigger, t);
+    if (trigger != Trigger::kNone) due_now.emplace_back(&s, trigger);
   }
+  attempt_all(due_now, t);
   std::sort(changed_.begin(), changed_.end());
   changed_.erase(std::unique(changed_.begin(), changed_.end()), changed_.end());
   std::vector<SensorPoseEstimate> out;

@@ -43,12 +43,15 @@
 // Time is the caller's clock in seconds (simulated or message stamps), so runs replay
 // identically.
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "sensornet/fusion/map_joiner.hpp"
@@ -62,6 +65,10 @@
 #include "sensornet/messages/node_status.hpp"
 #include "sensornet/messages/occupancy_grid.hpp"
 #include "sensornet/messages/sensor_pose_estimate.hpp"
+
+namespace sensornet::parallel {
+class ThreadPool;
+}
 
 namespace sensornet::fusion {
 
@@ -100,6 +107,9 @@ struct FusionOptions {
   // (the lidar frame is taken as the sensor frame); before that, its map's wall surfaces.
   ScanMedianOptions scan_median;
   std::size_t min_median_scans = 10;
+  // Threads the registrations of one step run on (0 = one per hardware thread). Each
+  // sensor's registration is its own; any value gives the same results.
+  unsigned threads = 0;
   mapping::LogOddsOptions rebuild_grid;
   mapping::ScanInsertOptions rebuild_insert;
   void validate() const;  // std::invalid_argument naming the field
@@ -117,6 +127,7 @@ enum class Trigger {
   kRefine
 };
 std::string_view to_string(Trigger trigger);
+inline constexpr std::size_t kTriggers = static_cast<std::size_t>(Trigger::kRefine) + 1;
 
 struct SensorRecord {
   std::string id;
@@ -174,6 +185,9 @@ struct SensorRecord {
 class FusionCore {
  public:
   explicit FusionCore(const FusionOptions& options = {});
+  ~FusionCore();
+  FusionCore(FusionCore&&) noexcept;
+  FusionCore& operator=(FusionCore&&) noexcept;
 
   void set_guess(const std::string& sensor_id, const Pose2D& guess);
   void on_status(const NodeStatus& status, double t);
@@ -204,6 +218,9 @@ class FusionCore {
   uint64_t robot_map_version() const { return robot_version_; }
   const FusionOptions& options() const { return options_; }
   uint64_t registrations() const { return registrations_; }
+  // Of them, by what triggered them (indexed by Trigger; kNone's is 0): where the
+  // registration work goes, per sensor and per robot map.
+  const std::array<uint64_t, kTriggers>& registrations_by_trigger() const { return by_trigger_; }
   // The sensors registered by the last step() or refine_locked(), in order (their records
   // hold the trigger and the result): what a debug log reports of every try.
   const std::vector<std::string>& attempted() const { return attempted_; }
@@ -235,7 +252,12 @@ class FusionCore {
  private:
   SensorRecord& record(const std::string& id, double t);
   Trigger due(const SensorRecord& s, double t) const;
-  void attempt(SensorRecord& s, Trigger trigger, double t);
+  // One registration of `s` on the current robot map (reads only; safe to run for
+  // several sensors at once), then what its result does to the sensor's state.
+  RegistrationResult register_now(const SensorRecord& s, Trigger trigger) const;
+  void apply(SensorRecord& s, Trigger trigger, const RegistrationResult& r, double t);
+  // Registers every (sensor, trigger) over the pool and applies the results in order.
+  void attempt_all(const std::vector<std::pair<SensorRecord*, Trigger>>& due, double t);
   void vote(SensorRecord& s, const RegistrationResult& r, double t);
   bool same_solution(const Pose2D& a, const Pose2D& b) const;
   void check_fit(SensorRecord& s, const LaserScan& scan, double t);
@@ -252,8 +274,10 @@ class FusionCore {
   std::size_t robot_known_cells_ = 0;
   std::unique_ptr<Registrar> registrar_;
   std::unique_ptr<ScanFit> scan_fit_;
+  std::unique_ptr<parallel::ThreadPool> pool_;  // for attempt_all; started on first use
   uint64_t tools_version_ = 0;
   uint64_t registrations_ = 0;
+  std::array<uint64_t, kTriggers> by_trigger_{};
   std::vector<std::string> changed_;  // ids whose estimate or state changed since step()
   std::vector<std::string> attempted_;
   int contradicting_in_row_ = 0;
