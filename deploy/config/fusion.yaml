@@ -80,6 +80,7 @@ server:
   state_dir: ""              # persist estimates and maps here, resume after a restart; "" = off
   output_dir: ""             # write global.pgm/.yaml/.png here; "" = off
   step_rate_hz: 2.0          # registrations are considered this often, and on each new robot map
+  registration_threads: 0    # the registrations of a step run on this many; 0 = one per core
   global_map_rate_hz: 1.0    # the global map at most this often (<= 1)
   status_rate_hz: 1.0
   save_period_s: 10.0        # state and map files at most this often, and at exit

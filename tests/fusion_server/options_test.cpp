@@ -84,6 +84,8 @@ TEST(FusionServerOptions, ShippedConfigIsTheDefaults) {
   EXPECT_EQ(o.server.state_dir, d.server.state_dir);
   EXPECT_EQ(o.server.output_dir, d.server.output_dir);
   EXPECT_DOUBLE_EQ(o.server.step_rate_hz, d.server.step_rate_hz);
+  EXPECT_EQ(o.server.registration_threads, d.server.registration_threads);
+  EXPECT_EQ(o.fusion.threads, d.fusion.threads);
   EXPECT_DOUBLE_EQ(o.server.global_map_rate_hz, d.server.global_map_rate_hz);
   EXPECT_DOUBLE_EQ(o.server.status_rate_hz, d.server.status_rate_hz);
   EXPECT_DOUBLE_EQ(o.server.save_period_s, d.server.save_period_s);
@@ -109,7 +111,7 @@ TEST(FusionServerOptions, ValuesAreRead) {
       "  triggers: {retry_period: 3.5}\n"
       "  displacement: {displaced_checks: 4, wall_distance: 0.2}\n"
       "  join: {robot_weight: 0.5}\n"
-      "server: {robot_id: r2, step_rate_hz: 4, save_period_s: 2.5}\n"
+      "server: {robot_id: r2, step_rate_hz: 4, save_period_s: 2.5, registration_threads: 3}\n"
       "dds: {domain: 17, loopback: false}\n",
       "t.yaml");
   EXPECT_DOUBLE_EQ(o.fusion.registration.gate.max_rms, 0.08);
@@ -122,6 +124,7 @@ TEST(FusionServerOptions, ValuesAreRead) {
   EXPECT_EQ(o.server.robot_id, "r2");
   EXPECT_DOUBLE_EQ(o.server.step_rate_hz, 4.0);
   EXPECT_DOUBLE_EQ(o.server.save_period_s, 2.5);
+  EXPECT_EQ(o.fusion.threads, 3U);
   EXPECT_EQ(o.server.dds.domain, 17U);
   EXPECT_FALSE(o.server.dds.loopback);
 }
@@ -160,6 +163,8 @@ TEST(FusionServerOptions, AnOutOfRangeValueNamesItsKey) {
       << "the global map is published at most at 1 Hz";
   EXPECT_NE(error_of("dds: {domain: 300}\n").find("dds.domain"), std::string::npos);
   EXPECT_NE(error_of("server: {step_rate_hz: fast}\n").find("server.step_rate_hz"),
+            std::string::npos);
+  EXPECT_NE(error_of("server: {registration_threads: -1}\n").find("server.registration_threads"),
             std::string::npos);
 }
 
