@@ -307,8 +307,36 @@ TEST(FusionCore, TriggersFireOnMotionOnGrowthAndPeriodically) {
   core.step(3.5);
   EXPECT_EQ(core.sensors().at("s").attempts, 2U);
   EXPECT_EQ(core.sensors().at("s").last_trigger, Trigger::kMotion);
-  // The robot maps the rest of the building: growth triggers, and the sensor locks.
+  // The robot maps the rest of the building: growth triggers, and the sensor locks. The
+  // growth try searches only where it could newly be: within its view of the newly known
+  // cells (the 8 m disc around it, mapped now).
   core.on_robot_map(intel(), 4.0);
+  const auto window = core.growth_window(core.sensors().at("s"));
+  ASSERT_TRUE(window.has_value());
+  const double view = core.sensors().at("s").view_radius;
+  EXPECT_GT(view, 2.0);
+  EXPECT_LT(view, 6.0);  // the URG-04LX's 5.6 m, at most
+  // The box of the known cells in that disc (clipped by the map's edge), widened by it.
+  const OccupancyGrid& full = intel();
+  double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+  for (uint32_t y = 0; y < full.height; ++y) {
+    for (uint32_t x = 0; x < full.width; ++x) {
+      const double wx = full.origin.x + x * full.resolution;
+      const double wy = full.origin.y + y * full.resolution;
+      if (full.data[y * full.width + x] < 0 || partial.data[y * full.width + x] >= 0) continue;
+      x0 = std::min(x0, wx);
+      y0 = std::min(y0, wy);
+      x1 = std::max(x1, wx + full.resolution);
+      y1 = std::max(y1, wy + full.resolution);
+    }
+  }
+  EXPECT_NEAR(window->center.x, 0.5 * (x0 + x1), 1e-9);
+  EXPECT_NEAR(window->center.y, 0.5 * (y0 + y1), 1e-9);
+  EXPECT_NEAR(window->x_half, 0.5 * (x1 - x0) + view, 1e-9);
+  EXPECT_NEAR(window->y_half, 0.5 * (y1 - y0) + view, 1e-9);
+  EXPECT_LT(x1 - x0, 16.1);  // the disc, not the building
+  EXPECT_LT(y1 - y0, 16.1);
+  EXPECT_GE(window->theta_half, M_PI);
   core.step(4.0);
   EXPECT_EQ(core.sensors().at("s").last_trigger, Trigger::kGrowth);
   EXPECT_EQ(core.sensors().at("s").state, RegistrationState::kLocked);

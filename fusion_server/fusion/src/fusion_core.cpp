@@ -1,14 +1,14 @@
 #include "sensornet/fusion/fusion_core.hpp"
 
-#include "sensornet/parallel/thread_pool.hpp"
-
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include "sensornet/geometry/pose2d.hpp"
 #include "sensornet/mapping/grid_geometry.hpp"
+#include "sensornet/parallel/thread_pool.hpp"
 #include "sensornet/registration/global_search.hpp"
 
 namespace sensornet::fusion {
@@ -20,6 +20,59 @@ std::size_t known_cells(const OccupancyGrid& g) {
 }
 
 // Fraction of the map's walls that land in observed robot-map ground when placed at pose.
+// The world box of the cells known in `now` that were not known (or not in) `old`; both
+// axis-aligned (on_robot_map refuses rotated maps).
+std::optional<std::array<double, 4>> newly_known(const OccupancyGrid& old,
+                                                 const OccupancyGrid& now) {
+  std::vector<long> old_x(now.width), old_y(now.height);
+  for (uint32_t x = 0; x < now.width; ++x) {
+    old_x[x] = static_cast<long>(
+        std::floor((now.origin.x + (x + 0.5) * now.resolution - old.origin.x) / old.resolution));
+  }
+  for (uint32_t y = 0; y < now.height; ++y) {
+    old_y[y] = static_cast<long>(
+        std::floor((now.origin.y + (y + 0.5) * now.resolution - old.origin.y) / old.resolution));
+  }
+  long x0 = -1, y0 = -1, x1 = -1, y1 = -1;
+  for (uint32_t y = 0; y < now.height; ++y) {
+    const bool row_in = old_y[y] >= 0 && old_y[y] < static_cast<long>(old.height);
+    for (uint32_t x = 0; x < now.width; ++x) {
+      if (now.data[static_cast<std::size_t>(y) * now.width + x] < 0) continue;
+      if (row_in && old_x[x] >= 0 && old_x[x] < static_cast<long>(old.width) &&
+          old.data[static_cast<std::size_t>(old_y[y]) * old.width +
+                   static_cast<std::size_t>(old_x[x])] >= 0)
+        continue;
+      if (x0 < 0) {
+        x0 = x1 = x;
+        y0 = y1 = y;
+      }
+      x0 = std::min<long>(x0, x);
+      x1 = std::max<long>(x1, x);
+      y0 = std::min<long>(y0, y);
+      y1 = std::max<long>(y1, y);
+    }
+  }
+  if (x0 < 0) return std::nullopt;
+  const double r = now.resolution;
+  auto d = [](long v) { return static_cast<double>(v); };
+  return std::array<double, 4>{now.origin.x + d(x0) * r, now.origin.y + d(y0) * r,
+                               now.origin.x + d(x1 + 1) * r, now.origin.y + d(y1 + 1) * r};
+}
+
+// The sensor is at its map's frame origin: how far from it the map observed.
+double view_radius(const OccupancyGrid& g) {
+  double r2 = 0.0;
+  for (uint32_t y = 0; y < g.height; ++y) {
+    for (uint32_t x = 0; x < g.width; ++x) {
+      if (g.data[static_cast<std::size_t>(y) * g.width + x] < 0) continue;
+      const Point2D c = geometry::transform(
+          g.origin, Point2D{(x + 0.5) * g.resolution, (y + 0.5) * g.resolution});
+      r2 = std::max(r2, c.x * c.x + c.y * c.y);
+    }
+  }
+  return std::sqrt(r2);
+}
+
 double coverage(const OccupancyGrid& local, const Pose2D& pose, const OccupancyGrid& robot,
                 int threshold) {
   const std::vector<Point2D> walls = registration::occupied_points(local, threshold);
@@ -173,6 +226,7 @@ void FusionCore::on_local_map(const OccupancyGrid& map, double t) {
       s.median.reset();  // its scans are of the new place
     }
   }
+  s.view_radius = view_radius(map);
   s.local_map = map;
   ++s.local_map_version;
 }
@@ -253,6 +307,13 @@ void FusionCore::on_robot_map(const OccupancyGrid& map, double /*t*/) {
     }
   }
   contradicting_in_row_ = 0;
+  if (!against.empty()) {
+    grown_boxes_.clear();  // a new map altogether: the next tries search everywhere
+  } else if (robot_map_) {
+    if (const auto b = newly_known(*robot_map_, map))
+      grown_boxes_.push_back({robot_version_ + 1, Box{(*b)[0], (*b)[1], (*b)[2], (*b)[3]}});
+    while (grown_boxes_.size() > kGrownBoxes) grown_boxes_.pop_front();
+  }
   robot_map_ = map;
   ++robot_version_;
   robot_known_cells_ = known_cells(map);
@@ -369,6 +430,8 @@ RegistrationResult FusionCore::register_now(const SensorRecord& s, Trigger trigg
     window = w;
   } else if (s.guess && !s.rebuilt) {
     window = registrar_->window_around(*s.guess);
+  } else if (trigger == Trigger::kGrowth) {
+    window = growth_window(s);
   }
   // The sensor's scans as of the robot map (its stamp: the robot's last scan in it), so
   // the pace the two streams came at does not change what is registered. When a sensor's
@@ -379,6 +442,33 @@ RegistrationResult FusionCore::register_now(const SensorRecord& s, Trigger trigg
   std::vector<Point2D> median;
   if (s.median.scans(up_to) >= options_.min_median_scans) median = s.median.points(up_to);
   return registrar_->register_map_in(map, window, median.empty() ? nullptr : &median);
+}
+
+std::optional<registration::SearchWindow> FusionCore::growth_window(const SensorRecord& s) const {
+  // A growth try only finds candidates: a passed one is confirmed on the next map by a
+  // search everywhere (kConfirm), which also judges whether the place is ambiguous.
+  if (s.rebuilt || !(s.view_radius > 0.0) || grown_boxes_.empty() ||
+      grown_boxes_.front().first > s.attempt_robot_version + 1)
+    return std::nullopt;
+  std::optional<Box> u;
+  for (const auto& [version, b] : grown_boxes_) {
+    if (version <= s.attempt_robot_version) continue;
+    if (!u) {
+      u = b;
+      continue;
+    }
+    u->x0 = std::min(u->x0, b.x0);
+    u->y0 = std::min(u->y0, b.y0);
+    u->x1 = std::max(u->x1, b.x1);
+    u->y1 = std::max(u->y1, b.y1);
+  }
+  if (!u) return std::nullopt;
+  registration::SearchWindow w;
+  w.center = {0.5 * (u->x0 + u->x1), 0.5 * (u->y0 + u->y1), 0.0};
+  w.x_half = 0.5 * (u->x1 - u->x0) + s.view_radius;
+  w.y_half = 0.5 * (u->y1 - u->y0) + s.view_radius;
+  w.theta_half = M_PI;
+  return w;
 }
 
 void FusionCore::attempt_all(const std::vector<std::pair<SensorRecord*, Trigger>>& due, double t) {
@@ -612,6 +702,7 @@ void FusionCore::restore(const std::vector<Persisted>& sensors, double t) {
     if (p.guess) s.guess = p.guess;
     if (p.map) {
       s.local_map = p.map;
+      s.view_radius = view_radius(*p.map);
       ++s.local_map_version;
     }
     // A displaced sensor that was never re-placed starts its search over.

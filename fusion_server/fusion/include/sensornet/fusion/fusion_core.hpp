@@ -46,6 +46,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
@@ -162,6 +163,7 @@ struct SensorRecord {
   uint64_t candidate_robot_version = 0;
   uint64_t unlocks = 0;                // locks withdrawn because a later registration disagreed
   std::size_t verify_known_cells = 0;  // robot map's observed cells at the last full try
+  double view_radius = 0.0;            // m: its local map's farthest observed cell from it
   // Trigger bookkeeping.
   std::optional<double> last_attempt;
   uint64_t attempt_robot_version = 0;
@@ -217,6 +219,9 @@ class FusionCore {
   const OccupancyGrid* robot_map() const { return robot_map_ ? &*robot_map_ : nullptr; }
   uint64_t robot_map_version() const { return robot_version_; }
   const FusionOptions& options() const { return options_; }
+  // Where a growth try (Trigger::kGrowth) of `s` searches: within its view radius of the
+  // robot map cells that became known since its last try (nullopt: everywhere).
+  std::optional<registration::SearchWindow> growth_window(const SensorRecord& s) const;
   uint64_t registrations() const { return registrations_; }
   // Of them, by what triggered them (indexed by Trigger; kNone's is 0): where the
   // registration work goes, per sensor and per robot map.
@@ -255,6 +260,7 @@ class FusionCore {
   // One registration of `s` on the current robot map (reads only; safe to run for
   // several sensors at once), then what its result does to the sensor's state.
   RegistrationResult register_now(const SensorRecord& s, Trigger trigger) const;
+
   void apply(SensorRecord& s, Trigger trigger, const RegistrationResult& r, double t);
   // Registers every (sensor, trigger) over the pool and applies the results in order.
   void attempt_all(const std::vector<std::pair<SensorRecord*, Trigger>>& due, double t);
@@ -271,6 +277,13 @@ class FusionCore {
   std::map<std::string, SensorRecord> sensors_;
   std::optional<OccupancyGrid> robot_map_;
   uint64_t robot_version_ = 0;
+  // Per robot map version: the world box of the cells that became known with it (the last
+  // kGrownBoxes versions; older tries search everywhere).
+  struct Box {
+    double x0, y0, x1, y1;
+  };
+  static constexpr std::size_t kGrownBoxes = 256;
+  std::deque<std::pair<uint64_t, Box>> grown_boxes_;
   std::size_t robot_known_cells_ = 0;
   std::unique_ptr<Registrar> registrar_;
   std::unique_ptr<ScanFit> scan_fit_;
