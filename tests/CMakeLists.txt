@@ -117,6 +117,7 @@ target_compile_definitions(dds_security_wire_test PRIVATE
   SENSORNET_PKI="$<TARGET_FILE:sensornet-pki>")
 add_dependencies(dds_security_wire_test sensornet-pki)
 gtest_discover_tests(dds_security_wire_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 180)
+add_subdirectory(app)
 add_subdirectory(io)
 add_subdirectory(validation)
 add_subdirectory(mapping)

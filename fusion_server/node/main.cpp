@@ -19,6 +19,7 @@
 #include "fusion_node.hpp"
 #include "recording_run.hpp"
 #include "sensornet/app/run_node.hpp"
+#include "sensornet/app/teardown_watchdog.hpp"
 #include "sensornet/fusion_server/fusion_server_options.hpp"
 
 int main(int argc, char** argv) {
@@ -100,6 +101,7 @@ int main(int argc, char** argv) {
     }
     fusion_server::FusionNode node(options);
     node.run(context.stop);
+    app::exit_if_teardown_hangs("fusion_server");  // before ~node
     return 0;
   };
   return app::run_node(argc, argv, spec);

@@ -20,6 +20,7 @@
 #include "offline_run.hpp"
 #include "recording_run.hpp"
 #include "sensornet/app/run_node.hpp"
+#include "sensornet/app/teardown_watchdog.hpp"
 #include "sensornet/robot_node/robot_node_options.hpp"
 
 int main(int argc, char** argv) {
@@ -130,6 +131,7 @@ int main(int argc, char** argv) {
       }
       robot_node::LiveNode node(node_options);
       node.run(context.stop);
+      app::exit_if_teardown_hangs("robot_node");  // before ~node
       return 0;
     }
     const auto r = robot_node::run_offline(carmen, out, node_options, progress, &context.stop);

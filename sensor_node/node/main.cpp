@@ -7,6 +7,7 @@
 
 #include "sensor_node.hpp"
 #include "sensornet/app/run_node.hpp"
+#include "sensornet/app/teardown_watchdog.hpp"
 #include "source_factory.hpp"
 
 int main(int argc, char** argv) {
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
   spec.run = [&](app::NodeContext& context) {
     sensor_node::SensorNode node(options, sensor_node::make_source(options));
     node.run(context.stop);
+    app::exit_if_teardown_hangs("sensor_node");  // before ~node
     return 0;
   };
   return app::run_node(argc, argv, spec);

@@ -1,0 +1,2 @@
+sensornet_test(teardown_watchdog_test teardown_watchdog_test.cpp)
+target_link_libraries(teardown_watchdog_test PRIVATE sensornet_app_teardown)
