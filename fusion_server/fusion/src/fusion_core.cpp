@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <exception>
 #include <sstream>
 #include <stdexcept>
 
@@ -19,7 +20,6 @@ std::size_t known_cells(const OccupancyGrid& g) {
       std::count_if(g.data.begin(), g.data.end(), [](int8_t v) { return v >= 0; }));
 }
 
-// Fraction of the map's walls that land in observed robot-map ground when placed at pose.
 // The world box of the cells known in `now` that were not known (or not in) `old`; both
 // axis-aligned (on_robot_map refuses rotated maps).
 std::optional<std::array<double, 4>> newly_known(const OccupancyGrid& old,
@@ -73,6 +73,7 @@ double view_radius(const OccupancyGrid& g) {
   return std::sqrt(r2);
 }
 
+// Fraction of the map's walls that land in observed robot-map ground when placed at pose.
 double coverage(const OccupancyGrid& local, const Pose2D& pose, const OccupancyGrid& robot,
                 int threshold) {
   const std::vector<Point2D> walls = registration::occupied_points(local, threshold);
@@ -477,10 +478,19 @@ void FusionCore::attempt_all(const std::vector<std::pair<SensorRecord*, Trigger>
   // Each registration reads its own sensor and the shared (const) registrar; the results
   // are applied afterwards in sensor order, so any number of threads gives the same state.
   std::vector<RegistrationResult> results(due.size());
+  // An exception leaves its worker thread as it left the one-thread loop: to the caller,
+  // before any result is applied.
+  std::vector<std::exception_ptr> failed(due.size());
   if (!pool_) pool_ = std::make_unique<parallel::ThreadPool>(options_.threads);
   parallel::parallel_for(*pool_, due.size(), [&](std::size_t i) {
-    results[i] = register_now(*due[i].first, due[i].second);
+    try {
+      results[i] = register_now(*due[i].first, due[i].second);
+    } catch (...) {
+      failed[i] = std::current_exception();
+    }
   });
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
   for (std::size_t i = 0; i < due.size(); ++i) apply(*due[i].first, due[i].second, results[i], t);
 }
 

@@ -220,7 +220,9 @@ class FusionCore {
   uint64_t robot_map_version() const { return robot_version_; }
   const FusionOptions& options() const { return options_; }
   // Where a growth try (Trigger::kGrowth) of `s` searches: within its view radius of the
-  // robot map cells that became known since its last try (nullopt: everywhere).
+  // robot map cells that became known since its last try (nullopt: everywhere). A place in
+  // ground mapped before, that the sensor's own grown map now matches, is left to the
+  // periodic, motion and coverage tries, which search everywhere.
   std::optional<registration::SearchWindow> growth_window(const SensorRecord& s) const;
   uint64_t registrations() const { return registrations_; }
   // Of them, by what triggered them (indexed by Trigger; kNone's is 0): where the
