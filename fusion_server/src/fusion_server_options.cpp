@@ -125,9 +125,9 @@ FusionServerOptions parse_fusion_server_options(const std::string& yaml,
   o.server.state_dir = s.get("state_dir", o.server.state_dir.string());
   o.server.output_dir = s.get("output_dir", o.server.output_dir.string());
   o.server.step_rate_hz = s.get("step_rate_hz", o.server.step_rate_hz, positive);
-  o.server.registration_threads = static_cast<unsigned>(s.get(
-      "registration_threads", static_cast<int>(o.server.registration_threads), int_range(0, 256)));
-  o.fusion.threads = o.server.registration_threads;
+  // The step's pool is the server's to size, though FusionCore runs it (fusion.threads).
+  o.fusion.threads = static_cast<unsigned>(
+      s.get("registration_threads", static_cast<int>(o.fusion.threads), int_range(0, 256)));
   o.server.global_map_rate_hz =
       s.get("global_map_rate_hz", o.server.global_map_rate_hz, config::in_range(0.01, 1.0));
   o.server.status_rate_hz = s.get("status_rate_hz", o.server.status_rate_hz, positive);

@@ -84,7 +84,6 @@ TEST(FusionServerOptions, ShippedConfigIsTheDefaults) {
   EXPECT_EQ(o.server.state_dir, d.server.state_dir);
   EXPECT_EQ(o.server.output_dir, d.server.output_dir);
   EXPECT_DOUBLE_EQ(o.server.step_rate_hz, d.server.step_rate_hz);
-  EXPECT_EQ(o.server.registration_threads, d.server.registration_threads);
   EXPECT_EQ(o.fusion.threads, d.fusion.threads);
   EXPECT_DOUBLE_EQ(o.server.global_map_rate_hz, d.server.global_map_rate_hz);
   EXPECT_DOUBLE_EQ(o.server.status_rate_hz, d.server.status_rate_hz);

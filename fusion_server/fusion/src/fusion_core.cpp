@@ -1,7 +1,6 @@
 #include "sensornet/fusion/fusion_core.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <exception>
 #include <sstream>
@@ -22,8 +21,7 @@ std::size_t known_cells(const OccupancyGrid& g) {
 
 // The world box of the cells known in `now` that were not known (or not in) `old`; both
 // axis-aligned (on_robot_map refuses rotated maps).
-std::optional<std::array<double, 4>> newly_known(const OccupancyGrid& old,
-                                                 const OccupancyGrid& now) {
+std::optional<WorldBox> newly_known(const OccupancyGrid& old, const OccupancyGrid& now) {
   std::vector<long> old_x(now.width), old_y(now.height);
   for (uint32_t x = 0; x < now.width; ++x) {
     old_x[x] = static_cast<long>(
@@ -55,8 +53,8 @@ std::optional<std::array<double, 4>> newly_known(const OccupancyGrid& old,
   if (x0 < 0) return std::nullopt;
   const double r = now.resolution;
   auto d = [](long v) { return static_cast<double>(v); };
-  return std::array<double, 4>{now.origin.x + d(x0) * r, now.origin.y + d(y0) * r,
-                               now.origin.x + d(x1 + 1) * r, now.origin.y + d(y1 + 1) * r};
+  return WorldBox{now.origin.x + d(x0) * r, now.origin.y + d(y0) * r, now.origin.x + d(x1 + 1) * r,
+                  now.origin.y + d(y1 + 1) * r};
 }
 
 // The sensor is at its map's frame origin: how far from it the map observed.
@@ -182,6 +180,12 @@ const OccupancyGrid* SensorRecord::map_for_use() const {
 
 FusionCore::FusionCore(const FusionOptions& options) : options_(options) { options_.validate(); }
 FusionCore::~FusionCore() = default;
+
+uint64_t FusionCore::registrations() const {
+  uint64_t n = 0;
+  for (const uint64_t k : by_trigger_) n += k;
+  return n;
+}
 FusionCore::FusionCore(FusionCore&&) noexcept = default;
 FusionCore& FusionCore::operator=(FusionCore&&) noexcept = default;
 
@@ -312,7 +316,7 @@ void FusionCore::on_robot_map(const OccupancyGrid& map, double /*t*/) {
     grown_boxes_.clear();  // a new map altogether: the next tries search everywhere
   } else if (robot_map_) {
     if (const auto b = newly_known(*robot_map_, map))
-      grown_boxes_.push_back({robot_version_ + 1, Box{(*b)[0], (*b)[1], (*b)[2], (*b)[3]}});
+      grown_boxes_.push_back({robot_version_ + 1, *b});
     while (grown_boxes_.size() > kGrownBoxes) grown_boxes_.pop_front();
   }
   robot_map_ = map;
@@ -451,7 +455,7 @@ std::optional<registration::SearchWindow> FusionCore::growth_window(const Sensor
   if (s.rebuilt || !(s.view_radius > 0.0) || grown_boxes_.empty() ||
       grown_boxes_.front().first > s.attempt_robot_version + 1)
     return std::nullopt;
-  std::optional<Box> u;
+  std::optional<WorldBox> u;
   for (const auto& [version, b] : grown_boxes_) {
     if (version <= s.attempt_robot_version) continue;
     if (!u) {
@@ -495,7 +499,6 @@ void FusionCore::attempt_all(const std::vector<std::pair<SensorRecord*, Trigger>
 }
 
 void FusionCore::apply(SensorRecord& s, Trigger trigger, const RegistrationResult& r, double t) {
-  ++registrations_;
   ++by_trigger_[static_cast<std::size_t>(trigger)];
   ++s.attempts;
   attempted_.push_back(s.id);

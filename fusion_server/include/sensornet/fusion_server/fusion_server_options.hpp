@@ -14,12 +14,11 @@
 namespace sensornet::fusion_server {
 
 struct ServerOptions {
-  std::string robot_id = "robot";     // whose map (OccupancyGrid.map_id) to register against
-  std::filesystem::path state_dir;    // persisted state; "" = none
-  std::filesystem::path output_dir;   // global.pgm/.yaml/.png written here; "" = none
-  double step_rate_hz = 2.0;          // registrations are considered this often
-  unsigned registration_threads = 0;  // the step's pool; 0 = one per core (fusion.threads)
-  double global_map_rate_hz = 1.0;    // at most (<= 1)
+  std::string robot_id = "robot";    // whose map (OccupancyGrid.map_id) to register against
+  std::filesystem::path state_dir;   // persisted state; "" = none
+  std::filesystem::path output_dir;  // global.pgm/.yaml/.png written here; "" = none
+  double step_rate_hz = 2.0;         // registrations are considered this often
+  double global_map_rate_hz = 1.0;   // at most (<= 1)
   double status_rate_hz = 1.0;
   double save_period_s = 10.0;            // state and map files at most this often (and at exit)
   std::map<std::string, Pose2D> guesses;  // sensor id -> initial guess (world_T_sensor)

@@ -128,6 +128,11 @@ enum class Trigger {
   kRefine
 };
 std::string_view to_string(Trigger trigger);
+// An axis-aligned box in the world (m).
+struct WorldBox {
+  double x0, y0, x1, y1;
+};
+
 inline constexpr std::size_t kTriggers = static_cast<std::size_t>(Trigger::kRefine) + 1;
 
 struct SensorRecord {
@@ -224,7 +229,7 @@ class FusionCore {
   // ground mapped before, that the sensor's own grown map now matches, is left to the
   // periodic, motion and coverage tries, which search everywhere.
   std::optional<registration::SearchWindow> growth_window(const SensorRecord& s) const;
-  uint64_t registrations() const { return registrations_; }
+  uint64_t registrations() const;
   // Of them, by what triggered them (indexed by Trigger; kNone's is 0): where the
   // registration work goes, per sensor and per robot map.
   const std::array<uint64_t, kTriggers>& registrations_by_trigger() const { return by_trigger_; }
@@ -281,17 +286,13 @@ class FusionCore {
   uint64_t robot_version_ = 0;
   // Per robot map version: the world box of the cells that became known with it (the last
   // kGrownBoxes versions; older tries search everywhere).
-  struct Box {
-    double x0, y0, x1, y1;
-  };
   static constexpr std::size_t kGrownBoxes = 256;
-  std::deque<std::pair<uint64_t, Box>> grown_boxes_;
+  std::deque<std::pair<uint64_t, WorldBox>> grown_boxes_;
   std::size_t robot_known_cells_ = 0;
   std::unique_ptr<Registrar> registrar_;
   std::unique_ptr<ScanFit> scan_fit_;
   std::unique_ptr<parallel::ThreadPool> pool_;  // for attempt_all; started on first use
   uint64_t tools_version_ = 0;
-  uint64_t registrations_ = 0;
   std::array<uint64_t, kTriggers> by_trigger_{};
   std::vector<std::string> changed_;  // ids whose estimate or state changed since step()
   std::vector<std::string> attempted_;
